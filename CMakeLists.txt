@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.16)
+project(lidar_active_slam)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs
+  message_generation
+  nav_msgs
+  roscpp
+  sensor_msgs
+  std_msgs
+)
+find_package(Eigen3 REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(benchmark QUIET)
+
+add_message_files(FILES
+  ExplorationStatus.msg
+  PolicyDecision.msg
+)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES las_common las_encoding las_ros
+  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs
+  DEPENDS EIGEN3
+)
+
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+include(cmake/strict_warnings.cmake)
+
+# One file per module; each defines its library, nodes, tests and benchmarks.
+include(cmake/common.cmake)
+include(cmake/encoding.cmake)
+include(cmake/ros.cmake)
+
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

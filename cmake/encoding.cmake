@@ -1,0 +1,20 @@
+las_add_module(encoding
+  SOURCES src/encoding/depth_image.cpp src/encoding/depth_image_encoder.cpp
+  DEPENDS las_common)
+
+las_add_gtest(encoding_depth_image_encoder_test
+  SOURCES test/encoding/depth_image_encoder_test.cpp
+  DEPENDS las_encoding)
+
+if(benchmark_FOUND)
+  add_executable(encoding_bench bench/encoding_bench.cpp)
+  target_include_directories(encoding_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(encoding_bench las_encoding ${PCL_LIBRARIES} benchmark::benchmark)
+  las_strict_warnings(encoding_bench)
+endif()
+
+add_executable(depth_image_demo src/tools/depth_image_demo.cpp)
+target_include_directories(depth_image_demo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(depth_image_demo las_encoding ${OpenCV_LIBS})
+las_strict_warnings(depth_image_demo)
+install(TARGETS depth_image_demo RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

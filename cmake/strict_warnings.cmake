@@ -1,0 +1,26 @@
+# Warnings are errors for the project's own targets; third-party headers are included as SYSTEM
+# so that their warnings do not count. Every target of ours calls this once.
+function(las_strict_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wconversion -Wno-sign-conversion -Werror)
+endfunction()
+
+# A ROS-free library module: include/lidar_active_slam/<module>/, src/<module>/.
+function(las_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_library(las_${name} ${ARG_SOURCES})
+  target_include_directories(las_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(las_${name} PUBLIC ${ARG_DEPENDS})
+  las_strict_warnings(las_${name})
+endfunction()
+
+# A gtest of pure code: test/<module>/<name>.cpp, needs no ROS master.
+function(las_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  catkin_add_gtest(${name} ${ARG_SOURCES} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(TARGET ${name})
+    target_link_libraries(${name} ${ARG_DEPENDS})
+    target_compile_definitions(${name} PRIVATE LAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    las_strict_warnings(${name})
+  endif()
+endfunction()
