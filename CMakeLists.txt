@@ -34,6 +34,7 @@ catkin_package(
   DEPENDS EIGEN3
 )
 
+include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 include(cmake/strict_warnings.cmake)
 

@@ -3,16 +3,16 @@ SHELL := /bin/bash
 .PHONY: build test bench demo clean
 
 build:
-	@scripts/build.sh
+	@bash scripts/build.sh
 
 test:
-	@scripts/test.sh
+	@bash scripts/test.sh
 
 bench:
-	@scripts/bench.sh
+	@bash scripts/bench.sh
 
 demo:
-	@scripts/demo.sh
+	@bash scripts/demo.sh
 
 clean:
 	rm -rf build

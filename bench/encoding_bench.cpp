@@ -18,9 +18,8 @@ using lidar_active_slam::common::SpinningLidarPattern;
 namespace encoding = lidar_active_slam::encoding;
 
 const LidarScan& revolution() {
-  static const LidarScan scan =
-      lidar_active_slam::common::scanBoxRoom(BoxRoom{-30, 45, -20, 25, 6}, SpinningLidarPattern{},
-                                             1.0, 2.0, 0.6);
+  static const LidarScan scan = lidar_active_slam::common::scanBoxRoom(
+      BoxRoom{-30, 45, -20, 25, 6}, SpinningLidarPattern{}, 1.0, 2.0, 0.6);
   return scan;
 }
 
@@ -47,7 +46,8 @@ void BM_DepthImageEncoderElevation(benchmark::State& state) {
 void BM_DepthImageReference(benchmark::State& state) {
   const LidarScan& scan = revolution();
   for (auto _ : state) {
-    encoding::DepthImage image = encoding::encodeDepthImageReference(encoding::DepthImageConfig{}, scan);
+    encoding::DepthImage image =
+        encoding::encodeDepthImageReference(encoding::DepthImageConfig{}, scan);
     benchmark::DoNotOptimize(image.range.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * scan.points.size()));
@@ -61,9 +61,8 @@ void BM_PclRangeImageSpherical(benchmark::State& state) {
   const float row = static_cast<float>(2.0 * M_PI / 180.0);
   for (auto _ : state) {
     image.createFromPointCloud(cloud, column, row, static_cast<float>(2.0 * M_PI),
-                               static_cast<float>(32.0 * M_PI / 180.0),
-                               Eigen::Affine3f::Identity(), pcl::RangeImage::LASER_FRAME, 0.0F,
-                               0.4F, 0);
+                               static_cast<float>(32.0 * M_PI / 180.0), Eigen::Affine3f::Identity(),
+                               pcl::RangeImage::LASER_FRAME, 0.0F, 0.4F, 0);
     benchmark::DoNotOptimize(image.points.data());
   }
   state.counters["image_width"] = static_cast<double>(image.width);

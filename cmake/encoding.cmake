@@ -1,6 +1,5 @@
-las_add_module(encoding
-  SOURCES src/encoding/depth_image.cpp src/encoding/depth_image_encoder.cpp
-  DEPENDS las_common)
+add_library(las_encoding src/encoding/depth_image.cpp src/encoding/depth_image_encoder.cpp)
+las_module(las_encoding DEPENDS las_common)
 
 las_add_gtest(encoding_depth_image_encoder_test
   SOURCES test/encoding/depth_image_encoder_test.cpp
@@ -11,6 +10,7 @@ if(benchmark_FOUND)
   target_include_directories(encoding_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_link_libraries(encoding_bench las_encoding ${PCL_LIBRARIES} benchmark::benchmark)
   las_strict_warnings(encoding_bench)
+  install(TARGETS encoding_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 add_executable(depth_image_demo src/tools/depth_image_demo.cpp)

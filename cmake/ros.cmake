@@ -1,10 +1,9 @@
 # Message conversions and parameter loading: the only library that sees ROS types.
 find_package(yaml-cpp REQUIRED)
 
-las_add_module(ros
-  SOURCES src/ros/point_cloud_conversion.cpp src/ros/image_conversion.cpp
-          src/ros/param_reader.cpp src/ros/encoding_params.cpp
-  DEPENDS las_encoding ${catkin_LIBRARIES} yaml-cpp)
+add_library(las_ros src/ros/point_cloud_conversion.cpp src/ros/image_conversion.cpp
+                    src/ros/param_reader.cpp src/ros/encoding_params.cpp)
+las_module(las_ros DEPENDS las_encoding ${catkin_LIBRARIES} yaml-cpp)
 add_dependencies(las_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 add_executable(depth_image_node src/nodes/depth_image_node.cpp)

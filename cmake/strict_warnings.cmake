@@ -5,13 +5,13 @@ function(las_strict_warnings target)
                                            -Wconversion -Wno-sign-conversion -Werror)
 endfunction()
 
-# A ROS-free library module: include/lidar_active_slam/<module>/, src/<module>/.
-function(las_add_module name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
-  add_library(las_${name} ${ARG_SOURCES})
-  target_include_directories(las_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(las_${name} PUBLIC ${ARG_DEPENDS})
-  las_strict_warnings(las_${name})
+# A library module (include/lidar_active_slam/<module>/, src/<module>/), after its add_library():
+# public headers, the modules and libraries it needs, strict warnings.
+function(las_module target)
+  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(${target} PUBLIC ${ARG_DEPENDS})
+  las_strict_warnings(${target})
 endfunction()
 
 # A gtest of pure code: test/<module>/<name>.cpp, needs no ROS master.
@@ -19,7 +19,7 @@ function(las_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   catkin_add_gtest(${name} ${ARG_SOURCES} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   if(TARGET ${name})
-    target_link_libraries(${name} ${ARG_DEPENDS})
+    target_link_libraries(${name} ${ARG_DEPENDS} ${GTEST_MAIN_LIBRARIES})
     target_compile_definitions(${name} PRIVATE LAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     las_strict_warnings(${name})
   endif()

@@ -3,8 +3,8 @@
 # table of medians (with the ratios to the references measured in the same run) is printed.
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
-"${LAS_ROOT}/scripts/install-deps.sh" build
-"${LAS_ROOT}/scripts/build.sh"
+bash "${LAS_ROOT}/scripts/install-deps.sh" build
+bash "${LAS_ROOT}/scripts/build.sh"
 out="${LAS_ROOT}/build/bench"
 mkdir -p "${out}"
 core=$(( $(nproc) - 1 ))

@@ -2,7 +2,7 @@
 # A Release catkin workspace under build/ws whose src/ links to the repository root.
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
-"${LAS_ROOT}/scripts/install-deps.sh" build
+bash "${LAS_ROOT}/scripts/install-deps.sh" build
 mkdir -p "${LAS_WS}/src"
 ln -sfn ../../.. "${LAS_WS}/src/lidar_active_slam"
 cd "${LAS_WS}"

@@ -41,8 +41,7 @@ LidarScan scanBoxRoom(const BoxRoom& room, const SpinningLidarPattern& pattern, 
     const double azimuth = -2.0 * M_PI * fraction;  // clockwise seen from above
     for (int ring = 0; ring < pattern.rings; ++ring) {
       const double elevation = pattern.lowest_elevation + ring * ring_step;
-      const double range =
-          boxRoomRange(room, sensor_x, sensor_y, sensor_z, azimuth, elevation);
+      const double range = boxRoomRange(room, sensor_x, sensor_y, sensor_z, azimuth, elevation);
       if (!(range <= pattern.max_range)) {
         continue;
       }

@@ -20,8 +20,7 @@ std::string DepthImageConfig::validate() const {
   } else if (!std::isfinite(min_range) || min_range < 0.0) {
     why << "min_range = " << min_range << ": must be finite and >= 0";
   } else if (!std::isfinite(max_range) || max_range <= min_range) {
-    why << "max_range = " << max_range << ": must be finite and > min_range (" << min_range
-        << ")";
+    why << "max_range = " << max_range << ": must be finite and > min_range (" << min_range << ")";
   } else if (!std::isfinite(no_return_value)) {
     why << "no_return_value = " << no_return_value << ": must be finite";
   }

@@ -52,7 +52,9 @@ __attribute__((target_clones("avx2", "default"))) void projectByRing(
     const std::int32_t* ring_row, std::int32_t* pixel, float* range) {
   const float columns_per_turn = static_cast<float>(p.width);
   for (std::size_t i = 0; i < n; ++i) {
-    const float r = std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
+    // The same arithmetic as projectByElevation, so that both paths give bit-identical ranges.
+    const float horizontal = std::sqrt(x[i] * x[i] + y[i] * y[i]);
+    const float r = std::sqrt(horizontal * horizontal + z[i] * z[i]);
     const float azimuth = common::fastAtan2(y[i], x[i]);
     int column = static_cast<int>((0.5F - azimuth * (0.5F / common::kPiF)) * columns_per_turn);
     column = column >= p.width ? column - p.width : column;
@@ -95,9 +97,8 @@ bool DepthImageEncoder::useRing(const common::LidarScan& scan) const {
       break;
   }
   if (!scan.has_ring) return false;
-  return std::all_of(scan.points.begin(), scan.points.end(), [this](const common::LidarPoint& p) {
-    return p.ring < config_.height;
-  });
+  return std::all_of(scan.points.begin(), scan.points.end(),
+                     [this](const common::LidarPoint& p) { return p.ring < config_.height; });
 }
 
 void DepthImageEncoder::encode(const common::LidarScan& scan, DepthImage* image) {

@@ -1,27 +1,40 @@
 #include "lidar_active_slam/ros/param_reader.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 
 namespace lidar_active_slam::ros_conversions {
 
 template <typename T>
 bool RosParamReader::read(const std::string& key, T* value, const char* type) const {
-  if (!nh_.hasParam(key)) return false;
-  T read_value{};
-  if (!nh_.getParam(key, read_value)) {
-    throw std::invalid_argument("parameter " + nh_.resolveName(key) + " is not a " + type);
+  XmlRpc::XmlRpcValue raw;
+  if (!nh_.getParam(key, raw)) return false;
+  const auto refuse = [&]() {
+    return std::invalid_argument("parameter " + nh_.resolveName(key) + " is not a " + type);
+  };
+  if constexpr (std::is_same_v<T, double>) {
+    // YAML writes "3" as an integer; accept it where a number is wanted.
+    if (raw.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+      *value = static_cast<int>(raw);
+    } else if (raw.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+      *value = static_cast<double>(raw);
+    } else {
+      throw refuse();
+    }
+  } else if constexpr (std::is_same_v<T, int>) {
+    if (raw.getType() != XmlRpc::XmlRpcValue::TypeInt) throw refuse();
+    *value = static_cast<int>(raw);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (raw.getType() != XmlRpc::XmlRpcValue::TypeBoolean) throw refuse();
+    *value = static_cast<bool>(raw);
+  } else {
+    if (raw.getType() != XmlRpc::XmlRpcValue::TypeString) throw refuse();
+    *value = static_cast<std::string>(raw);
   }
-  *value = read_value;
   return true;
 }
 
 bool RosParamReader::get(const std::string& key, double* value) const {
-  // rosparam stores "3" as an int; accept it where a double is wanted.
-  int as_int = 0;
-  if (nh_.hasParam(key) && nh_.getParam(key, as_int)) {
-    *value = as_int;
-    return true;
-  }
   return read(key, value, "number");
 }
 bool RosParamReader::get(const std::string& key, int* value) const {

@@ -32,21 +32,29 @@ int sizeOf(std::uint8_t datatype) {
 
 const char* typeName(std::uint8_t datatype) {
   switch (datatype) {
-    case PointField::INT8: return "INT8";
-    case PointField::UINT8: return "UINT8";
-    case PointField::INT16: return "INT16";
-    case PointField::UINT16: return "UINT16";
-    case PointField::INT32: return "INT32";
-    case PointField::UINT32: return "UINT32";
-    case PointField::FLOAT32: return "FLOAT32";
-    case PointField::FLOAT64: return "FLOAT64";
-    default: return "unknown";
+    case PointField::INT8:
+      return "INT8";
+    case PointField::UINT8:
+      return "UINT8";
+    case PointField::INT16:
+      return "INT16";
+    case PointField::UINT16:
+      return "UINT16";
+    case PointField::INT32:
+      return "INT32";
+    case PointField::UINT32:
+      return "UINT32";
+    case PointField::FLOAT32:
+      return "FLOAT32";
+    case PointField::FLOAT64:
+      return "FLOAT64";
+    default:
+      return "unknown";
   }
 }
 
 bool isInteger(std::uint8_t datatype) {
-  return datatype != PointField::FLOAT32 && datatype != PointField::FLOAT64 &&
-         sizeOf(datatype) > 0;
+  return datatype != PointField::FLOAT32 && datatype != PointField::FLOAT64 && sizeOf(datatype) > 0;
 }
 
 // One field's place in a point and how to read it as a double.
@@ -67,14 +75,22 @@ struct FieldReader {
 
   double read(const std::uint8_t* point) const {
     switch (datatype) {
-      case PointField::INT8: return load<std::int8_t>(point);
-      case PointField::UINT8: return load<std::uint8_t>(point);
-      case PointField::INT16: return load<std::int16_t>(point);
-      case PointField::UINT16: return load<std::uint16_t>(point);
-      case PointField::INT32: return load<std::int32_t>(point);
-      case PointField::UINT32: return load<std::uint32_t>(point);
-      case PointField::FLOAT32: return load<float>(point);
-      default: return load<double>(point);
+      case PointField::INT8:
+        return load<std::int8_t>(point);
+      case PointField::UINT8:
+        return load<std::uint8_t>(point);
+      case PointField::INT16:
+        return load<std::int16_t>(point);
+      case PointField::UINT16:
+        return load<std::uint16_t>(point);
+      case PointField::INT32:
+        return load<std::int32_t>(point);
+      case PointField::UINT32:
+        return load<std::uint32_t>(point);
+      case PointField::FLOAT32:
+        return load<float>(point);
+      default:
+        return load<double>(point);
     }
   }
 };
@@ -96,10 +112,14 @@ CloudConversionResult refuse(const std::string& why) {
 
 const char* toString(TimeSource source) {
   switch (source) {
-    case TimeSource::kRelativeSeconds: return "time (s, relative)";
-    case TimeSource::kAbsoluteSeconds: return "timestamp (s, absolute)";
-    case TimeSource::kRelativeNanoseconds: return "t (ns, relative)";
-    case TimeSource::kAzimuth: return "azimuth";
+    case TimeSource::kRelativeSeconds:
+      return "time (s, relative)";
+    case TimeSource::kAbsoluteSeconds:
+      return "timestamp (s, absolute)";
+    case TimeSource::kRelativeNanoseconds:
+      return "t (ns, relative)";
+    case TimeSource::kAzimuth:
+      return "azimuth";
   }
   return "unknown";
 }
@@ -114,7 +134,8 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
   scan->has_time = false;
 
   const bool swap = msg.is_bigendian != 0;
-  const auto reader_for = [&](const PointField& field, std::string* why) -> std::optional<FieldReader> {
+  const auto reader_for = [&](const PointField& field,
+                              std::string* why) -> std::optional<FieldReader> {
     const int size = sizeOf(field.datatype);
     if (size == 0) {
       *why = "field '" + field.name + "' has unknown datatype " + std::to_string(field.datatype);
@@ -205,8 +226,7 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
     if (msg.data.size() < needed) {
       std::ostringstream text;
       text << "data holds " << msg.data.size() << " bytes, but " << width << " x " << height
-           << " points of " << point_step << " bytes (row_step " << row_step << ") need "
-           << needed;
+           << " points of " << point_step << " bytes (row_step " << row_step << ") need " << needed;
       return refuse(text.str());
     }
   }
@@ -251,9 +271,10 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
     }
   }
 
-  scan->has_ring = ring.has_value() &&
-                   std::none_of(scan->points.begin(), scan->points.end(),
-                                [](const common::LidarPoint& p) { return p.ring == common::kNoRing; });
+  scan->has_ring = ring.has_value() && std::none_of(scan->points.begin(), scan->points.end(),
+                                                    [](const common::LidarPoint& p) {
+                                                      return p.ring == common::kNoRing;
+                                                    });
   scan->has_time = time.has_value();
   if (!time && !scan->points.empty()) {
     // The sensor sweeps azimuth at a constant rate, so the angle turned since the first point

@@ -15,9 +15,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   namespace las = lidar_active_slam;
-  const las::common::LidarScan scan = las::common::scanBoxRoom(
-      las::common::BoxRoom{-8.0, 14.0, -5.0, 7.0, 3.0}, las::common::SpinningLidarPattern{}, 0.0,
-      0.0, 0.45);
+  const las::common::LidarScan scan =
+      las::common::scanBoxRoom(las::common::BoxRoom{-8.0, 14.0, -5.0, 7.0, 3.0},
+                               las::common::SpinningLidarPattern{}, 0.0, 0.0, 0.45);
   const las::encoding::DepthImageConfig config;
   las::encoding::DepthImageEncoder encoder(config);
   las::encoding::DepthImage image;

@@ -39,7 +39,8 @@ TEST(FastMath, Atan2MatchesTheLibraryEverywhere) {
     for (const double radius : {1e-3, 1.0, 250.0}) {
       const auto x = static_cast<float>(radius * std::cos(angle));
       const auto y = static_cast<float>(radius * std::sin(angle));
-      worst = std::max(worst, std::fabs(double{fastAtan2(y, x)} - std::atan2(double{y}, double{x})));
+      worst =
+          std::max(worst, std::fabs(double{fastAtan2(y, x)} - std::atan2(double{y}, double{x})));
     }
   }
   EXPECT_LT(worst, 1e-6);

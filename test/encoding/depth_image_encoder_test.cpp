@@ -101,8 +101,8 @@ TEST(DepthImageEncoder, EmptyAndAllNanClouds) {
 }
 
 TEST(DepthImageEncoder, RingAndElevationPathsAgreeOnAVlp16Scan) {
-  common::LidarScan scan = common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{},
-                                               0.3, -0.7, 0.45);
+  common::LidarScan scan =
+      common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.3, -0.7, 0.45);
   // A real VLP-16 has 3 cm range noise and beams a few tenths of a degree off their nominal
   // elevation; both must leave every point in its beam's row.
   std::mt19937 rng(7);
@@ -133,18 +133,29 @@ TEST(DepthImageEncoder, EveryPixelOfABoxRoomMatchesGeometry) {
       common::scanBoxRoom(room, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);
   const DepthImage image = encode(DepthImageConfig{}, scan);
   DepthImageEncoder geometry{DepthImageConfig{}};
-  // 1800 firings over 256 columns: each pixel holds the nearest of about 7 firings of its beam.
+  // 1800 firings over 256 columns: each pixel holds the nearest of about 7 firings of its beam. A
+  // firing that lies exactly on a column edge (every 32nd edge) may go to either column.
+  const double column_width = 2.0 * M_PI / 256.0;
   for (int column = 0; column < 256; ++column) {
     for (int ring = 0; ring < 16; ++ring) {
       const double elevation = (-15.0 + 2.0 * ring) * kDeg;
-      double nearest = std::numeric_limits<double>::infinity();
+      double strict = std::numeric_limits<double>::infinity();
+      double loose = strict;
       for (int firing = 0; firing < 1800; ++firing) {
         const double azimuth = -2.0 * M_PI * firing / 1800.0;
         const double wrapped = std::atan2(std::sin(azimuth), std::cos(azimuth));
-        if (geometry.columnOfAzimuth(wrapped) != column) continue;
-        nearest = std::min(nearest, common::boxRoomRange(room, 0, 0, 0.5, azimuth, elevation));
+        const double edge_distance = std::fabs(std::remainder(wrapped + M_PI, column_width));
+        const bool on_edge = edge_distance < 1e-6;
+        const int home = geometry.columnOfAzimuth(wrapped);
+        const bool here = home == column;
+        const bool beside = on_edge && (home + 1) % 256 == column;
+        if (!here && !beside) continue;
+        const double range = common::boxRoomRange(room, 0, 0, 0.5, azimuth, elevation);
+        loose = std::min(loose, range);
+        if (here && !on_edge) strict = std::min(strict, range);
       }
-      EXPECT_NEAR(image.at(15 - ring, column), nearest, 1e-3) << ring << " " << column;
+      EXPECT_GE(image.at(15 - ring, column), loose - 1e-3) << ring << " " << column;
+      EXPECT_LE(image.at(15 - ring, column), strict + 1e-3) << ring << " " << column;
     }
   }
 }
@@ -169,8 +180,8 @@ TEST(DepthImageEncoder, FastKernelMatchesReferenceOnRandomClouds) {
         const double column = std::floor(unit(rng) * config.width) + 0.01 + 0.98 * unit(rng);
         const double azimuth = M_PI * (1.0 - 2.0 * column / config.width);
         const int ring = static_cast<int>(unit(rng) * config.height);
-        const double elevation = config.fov_down + ring * row_height +
-                                 (unit(rng) - 0.5) * 0.98 * row_height;
+        const double elevation =
+            config.fov_down + ring * row_height + (unit(rng) - 0.5) * 0.98 * row_height;
         scan.points.push_back(pointAt(0.1 + 90.0 * unit(rng), azimuth, elevation, ring));
       }
       const DepthImage reference = encodeDepthImageReference(config, scan);

@@ -19,7 +19,8 @@ class DepthImageNodeTest : public ::testing::Test {
     publisher_ = nh_.advertise<sensor_msgs::PointCloud2>("/test/points", 5);
     subscriber_ = nh_.subscribe("/active_slam/depth_image", 5, &DepthImageNodeTest::onImage, this);
     const ros::Time deadline = ros::Time::now() + ros::Duration(20.0);
-    while (ros::ok() && (publisher_.getNumSubscribers() == 0 || subscriber_.getNumPublishers() == 0) &&
+    while (ros::ok() &&
+           (publisher_.getNumSubscribers() == 0 || subscriber_.getNumPublishers() == 0) &&
            ros::Time::now() < deadline) {
       ros::Duration(0.05).sleep();
     }
@@ -46,8 +47,8 @@ class DepthImageNodeTest : public ::testing::Test {
 };
 
 TEST_F(DepthImageNodeTest, PublishesTheImageOfACloud) {
-  common::LidarScan scan = common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{},
-                                               0.0, 0.0, 0.5);
+  common::LidarScan scan =
+      common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);
   scan.stamp = 1234.5;
   scan.frame_id = "velodyne";
   ASSERT_TRUE(publishAndWait(ros_conversions::toPointCloud2(scan), 1));
@@ -72,8 +73,8 @@ TEST_F(DepthImageNodeTest, SurvivesMalformedClouds) {
   bad.row_step = 1600;
   bad.data.resize(10);  // far too short, and no fields at all
   publisher_.publish(bad);
-  common::LidarScan scan = common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{},
-                                               0.0, 0.0, 0.5);
+  common::LidarScan scan =
+      common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);
   scan.frame_id = "velodyne";
   const std::size_t before = images_.size();
   ASSERT_TRUE(publishAndWait(ros_conversions::toPointCloud2(scan), before + 1))

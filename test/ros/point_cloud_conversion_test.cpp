@@ -69,13 +69,26 @@ class CloudBuilder {
   void write(const PointField& f, double v, std::uint8_t* point) const {
     std::uint8_t* out = point + f.offset;
     switch (f.datatype) {
-      case PointField::UINT8: store(static_cast<std::uint8_t>(v), out); break;
-      case PointField::UINT16: store(static_cast<std::uint16_t>(v), out); break;
-      case PointField::UINT32: store(static_cast<std::uint32_t>(v), out); break;
-      case PointField::INT32: store(static_cast<std::int32_t>(v), out); break;
-      case PointField::FLOAT32: store(static_cast<float>(v), out); break;
-      case PointField::FLOAT64: store(v, out); break;
-      default: break;
+      case PointField::UINT8:
+        store(static_cast<std::uint8_t>(v), out);
+        break;
+      case PointField::UINT16:
+        store(static_cast<std::uint16_t>(v), out);
+        break;
+      case PointField::UINT32:
+        store(static_cast<std::uint32_t>(v), out);
+        break;
+      case PointField::INT32:
+        store(static_cast<std::int32_t>(v), out);
+        break;
+      case PointField::FLOAT32:
+        store(static_cast<float>(v), out);
+        break;
+      case PointField::FLOAT64:
+        store(v, out);
+        break;
+      default:
+        break;
     }
   }
   sensor_msgs::PointCloud2 msg_;
@@ -116,7 +129,7 @@ TEST(PointCloudConversion, VelodyneLayout) {
 
 TEST(PointCloudConversion, BigEndianAndOrganisedWithRowPadding) {
   CloudBuilder builder = velodyneLayout(true);
-  for (int i = 0; i < 6; ++i) builder.point({1.0 * i, -2.0 * i, 0.5, 3, i % 3, 0.01 * i});
+  for (int i = 0; i < 6; ++i) builder.point({1.0 * i, -2.0 * i, 0.5, 3, double(i % 3), 0.01 * i});
   const sensor_msgs::PointCloud2 msg = builder.build(3, 12);
   ASSERT_EQ(msg.width, 2U);
   common::LidarScan scan;
@@ -124,8 +137,8 @@ TEST(PointCloudConversion, BigEndianAndOrganisedWithRowPadding) {
   ASSERT_TRUE(result.ok) << result.error;
   ASSERT_EQ(scan.points.size(), 6U);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_FLOAT_EQ(scan.points[i].x, 1.0F * i);
-    EXPECT_FLOAT_EQ(scan.points[i].y, -2.0F * i);
+    EXPECT_FLOAT_EQ(scan.points[i].x, static_cast<float>(i));
+    EXPECT_FLOAT_EQ(scan.points[i].y, -2.0F * static_cast<float>(i));
     EXPECT_EQ(scan.points[i].ring, i % 3);
     EXPECT_NEAR(scan.points[i].time, 0.01 * i, 1e-7);
   }
@@ -159,8 +172,7 @@ TEST(PointCloudConversion, OusterLayoutNanoseconds) {
       .field("reflectivity", 24, PointField::UINT16)
       .field("ring", 26, PointField::UINT8)
       .field("range", 32, PointField::UINT32);
-  const sensor_msgs::PointCloud2 msg =
-      builder.point({3, 0, 0, 9, 50000000, 7, 63, 3000}).build();
+  const sensor_msgs::PointCloud2 msg = builder.point({3, 0, 0, 9, 50000000, 7, 63, 3000}).build();
   common::LidarScan scan;
   const CloudConversionResult result = fromPointCloud2(msg, CloudConversionConfig{}, &scan);
   ASSERT_TRUE(result.ok) << result.error;
@@ -207,8 +219,8 @@ TEST(PointCloudConversion, NonFinitePointsAreDroppedAndCounted) {
 }
 
 TEST(PointCloudConversion, RoundTripOfTheVelodyneWriter) {
-  const common::LidarScan original = common::scanBoxRoom(
-      common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);
+  const common::LidarScan original =
+      common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);
   common::LidarScan back;
   const CloudConversionResult result =
       fromPointCloud2(toPointCloud2(original), CloudConversionConfig{}, &back);

@@ -15,7 +15,8 @@ struct LidarPoint {
   float y = 0.0F;
   float z = 0.0F;
   float intensity = 0.0F;
-  float time = 0.0F;  ///< seconds after LidarScan::stamp; may be negative for drivers that stamp late
+  float time =
+      0.0F;  ///< seconds after LidarScan::stamp; may be negative for drivers that stamp late
   std::uint16_t ring = kNoRing;  ///< 0 = lowest beam, as velodyne_pointcloud numbers them
 };
 

@@ -17,11 +17,11 @@ enum class RowSource {
 /// Cylindrical projection of a scan (paper section III-A, eq. 1). Defaults: a VLP-16 into the
 /// paper's 16 x 256 image.
 struct DepthImageConfig {
-  int height = 16;   ///< rows, one per beam for a VLP-16
-  int width = 256;   ///< columns over 360 deg of azimuth
+  int height = 16;                    ///< rows, one per beam for a VLP-16
+  int width = 256;                    ///< columns over 360 deg of azimuth
   double fov_up = 0.261799387799;     ///< rad, elevation of the highest beam (+15 deg)
   double fov_down = -0.261799387799;  ///< rad, elevation of the lowest beam (-15 deg)
-  double min_range = 0.4;  ///< m; closer returns (the robot's own body, dust) are ignored
+  double min_range = 0.4;   ///< m; closer returns (the robot's own body, dust) are ignored
   double max_range = 80.0;  ///< m; farther returns are ignored
   /// Value of a pixel that no return fell into. The default, max_range, reads "nothing closer than
   /// the sensor's range", which is what an empty beam means to a collision-avoiding policy.

@@ -28,9 +28,9 @@ class DepthImageEncoder {
   bool useRing(const common::LidarScan& scan) const;
 
   DepthImageConfig config_;
-  float row_top_ = 0.0F;           // elevation of the top edge of row 0
+  float row_top_ = 0.0F;  // elevation of the top edge of row 0
   float rows_per_radian_ = 0.0F;
-  std::vector<float> x_, y_, z_;   // the scan in struct-of-arrays form, for vectorised projection
+  std::vector<float> x_, y_, z_;  // the scan in struct-of-arrays form, for vectorised projection
   std::vector<std::int32_t> ring_row_;
   std::vector<std::int32_t> pixel_;
   std::vector<float> point_range_;
@@ -38,7 +38,6 @@ class DepthImageEncoder {
 
 /// The obviously-correct twin of DepthImageEncoder::encode (std::atan2, std::asin, one point at a
 /// time), the oracle for its tests.
-DepthImage encodeDepthImageReference(const DepthImageConfig& config,
-                                     const common::LidarScan& scan);
+DepthImage encodeDepthImageReference(const DepthImageConfig& config, const common::LidarScan& scan);
 
 }  // namespace lidar_active_slam::encoding

@@ -16,10 +16,10 @@ struct CloudConversionConfig {
 
 /// Where the point times of a converted cloud came from.
 enum class TimeSource {
-  kRelativeSeconds,   ///< velodyne_pointcloud: "time" float32/float64, s from the scan stamp
-  kAbsoluteSeconds,   ///< rslidar: "timestamp" float64, absolute s, made relative to the stamp
+  kRelativeSeconds,      ///< velodyne_pointcloud: "time" float32/float64, s from the scan stamp
+  kAbsoluteSeconds,      ///< rslidar: "timestamp" float64, absolute s, made relative to the stamp
   kRelativeNanoseconds,  ///< ouster: "t" uint32, ns from the scan stamp
-  kAzimuth,           ///< no time field: the fraction of a revolution since the first point
+  kAzimuth,              ///< no time field: the fraction of a revolution since the first point
 };
 
 /// What fromPointCloud2 did: ok, or a sentence saying why the message was refused.
@@ -34,8 +34,7 @@ struct CloudConversionResult {
 /// into scan. Optional fields: intensity (any numeric type), ring (any integer type), and one of
 /// the time layouts of TimeSource. On error scan is left empty and result.error says why.
 CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
-                                      const CloudConversionConfig& config,
-                                      common::LidarScan* scan);
+                                      const CloudConversionConfig& config, common::LidarScan* scan);
 
 /// The velodyne_pointcloud layout: x y z intensity (float32), ring (uint16), time (float32 s).
 sensor_msgs::PointCloud2 toPointCloud2(const common::LidarScan& scan);
