@@ -14,13 +14,17 @@ function(las_module target)
   las_strict_warnings(${target})
 endfunction()
 
+# The repository itself, not the workspace's symlink to it, so that ../shared resolves.
+get_filename_component(LAS_REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
+
 # A gtest of pure code: test/<module>/<name>.cpp, needs no ROS master.
 function(las_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   catkin_add_gtest(${name} ${ARG_SOURCES} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   if(TARGET ${name})
     target_link_libraries(${name} ${ARG_DEPENDS} ${GTEST_MAIN_LIBRARIES})
-    target_compile_definitions(${name} PRIVATE LAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_compile_definitions(${name} PRIVATE LAS_SOURCE_DIR="${LAS_REAL_SOURCE_DIR}"
+                                               LAS_SHARED_DIR_DEFAULT="${LAS_REAL_SOURCE_DIR}/../shared")
     las_strict_warnings(${name})
   endif()
 endfunction()
