@@ -1,5 +1,8 @@
 add_library(las_encoding src/encoding/depth_image.cpp src/encoding/depth_image_encoder.cpp)
 las_module(las_encoding DEPENDS las_common)
+# sqrt without errno and selects of float arithmetic let GCC vectorise the projection loops; the
+# results are the same IEEE values (no -ffast-math reassociation).
+target_compile_options(las_encoding PRIVATE -fno-math-errno -fno-trapping-math)
 
 las_add_gtest(encoding_depth_image_encoder_test
   SOURCES test/encoding/depth_image_encoder_test.cpp

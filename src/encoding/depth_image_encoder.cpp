@@ -21,46 +21,63 @@ double rowHeight(const DepthImageConfig& config) {
 struct Projection {
   int height;
   int width;
+  std::int32_t dropped;  // the pixel index of points that fall in no pixel
   float min_range;
   float max_range;
   float row_top;
   float rows_per_radian;
 };
 
-// Eq. 1 for n points; pixel[i] = -1 drops a point. Two clones: AVX2 where the CPU has it.
+// The column of eq. 1 from the azimuth; columns grow clockwise from the back (azimuth +pi).
+inline int columnOf(float azimuth, int width) {
+  const int column =
+      static_cast<int>((0.5F - azimuth * (0.5F / common::kPiF)) * static_cast<float>(width));
+  return column >= width ? column - width : column;
+}
+
+// Eq. 1 for n points; pixel[i] = p.dropped drops a point. The loops are free of branches (bitwise
+// &, selects, clamps in float) so that they vectorise; two clones, AVX2 where the CPU has it.
 __attribute__((target_clones("avx2", "default"))) void projectByElevation(
-    const Projection& p, std::size_t n, const float* x, const float* y, const float* z,
-    std::int32_t* pixel, float* range) {
-  const float columns_per_turn = static_cast<float>(p.width);
+    const Projection& p, std::size_t n, const float* __restrict x, const float* __restrict y,
+    const float* __restrict z, std::int32_t* __restrict pixel, float* __restrict range) {
+  const int width = p.width;
+  const std::int32_t dropped = p.dropped;
+  const float min_range = p.min_range;
+  const float max_range = p.max_range;
+  const float row_top = p.row_top;
+  const float rows_per_radian = p.rows_per_radian;
+  const float last_row = static_cast<float>(p.height) - 0.5F;
   for (std::size_t i = 0; i < n; ++i) {
     const float horizontal = std::sqrt(x[i] * x[i] + y[i] * y[i]);
     const float r = std::sqrt(horizontal * horizontal + z[i] * z[i]);
-    const float azimuth = common::fastAtan2(y[i], x[i]);
-    int column = static_cast<int>((0.5F - azimuth * (0.5F / common::kPiF)) * columns_per_turn);
-    column = column >= p.width ? column - p.width : column;
+    const int column = columnOf(common::fastAtan2(y[i], x[i]), width);
+    // Elevations beyond the field of view go to the edge rows.
     const float elevation = common::fastAtan2(z[i], horizontal);
-    int row = static_cast<int>((p.row_top - elevation) * p.rows_per_radian);
-    row = row < 0 ? 0 : (row >= p.height ? p.height - 1 : row);
-    const bool valid = r >= p.min_range && r <= p.max_range;
-    pixel[i] = valid ? row * p.width + column : -1;
+    const float row_f = std::min(std::max((row_top - elevation) * rows_per_radian, 0.0F), last_row);
+    const int row = static_cast<int>(row_f);
+    const bool valid = (r >= min_range) & (r <= max_range);
+    pixel[i] = valid ? row * width + column : dropped;
     range[i] = r;
   }
 }
 
 __attribute__((target_clones("avx2", "default"))) void projectByRing(
-    const Projection& p, std::size_t n, const float* x, const float* y, const float* z,
-    const std::int32_t* ring_row, std::int32_t* pixel, float* range) {
-  const float columns_per_turn = static_cast<float>(p.width);
+    const Projection& p, std::size_t n, const float* __restrict x, const float* __restrict y,
+    const float* __restrict z, const std::int32_t* __restrict ring_row,
+    std::int32_t* __restrict pixel, float* __restrict range) {
+  const int width = p.width;
+  const int height = p.height;
+  const std::int32_t dropped = p.dropped;
+  const float min_range = p.min_range;
+  const float max_range = p.max_range;
   for (std::size_t i = 0; i < n; ++i) {
     // The same arithmetic as projectByElevation, so that both paths give bit-identical ranges.
     const float horizontal = std::sqrt(x[i] * x[i] + y[i] * y[i]);
     const float r = std::sqrt(horizontal * horizontal + z[i] * z[i]);
-    const float azimuth = common::fastAtan2(y[i], x[i]);
-    int column = static_cast<int>((0.5F - azimuth * (0.5F / common::kPiF)) * columns_per_turn);
-    column = column >= p.width ? column - p.width : column;
+    const int column = columnOf(common::fastAtan2(y[i], x[i]), width);
     const int row = ring_row[i];
-    const bool valid = r >= p.min_range && r <= p.max_range && row >= 0 && row < p.height;
-    pixel[i] = valid ? row * p.width + column : -1;
+    const bool valid = (r >= min_range) & (r <= max_range) & (row >= 0) & (row < height);
+    pixel[i] = valid ? row * width + column : dropped;
     range[i] = r;
   }
 }
@@ -87,38 +104,47 @@ int DepthImageEncoder::columnOfAzimuth(double azimuth) const {
   return ((column % config_.width) + config_.width) % config_.width;
 }
 
-bool DepthImageEncoder::useRing(const common::LidarScan& scan) const {
-  switch (config_.row_source) {
-    case RowSource::kRing:
-      return true;
-    case RowSource::kElevation:
-      return false;
-    case RowSource::kAuto:
-      break;
-  }
-  if (!scan.has_ring) return false;
-  return std::all_of(scan.points.begin(), scan.points.end(),
-                     [this](const common::LidarPoint& p) { return p.ring < config_.height; });
-}
-
 void DepthImageEncoder::encode(const common::LidarScan& scan, DepthImage* image) {
   const std::size_t n = scan.points.size();
-  const bool by_ring = useRing(scan);
   x_.resize(n);
   y_.resize(n);
   z_.resize(n);
+  ring_row_.resize(n);
   pixel_.resize(n);
   point_range_.resize(n);
-  if (by_ring) ring_row_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const common::LidarPoint& p = scan.points[i];
-    x_[i] = p.x;
-    y_[i] = p.y;
-    z_[i] = p.z;
-    if (by_ring) ring_row_[i] = config_.height - 1 - static_cast<std::int32_t>(p.ring);
+  const bool may_use_ring = config_.row_source != RowSource::kElevation && scan.has_ring;
+  std::uint16_t highest_ring = 0;
+  if (may_use_ring) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const common::LidarPoint& p = scan.points[i];
+      x_[i] = p.x;
+      y_[i] = p.y;
+      z_[i] = p.z;
+      ring_row_[i] = config_.height - 1 - static_cast<std::int32_t>(p.ring);
+      highest_ring = std::max(highest_ring, p.ring);
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const common::LidarPoint& p = scan.points[i];
+      x_[i] = p.x;
+      y_[i] = p.y;
+      z_[i] = p.z;
+    }
   }
+  // Auto takes the ring path only when every ring has a row, i.e. the image has a row per beam.
+  const bool by_ring =
+      config_.row_source == RowSource::kRing ||
+      (config_.row_source == RowSource::kAuto && may_use_ring && highest_ring < config_.height);
+  if (by_ring && !may_use_ring) {
+    for (std::size_t i = 0; i < n; ++i) {
+      ring_row_[i] = config_.height - 1 - static_cast<std::int32_t>(scan.points[i].ring);
+    }
+  }
+
+  const std::int32_t pixels = config_.height * config_.width;
   const Projection projection{config_.height,
                               config_.width,
+                              pixels,
                               static_cast<float>(config_.min_range),
                               static_cast<float>(config_.max_range),
                               row_top_,
@@ -131,18 +157,20 @@ void DepthImageEncoder::encode(const common::LidarScan& scan, DepthImage* image)
                        point_range_.data());
   }
 
-  image->height = config_.height;
-  image->width = config_.width;
-  image->range.assign(static_cast<std::size_t>(config_.height * config_.width),
-                      std::numeric_limits<float>::infinity());
-  float* out = image->range.data();
+  // Nearest wins, without branches: dropped points all land in the extra last slot.
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  nearest_.assign(static_cast<std::size_t>(pixels) + 1, kNone);
+  float* nearest = nearest_.data();
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t pixel = pixel_[i];
-    if (pixel >= 0 && point_range_[i] < out[pixel]) out[pixel] = point_range_[i];
+    nearest[pixel] = std::min(nearest[pixel], point_range_[i]);
   }
+  image->height = config_.height;
+  image->width = config_.width;
+  image->range.resize(static_cast<std::size_t>(pixels));
   const auto empty = static_cast<float>(config_.no_return_value);
-  for (float& value : image->range) {
-    if (value == std::numeric_limits<float>::infinity()) value = empty;
+  for (std::int32_t i = 0; i < pixels; ++i) {
+    image->range[i] = nearest[i] == kNone ? empty : nearest[i];
   }
 }
 

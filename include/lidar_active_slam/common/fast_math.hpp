@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 namespace lidar_active_slam::common {
@@ -12,9 +13,10 @@ constexpr float kPiF = 3.14159265358979323846F;
 inline float fastAtan2(float y, float x) {
   const float ax = std::fabs(x);
   const float ay = std::fabs(y);
-  const float hi = ax > ay ? ax : ay;
-  const float lo = ax > ay ? ay : ax;
-  const float a = hi > 0.0F ? lo / hi : 0.0F;
+  const float hi = std::max(ax, ay);
+  const float lo = std::min(ax, ay);
+  // For (0, 0) lo is 0 too, so the floor on the divisor gives atan 0 without a branch.
+  const float a = lo / std::max(hi, 1e-30F);
   const float s = a * a;
   float p = 0.0028662257F;
   p = p * s - 0.0161657367F;

@@ -25,8 +25,6 @@ class DepthImageEncoder {
   const DepthImageConfig& config() const { return config_; }
 
  private:
-  bool useRing(const common::LidarScan& scan) const;
-
   DepthImageConfig config_;
   float row_top_ = 0.0F;  // elevation of the top edge of row 0
   float rows_per_radian_ = 0.0F;
@@ -34,6 +32,7 @@ class DepthImageEncoder {
   std::vector<std::int32_t> ring_row_;
   std::vector<std::int32_t> pixel_;
   std::vector<float> point_range_;
+  std::vector<float> nearest_;  // height * width pixels and one slot for dropped points
 };
 
 /// The obviously-correct twin of DepthImageEncoder::encode (std::atan2, std::asin, one point at a
