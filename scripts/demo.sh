@@ -6,4 +6,4 @@ bash "${LAS_ROOT}/scripts/install-deps.sh" build run
 bash "${LAS_ROOT}/scripts/build.sh"
 set +u; source "${LAS_WS}/devel/setup.bash"; set -u
 mkdir -p "${LAS_ROOT}/build/demo"
-rosrun lidar_active_slam depth_image_demo "${LAS_ROOT}/build/demo/depth_image.png"
+"${LAS_WS}/devel/lib/lidar_active_slam/depth_image_demo" "${LAS_ROOT}/build/demo/depth_image.png"
