@@ -4,3 +4,5 @@ LAS_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 LAS_WS="${LAS_ROOT}/build/ws"
 LAS_JOBS="${LAS_JOBS:-$(nproc)}"
 export LAS_ROOT LAS_WS LAS_JOBS
+# Tests and the simulator talk only to this machine, whatever its hostname resolves to.
+export ROS_HOSTNAME="${ROS_HOSTNAME:-localhost}"
