@@ -1,51 +1,80 @@
 #include "lidar_active_slam/ros/param_reader.hpp"
 
 #include <stdexcept>
-#include <type_traits>
 
 namespace lidar_active_slam::ros_conversions {
+namespace {
 
-template <typename T>
-bool RosParamReader::read(const std::string& key, T* value, const char* type) const {
-  XmlRpc::XmlRpcValue raw;
-  if (!nh_.getParam(key, raw)) return false;
-  const auto refuse = [&]() {
-    return std::invalid_argument("parameter " + nh_.resolveName(key) + " is not a " + type);
-  };
-  if constexpr (std::is_same_v<T, double>) {
-    // YAML writes "3" as an integer; accept it where a number is wanted.
-    if (raw.getType() == XmlRpc::XmlRpcValue::TypeInt) {
-      *value = static_cast<int>(raw);
-    } else if (raw.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
-      *value = static_cast<double>(raw);
-    } else {
-      throw refuse();
-    }
-  } else if constexpr (std::is_same_v<T, int>) {
-    if (raw.getType() != XmlRpc::XmlRpcValue::TypeInt) throw refuse();
-    *value = static_cast<int>(raw);
-  } else if constexpr (std::is_same_v<T, bool>) {
-    if (raw.getType() != XmlRpc::XmlRpcValue::TypeBoolean) throw refuse();
-    *value = static_cast<bool>(raw);
+// The type of a stored value, with its article, for messages.
+const char* typeName(const ParamValue& value) {
+  switch (value.index()) {
+    case 0:
+      return "a boolean";
+    case 1:
+      return "an integer";
+    case 2:
+      return "a number";
+    default:
+      return "a string";
+  }
+}
+
+}  // namespace
+
+bool ParamReader::get(const std::string& key, double* value) const {
+  const std::optional<ParamValue> stored = lookup(key);
+  if (!stored) return false;
+  if (const int* as_int = std::get_if<int>(&*stored)) {
+    *value = *as_int;
+  } else if (const double* as_double = std::get_if<double>(&*stored)) {
+    *value = *as_double;
   } else {
-    if (raw.getType() != XmlRpc::XmlRpcValue::TypeString) throw refuse();
-    *value = static_cast<std::string>(raw);
+    throw std::invalid_argument("parameter " + describe(key) + " is " + typeName(*stored) +
+                                ", not a number");
   }
   return true;
 }
 
-bool RosParamReader::get(const std::string& key, double* value) const {
-  return read(key, value, "number");
+template <typename T>
+bool getExactly(const std::optional<ParamValue>& stored, const std::string& name, const char* type,
+                T* value) {
+  if (!stored) return false;
+  const T* typed = std::get_if<T>(&*stored);
+  if (typed == nullptr) {
+    throw std::invalid_argument("parameter " + name + " is " + typeName(*stored) + ", not " + type);
+  }
+  *value = *typed;
+  return true;
 }
-bool RosParamReader::get(const std::string& key, int* value) const {
-  return read(key, value, "integer");
+
+bool ParamReader::get(const std::string& key, int* value) const {
+  return getExactly(lookup(key), describe(key), "an integer", value);
 }
-bool RosParamReader::get(const std::string& key, bool* value) const {
-  return read(key, value, "boolean");
+bool ParamReader::get(const std::string& key, bool* value) const {
+  return getExactly(lookup(key), describe(key), "a boolean", value);
 }
-bool RosParamReader::get(const std::string& key, std::string* value) const {
-  return read(key, value, "string");
+bool ParamReader::get(const std::string& key, std::string* value) const {
+  return getExactly(lookup(key), describe(key), "a string", value);
 }
+
+std::optional<ParamValue> RosParamReader::lookup(const std::string& key) const {
+  XmlRpc::XmlRpcValue raw;
+  if (!nh_.getParam(key, raw)) return std::nullopt;
+  switch (raw.getType()) {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return ParamValue(static_cast<bool>(raw));
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return ParamValue(static_cast<int>(raw));
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return ParamValue(static_cast<double>(raw));
+    case XmlRpc::XmlRpcValue::TypeString:
+      return ParamValue(static_cast<std::string>(raw));
+    default:
+      throw std::invalid_argument("parameter " + describe(key) + " is not a single value");
+  }
+}
+
+std::string RosParamReader::describe(const std::string& key) const { return nh_.resolveName(key); }
 
 YamlParamReader YamlParamReader::fromFile(const std::string& path) {
   YAML::Node root;
@@ -58,29 +87,21 @@ YamlParamReader YamlParamReader::fromFile(const std::string& path) {
   return YamlParamReader(root);
 }
 
-template <typename T>
-bool YamlParamReader::read(const std::string& key, T* value, const char* type) const {
+std::optional<ParamValue> YamlParamReader::lookup(const std::string& key) const {
   const YAML::Node node = root_[key];
-  if (!node) return false;
-  try {
-    *value = node.as<T>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument("parameter " + key + " is not a " + type);
+  if (!node) return std::nullopt;
+  if (!node.IsScalar()) throw std::invalid_argument("parameter " + key + " is not a single value");
+  // The YAML 1.1 types rosparam gives the same text: booleans, integers, floats, else a string.
+  const std::string& text = node.Scalar();
+  if (node.Tag() != "!") {  // quoted scalars are strings
+    bool as_bool = false;
+    if (YAML::convert<bool>::decode(node, as_bool)) return ParamValue(as_bool);
+    int as_int = 0;
+    if (YAML::convert<int>::decode(node, as_int)) return ParamValue(as_int);
+    double as_double = 0.0;
+    if (YAML::convert<double>::decode(node, as_double)) return ParamValue(as_double);
   }
-  return true;
-}
-
-bool YamlParamReader::get(const std::string& key, double* value) const {
-  return read(key, value, "number");
-}
-bool YamlParamReader::get(const std::string& key, int* value) const {
-  return read(key, value, "integer");
-}
-bool YamlParamReader::get(const std::string& key, bool* value) const {
-  return read(key, value, "boolean");
-}
-bool YamlParamReader::get(const std::string& key, std::string* value) const {
-  return read(key, value, "string");
+  return ParamValue(text);
 }
 
 }  // namespace lidar_active_slam::ros_conversions

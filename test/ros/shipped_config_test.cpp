@@ -45,7 +45,10 @@ TEST(ShippedConfig, BadValuesAreNamed) {
     return std::string("no error");
   };
   EXPECT_NE(message("width: -3").find("width = -3"), std::string::npos);
-  EXPECT_NE(message("width: wide").find("width"), std::string::npos);
+  EXPECT_EQ(message("width: wide"), "parameter width is a string, not an integer");
+  EXPECT_EQ(message("max_range: [1, 2]"), "parameter max_range is not a single value");
+  EXPECT_EQ(message("clockwise: 3"), "parameter clockwise is an integer, not a boolean");
+  EXPECT_EQ(message("input_topic: 5"), "parameter input_topic is an integer, not a string");
   EXPECT_NE(message("row_source: beams").find("row_source = 'beams'"), std::string::npos);
   EXPECT_NE(message("scan_period: 0").find("scan_period"), std::string::npos);
   EXPECT_NE(message("input_topic: ''").find("input_topic"), std::string::npos);

@@ -1,37 +1,46 @@
 #pragma once
 
+#include <optional>
 #include <string>
+#include <variant>
 
 #include <ros/node_handle.h>
 #include <yaml-cpp/yaml.h>
 
 namespace lidar_active_slam::ros_conversions {
 
+/// A scalar parameter as the source stored it.
+using ParamValue = std::variant<bool, int, double, std::string>;
+
 /// A source of named parameters: a node's private rosparams, or a YAML file read without a ROS
 /// master (the tests load every shipped config through this). get() leaves the value untouched
 /// when the key is absent, so config structs keep their defaults; a value of the wrong type throws
-/// std::invalid_argument naming the key.
+/// std::invalid_argument naming the key. An integer is accepted where a number is wanted.
 class ParamReader {
  public:
   virtual ~ParamReader() = default;
-  virtual bool get(const std::string& key, double* value) const = 0;
-  virtual bool get(const std::string& key, int* value) const = 0;
-  virtual bool get(const std::string& key, bool* value) const = 0;
-  virtual bool get(const std::string& key, std::string* value) const = 0;
+  bool get(const std::string& key, double* value) const;
+  bool get(const std::string& key, int* value) const;
+  bool get(const std::string& key, bool* value) const;
+  bool get(const std::string& key, std::string* value) const;
+
+ protected:
+  /// The stored value of key, std::nullopt when absent; a list or map throws naming the key.
+  virtual std::optional<ParamValue> lookup(const std::string& key) const = 0;
+  /// The key as the user would write it, for messages.
+  virtual std::string describe(const std::string& key) const { return key; }
 };
 
 /// Reads `~key` through a private NodeHandle.
 class RosParamReader : public ParamReader {
  public:
   explicit RosParamReader(const ros::NodeHandle& private_nh) : nh_(private_nh) {}
-  bool get(const std::string& key, double* value) const override;
-  bool get(const std::string& key, int* value) const override;
-  bool get(const std::string& key, bool* value) const override;
-  bool get(const std::string& key, std::string* value) const override;
+
+ protected:
+  std::optional<ParamValue> lookup(const std::string& key) const override;
+  std::string describe(const std::string& key) const override;
 
  private:
-  template <typename T>
-  bool read(const std::string& key, T* value, const char* type) const;
   ros::NodeHandle nh_;
 };
 
@@ -41,14 +50,11 @@ class YamlParamReader : public ParamReader {
   explicit YamlParamReader(YAML::Node root) : root_(std::move(root)) {}
   /// Throws std::invalid_argument when the file is missing or is not a YAML map.
   static YamlParamReader fromFile(const std::string& path);
-  bool get(const std::string& key, double* value) const override;
-  bool get(const std::string& key, int* value) const override;
-  bool get(const std::string& key, bool* value) const override;
-  bool get(const std::string& key, std::string* value) const override;
+
+ protected:
+  std::optional<ParamValue> lookup(const std::string& key) const override;
 
  private:
-  template <typename T>
-  bool read(const std::string& key, T* value, const char* type) const;
   YAML::Node root_;
 };
 
