@@ -1,0 +1,45 @@
+# The Bullet simulator: world loaders, Scout-mini drive, VLP-16 ray casting (Embree), IMU,
+# pedestrians, ground truth and the headless environment. ROS-free.
+find_package(Bullet REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(sdformat12 REQUIRED)
+find_package(assimp REQUIRED)
+
+add_library(las_sim
+  src/sim/collision_world.cpp
+  src/sim/environment.cpp
+  src/sim/ground_truth_map.cpp
+  src/sim/imu_model.cpp
+  src/sim/lidar_ray_caster.cpp
+  src/sim/map_image_world.cpp
+  src/sim/mesh_loader.cpp
+  src/sim/pedestrians.cpp
+  src/sim/procedural_world.cpp
+  src/sim/ray_scene.cpp
+  src/sim/scout_mini_drive.cpp
+  src/sim/sdf_world_loader.cpp
+  src/sim/sim_config.cpp
+  src/sim/world.cpp)
+las_module(las_sim DEPENDS las_common)
+target_include_directories(las_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(las_sim PRIVATE ${BULLET_DEFINITIONS})
+target_link_libraries(las_sim PRIVATE ${BULLET_LIBRARIES} embree sdformat12::sdformat12
+                                      ${ASSIMP_LIBRARIES} yaml-cpp ${OpenCV_LIBS})
+
+foreach(name collision_world drive environment ground_truth imu lidar map_image pedestrians
+             procedural sdf_world)
+  las_add_gtest(sim_${name}_test SOURCES test/sim/${name}_test.cpp DEPENDS las_sim)
+endforeach()
+
+if(benchmark_FOUND)
+  add_executable(sim_bench bench/sim_bench.cpp)
+  target_include_directories(sim_bench SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+  target_link_libraries(sim_bench las_sim benchmark::benchmark)
+  las_strict_warnings(sim_bench)
+  install(TARGETS sim_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+install(TARGETS las_sim
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "lidar_active_slam/common/lidar_scan.hpp"
+#include "lidar_active_slam/sim/ray_scene.hpp"
+#include "lidar_active_slam/sim/sim_config.hpp"
+
+namespace lidar_active_slam::sim {
+
+/// A spinning multi-beam LiDAR. Firing k of a revolution happens k / (rate * firings) seconds after
+/// the scan starts, at azimuth -2 pi k / firings (clockwise seen from above, as a Velodyne turns),
+/// and casts one ray per ring from wherever the sensor is at that instant, so a scan taken while
+/// moving carries the motion distortion of the real sensor.
+class LidarRayCaster {
+ public:
+  explicit LidarRayCaster(const LidarConfig& config);
+
+  int firings() const { return config_.firings_per_revolution; }
+  double period() const { return 1.0 / config_.rate; }
+  /// Seconds from the scan start to firing k.
+  double firingTime(int firing) const { return firing * period() / firings(); }
+  double elevation(int ring) const;
+
+  /// Casts firing k from sensor_in_world and appends its returns to scan, in the sensor frame of
+  /// that instant, with ring, time since the scan start and Gaussian range noise from rng.
+  void castFiring(const RayScene& scene, const Eigen::Isometry3f& sensor_in_world, int firing,
+                  std::mt19937_64* rng, common::LidarScan* scan) const;
+
+  /// A scan header (frame, flags) with room for a full revolution.
+  common::LidarScan emptyScan(double stamp) const;
+
+ private:
+  LidarConfig config_;
+  std::vector<Eigen::Vector3f> directions_;  ///< [firing * rings + ring], sensor frame
+};
+
+}  // namespace lidar_active_slam::sim

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace lidar_active_slam::sim {
+
+/// The Scout-mini's body and drive. Defaults from AgileX's data sheet (0.612 x 0.580 x 0.245 m).
+struct DriveConfig {
+  double body_length = 0.612;             ///< m, along x, centred on base_link
+  double body_width = 0.580;              ///< m, along y
+  double body_height = 0.245;             ///< m, top of the body above the ground
+  double body_clearance = 0.02;           ///< m, bottom of the collision box (wheels touch z = 0)
+  double track_width = 0.49;              ///< m, between the left and right wheel pairs
+  double skid_factor = 1.5;               ///< ICR expansion of skid steering (>= 1)
+  double max_wheel_speed = 3.0;           ///< m/s, track speed limit
+  double max_linear_speed = 2.0;          ///< m/s
+  double max_angular_speed = 2.5;         ///< rad/s
+  double max_linear_acceleration = 2.0;   ///< m/s^2
+  double max_angular_acceleration = 4.0;  ///< rad/s^2
+  double command_timeout = 0.5;           ///< s without cmd_vel before the robot stops
+  std::string validate() const;
+};
+
+/// A spinning LiDAR; the defaults are a VLP-16 at 10 Hz on top of the Scout-mini.
+struct LidarConfig {
+  int rings = 16;
+  double lowest_elevation = -0.261799387799;  ///< rad, ring 0
+  double highest_elevation = 0.261799387799;  ///< rad, ring rings - 1
+  int firings_per_revolution = 1800;          ///< 0.2 deg at 10 Hz
+  double rate = 10.0;                         ///< revolutions per second
+  double min_range = 0.4;                     ///< m
+  double max_range = 80.0;                    ///< m, the paper's setting (VLP-16: 100 m)
+  double range_noise_stddev = 0.01;           ///< m, Gaussian
+  Eigen::Vector3d mount_xyz{0.0, 0.0, 0.32};  ///< velodyne in base_link (m, axes aligned)
+  std::string validate() const;
+};
+
+/// A MEMS IMU: white noise and bias random walk as continuous-time densities (Kalibr convention).
+struct ImuConfig {
+  double rate = 200.0;                        ///< Hz; the physics rate must be a multiple
+  double accel_noise_density = 2.0e-3;        ///< m/s^2/sqrt(Hz)
+  double gyro_noise_density = 1.7e-4;         ///< rad/s/sqrt(Hz)
+  double accel_bias_random_walk = 3.0e-3;     ///< m/s^3/sqrt(Hz)
+  double gyro_bias_random_walk = 2.0e-5;      ///< rad/s^2/sqrt(Hz)
+  double accel_bias_initial_stddev = 0.05;    ///< m/s^2, per axis at reset
+  double gyro_bias_initial_stddev = 2.0e-3;   ///< rad/s, per axis at reset
+  double gravity = 9.80665;                   ///< m/s^2
+  Eigen::Vector3d mount_xyz{0.0, 0.0, 0.15};  ///< imu_link in base_link (m)
+  Eigen::Vector3d mount_rpy{0.0, 0.0, 0.0};   ///< imu_link orientation in base_link (rad)
+  std::string validate() const;
+};
+
+/// Everything the simulator needs besides the world. One struct per part, defaults inside.
+struct SimConfig {
+  double physics_rate = 200.0;   ///< Hz; collisions are checked at every step
+  int cylinder_segments = 32;    ///< facets of a cylinder in the ray-cast scene
+  bool add_ground_plane = true;  ///< add z = 0 when the world has no plane (SDF without one)
+  DriveConfig drive;
+  LidarConfig lidar;
+  ImuConfig imu;
+  /// Empty when valid, else a sentence naming the first bad field and its value.
+  std::string validate() const;
+};
+
+}  // namespace lidar_active_slam::sim

@@ -1,0 +1,150 @@
+#include "lidar_active_slam/sim/environment.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace lidar_active_slam::sim {
+
+namespace {
+
+const SimConfig& validated(const SimConfig& config) {
+  const std::string why = config.validate();
+  if (!why.empty()) throw std::invalid_argument(why);
+  return config;
+}
+
+/// SplitMix64: independent, reproducible seeds for each noise stream from the episode's seed.
+std::uint64_t splitMix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31U);
+}
+
+}  // namespace
+
+SimEnvironment::SimEnvironment(const SimConfig& config)
+    : config_(validated(config)),
+      dt_(1.0 / config.physics_rate),
+      ticks_per_imu_(static_cast<int>(std::lround(config.physics_rate / config.imu.rate))),
+      drive_(config.drive),
+      imu_(config.imu),
+      lidar_(config.lidar) {
+  auto empty = std::make_shared<World>();
+  empty->addGroundPlane();
+  reset(empty, Pose2{}, 0);
+}
+
+void SimEnvironment::reset(std::shared_ptr<const World> world, const Pose2& start,
+                           std::uint64_t seed) {
+  if (!world) throw std::invalid_argument("reset: no world");
+  if (world != world_) {
+    std::shared_ptr<const World> used = world;
+    if (config_.add_ground_plane && !world->hasPlane()) {
+      auto grounded = std::make_shared<World>(*world);
+      grounded->addGroundPlane();
+      used = grounded;
+    }
+    collision_world_ = std::make_unique<CollisionWorld>(*used, config_.drive);
+    ray_scene_ = std::make_unique<RayScene>(*used, config_.cylinder_segments);
+    pedestrians_ = std::make_unique<Pedestrians>(used->pedestrians);
+    world_ = world;
+  }
+  pedestrians_->reset();
+  collision_world_->setPedestrians(pedestrians_->positions());
+  ray_scene_->setPedestrians(pedestrians_->capsules());
+  drive_.reset(start);
+  imu_.reset(splitMix(seed));
+  lidar_rng_.seed(splitMix(seed ^ 0x5DEECE66DULL));
+  ticks_ = 0;
+  scan_index_ = 0;
+  next_firing_ = 0;
+  collisions_ = 0;
+  scan_ = lidar_.emptyScan(0.0);
+}
+
+void SimEnvironment::setCommand(const Twist2& command) { drive_.setCommand(command, time()); }
+
+Eigen::Isometry3f SimEnvironment::sensorInWorld(const Pose2& pose) const {
+  const Eigen::Isometry3d base = Eigen::Translation3d(pose.x, pose.y, 0.0) *
+                                 Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ());
+  return (base * Eigen::Translation3d(config_.lidar.mount_xyz)).cast<float>();
+}
+
+void SimEnvironment::castFiringsUntil(double step_start, double step_end) {
+  const double scan_start = static_cast<double>(scan_index_) * lidar_.period();
+  while (next_firing_ < lidar_.firings()) {
+    const double t = scan_start + lidar_.firingTime(next_firing_);
+    if (t >= step_end - 1e-12) break;
+    lidar_.castFiring(*ray_scene_, sensorInWorld(drive_.poseAfter(t - step_start)), next_firing_,
+                      &lidar_rng_, &scan_);
+    ++next_firing_;
+  }
+}
+
+TickResult SimEnvironment::tick() {
+  const double start = time();
+  const double end = static_cast<double>(ticks_ + 1) * dt_;
+  TickResult result;
+  drive_.plan(start, dt_);
+  // People move first, so that a person walking into the robot counts too.
+  if (pedestrians_->size() > 0) {
+    pedestrians_->advance(dt_);
+    collision_world_->setPedestrians(pedestrians_->positions());
+    ray_scene_->setPedestrians(pedestrians_->capsules());
+  }
+  const Pose2 proposed = drive_.poseAfter(dt_);
+  result.collided_with = collision_world_->robotContact(proposed);
+  if (result.collided_with.empty()) {
+    castFiringsUntil(start, end);
+    drive_.advance();
+  } else {
+    result.collision = true;
+    ++collisions_;
+    drive_.stopHere();
+    castFiringsUntil(start, end);
+  }
+  ++ticks_;
+  result.time = time();
+  if (ticks_ % ticks_per_imu_ == 0) {
+    BodyMotion motion;
+    const Twist2& twist = drive_.twist();
+    // Planar motion: forward acceleration dv/dt, centripetal v w, yaw rate and its derivative.
+    motion.linear_acceleration =
+        Eigen::Vector3d(drive_.linearAcceleration(), twist.linear * twist.angular, 0.0);
+    motion.angular_velocity = Eigen::Vector3d(0.0, 0.0, twist.angular);
+    motion.angular_acceleration = Eigen::Vector3d(0.0, 0.0, drive_.angularAcceleration());
+    result.imu = imu_.measure(result.time, motion, dt_ * ticks_per_imu_);
+  }
+  if (next_firing_ >= lidar_.firings()) {
+    scan_.stamp = static_cast<double>(scan_index_) * lidar_.period();
+    result.scan = std::move(scan_);
+    ++scan_index_;
+    next_firing_ = 0;
+    scan_ = lidar_.emptyScan(static_cast<double>(scan_index_) * lidar_.period());
+  }
+  return result;
+}
+
+StepResult SimEnvironment::step(const Twist2& command) {
+  setCommand(command);
+  StepResult result;
+  while (true) {
+    TickResult tick_result = tick();
+    if (tick_result.imu) result.imu.push_back(*tick_result.imu);
+    if (tick_result.collision && !result.collision) {
+      result.collision = true;
+      result.collided_with = tick_result.collided_with;
+    }
+    if (tick_result.scan) {
+      result.scan = std::move(*tick_result.scan);
+      break;
+    }
+  }
+  result.time = time();
+  result.pose = drive_.pose();
+  result.twist = drive_.twist();
+  return result;
+}
+
+}  // namespace lidar_active_slam::sim

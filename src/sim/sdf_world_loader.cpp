@@ -1,0 +1,183 @@
+#include "lidar_active_slam/sim/sdf_world_loader.hpp"
+
+#include <sdf/sdf.hh>
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "lidar_active_slam/sim/mesh_loader.hpp"
+
+namespace lidar_active_slam::sim {
+
+std::vector<std::string> splitModelPath(const std::string& model_path) {
+  std::vector<std::string> folders;
+  std::size_t start = 0;
+  while (start <= model_path.size()) {
+    const std::size_t colon = model_path.find(':', start);
+    const std::size_t end = colon == std::string::npos ? model_path.size() : colon;
+    if (end > start) folders.push_back(model_path.substr(start, end - start));
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return folders;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+Eigen::Isometry3d toEigen(const ignition::math::Pose3d& pose) {
+  const auto& p = pose.Pos();
+  const auto& q = pose.Rot();
+  return Eigen::Translation3d(p.X(), p.Y(), p.Z()) * Eigen::Quaterniond(q.W(), q.X(), q.Y(), q.Z());
+}
+
+/// The pose of a frame-carrying element relative to its parent frame: resolved through the frame
+/// graph (honours relative_to), or the raw pose when the graph cannot answer.
+template <typename Element>
+Eigen::Isometry3d poseInParent(const Element& element) {
+  ignition::math::Pose3d pose;
+  const sdf::Errors errors = element.SemanticPose().Resolve(pose);
+  return toEigen(errors.empty() ? pose : element.RawPose());
+}
+
+class SdfWalker {
+ public:
+  SdfWalker(std::vector<std::string> search, World* world)
+      : search_(std::move(search)), world_(world) {}
+
+  void model(const sdf::Model& model, const Eigen::Isometry3d& parent, const std::string& prefix) {
+    const std::string name = prefix + model.Name();
+    const Eigen::Isometry3d model_pose = parent * poseInParent(model);
+    for (uint64_t l = 0; l < model.LinkCount(); ++l) {
+      const sdf::Link& link = *model.LinkByIndex(l);
+      const Eigen::Isometry3d link_pose = model_pose * poseInParent(link);
+      for (uint64_t c = 0; c < link.CollisionCount(); ++c) {
+        const sdf::Collision& collision = *link.CollisionByIndex(c);
+        collisionShape(collision, link_pose * poseInParent(collision),
+                       name + "::" + link.Name() + "::" + collision.Name());
+      }
+    }
+    for (uint64_t m = 0; m < model.ModelCount(); ++m) {
+      this->model(*model.ModelByIndex(m), model_pose, name + "::");
+    }
+  }
+
+ private:
+  void collisionShape(const sdf::Collision& collision, const Eigen::Isometry3d& pose,
+                      const std::string& name) {
+    const sdf::Geometry& geometry = *collision.Geom();
+    WorldShape shape;
+    shape.name = name;
+    shape.pose = pose;
+    switch (geometry.Type()) {
+      case sdf::GeometryType::BOX: {
+        const auto size = geometry.BoxShape()->Size();
+        shape.type = ShapeType::kBox;
+        shape.size = Eigen::Vector3d(size.X(), size.Y(), size.Z());
+        break;
+      }
+      case sdf::GeometryType::CYLINDER:
+        shape.type = ShapeType::kCylinder;
+        shape.radius = geometry.CylinderShape()->Radius();
+        shape.length = geometry.CylinderShape()->Length();
+        break;
+      case sdf::GeometryType::SPHERE:
+        shape.type = ShapeType::kSphere;
+        shape.radius = geometry.SphereShape()->Radius();
+        break;
+      case sdf::GeometryType::PLANE: {
+        const auto normal = geometry.PlaneShape()->Normal();
+        shape.type = ShapeType::kPlane;
+        shape.normal = Eigen::Vector3d(normal.X(), normal.Y(), normal.Z());
+        break;
+      }
+      case sdf::GeometryType::MESH: {
+        const sdf::Mesh& mesh = *geometry.MeshShape();
+        const std::string file = resolve(mesh.Uri(), mesh.FilePath());
+        if (file.empty()) {
+          world_->skipped.push_back(name + ": mesh " + mesh.Uri() + " not found");
+          return;
+        }
+        std::string error;
+        const auto scale = mesh.Scale();
+        shape.mesh = loadMeshFile(file, Eigen::Vector3d(scale.X(), scale.Y(), scale.Z()), &error);
+        if (!shape.mesh) {
+          world_->skipped.push_back(name + ": mesh " + file + " unreadable: " + error);
+          return;
+        }
+        shape.type = ShapeType::kMesh;
+        break;
+      }
+      case sdf::GeometryType::EMPTY:
+        return;  // an empty collision has nothing to load and nothing to miss
+      default:
+        world_->skipped.push_back(name + ": unsupported geometry type " +
+                                  std::to_string(static_cast<int>(geometry.Type())));
+        return;
+    }
+    world_->shapes.push_back(std::move(shape));
+  }
+
+  /// model://name/rest along the search path; file:// and plain paths as they are or relative to
+  /// the file that named them. "" when nothing exists.
+  std::string resolve(const std::string& uri, const std::string& defined_in) const {
+    const std::string model_scheme = "model://";
+    const std::string file_scheme = "file://";
+    if (uri.rfind(model_scheme, 0) == 0) {
+      std::string rest = uri.substr(model_scheme.size());
+      while (!rest.empty() && rest.front() == '/')
+        rest.erase(0, 1);  // "model:///x" seen in the wild
+      for (const std::string& folder : search_) {
+        const fs::path candidate = fs::path(folder) / rest;
+        if (fs::is_regular_file(candidate)) return candidate.string();
+      }
+      return "";
+    }
+    const std::string path = uri.rfind(file_scheme, 0) == 0 ? uri.substr(file_scheme.size()) : uri;
+    if (fs::path(path).is_absolute()) return fs::is_regular_file(path) ? path : "";
+    const fs::path relative = fs::path(defined_in).parent_path() / path;
+    return fs::is_regular_file(relative) ? relative.string() : "";
+  }
+
+  std::vector<std::string> search_;
+  World* world_;
+};
+
+}  // namespace
+
+World loadSdfWorld(const std::string& path, const std::vector<std::string>& model_path) {
+  if (!fs::is_regular_file(path)) throw std::invalid_argument(path + ": no such file");
+  std::vector<std::string> search = model_path;
+  search.push_back(fs::path(path).parent_path().string());
+  sdf::Console::Instance()->SetQuiet(true);
+  sdf::ParserConfig config;
+  for (const std::string& folder : search) config.AddURIPath("model://", folder);
+  // Unresolved URIs come back as errors we report; without a callback sdformat prints its own.
+  config.SetFindCallback([](const std::string&) { return std::string(); });
+  sdf::Root root;
+  const sdf::Errors errors = root.Load(path, config);
+  World world;
+  world.name = path;
+  for (const sdf::Error& error : errors) {
+    // A missing <include> is the common case: sdformat names the URI in its message.
+    world.skipped.push_back("sdformat: " + error.Message());
+  }
+  SdfWalker walker(search, &world);
+  if (const sdf::World* sdf_world = root.WorldByIndex(0)) {
+    world.name = sdf_world->Name();
+    for (uint64_t m = 0; m < sdf_world->ModelCount(); ++m) {
+      walker.model(*sdf_world->ModelByIndex(m), Eigen::Isometry3d::Identity(), "");
+    }
+  } else if (const sdf::Model* model = root.Model()) {
+    world.name = model->Name();
+    walker.model(*model, Eigen::Isometry3d::Identity(), "");
+  } else {
+    std::string why = path + ": no <world> or <model> could be read";
+    if (!errors.empty()) why += " (" + errors.front().Message() + ")";
+    throw std::invalid_argument(why);
+  }
+  return world;
+}
+
+}  // namespace lidar_active_slam::sim

@@ -1,0 +1,116 @@
+#include "lidar_active_slam/sim/sim_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace lidar_active_slam::sim {
+
+namespace {
+
+/// "name = value: must be reason", or "" when ok.
+std::string check(bool ok, const char* name, double value, const char* reason) {
+  if (ok) return "";
+  std::ostringstream out;
+  out << name << " = " << value << ": must be " << reason;
+  return out.str();
+}
+
+bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+bool nonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
+
+bool isMultiple(double big, double small) {
+  const double ratio = big / small;
+  return std::fabs(ratio - std::round(ratio)) < 1e-9 && std::round(ratio) >= 1.0;
+}
+
+}  // namespace
+
+std::string DriveConfig::validate() const {
+  for (const std::string& why :
+       {check(positive(body_length), "drive.body_length", body_length, "> 0 m"),
+        check(positive(body_width), "drive.body_width", body_width, "> 0 m"),
+        check(positive(body_height), "drive.body_height", body_height, "> 0 m"),
+        check(nonNegative(body_clearance) && body_clearance < body_height, "drive.body_clearance",
+              body_clearance, "in [0, body_height) m"),
+        check(positive(track_width), "drive.track_width", track_width, "> 0 m"),
+        check(std::isfinite(skid_factor) && skid_factor >= 1.0, "drive.skid_factor", skid_factor,
+              ">= 1"),
+        check(positive(max_wheel_speed), "drive.max_wheel_speed", max_wheel_speed, "> 0 m/s"),
+        check(positive(max_linear_speed), "drive.max_linear_speed", max_linear_speed, "> 0 m/s"),
+        check(positive(max_angular_speed), "drive.max_angular_speed", max_angular_speed,
+              "> 0 rad/s"),
+        check(positive(max_linear_acceleration), "drive.max_linear_acceleration",
+              max_linear_acceleration, "> 0 m/s^2"),
+        check(positive(max_angular_acceleration), "drive.max_angular_acceleration",
+              max_angular_acceleration, "> 0 rad/s^2"),
+        check(positive(command_timeout), "drive.command_timeout", command_timeout, "> 0 s")}) {
+    if (!why.empty()) return why;
+  }
+  return "";
+}
+
+std::string LidarConfig::validate() const {
+  for (const std::string& why :
+       {check(rings >= 1 && rings <= 256, "lidar.rings", rings, "in [1, 256]"),
+        check(std::isfinite(lowest_elevation) && lowest_elevation > -M_PI_2,
+              "lidar.lowest_elevation", lowest_elevation, "> -pi/2 rad"),
+        check(std::isfinite(highest_elevation) && highest_elevation < M_PI_2 &&
+                  highest_elevation >= lowest_elevation,
+              "lidar.highest_elevation", highest_elevation, "in [lowest_elevation, pi/2) rad"),
+        check(firings_per_revolution >= 1 && firings_per_revolution <= 100000,
+              "lidar.firings_per_revolution", firings_per_revolution, "in [1, 100000]"),
+        check(positive(rate), "lidar.rate", rate, "> 0 Hz"),
+        check(nonNegative(min_range), "lidar.min_range", min_range, ">= 0 m"),
+        check(std::isfinite(max_range) && max_range > min_range, "lidar.max_range", max_range,
+              "> min_range"),
+        check(nonNegative(range_noise_stddev), "lidar.range_noise_stddev", range_noise_stddev,
+              ">= 0 m"),
+        check(mount_xyz.allFinite(), "lidar.mount_z", mount_xyz.z(), "finite")}) {
+    if (!why.empty()) return why;
+  }
+  return "";
+}
+
+std::string ImuConfig::validate() const {
+  for (const std::string& why :
+       {check(positive(rate), "imu.rate", rate, "> 0 Hz"),
+        check(nonNegative(accel_noise_density), "imu.accel_noise_density", accel_noise_density,
+              ">= 0"),
+        check(nonNegative(gyro_noise_density), "imu.gyro_noise_density", gyro_noise_density,
+              ">= 0"),
+        check(nonNegative(accel_bias_random_walk), "imu.accel_bias_random_walk",
+              accel_bias_random_walk, ">= 0"),
+        check(nonNegative(gyro_bias_random_walk), "imu.gyro_bias_random_walk",
+              gyro_bias_random_walk, ">= 0"),
+        check(nonNegative(accel_bias_initial_stddev), "imu.accel_bias_initial_stddev",
+              accel_bias_initial_stddev, ">= 0"),
+        check(nonNegative(gyro_bias_initial_stddev), "imu.gyro_bias_initial_stddev",
+              gyro_bias_initial_stddev, ">= 0"),
+        check(nonNegative(gravity), "imu.gravity", gravity, ">= 0 m/s^2"),
+        check(mount_xyz.allFinite() && mount_rpy.allFinite(), "imu.mount", mount_xyz.norm(),
+              "finite")}) {
+    if (!why.empty()) return why;
+  }
+  return "";
+}
+
+std::string SimConfig::validate() const {
+  if (!positive(physics_rate) || physics_rate > 10000.0) {
+    return check(false, "physics_rate", physics_rate, "in (0, 10000] Hz");
+  }
+  if (cylinder_segments < 3 || cylinder_segments > 1024) {
+    return check(false, "cylinder_segments", cylinder_segments, "in [3, 1024]");
+  }
+  for (const std::string& why : {drive.validate(), lidar.validate(), imu.validate()}) {
+    if (!why.empty()) return why;
+  }
+  if (!isMultiple(physics_rate, imu.rate)) {
+    return check(false, "imu.rate", imu.rate, "a divisor of physics_rate");
+  }
+  if (!isMultiple(physics_rate, lidar.rate)) {
+    return check(false, "lidar.rate", lidar.rate, "a divisor of physics_rate");
+  }
+  return "";
+}
+
+}  // namespace lidar_active_slam::sim

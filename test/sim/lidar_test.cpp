@@ -1,0 +1,153 @@
+// VLP-16 ray casting against the analytic box room: every beam, at rest and while turning.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "box_room_world.hpp"
+#include "lidar_active_slam/common/box_room_scan.hpp"
+#include "lidar_active_slam/sim/environment.hpp"
+
+namespace lidar_active_slam::sim {
+namespace {
+
+const common::BoxRoom kRoom{-7.0, 9.0, -4.0, 5.0, 3.0};
+
+SimConfig noiseFreeConfig() {
+  SimConfig config;
+  config.add_ground_plane = false;
+  config.lidar.range_noise_stddev = 0.0;
+  return config;
+}
+
+struct Residuals {
+  double max_error = 0.0;
+  double sum = 0.0;
+  double sum2 = 0.0;
+  std::size_t count = 0;
+};
+
+/// Compares each point's range with the analytic room seen from the pose at the point's time.
+Residuals compare(const common::LidarScan& scan, const SimConfig& config, const Pose2& start,
+                  double yaw_rate) {
+  Residuals r;
+  const LidarRayCaster lidar(config.lidar);
+  for (const common::LidarPoint& p : scan.points) {
+    const int firing = static_cast<int>(std::lround(p.time * config.lidar.rate * lidar.firings()));
+    const double yaw = start.yaw + yaw_rate * p.time;
+    const double azimuth = yaw - 2.0 * M_PI * firing / lidar.firings();
+    const double expected = common::boxRoomRange(
+        kRoom, start.x, start.y, config.lidar.mount_xyz.z(), azimuth, lidar.elevation(p.ring));
+    const double range = std::sqrt(double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
+    const double error = range - expected;
+    r.max_error = std::max(r.max_error, std::fabs(error));
+    r.sum += error;
+    r.sum2 += error * error;
+    ++r.count;
+  }
+  return r;
+}
+
+TEST(LidarRayCaster, EveryBeamMatchesTheAnalyticBoxRoomAtRest) {
+  const SimConfig config = noiseFreeConfig();
+  SimEnvironment env(config);
+  const Pose2 start{1.5, -0.5, 0.3};
+  env.reset(testing::boxRoomWorld(kRoom), start, 7);
+  const StepResult result = env.step(Twist2{});
+  const common::LidarScan& scan = result.scan;
+  ASSERT_EQ(scan.points.size(), 16U * 1800U) << "a closed room returns every beam";
+  EXPECT_DOUBLE_EQ(scan.stamp, 0.0);
+  EXPECT_TRUE(scan.has_ring);
+  EXPECT_TRUE(scan.has_time);
+  std::set<std::pair<int, int>> seen;
+  for (const common::LidarPoint& p : scan.points) {
+    const int firing = static_cast<int>(std::lround(p.time * 10.0 * 1800));
+    seen.insert({firing, p.ring});
+    ASSERT_LT(p.ring, 16);
+    ASSERT_GE(p.time, 0.0F);
+    ASSERT_LT(p.time, 0.1F);
+    // Ring 0 is the lowest beam: -15 deg.
+    const double elevation = std::atan2(p.z, std::hypot(p.x, p.y));
+    ASSERT_NEAR(elevation, -M_PI / 12 + p.ring * M_PI / 6 / 15, 1e-4);
+  }
+  EXPECT_EQ(seen.size(), 16U * 1800U);
+  const Residuals r = compare(scan, config, start, 0.0);
+  EXPECT_LT(r.max_error, 1e-3) << "over " << r.count << " beams";
+}
+
+TEST(LidarRayCaster, RestingScansRepeatExactly) {
+  SimEnvironment env(noiseFreeConfig());
+  env.reset(testing::boxRoomWorld(kRoom), Pose2{0.0, 0.0, 0.0}, 1);
+  const common::LidarScan a = env.step(Twist2{}).scan;
+  const common::LidarScan b = env.step(Twist2{}).scan;
+  ASSERT_EQ(a.points.size(), b.points.size());
+  EXPECT_DOUBLE_EQ(b.stamp, 0.1);
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    ASSERT_EQ(a.points[i].x, b.points[i].x);
+    ASSERT_EQ(a.points[i].y, b.points[i].y);
+    ASSERT_EQ(a.points[i].z, b.points[i].z);
+  }
+}
+
+TEST(LidarRayCaster, TurningScanIsCastFromThePoseOfEachFiring) {
+  const SimConfig config = noiseFreeConfig();
+  SimEnvironment env(config);
+  env.reset(testing::boxRoomWorld(kRoom), Pose2{0.5, 0.5, 0.0}, 3);
+  const Twist2 turn{0.0, 1.0};
+  for (int i = 0; i < 5; ++i) env.step(turn);  // past the acceleration ramp
+  ASSERT_DOUBLE_EQ(env.twist().angular, 1.0);
+  const Pose2 start = env.pose();
+  const StepResult result = env.step(turn);
+  EXPECT_NEAR(result.scan.stamp, 0.5, 1e-12);
+  // With the pose of each firing the ranges are exact ...
+  const Residuals moving = compare(result.scan, config, start, 1.0);
+  EXPECT_LT(moving.max_error, 1e-3);
+  // ... while the pose at the scan start (no motion) misses by a lot: the distortion is real.
+  const Residuals frozen = compare(result.scan, config, start, 0.0);
+  EXPECT_GT(frozen.max_error, 0.3);
+}
+
+TEST(LidarRayCaster, RangeNoiseIsGaussianWithTheConfiguredSpread) {
+  SimConfig config = noiseFreeConfig();
+  config.lidar.range_noise_stddev = 0.02;
+  SimEnvironment env(config);
+  const Pose2 start{-1.0, 1.0, 1.0};
+  env.reset(testing::boxRoomWorld(kRoom), start, 11);
+  const Residuals r = compare(env.step(Twist2{}).scan, config, start, 0.0);
+  const double n = static_cast<double>(r.count);
+  const double mean = r.sum / n;
+  const double stddev = std::sqrt(r.sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.001);
+  EXPECT_NEAR(stddev, 0.02, 0.001);
+}
+
+TEST(LidarRayCaster, RangeLimitsDropReturns) {
+  SimConfig config = noiseFreeConfig();
+  config.lidar.max_range = 5.0;
+  SimEnvironment env(config);
+  env.reset(testing::boxRoomWorld(kRoom), Pose2{}, 1);
+  const common::LidarScan scan = env.step(Twist2{}).scan;
+  EXPECT_LT(scan.points.size(), 16U * 1800U);
+  EXPECT_GT(scan.points.size(), 1000U);
+  for (const common::LidarPoint& p : scan.points) {
+    EXPECT_LE(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), 5.0F + 1e-4F);
+  }
+}
+
+TEST(LidarRayCaster, OtherSensorsByConfiguration) {
+  // An RS-Helios-16P-like sensor and a 32-beam sensor, through the same code.
+  SimConfig config = noiseFreeConfig();
+  config.lidar.rings = 32;
+  config.lidar.lowest_elevation = -25.0 * M_PI / 180.0;
+  config.lidar.highest_elevation = 15.0 * M_PI / 180.0;
+  config.lidar.firings_per_revolution = 1000;
+  SimEnvironment env(config);
+  const Pose2 start{0.0, 0.0, 0.0};
+  env.reset(testing::boxRoomWorld(kRoom), start, 1);
+  const common::LidarScan scan = env.step(Twist2{}).scan;
+  EXPECT_EQ(scan.points.size(), 32U * 1000U);
+  EXPECT_LT(compare(scan, config, start, 0.0).max_error, 1e-3);
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::sim
