@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   message_generation
   nav_msgs
   roscpp
+  rosgraph_msgs
   sensor_msgs
   std_msgs
 )
@@ -25,12 +26,15 @@ add_message_files(FILES
   ExplorationStatus.msg
   PolicyDecision.msg
 )
+add_service_files(FILES
+  ResetEpisode.srv
+)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES las_common las_encoding las_ros las_sim
-  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs
+  LIBRARIES las_common las_encoding las_ros las_sim las_ros_sim
+  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp rosgraph_msgs sensor_msgs std_msgs
   DEPENDS EIGEN3
 )
 

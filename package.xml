@@ -19,10 +19,16 @@
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>roscpp</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <depend>bullet</depend>
+  <depend>libembree-dev</depend>
+  <depend>sdformat</depend>
+  <depend>assimp</depend>
+  <exec_depend>robot_state_publisher</exec_depend>
 
   <build_depend>libpcl-all-dev</build_depend>
   <build_depend>libopencv-dev</build_depend>

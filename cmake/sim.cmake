@@ -19,7 +19,8 @@ add_library(las_sim
   src/sim/scout_mini_drive.cpp
   src/sim/sdf_world_loader.cpp
   src/sim/sim_config.cpp
-  src/sim/world.cpp)
+  src/sim/world.cpp
+  src/sim/world_source.cpp)
 las_module(las_sim DEPENDS las_common)
 target_include_directories(las_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(las_sim PRIVATE ${BULLET_DEFINITIONS})
@@ -43,3 +44,25 @@ install(TARGETS las_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ROS side: parameters and message conversions of the simulator, and sim_node.
+add_library(las_ros_sim src/ros/sim_params.cpp src/ros/sim_conversions.cpp)
+las_module(las_ros_sim DEPENDS las_sim las_ros ${catkin_LIBRARIES})
+add_dependencies(las_ros_sim ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+add_executable(sim_node src/nodes/sim_node.cpp)
+target_link_libraries(sim_node las_ros_sim)
+add_dependencies(sim_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+las_strict_warnings(sim_node)
+install(TARGETS las_ros_sim
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS sim_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  las_add_gtest(ros_sim_config_test SOURCES test/ros/sim_config_test.cpp DEPENDS las_ros_sim)
+  add_rostest_gtest(sim_node_rostest test/sim/sim_node.test test/sim/sim_node_rostest.cpp)
+  target_link_libraries(sim_node_rostest las_ros_sim ${GTEST_LIBRARIES})
+  add_dependencies(sim_node_rostest sim_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  las_strict_warnings(sim_node_rostest)
+endif()

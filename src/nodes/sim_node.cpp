@@ -1,0 +1,186 @@
+// sim_node: the Bullet/Embree simulator of the Scout-mini with its VLP-16 and IMU, on ROS.
+#include <exception>
+#include <memory>
+
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
+
+#include "lidar_active_slam/ResetEpisode.h"
+#include "lidar_active_slam/ros/point_cloud_conversion.hpp"
+#include "lidar_active_slam/ros/sim_conversions.hpp"
+#include "lidar_active_slam/ros/sim_params.hpp"
+#include "lidar_active_slam/sim/environment.hpp"
+#include "lidar_active_slam/sim/ground_truth_map.hpp"
+
+namespace lidar_active_slam {
+
+/// Steps the simulator one physics step at a time, paced to the real-time factor, and publishes
+/// what each step produced. Sim time stays monotonic across resets (episodes follow each other on
+/// /clock), so the rest of the system never sees time go backwards.
+class SimPublisher {
+ public:
+  SimPublisher(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
+               const ros_conversions::SimNodeConfig& config)
+      : config_(config), env_(config.sim) {
+    clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    cloud_ = nh.advertise<sensor_msgs::PointCloud2>("/velodyne_points", 2);
+    imu_ = nh.advertise<sensor_msgs::Imu>("/imu/data", 50);
+    odom_ = nh.advertise<nav_msgs::Odometry>("/ground_truth/odom", 10);
+    // The name of what was hit, once per collision step; nothing while the robot is free.
+    collision_ = nh.advertise<std_msgs::String>("/sim/collision", 10);
+    command_ = nh.subscribe("/cmd_vel", 5, &SimPublisher::onCommand, this);
+    reset_ = private_nh.advertiseService("reset", &SimPublisher::onReset, this);
+    std::string why;
+    if (!startEpisode(config_.world, config_.use_world_start, config_.start, config_.seed, &why)) {
+      throw std::invalid_argument(why);
+    }
+    ticks_per_odom_ = static_cast<int>(std::lround(config.sim.physics_rate / config.odom_rate));
+  }
+
+  void run() {
+    ros::WallTime wall_start = ros::WallTime::now();
+    double sim_start = now();
+    double paced_rtf = config_.real_time_factor;
+    while (ros::ok()) {
+      const sim::TickResult tick = env_.tick();
+      publish(tick);
+      ros::spinOnce();
+      if (episode_restarted_) {
+        // A reset moves the pacing origin with the episode.
+        episode_restarted_ = false;
+        wall_start = ros::WallTime::now();
+        sim_start = now();
+      }
+      if (paced_rtf > 0.0) {
+        const ros::WallTime due = wall_start + ros::WallDuration((now() - sim_start) / paced_rtf);
+        const ros::WallTime wall_now = ros::WallTime::now();
+        if (due > wall_now) {
+          (due - wall_now).sleep();
+        } else if ((wall_now - due).toSec() > 1.0) {
+          ROS_WARN_THROTTLE(10.0, "sim_node: %.1f s behind real time x %.2f",
+                            (wall_now - due).toSec(), paced_rtf);
+        }
+      }
+    }
+  }
+
+ private:
+  double now() const { return time_offset_ + env_.time(); }
+
+  void publish(const sim::TickResult& tick) {
+    const double stamp = time_offset_ + tick.time;
+    rosgraph_msgs::Clock clock;
+    clock.clock = ros::Time(stamp);
+    clock_.publish(clock);
+    if (tick.imu) {
+      imu_.publish(ros_conversions::toImuMsg(*tick.imu, time_offset_ + tick.imu->stamp,
+                                             config_.sim.imu, config_.imu_frame));
+    }
+    if (++ticks_since_odom_ >= ticks_per_odom_) {
+      ticks_since_odom_ = 0;
+      odom_.publish(ros_conversions::toOdometryMsg(env_.pose(), env_.twist(), stamp,
+                                                   config_.world_frame, config_.base_frame));
+    }
+    if (tick.collision) {
+      std_msgs::String msg;
+      msg.data = tick.collided_with;
+      collision_.publish(msg);
+    }
+    if (tick.scan) {
+      common::LidarScan scan = *tick.scan;
+      scan.stamp += time_offset_;
+      scan.frame_id = config_.lidar_frame;
+      cloud_.publish(ros_conversions::toPointCloud2(scan));
+    }
+  }
+
+  void onCommand(const geometry_msgs::Twist::ConstPtr& msg) {
+    env_.setCommand(sim::Twist2{msg->linear.x, msg->angular.z});
+  }
+
+  bool startEpisode(const sim::WorldSource& source, bool use_world_start, const sim::Pose2& start,
+                    std::uint64_t seed, std::string* why) {
+    try {
+      if (!world_ || source.type != source_.type || source.file != source_.file ||
+          source.procedural.seed != source_.procedural.seed) {
+        world_ = sim::loadWorld(source);
+        source_ = source;
+        for (const std::string& item : world_->skipped) {
+          ROS_WARN("sim_node: skipped %s", item.c_str());
+        }
+      }
+      const sim::Pose2 pose = use_world_start && world_->start ? *world_->start : start;
+      time_offset_ += env_.time();
+      env_.reset(world_, pose, seed);
+      if (!config_.ground_truth_stem.empty()) {
+        sim::GroundTruthMapConfig map_config;
+        map_config.sensor_range = config_.sim.lidar.max_range;
+        sim::writeGroundTruthMaps(sim::computeGroundTruthMap(*world_, pose, map_config),
+                                  config_.ground_truth_stem);
+      }
+      ROS_INFO("sim_node: episode in %s (%zu shapes, %zu people) from (%.2f, %.2f, %.2f), seed %lu",
+               world_->name.c_str(), world_->shapes.size(), world_->pedestrians.size(), pose.x,
+               pose.y, pose.yaw, static_cast<unsigned long>(seed));
+      return true;
+    } catch (const std::exception& error) {
+      *why = error.what();
+      return false;
+    }
+  }
+
+  bool onReset(ResetEpisode::Request& request, ResetEpisode::Response& response) {
+    sim::WorldSource source = source_;
+    if (!request.world_type.empty()) {
+      source.type = request.world_type;
+      source.file = request.world_file;
+    }
+    if (request.procedural_seed != 0) source.procedural.seed = request.procedural_seed;
+    std::string why;
+    response.success =
+        startEpisode(source, request.use_world_start, sim::Pose2{request.x, request.y, request.yaw},
+                     request.seed, &why);
+    response.message = response.success ? world_->name : why;
+    if (response.success) {
+      response.obstacles = static_cast<std::uint32_t>(world_->shapes.size());
+      response.skipped = world_->skipped;
+      episode_restarted_ = true;
+    }
+    return true;
+  }
+
+  ros_conversions::SimNodeConfig config_;
+  sim::SimEnvironment env_;
+  sim::WorldSource source_;
+  std::shared_ptr<const sim::World> world_;
+  double time_offset_ = 0.0;
+  bool episode_restarted_ = false;
+  int ticks_per_odom_ = 1;
+  int ticks_since_odom_ = 0;
+  ros::Publisher clock_, cloud_, imu_, odom_, collision_;
+  ros::Subscriber command_;
+  ros::ServiceServer reset_;
+};
+
+}  // namespace lidar_active_slam
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "sim_node");
+  ros::NodeHandle nh;
+  ros::NodeHandle private_nh("~");
+  std::unique_ptr<lidar_active_slam::SimPublisher> node;
+  try {
+    const auto config = lidar_active_slam::ros_conversions::loadSimNodeConfig(
+        lidar_active_slam::ros_conversions::RosParamReader(private_nh));
+    node = std::make_unique<lidar_active_slam::SimPublisher>(nh, private_nh, config);
+  } catch (const std::exception& error) {
+    ROS_FATAL("sim_node: %s", error.what());
+    return 1;
+  }
+  node->run();
+  return 0;
+}

@@ -1,0 +1,156 @@
+// Runs sim_node and checks its clock, scan and IMU rates, driving and the reset service.
+#include <cmath>
+#include <vector>
+
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include "lidar_active_slam/ResetEpisode.h"
+#include "lidar_active_slam/ros/point_cloud_conversion.hpp"
+
+namespace lidar_active_slam {
+namespace {
+
+class SimNodeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    clock_sub_ = nh_.subscribe("/clock", 100, &SimNodeTest::onClock, this);
+    cloud_sub_ = nh_.subscribe("/velodyne_points", 10, &SimNodeTest::onCloud, this);
+    imu_sub_ = nh_.subscribe("/imu/data", 500, &SimNodeTest::onImu, this);
+    odom_sub_ = nh_.subscribe("/ground_truth/odom", 100, &SimNodeTest::onOdom, this);
+    command_ = nh_.advertise<geometry_msgs::Twist>("/cmd_vel", 5);
+    ASSERT_TRUE(
+        waitFor([this] { return clouds_.size() >= 2 && command_.getNumSubscribers() > 0; }, 30.0))
+        << "sim_node published no clouds";
+  }
+
+  template <typename Done>
+  bool waitFor(Done done, double wall_seconds) {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wall_seconds);
+    while (ros::ok() && !done() && ros::WallTime::now() < deadline) {
+      ros::spinOnce();
+      ros::WallDuration(0.002).sleep();
+    }
+    return done();
+  }
+
+  void onClock(const rosgraph_msgs::Clock& msg) { clocks_.push_back(msg.clock.toSec()); }
+  void onCloud(const sensor_msgs::PointCloud2& msg) { clouds_.push_back(msg); }
+  void onImu(const sensor_msgs::Imu& msg) { imus_.push_back(msg); }
+  void onOdom(const nav_msgs::Odometry& msg) { odoms_.push_back(msg); }
+
+  void clear() {
+    clocks_.clear();
+    clouds_.clear();
+    imus_.clear();
+    odoms_.clear();
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber clock_sub_, cloud_sub_, imu_sub_, odom_sub_;
+  ros::Publisher command_;
+  std::vector<double> clocks_;
+  std::vector<sensor_msgs::PointCloud2> clouds_;
+  std::vector<sensor_msgs::Imu> imus_;
+  std::vector<nav_msgs::Odometry> odoms_;
+};
+
+TEST_F(SimNodeTest, PublishesClockScansAt10HzAndImuAt200Hz) {
+  clear();
+  const ros::WallTime start = ros::WallTime::now();
+  ASSERT_TRUE(waitFor([this] { return clouds_.size() >= 21; }, 30.0));
+  const double wall = (ros::WallTime::now() - start).toSec();
+  ASSERT_GE(clocks_.size(), 2U);
+  for (std::size_t i = 1; i < clocks_.size(); ++i) ASSERT_GT(clocks_[i], clocks_[i - 1]);
+  const double sim = clocks_.back() - clocks_.front();
+  // Real-time factor 1 (generous: two shared cores).
+  EXPECT_GT(sim / wall, 0.5);
+  EXPECT_LT(sim / wall, 1.5);
+  // 10 Hz in sim time: consecutive scan stamps 0.1 s apart.
+  for (std::size_t i = 1; i < clouds_.size(); ++i) {
+    EXPECT_NEAR((clouds_[i].header.stamp - clouds_[i - 1].header.stamp).toSec(), 0.1, 1e-6);
+  }
+  // 200 Hz IMU between the first and the last scan.
+  const double first = clouds_.front().header.stamp.toSec();
+  const double last = clouds_.back().header.stamp.toSec();
+  std::size_t in_window = 0;
+  for (const sensor_msgs::Imu& imu : imus_) {
+    in_window += imu.header.stamp.toSec() > first && imu.header.stamp.toSec() <= last;
+  }
+  EXPECT_NEAR(static_cast<double>(in_window), 200.0 * (last - first), 2.0);
+  for (std::size_t i = 1; i < imus_.size(); ++i) {
+    EXPECT_NEAR((imus_[i].header.stamp - imus_[i - 1].header.stamp).toSec(), 0.005, 1e-6);
+  }
+  // A resting robot's IMU measures gravity; its frame is imu_link.
+  EXPECT_EQ(imus_.back().header.frame_id, "imu_link");
+  EXPECT_NEAR(imus_.back().linear_acceleration.z, 9.81, 0.3);
+}
+
+TEST_F(SimNodeTest, CloudsCarryTheVelodyneLayout) {
+  const sensor_msgs::PointCloud2& msg = clouds_.back();
+  EXPECT_EQ(msg.header.frame_id, "velodyne");
+  common::LidarScan scan;
+  const ros_conversions::CloudConversionResult result =
+      ros_conversions::fromPointCloud2(msg, ros_conversions::CloudConversionConfig{}, &scan);
+  ASSERT_TRUE(result.ok) << result.error;
+  EXPECT_EQ(result.time_source, ros_conversions::TimeSource::kRelativeSeconds);
+  EXPECT_TRUE(scan.has_ring);
+  EXPECT_GT(scan.points.size(), 15000U);
+  for (const common::LidarPoint& p : scan.points) {
+    ASSERT_LT(p.ring, 16);
+    ASSERT_GE(p.time, 0.0F);
+    ASSERT_LT(p.time, 0.1F);
+  }
+}
+
+TEST_F(SimNodeTest, DrivesOnCmdVelAndResetsTheEpisode) {
+  ASSERT_TRUE(waitFor([this] { return !odoms_.empty(); }, 10.0));
+  const nav_msgs::Odometry start = odoms_.back();
+  geometry_msgs::Twist turn;
+  turn.angular.z = 0.5;
+  clear();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        command_.publish(turn);
+        return !odoms_.empty() && std::fabs(odoms_.back().twist.twist.angular.z - 0.5) < 1e-6;
+      },
+      20.0))
+      << "the robot did not follow /cmd_vel";
+  ResetEpisode reset;
+  reset.request.use_world_start = true;
+  reset.request.seed = 3;
+  ASSERT_TRUE(ros::service::waitForService("/sim_node/reset", ros::Duration(10.0)));
+  const double before = clocks_.back();
+  ASSERT_TRUE(ros::service::call("/sim_node/reset", reset));
+  EXPECT_TRUE(reset.response.success) << reset.response.message;
+  EXPECT_GT(reset.response.obstacles, 10U);
+  clear();
+  ASSERT_TRUE(waitFor([this] { return odoms_.size() >= 3; }, 10.0));
+  EXPECT_NEAR(odoms_.back().pose.pose.position.x, start.pose.pose.position.x, 1e-9);
+  EXPECT_NEAR(odoms_.back().pose.pose.orientation.z, start.pose.pose.orientation.z, 1e-9);
+  EXPECT_GT(clocks_.front(), before) << "the clock never runs backwards across a reset";
+  // A bad world is refused, with the reason, and the episode goes on.
+  ResetEpisode bad;
+  bad.request.world_type = "sdf";
+  bad.request.world_file = "/nonexistent.world";
+  ASSERT_TRUE(ros::service::call("/sim_node/reset", bad));
+  EXPECT_FALSE(bad.response.success);
+  EXPECT_NE(bad.response.message.find("nonexistent"), std::string::npos);
+  clear();
+  EXPECT_TRUE(waitFor([this] { return clouds_.size() >= 2; }, 10.0));
+}
+
+}  // namespace
+}  // namespace lidar_active_slam
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "sim_node_rostest");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
