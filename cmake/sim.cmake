@@ -66,3 +66,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(sim_node_rostest sim_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
   las_strict_warnings(sim_node_rostest)
 endif()
+
+add_executable(sim_world_tool src/tools/sim_world_tool.cpp)
+target_link_libraries(sim_world_tool las_sim)
+las_strict_warnings(sim_world_tool)
+install(TARGETS sim_world_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

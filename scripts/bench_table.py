@@ -12,10 +12,13 @@ import sys
 TARGETS = {
     "BM_DepthImageEncoderRing": 0.1,
     "BM_DepthImageEncoderElevation": 0.1,
+    "BM_VelodyneRevolutionEmbree": 10.0,
+    "BM_EnvironmentStepTraining16x256": 1.0,
 }
 RATIOS = [
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderRing", 10.0),
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderElevation", 10.0),
+    ("BM_VelodyneRevolutionBulletRayTest/iterations:3", "BM_VelodyneRevolutionEmbree", 10.0),
 ]
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 

@@ -144,6 +144,37 @@ class SdfWalker {
   World* world_;
 };
 
+/// An <actor>'s first scripted trajectory as a walking loop at its mean speed (Gazebo's actors
+/// interpolate between timed waypoints; people here walk at a constant speed along them).
+void addActor(const sdf::Actor& actor, World* world) {
+  if (actor.TrajectoryCount() == 0 || actor.TrajectoryByIndex(0)->WaypointCount() < 2) {
+    world->skipped.push_back(actor.Name() + ": actor without a trajectory of >= 2 waypoints");
+    return;
+  }
+  const sdf::Trajectory& trajectory = *actor.TrajectoryByIndex(0);
+  PedestrianRoute route;
+  route.name = actor.Name();
+  for (uint64_t k = 0; k < trajectory.WaypointCount(); ++k) {
+    const ignition::math::Pose3d pose = trajectory.WaypointByIndex(k)->Pose();
+    route.waypoints.emplace_back(pose.Pos().X(), pose.Pos().Y());
+  }
+  const double duration = trajectory.WaypointByIndex(trajectory.WaypointCount() - 1)->Time() -
+                          trajectory.WaypointByIndex(0)->Time();
+  // A loop that returns to its start lists the start twice; the route closes itself.
+  const bool closed = (route.waypoints.back() - route.waypoints.front()).norm() < 1e-6;
+  double length = 0.0;
+  for (std::size_t k = 0; k + 1 < route.waypoints.size(); ++k) {
+    length += (route.waypoints[k + 1] - route.waypoints[k]).norm();
+  }
+  if (closed) route.waypoints.pop_back();
+  if (route.waypoints.size() < 2 || !(duration > 0.0) || !(length > 0.0)) {
+    world->skipped.push_back(actor.Name() + ": actor trajectory has no length or no duration");
+    return;
+  }
+  route.speed = length / duration;
+  world->pedestrians.push_back(std::move(route));
+}
+
 }  // namespace
 
 World loadSdfWorld(const std::string& path, const std::vector<std::string>& model_path) {
@@ -169,6 +200,8 @@ World loadSdfWorld(const std::string& path, const std::vector<std::string>& mode
     for (uint64_t m = 0; m < sdf_world->ModelCount(); ++m) {
       walker.model(*sdf_world->ModelByIndex(m), Eigen::Isometry3d::Identity(), "");
     }
+    for (uint64_t a = 0; a < sdf_world->ActorCount(); ++a)
+      addActor(*sdf_world->ActorByIndex(a), &world);
   } else if (const sdf::Model* model = root.Model()) {
     world.name = model->Name();
     walker.model(*model, Eigen::Isometry3d::Identity(), "");

@@ -112,6 +112,13 @@ class SyntheticSdf : public ::testing::Test {
       <link name='l'><collision name='block'><geometry><box><size>1 2 3</size></box></geometry></collision></link>
     </model>
   </model>
+  <actor name='walker'><script><loop>true</loop><trajectory id='0' type='walking'>
+    <waypoint><time>0</time><pose>0 0 1 0 0 0</pose></waypoint>
+    <waypoint><time>5</time><pose>3 0 1 0 0 0</pose></waypoint>
+    <waypoint><time>10</time><pose>3 4 1 0 0 0</pose></waypoint>
+    <waypoint><time>20</time><pose>0 0 1 0 0 0</pose></waypoint>
+  </trajectory></script></actor>
+  <actor name='statue'><pose>1 1 0 0 0 0</pose></actor>
 </world></sdf>)";
   }
 
@@ -124,6 +131,12 @@ TEST_F(SyntheticSdf, ComposesPosesResolvesIncludesAndMeshesAndNamesWhatIsMissing
   EXPECT_TRUE(skippedMentions(world, "model://nowhere_to_be_found"));
   EXPECT_TRUE(skippedMentions(world, "outer::base::ghost: mesh model://ghost/meshes/ghost.stl"));
   EXPECT_EQ(world.count(ShapeType::kPlane), 1U);
+  // The actor walks its closed 3-4-5 triangle (12 m) in 20 s.
+  ASSERT_EQ(world.pedestrians.size(), 1U);
+  EXPECT_EQ(world.pedestrians[0].name, "walker");
+  EXPECT_EQ(world.pedestrians[0].waypoints.size(), 3U);
+  EXPECT_NEAR(world.pedestrians[0].speed, 12.0 / 20.0, 1e-12);
+  EXPECT_TRUE(skippedMentions(world, "statue: actor without a trajectory"));
   // outer at (1, 2) turned 90 deg; its link 1 m along the model's x, i.e. at (1, 3).
   const WorldShape* ball = find(world, "outer::base::ball");
   ASSERT_NE(ball, nullptr);

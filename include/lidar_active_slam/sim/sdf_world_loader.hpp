@@ -14,7 +14,8 @@ std::vector<std::string> splitModelPath(const std::string& model_path);
 /// libsdformat: box, cylinder, sphere, plane and mesh collisions (STL, DAE, OBJ through assimp) of
 /// every link of every model, nested models included, with model, link and collision poses
 /// composed. <include>s and mesh URIs with model:// resolve along model_path (and the world's own
-/// folder). What cannot be resolved (a missing model or mesh, an unsupported geometry) is listed
+/// folder). <actor>s with a scripted trajectory become people walking its waypoints at its mean
+/// speed. What cannot be resolved (a missing model or mesh, an unsupported geometry) is listed
 /// by name in World::skipped and left out; the rest loads. Throws std::invalid_argument when the
 /// file has no world and no model at all.
 World loadSdfWorld(const std::string& path, const std::vector<std::string>& model_path);
