@@ -104,11 +104,22 @@ void BM_VelodyneRevolutionBulletRayTest(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(directions.size()));
 }
 
-void stepEnvironment(benchmark::State& state, int firings) {
+/// The large world with `people` walking its corridors.
+std::shared_ptr<const sim::World> worldWithPeople(int people) {
+  if (people == 0) return largeWorld();
+  sim::ProceduralWorldConfig config;
+  config.size_x = 200.0;
+  config.size_y = 200.0;
+  config.seed = 7;
+  config.pedestrians = people;
+  return std::make_shared<const sim::World>(sim::generateProceduralWorld(config));
+}
+
+void stepEnvironment(benchmark::State& state, int firings, int people = 0) {
   sim::SimConfig config;
   config.lidar.firings_per_revolution = firings;
   sim::SimEnvironment env(config);
-  const auto& world = largeWorld();
+  const auto world = worldWithPeople(people);
   env.reset(world, *world->start, 1);
   int steps = 0;
   for (auto _ : state) {
@@ -126,6 +137,24 @@ void stepEnvironment(benchmark::State& state, int firings) {
 
 void BM_EnvironmentStepTraining16x256(benchmark::State& state) { stepEnvironment(state, 256); }
 void BM_EnvironmentStepVelodyne16x1800(benchmark::State& state) { stepEnvironment(state, 1800); }
+void BM_EnvironmentStepTraining16x256People20(benchmark::State& state) {
+  stepEnvironment(state, 256, 20);
+}
+
+/// A training episode in a fresh 200 x 200 m world: generation, Bullet and Embree builds, reset.
+void BM_EnvironmentResetNewWorld200m(benchmark::State& state) {
+  sim::SimEnvironment env{sim::SimConfig{}};
+  std::uint64_t seed = 100;
+  for (auto _ : state) {
+    sim::ProceduralWorldConfig config;
+    config.size_x = 200.0;
+    config.size_y = 200.0;
+    config.seed = seed++;
+    const auto world = std::make_shared<const sim::World>(sim::generateProceduralWorld(config));
+    env.reset(world, *world->start, seed);
+    benchmark::DoNotOptimize(env.time());
+  }
+}
 
 }  // namespace
 
@@ -134,4 +163,6 @@ BENCHMARK(BM_VelodyneRevolutionEmbreeSingleRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VelodyneRevolutionBulletRayTest)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_EnvironmentStepTraining16x256)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EnvironmentStepVelodyne16x1800)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EnvironmentStepTraining16x256People20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EnvironmentResetNewWorld200m)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

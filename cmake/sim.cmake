@@ -28,7 +28,7 @@ target_link_libraries(las_sim PRIVATE ${BULLET_LIBRARIES} embree sdformat12::sdf
                                       ${ASSIMP_LIBRARIES} yaml-cpp ${OpenCV_LIBS})
 
 foreach(name collision_world drive environment ground_truth imu lidar map_image pedestrians
-             procedural sdf_world)
+             procedural sdf_world world_source)
   las_add_gtest(sim_${name}_test SOURCES test/sim/${name}_test.cpp DEPENDS las_sim)
 endforeach()
 

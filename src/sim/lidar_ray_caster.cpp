@@ -49,10 +49,11 @@ void LidarRayCaster::castFiring(const RayScene& scene, const Eigen::Isometry3f& 
   for (int first = 0; first < config_.rings; first += 16) {
     const int count = std::min(16, config_.rings - first);
     for (int i = 0; i < count; ++i) world[i] = rotation * local[first + i];
-    // The sensor never sees returns closer than min_range, so the rays start there.
-    scene.castBundle(origin, world, count, min_range, max_range, range, cos_incidence);
+    // Rays start at the sensor: something closer than min_range still blocks the beam (the
+    // sensor drops that return rather than seeing past it).
+    scene.castBundle(origin, world, count, 0.0F, max_range, range, cos_incidence);
     for (int i = 0; i < count; ++i) {
-      if (!std::isfinite(range[i])) continue;
+      if (!std::isfinite(range[i]) || range[i] < min_range) continue;
       const float measured = range[i] + noise * normal(*rng);
       const Eigen::Vector3f p = measured * local[first + i];
       common::LidarPoint point;

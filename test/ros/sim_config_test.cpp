@@ -3,6 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <stdexcept>
 
 #include "lidar_active_slam/ros/sim_conversions.hpp"
@@ -47,6 +50,26 @@ TEST(SimConfig, BadValuesAreNamed) {
   EXPECT_NE(message("max_linear_speed: fast").find("max_linear_speed"), std::string::npos);
   EXPECT_NE(message("base_frame: ''").find("frame"), std::string::npos);
   EXPECT_EQ(message("lidar_rings: 32\nlidar_firings_per_revolution: 2048"), "accepted");
+}
+
+/// The xyz of a fixed joint's origin in the URDF (a plain text search: the file is ours).
+Eigen::Vector3d urdfJointOrigin(const std::string& joint) {
+  std::ifstream file(std::string(LAS_SOURCE_DIR) + "/urdf/scout_mini.urdf");
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::size_t at = text.find("<joint name=\"" + joint + "\"");
+  if (at == std::string::npos) throw std::runtime_error("no joint " + joint);
+  const std::size_t xyz = text.find("xyz=\"", text.find("<origin", at));
+  std::istringstream values(text.substr(xyz + 5, text.find('"', xyz + 5) - xyz - 5));
+  Eigen::Vector3d origin;
+  values >> origin.x() >> origin.y() >> origin.z();
+  return origin;
+}
+
+TEST(SimConfig, UrdfMountsMatchTheSimulatedSensors) {
+  const SimNodeConfig config = loadSimNodeConfig(YamlParamReader::fromFile(kConfig));
+  EXPECT_TRUE(urdfJointOrigin("velodyne_joint").isApprox(config.sim.lidar.mount_xyz));
+  EXPECT_TRUE(urdfJointOrigin("imu_joint").isApprox(config.sim.imu.mount_xyz));
+  EXPECT_TRUE(config.sim.imu.mount_rpy.isZero()) << "the URDF's imu_joint has no rotation";
 }
 
 TEST(SimConversions, ImuMessageCarriesTheReadingAndItsNoise) {

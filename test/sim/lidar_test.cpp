@@ -134,6 +134,20 @@ TEST(LidarRayCaster, RangeLimitsDropReturns) {
   }
 }
 
+TEST(LidarRayCaster, SomethingCloserThanMinRangeBlocksTheBeam) {
+  const SimConfig config = noiseFreeConfig();
+  auto world = testing::boxRoomWorld(kRoom);
+  // A post 0.2 m in front of the sensor: inside min_range, so no return, and no wall behind it.
+  world->addBox("post", 0.25, 0.0, 0.0, 0.1, 0.1, 3.0);
+  SimEnvironment env(config);
+  env.reset(world, Pose2{}, 1);
+  const common::LidarScan scan = env.step(Twist2{}).scan;
+  EXPECT_LT(scan.points.size(), 16U * 1800U);
+  for (const common::LidarPoint& p : scan.points) {
+    ASSERT_FALSE(std::fabs(std::atan2(p.y, p.x)) < 0.1) << "a return from behind the post";
+  }
+}
+
 TEST(LidarRayCaster, OtherSensorsByConfiguration) {
   // An RS-Helios-16P-like sensor and a 32-beam sensor, through the same code.
   SimConfig config = noiseFreeConfig();
