@@ -162,10 +162,13 @@ class Generator {
     wall("outer_east", sx + 0.5 * t, 0.0, sx + 0.5 * t, sy, 0.0, sy, world);
   }
 
-  // People walk up and down corridors (a two-waypoint loop along the corridor's centre line).
+  // People walk up and down corridors (a two-waypoint loop along the corridor's centre line),
+  // starting with the second corridor so that the start corridor is free while there are others.
   void people(World* world) {
     for (int i = 0; i < config_.pedestrians; ++i) {
-      const Corridor& c = corridors_[static_cast<std::size_t>(i) % corridors_.size()];
+      const std::size_t first = corridors_.size() > 1 ? 1 : 0;
+      const std::size_t index = first + static_cast<std::size_t>(i) % (corridors_.size() - first);
+      const Corridor& c = corridors_[index];
       PedestrianRoute route;
       route.name = "pedestrian_" + std::to_string(i);
       const bool along_x = (c.x1 - c.x0) > (c.y1 - c.y0);

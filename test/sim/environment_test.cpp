@@ -108,7 +108,7 @@ constexpr double kRegressionX = -5.563109913;
 constexpr double kRegressionY = -1.011974519;
 constexpr double kRegressionYaw = -2.360272287;
 constexpr std::size_t kRegressionPoints = 468503;
-constexpr double kRegressionRangeSum = 3099767.815;
+constexpr double kRegressionRangeSum = 3098832.814;
 constexpr double kRegressionFz = 9.813278986;
 constexpr double kRegressionWz = -0.390017637;
 

@@ -1,5 +1,6 @@
 // Runs sim_node and checks its clock, scan and IMU rates, driving and the reset service.
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
@@ -106,6 +107,25 @@ TEST_F(SimNodeTest, CloudsCarryTheVelodyneLayout) {
     ASSERT_GE(p.time, 0.0F);
     ASSERT_LT(p.time, 0.1F);
   }
+}
+
+TEST_F(SimNodeTest, IgnoresNonFiniteCommands) {
+  geometry_msgs::Twist bad;
+  bad.linear.x = std::numeric_limits<double>::quiet_NaN();
+  bad.angular.z = std::numeric_limits<double>::infinity();
+  clear();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        command_.publish(bad);
+        return odoms_.size() >= 20;
+      },
+      10.0));
+  for (const nav_msgs::Odometry& odom : odoms_) {
+    ASSERT_TRUE(std::isfinite(odom.pose.pose.position.x));
+    ASSERT_TRUE(std::isfinite(odom.twist.twist.linear.x));
+    EXPECT_DOUBLE_EQ(odom.twist.twist.linear.x, 0.0) << "a NaN speed is no speed";
+  }
+  EXPECT_TRUE(waitFor([this] { return clouds_.size() >= 2; }, 10.0)) << "the node stalled";
 }
 
 TEST_F(SimNodeTest, DrivesOnCmdVelAndResetsTheEpisode) {
