@@ -29,15 +29,22 @@ struct Residuals {
 
 /// Compares each point's range with the analytic room seen from the pose at the point's time.
 Residuals compare(const common::LidarScan& scan, const SimConfig& config, const Pose2& start,
-                  double yaw_rate) {
+                  double yaw_rate, double speed = 0.0) {
   Residuals r;
   const LidarRayCaster lidar(config.lidar);
   for (const common::LidarPoint& p : scan.points) {
     const int firing = static_cast<int>(std::lround(p.time * config.lidar.rate * lidar.firings()));
     const double yaw = start.yaw + yaw_rate * p.time;
     const double azimuth = yaw - 2.0 * M_PI * firing / lidar.firings();
-    const double expected = common::boxRoomRange(
-        kRoom, start.x, start.y, config.lidar.mount_xyz.z(), azimuth, lidar.elevation(p.ring));
+    // Constant speed and yaw rate from the scan start: a straight line or an exact arc.
+    const double x = yaw_rate == 0.0
+                         ? start.x + speed * p.time * std::cos(start.yaw)
+                         : start.x + speed / yaw_rate * (std::sin(yaw) - std::sin(start.yaw));
+    const double y = yaw_rate == 0.0
+                         ? start.y + speed * p.time * std::sin(start.yaw)
+                         : start.y - speed / yaw_rate * (std::cos(yaw) - std::cos(start.yaw));
+    const double expected = common::boxRoomRange(kRoom, x, y, config.lidar.mount_xyz.z(), azimuth,
+                                                 lidar.elevation(p.ring));
     const double range = std::sqrt(double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
     const double error = range - expected;
     r.max_error = std::max(r.max_error, std::fabs(error));
@@ -105,6 +112,19 @@ TEST(LidarRayCaster, TurningScanIsCastFromThePoseOfEachFiring) {
   // ... while the pose at the scan start (no motion) misses by a lot: the distortion is real.
   const Residuals frozen = compare(result.scan, config, start, 0.0);
   EXPECT_GT(frozen.max_error, 0.3);
+}
+
+TEST(LidarRayCaster, DrivingScanIsCastFromThePoseOfEachFiring) {
+  const SimConfig config = noiseFreeConfig();
+  SimEnvironment env(config);
+  env.reset(testing::boxRoomWorld(kRoom), Pose2{-5.0, -1.0, 0.2}, 3);
+  const Twist2 drive{1.5, 0.0};
+  for (int i = 0; i < 10; ++i) env.step(drive);  // 1 s: past the 0.75 s ramp
+  ASSERT_DOUBLE_EQ(env.twist().linear, 1.5);
+  const Pose2 start = env.pose();
+  const StepResult result = env.step(drive);
+  EXPECT_LT(compare(result.scan, config, start, 0.0, 1.5).max_error, 1e-3);
+  EXPECT_GT(compare(result.scan, config, start, 0.0, 0.0).max_error, 0.1);
 }
 
 TEST(LidarRayCaster, RangeNoiseIsGaussianWithTheConfiguredSpread) {
