@@ -10,6 +10,7 @@
 
 #include "lidar_active_slam/sim/collision_world.hpp"
 #include "lidar_active_slam/sim/environment.hpp"
+#include "lidar_active_slam/sim/ground_truth_map.hpp"
 #include "lidar_active_slam/sim/lidar_ray_caster.hpp"
 #include "lidar_active_slam/sim/procedural_world.hpp"
 #include "lidar_active_slam/sim/ray_scene.hpp"
@@ -156,6 +157,16 @@ void BM_EnvironmentResetNewWorld200m(benchmark::State& state) {
   }
 }
 
+/// Ground truth of the 200 x 200 m world at 0.1 m: rasterising, reach, line of sight.
+void BM_GroundTruthMap200m(benchmark::State& state) {
+  const auto& world = largeWorld();
+  for (auto _ : state) {
+    const sim::GroundTruthMap map =
+        sim::computeGroundTruthMap(*world, *world->start, sim::GroundTruthMapConfig{});
+    state.counters["explorable_m2"] = map.explorableArea();
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_VelodyneRevolutionEmbree)->Unit(benchmark::kMillisecond);
@@ -165,4 +176,5 @@ BENCHMARK(BM_EnvironmentStepTraining16x256)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EnvironmentStepVelodyne16x1800)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EnvironmentStepTraining16x256People20)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EnvironmentResetNewWorld200m)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GroundTruthMap200m)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

@@ -8,6 +8,7 @@ find_package(assimp REQUIRED)
 add_library(las_sim
   src/sim/collision_world.cpp
   src/sim/environment.cpp
+  src/sim/grid_visibility.cpp
   src/sim/ground_truth_map.cpp
   src/sim/imu_model.cpp
   src/sim/lidar_ray_caster.cpp

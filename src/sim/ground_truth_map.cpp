@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "lidar_active_slam/sim/grid_visibility.hpp"
 #include "lidar_active_slam/sim/map_image_world.hpp"
 
 namespace lidar_active_slam::sim {
@@ -16,6 +17,9 @@ std::string GroundTruthMapConfig::validate() const {
   if (!(margin >= 0.0)) return "margin must be >= 0";
   if (!(robot_radius >= 0.0)) return "robot_radius must be >= 0";
   if (!(sensor_range > 0.0)) return "sensor_range must be > 0";
+  if (!(viewpoint_spacing > 0.0)) return "viewpoint_spacing must be > 0";
+  if (visibility_rays < 8) return "visibility_rays must be >= 8";
+  if (gap_fill < 0) return "gap_fill must be >= 0";
   return "";
 }
 
@@ -234,16 +238,31 @@ GroundTruthMap computeGroundTruthMap(const World& world, const Pose2& start,
       }
     });
   }
-  // Explorable: free cells within sensor range (by a free path) of a reachable cell.
-  const int limit = static_cast<int>(std::floor(config.sensor_range / config.resolution));
+  // Explorable: free cells in line of sight, within sensor range, of viewpoints spread over the
+  // reachable cells (every viewpoint_spacing metres); the gaps between rays are closed by growing
+  // the seen cells by gap_fill cells through free space, never through walls.
+  std::vector<std::uint8_t> seen(cells, 0);
+  const int spacing =
+      std::max(1, static_cast<int>(std::lround(config.viewpoint_spacing / config.resolution)));
+  const double range_cells = config.sensor_range / config.resolution;
   for (std::size_t i : reachable) {
-    distance[i] = 0;
-    queue.push_back(i);
+    seen[i] = 1;
+    const int r = static_cast<int>(i / map.width);
+    const int c = static_cast<int>(i % map.width);
+    if (r % spacing != 0 || c % spacing != 0) continue;
+    markVisibleCells(map.occupancy, map.width, map.height, c + 0.5, r + 0.5, range_cells,
+                     config.visibility_rays, &seen);
+  }
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (seen[i] && map.occupancy[i] == 0) {
+      distance[i] = 0;
+      queue.push_back(i);
+    }
   }
   while (!queue.empty()) {
     const std::size_t i = queue.front();
     queue.pop_front();
-    if (distance[i] >= limit) continue;
+    if (distance[i] >= config.gap_fill) continue;
     neighbours(i, [&](std::size_t j) {
       if (distance[j] < 0 && map.occupancy[j] == 0) {
         distance[j] = distance[i] + 1;

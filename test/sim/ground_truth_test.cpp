@@ -1,7 +1,10 @@
 // Ground-truth occupancy and explorable area.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "box_room_world.hpp"
+#include "lidar_active_slam/sim/grid_visibility.hpp"
 #include "lidar_active_slam/sim/ground_truth_map.hpp"
 #include "lidar_active_slam/sim/map_image_world.hpp"
 
@@ -46,6 +49,63 @@ TEST(GroundTruthMap, ClosedRoomsAndHollowsAreNotExplorable) {
   EXPECT_EQ(map.explorableAt(-2.0, -2.0), 0);
   // The 9.8 x 9.8 m inside of the yard minus the shed's 2.2 x 2.2 m footprint, to the grid.
   EXPECT_NEAR(map.explorableArea(), 9.8 * 9.8 - 4.84, 1.5);
+}
+
+TEST(GroundTruthMap, SpaceSeenThroughASlitCountsAndSpaceHiddenBehindWallsDoesNot) {
+  World world;
+  // Two 10 x 5 m rooms, one above the other, split at y = 0 by a wall with a 0.3 m slit at x = 0:
+  // the robot (0.3 m radius) cannot pass, the LiDAR sees through.
+  world.addBox("n", 0.0, 5.1, 0.0, 10.4, 0.2, 2.0);
+  world.addBox("s", 0.0, -5.1, 0.0, 10.4, 0.2, 2.0);
+  world.addBox("e", 5.1, 0.0, 0.0, 0.2, 10.4, 2.0);
+  world.addBox("w", -5.1, 0.0, 0.0, 0.2, 10.4, 2.0);
+  world.addBox("split_w", -2.575, 0.0, 0.0, 4.85, 0.2, 2.0);
+  world.addBox("split_e", 2.575, 0.0, 0.0, 4.85, 0.2, 2.0);
+  // Dense viewpoints, so that some stand close enough to the slit to look through it steeply.
+  GroundTruthMapConfig config;
+  config.viewpoint_spacing = 0.5;
+  config.visibility_rays = 720;
+  const GroundTruthMap map = computeGroundTruthMap(world, Pose2{0.0, -3.0, 0.0}, config);
+  EXPECT_EQ(map.explorableAt(0.0, -3.0), 0);
+  EXPECT_EQ(map.explorableAt(0.0, 3.0), 0) << "straight through the slit";
+  EXPECT_EQ(map.explorableAt(1.0, 4.5), 0) << "at a steep angle through the slit";
+  EXPECT_EQ(map.explorableAt(4.5, 0.4), -1) << "just behind the wall, far to the side: hidden";
+  EXPECT_EQ(map.explorableAt(-4.5, 0.4), -1);
+}
+
+TEST(GridVisibility, MatchesANaiveSampledRayWalk) {
+  // A 60 x 40 grid with scattered blocks. The naive twin walks the same rays in steps of 0.001
+  // cell; the traversal must mark the same cells (up to rays that graze a cell corner).
+  const int width = 60;
+  const int height = 40;
+  std::vector<std::int8_t> blocked(width * height, 0);
+  for (int i = 0; i < width * height; i += 7) blocked[static_cast<std::size_t>(i)] = (i % 3 == 0);
+  const double x = 30.37;
+  const double y = 20.61;
+  blocked[20 * width + 30] = 0;
+  const int rays = 500;
+  const double range = 25.0;
+  std::vector<std::uint8_t> visible(blocked.size(), 0);
+  markVisibleCells(blocked, width, height, x, y, range, rays, &visible);
+  std::vector<std::uint8_t> naive(blocked.size(), 0);
+  for (int k = 0; k < rays; ++k) {
+    const double angle = 2.0 * M_PI * k / rays;
+    for (double s = 0.0; s <= range; s += 0.001) {
+      const int c = static_cast<int>(std::floor(x + s * std::cos(angle)));
+      const int r = static_cast<int>(std::floor(y + s * std::sin(angle)));
+      if (c < 0 || r < 0 || c >= width || r >= height) break;
+      naive[static_cast<std::size_t>(r) * width + c] = 1;
+      if (blocked[static_cast<std::size_t>(r) * width + c]) break;
+    }
+  }
+  int differ = 0;
+  int marked = 0;
+  for (std::size_t i = 0; i < visible.size(); ++i) {
+    differ += visible[i] != naive[i];
+    marked += visible[i];
+  }
+  EXPECT_GT(marked, 300);
+  EXPECT_LE(differ, marked / 200) << differ << " of " << marked << " cells differ";
 }
 
 TEST(GroundTruthMap, ExportsMapServerMaps) {

@@ -10,12 +10,15 @@
 namespace lidar_active_slam::sim {
 
 struct GroundTruthMapConfig {
-  double resolution = 0.1;     ///< m per cell
-  double band_low = 0.05;      ///< m, bottom of the height band that blocks the robot
-  double band_high = 0.5;      ///< m, top of the band (the LiDAR's height plus a margin)
-  double margin = 1.0;         ///< m of free border around the world's obstacles
-  double robot_radius = 0.3;   ///< m, obstacles are grown by this for reachability
-  double sensor_range = 80.0;  ///< m, how far from a reachable cell free space still counts
+  double resolution = 0.1;         ///< m per cell
+  double band_low = 0.05;          ///< m, bottom of the height band that blocks the robot
+  double band_high = 0.5;          ///< m, top of the band (the LiDAR's height plus a margin)
+  double margin = 1.0;             ///< m of free border around the world's obstacles
+  double robot_radius = 0.3;       ///< m, obstacles are grown by this for reachability
+  double sensor_range = 80.0;      ///< m, how far a viewpoint sees
+  double viewpoint_spacing = 2.0;  ///< m between the reachable cells that look around
+  int visibility_rays = 360;       ///< rays per viewpoint over 360 deg
+  int gap_fill = 2;                ///< cells the seen area grows by through free space
   int cylinder_segments = 32;
   std::string validate() const;
 };
@@ -40,10 +43,10 @@ struct GroundTruthMap {
 };
 
 /// Rasterises the world's shapes within the height band (convex shapes by the hull of their
-/// slice, meshes triangle by triangle) and finds the explorable area: free cells that a path
-/// through free space no longer than sensor_range links to a cell the robot can reach from start
-/// (reach: 4-connected flood fill around obstacles grown by robot_radius). The path-length bound
-/// stands in for line of sight; it never counts space behind walls.
+/// slice, meshes triangle by triangle) and finds the explorable area: the free cells that can be
+/// seen, in line of sight and within sensor_range, from where the robot can go. Reach is a
+/// 4-connected flood fill from start around obstacles grown by robot_radius; sight is cast on the
+/// grid from viewpoints every viewpoint_spacing over the reachable cells.
 GroundTruthMap computeGroundTruthMap(const World& world, const Pose2& start,
                                      const GroundTruthMapConfig& config);
 
