@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "lidar_active_slam/common/testing/shared_data.hpp"
+#include "lidar_active_slam/sim/collision_world.hpp"
 #include "lidar_active_slam/sim/ray_scene.hpp"
 #include "lidar_active_slam/sim/sdf_world_loader.hpp"
 
@@ -159,6 +160,12 @@ TEST_F(SyntheticSdf, ComposesPosesResolvesIncludesAndMeshesAndNamesWhatIsMissing
   RayScene scene(world, 32);
   EXPECT_NEAR(scene.cast({5.0F, -3.0F, 0.5F}, {0, 1, 0}, 0.0F, 10.0F), 2.0F, 1e-5F);
   EXPECT_NEAR(scene.cast({3.0F, 0.0F, 0.5F}, {1, 0, 0}, 0.0F, 10.0F), 1.5F, 1e-5F);
+  // The sphere is exact in Embree: 0.25 m in front of its centre at (1, 3, 1).
+  EXPECT_NEAR(scene.cast({1.0F, 0.0F, 1.0F}, {0, 1, 0}, 0.0F, 10.0F), 2.75F, 1e-5F);
+  // Bullet sees the mesh as a triangle mesh: the robot's body touches it, and misses it beside.
+  const CollisionWorld collision(world, DriveConfig{});
+  EXPECT_EQ(collision.robotContact(Pose2{5.0, -1.2, 0.0}), "crate::body::mesh");
+  EXPECT_EQ(collision.robotContact(Pose2{5.0, -1.4, 0.0}), "");
 }
 
 TEST_F(SyntheticSdf, RefusesFilesWithoutAWorld) {
