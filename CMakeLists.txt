@@ -33,7 +33,8 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES las_common las_encoding las_ros las_sim las_ros_sim
+  LIBRARIES las_common las_encoding las_ros las_sim las_ros_sim las_exploration
+            las_ros_exploration
   CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp rosgraph_msgs sensor_msgs std_msgs
   DEPENDS EIGEN3
 )
@@ -47,6 +48,7 @@ include(cmake/common.cmake)
 include(cmake/encoding.cmake)
 include(cmake/ros.cmake)
 include(cmake/sim.cmake)
+include(cmake/exploration.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,166 @@
+// monitor_node: records one exploration run (explored area against time and path length,
+// collisions, success) and writes run.csv, run.json and map.png into output_dir.
+#include <filesystem>
+#include <memory>
+#include <mutex>
+
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include "lidar_active_slam/ExplorationStatus.h"
+#include "lidar_active_slam/exploration/map_picture.hpp"
+#include "lidar_active_slam/exploration/run_record.hpp"
+#include "lidar_active_slam/ros/monitor_params.hpp"
+
+namespace lidar_active_slam {
+
+/// Feeds the RunRecord from the topics and writes the files when the run ends.
+class RunMonitor {
+ public:
+  RunMonitor(ros::NodeHandle& nh, const ros_conversions::MonitorNodeConfig& config)
+      : config_(config), record_(config.record) {
+    std::filesystem::create_directories(config_.output_dir);
+    subscribers_.push_back(
+        nh.subscribe(config_.exploration_topic, 10, &RunMonitor::onExploration, this));
+    subscribers_.push_back(nh.subscribe(config_.odometry_topic, 50, &RunMonitor::onOdometry, this));
+    subscribers_.push_back(nh.subscribe(config_.map_topic, 1, &RunMonitor::onMap, this));
+    if (!config_.collision_topic.empty()) {
+      subscribers_.push_back(
+          nh.subscribe(config_.collision_topic, 10, &RunMonitor::onCollision, this));
+    }
+    timer_ = nh.createTimer(ros::Duration(0.5), &RunMonitor::onTimer, this);
+  }
+
+  /// Writes run.csv, run.json and (once a map arrived) map.png; safe to call more than once.
+  void write() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string dir = config_.output_dir + "/";
+    try {
+      record_.writeCsv(dir + "run.csv");
+      record_.writeJson(dir + "run.json");
+      if (have_map_) {
+        std::vector<exploration::PathPoint> hits;
+        for (const auto& c : record_.collisions()) hits.push_back(placeAt(c.time));
+        exploration::writePng(exploration::drawExplorationMap(map_, record_.path(), hits),
+                              dir + "map.png");
+      }
+    } catch (const std::exception& error) {
+      ROS_ERROR("monitor_node: %s", error.what());
+      return;
+    }
+    const exploration::RunSummary s = record_.summary();
+    ROS_INFO(
+        "monitor_node: %.1f s, explored %.1f m^2 (rho %.3f), path %.1f m, %d collisions%s; "
+        "written to %s",
+        s.duration, s.explored_area, s.explored_ratio, s.trajectory_length, s.collisions,
+        s.success ? ", success" : "", config_.output_dir.c_str());
+  }
+
+ private:
+  double sinceStart(const ros::Time& stamp) {
+    if (start_.isZero()) start_ = stamp;
+    return (stamp - start_).toSec();
+  }
+
+  exploration::PathPoint placeAt(double time) const {
+    exploration::PathPoint place;
+    for (const exploration::PathPoint& p : record_.path()) {
+      if (p.time > time) break;
+      place = p;
+    }
+    return place;
+  }
+
+  void onExploration(const ExplorationStatus::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    exploration::ExplorationSample sample;
+    sample.time = sinceStart(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp);
+    sample.explored_area = msg->explored_area;
+    sample.explorable_area = msg->explorable_area;
+    sample.explored_ratio = msg->explored_ratio;
+    sample.map_entropy = msg->map_entropy;
+    if (!record_.addSample(sample)) {
+      ROS_WARN_THROTTLE(5.0, "monitor_node: ignoring a non-finite or out-of-order status");
+    } else if (config_.stop_on_success && sample.explored_ratio >= config_.record.success_ratio) {
+      finished_ = true;
+    }
+  }
+
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double time =
+        sinceStart(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp);
+    if (!record_.addPose(time, msg->pose.pose.position.x, msg->pose.pose.position.y)) {
+      ROS_WARN_THROTTLE(5.0, "monitor_node: ignoring a non-finite or out-of-order pose");
+    }
+  }
+
+  void onCollision(const std_msgs::String::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // The simulator reports every physics step in contact; one contact counts once.
+    const double time = sinceStart(ros::Time::now());
+    if (!record_.collisions().empty() && time - record_.collisions().back().time < 1.0) return;
+    record_.addCollision(time, msg->data);
+  }
+
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (msg->data.size() != static_cast<std::size_t>(msg->info.width) * msg->info.height) {
+      ROS_WARN_THROTTLE(5.0, "monitor_node: ignoring a map whose data does not fill its size");
+      return;
+    }
+    map_.width = static_cast<int>(msg->info.width);
+    map_.height = static_cast<int>(msg->info.height);
+    map_.resolution = msg->info.resolution;
+    map_.origin_x = msg->info.origin.position.x;
+    map_.origin_y = msg->info.origin.position.y;
+    map_.cells = msg->data;
+    have_map_ = map_.width > 0 && map_.height > 0 && map_.resolution > 0.0;
+  }
+
+  void onTimer(const ros::TimerEvent&) {
+    bool done = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const bool timed_out = config_.duration > 0.0 && !start_.isZero() &&
+                             (ros::Time::now() - start_).toSec() >= config_.duration;
+      done = finished_ || timed_out;
+    }
+    if (done) {
+      write();
+      ros::shutdown();
+    }
+  }
+
+  ros_conversions::MonitorNodeConfig config_;
+  std::mutex mutex_;
+  exploration::RunRecord record_;
+  exploration::GridPicture map_;
+  bool have_map_ = false;
+  bool finished_ = false;
+  ros::Time start_;
+  std::vector<ros::Subscriber> subscribers_;
+  ros::Timer timer_;
+};
+
+}  // namespace lidar_active_slam
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "monitor_node");
+  ros::NodeHandle nh;
+  ros::NodeHandle private_nh("~");
+  std::unique_ptr<lidar_active_slam::RunMonitor> monitor;
+  try {
+    monitor = std::make_unique<lidar_active_slam::RunMonitor>(
+        nh, lidar_active_slam::ros_conversions::loadMonitorNodeConfig(
+                lidar_active_slam::ros_conversions::RosParamReader(private_nh)));
+  } catch (const std::exception& error) {
+    ROS_FATAL("monitor_node: %s", error.what());
+    return 1;
+  }
+  ros::spin();
+  monitor->write();
+  return 0;
+}
