@@ -29,7 +29,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES las_common las_encoding las_ros
+  LIBRARIES las_common las_encoding las_ros las_mapping las_ros_mapping
   CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs
   DEPENDS EIGEN3
 )
@@ -42,6 +42,7 @@ include(cmake/strict_warnings.cmake)
 include(cmake/common.cmake)
 include(cmake/encoding.cmake)
 include(cmake/ros.cmake)
+include(cmake/mapping.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,133 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "lidar_active_slam/mapping/cell_entropy.hpp"
+
+namespace lidar_active_slam::mapping {
+
+/// What a cell is, in the order of precedence used when cells are pooled (occupied beats unknown
+/// beats free, so that a wall never vanishes from a coarser view).
+enum class CellState : std::uint8_t { kFree = 0, kUnknown = 1, kOccupied = 2 };
+
+/// Parameters of the global log-odds grid.
+struct OccupancyGridConfig {
+  double resolution = 0.2;          ///< m per cell side
+  double hit_probability = 0.7;     ///< p(occupied | a return in the cell)
+  double miss_probability = 0.4;    ///< p(occupied | a ray through the cell)
+  double min_probability = 0.12;    ///< clamp: a free cell can still turn occupied quickly
+  double max_probability = 0.97;    ///< clamp: an occupied cell can still be cleared
+  double occupied_threshold = 0.6;  ///< p >= this: occupied
+  double free_threshold = 0.45;     ///< p <= this: free; in between: unknown
+  int pooling = 2;  ///< cells per side of the pooled (local-map) level; must divide 64
+  /// Empty when valid, else a sentence naming the bad field and value.
+  std::string validate() const;
+};
+
+/// Integer cell coordinates: cell (i, j) covers [i r, (i+1) r) x [j r, (j+1) r) in the map frame.
+struct CellIndex {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+  bool operator==(const CellIndex& other) const { return x == other.x && y == other.y; }
+};
+
+/// A global 2D occupancy grid in log-odds that grows with the explored area: 64 x 64-cell tiles in
+/// a hash map, so a 1 km site costs memory only where the robot has been. It maintains the map's
+/// information sum (for H(m) of eq. 12) and the count of known cells incrementally, from each cell
+/// whose value changes, and a pooled state level for the local map.
+class OccupancyGrid2D {
+ public:
+  static constexpr int kTileBits = 6;
+  static constexpr int kTileSize = 1 << kTileBits;
+  static constexpr int kTileCells = kTileSize * kTileSize;
+
+  struct Tile {
+    std::int32_t tile_x = 0;
+    std::int32_t tile_y = 0;
+    std::array<float, kTileCells> log_odds{};  ///< row-major: index = local_y * 64 + local_x
+    std::vector<CellState> pooled;             ///< max state of each pooling x pooling block
+  };
+
+  explicit OccupancyGrid2D(const OccupancyGridConfig& config);
+
+  const OccupancyGridConfig& config() const { return config_; }
+  double resolution() const { return config_.resolution; }
+  float hitLogOdds() const { return hit_; }
+  float missLogOdds() const { return miss_; }
+
+  CellIndex cellOf(double x, double y) const;
+  /// Log-odds of a cell; 0 (p = 0.5) where nothing was ever observed.
+  float logOdds(const CellIndex& cell) const;
+  CellState state(const CellIndex& cell) const { return stateOf(logOdds(cell)); }
+  CellState stateOf(float log_odds) const {
+    return log_odds >= occupied_l_ ? CellState::kOccupied
+                                   : (log_odds <= free_l_ ? CellState::kFree : CellState::kUnknown);
+  }
+  /// State of a block of the pooled level (block (i, j) covers cells [i p, (i+1) p) x ...).
+  CellState pooledState(std::int32_t block_x, std::int32_t block_y) const;
+
+  /// One observation of a cell: a hit adds the hit log-odds, a miss the miss log-odds (clamped).
+  void update(const CellIndex& cell, bool hit);
+  /// Sets a cell's log-odds (clamped), e.g. when loading a saved map.
+  void setLogOdds(const CellIndex& cell, float log_odds);
+  /// The bulk path of ScanInserter: adds delta to cell `index` of an allocated tile.
+  void addToCell(Tile* tile, int index, float delta);
+
+  /// The tile with these tile coordinates, allocated (all unknown) when missing.
+  Tile* tile(std::int32_t tile_x, std::int32_t tile_y);
+  const Tile* findTile(std::int32_t tile_x, std::int32_t tile_y) const;
+  template <typename F>
+  void forEachTile(F&& visit) const {
+    for (const auto& entry : tiles_) visit(*entry.second);
+  }
+
+  /// Sum over all cells of 1 - H(cell) in bits (eq. 12): H(m) = cells of the explorable area - this.
+  double informationBits() const;
+  std::int64_t informationFixed() const { return information_; }
+  std::size_t knownCells() const { return known_cells_; }
+  double knownArea() const;
+  /// Full rescans, for tests: they must equal the incremental values exactly.
+  std::int64_t recomputeInformationFixed() const;
+  std::size_t recomputeKnownCells() const;
+
+  std::size_t tileCount() const { return tiles_.size(); }
+  /// Bytes held by the tiles and the hash table.
+  std::size_t memoryBytes() const;
+  /// Cell range [min, max] covered by allocated tiles; false when the map is empty.
+  bool bounds(CellIndex* min_cell, CellIndex* max_cell) const;
+  void clear();
+
+  static std::uint64_t tileKey(std::int32_t tile_x, std::int32_t tile_y) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(tile_x)) << 32) |
+           static_cast<std::uint32_t>(tile_y);
+  }
+
+ private:
+  void refreshPooled(Tile* tile, int index);
+
+  OccupancyGridConfig config_;
+  float hit_;
+  float miss_;
+  float min_l_;
+  float max_l_;
+  float occupied_l_;
+  float free_l_;
+  int pooled_side_;  ///< blocks per tile side
+  CellInformationTable information_table_;
+  std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
+  std::int64_t information_ = 0;
+  std::size_t known_cells_ = 0;
+};
+
+/// log(p / (1 - p)).
+float logOddsOf(double probability);
+/// 1 / (1 + exp(-l)).
+double probabilityOf(float log_odds);
+
+}  // namespace lidar_active_slam::mapping

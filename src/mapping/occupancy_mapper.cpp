@@ -1,0 +1,82 @@
+#include "lidar_active_slam/mapping/occupancy_mapper.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace lidar_active_slam::mapping {
+
+std::string OccupancyMapperConfig::finalise() {
+  std::string why = local_map.validate();
+  if (!why.empty()) return "local_map_" + why;
+  if (std::isfinite(grid.resolution) && grid.resolution > 0.0) {
+    // Largest power of two cells per local-map pixel, so a pooled block never exceeds a pixel.
+    const double ratio = local_map.resolution / grid.resolution;
+    int pooling = 1;
+    while (pooling * 2 <= OccupancyGrid2D::kTileSize && pooling * 2 <= ratio + 1e-9) pooling *= 2;
+    grid.pooling = pooling;
+  }
+  why = grid.validate();
+  if (why.empty()) why = projection.validate();
+  if (why.empty() && octomap.enabled) why = octomap.validate();
+  if (why.empty()) why = pose_jump.validate();
+  std::ostringstream out;
+  if (why.empty() && (octomap_every_n_scans < 1 || octomap_every_n_scans > 1000)) {
+    out << "octomap_every_n_scans = " << octomap_every_n_scans << ": must be in [1, 1000]";
+    why = out.str();
+  }
+  if (why.empty() && (!std::isfinite(base_link_height) || std::fabs(base_link_height) > 10.0)) {
+    out << "base_link_height = " << base_link_height << ": must be in [-10, 10] m";
+    why = out.str();
+  }
+  if (why.empty() && !std::isfinite(explorable_area)) {
+    out << "explorable_area = " << explorable_area << ": must be finite (<= 0: unknown)";
+    why = out.str();
+  }
+  return why;
+}
+
+OccupancyMapper::OccupancyMapper(const OccupancyMapperConfig& config)
+    : config_(config),
+      grid_(config.grid),
+      inserter_(config.projection, config.grid.resolution),
+      guard_(config.pose_jump),
+      explorable_area_(config.explorable_area) {
+  if (config.octomap.enabled) octomap_ = std::make_unique<OctoMap3D>(config.octomap);
+}
+
+ScanUpdate OccupancyMapper::insertScan(const std::vector<common::LidarPoint>& points,
+                                       double sensor_x, double sensor_y, double sensor_z,
+                                       const RobotPose& robot) {
+  ScanUpdate update;
+  const SensorOrigin origin{sensor_x, sensor_y, sensor_z, robot.z - config_.base_link_height};
+  update.grid.rejection = checkOrigin(config_.projection, origin);
+  if (!update.grid.rejection.empty() || !std::isfinite(robot.x) || !std::isfinite(robot.y) ||
+      !std::isfinite(robot.yaw)) {
+    update.grid.accepted = false;
+    if (update.grid.rejection.empty()) update.grid.rejection = "the robot pose is not finite";
+    return update;
+  }
+  update.pose = guard_.check(robot);
+  if (update.pose == PoseJumpGuard::Verdict::kJumpRefused) {
+    update.grid.accepted = false;
+    update.grid.rejection = "the pose jumped from the last accepted one";
+    return update;
+  }
+  if (has_pose_ && update.pose == PoseJumpGuard::Verdict::kAccepted) {
+    trajectory_length_ += std::hypot(robot.x - last_pose_.x, robot.y - last_pose_.y);
+  }
+  has_pose_ = true;
+  last_pose_ = robot;
+  update.grid = inserter_.insert(points, origin, &grid_);
+  if (octomap_ && scans_ % config_.octomap_every_n_scans == 0 && update.grid.accepted) {
+    update.octomap_points = octomap_->insert(points, sensor_x, sensor_y, sensor_z);
+  }
+  ++scans_;
+  return update;
+}
+
+void OccupancyMapper::localMap(const RobotPose& robot, LocalMap* out) const {
+  extractLocalMap(grid_, robot, config_.local_map, out);
+}
+
+}  // namespace lidar_active_slam::mapping

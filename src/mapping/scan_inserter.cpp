@@ -1,0 +1,166 @@
+#include "lidar_active_slam/mapping/scan_inserter.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "lidar_active_slam/common/fast_math.hpp"
+#include "lidar_active_slam/mapping/ray_line.hpp"
+
+namespace lidar_active_slam::mapping {
+
+namespace {
+
+constexpr std::uint8_t kRay = 1;
+constexpr std::uint8_t kReturn = 2;
+constexpr int kTile = OccupancyGrid2D::kTileSize;
+constexpr int kTileBits = OccupancyGrid2D::kTileBits;
+
+std::int32_t cellOf(double coordinate, double resolution) {
+  return static_cast<std::int32_t>(std::floor(coordinate / resolution));
+}
+
+}  // namespace
+
+std::string checkOrigin(const ProjectionConfig& config, const SensorOrigin& origin) {
+  if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.z) ||
+      !std::isfinite(origin.ground_z)) {
+    return "the sensor pose is not finite";
+  }
+  if (std::fabs(origin.x) > config.max_coordinate || std::fabs(origin.y) > config.max_coordinate) {
+    std::ostringstream out;
+    out << "the sensor pose (" << origin.x << ", " << origin.y << ") is beyond max_coordinate "
+        << config.max_coordinate << " m";
+    return out.str();
+  }
+  return "";
+}
+
+ScanInserter::ScanInserter(const ProjectionConfig& config, double grid_resolution)
+    : config_(config), resolution_(grid_resolution), classifier_(config) {
+  reach_ = static_cast<int>(std::ceil(config.max_range / grid_resolution)) + 2;
+  window_tiles_ = (2 * reach_ + 1) / kTile + 2;
+  window_side_ = window_tiles_ * kTile;
+  window_.assign(static_cast<std::size_t>(window_side_) * window_side_, 0);
+}
+
+void ScanInserter::traceFree(const RayLine& line, std::int64_t sensor_index,
+                             std::uint8_t* window) const {
+  const std::int64_t side = window_side_;
+  window[sensor_index + line.start_y * side + line.start_x] |= kRay;
+  window[sensor_index + line.end_y * side + line.end_x] |= kRay;
+  std::int64_t minor = line.minor;
+  if (line.x_major) {
+    std::int64_t column = sensor_index + line.first;
+    for (int k = 0; k < line.columns; ++k) {
+      window[column + RayLine::cellOf(minor) * side] |= kRay;
+      column += line.step;
+      minor += line.slope;
+    }
+  } else {
+    std::int64_t row = sensor_index + line.first * side;
+    const std::int64_t row_step = line.step * side;
+    for (int k = 0; k < line.columns; ++k) {
+      window[row + RayLine::cellOf(minor)] |= kRay;
+      row += row_step;
+      minor += line.slope;
+    }
+  }
+}
+
+InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
+                                 const SensorOrigin& origin, OccupancyGrid2D* grid) {
+  InsertStats stats;
+  stats.rejection = checkOrigin(config_, origin);
+  if (!stats.rejection.empty()) {
+    stats.accepted = false;
+    stats.points = points.size();
+    return stats;
+  }
+  classifier_.classify(points, origin, &classified_, &stats);
+  if (classified_.empty()) return stats;
+
+  const std::int32_t sensor_x = cellOf(origin.x, resolution_);
+  const std::int32_t sensor_y = cellOf(origin.y, resolution_);
+  const std::int32_t first_tile_x = (sensor_x - reach_) >> kTileBits;
+  const std::int32_t first_tile_y = (sensor_y - reach_) >> kTileBits;
+  const std::int32_t origin_x = first_tile_x * kTile;
+  const std::int32_t origin_y = first_tile_y * kTile;
+  std::uint8_t* window = window_.data();
+  const auto window_index = [&](std::int32_t x, std::int32_t y) {
+    return static_cast<std::int64_t>(y - origin_y) * window_side_ + (x - origin_x);
+  };
+  const std::int64_t start = window_index(sensor_x, sensor_y);
+
+  // Returns: obstacle cells. Free rays: one per run of consecutive returns of one azimuth, to the
+  // farthest free end of the run (every return's own ray when ray_merge_angle = 0).
+  // Ray geometry in cells relative to the sensor's cell, exactly as insertScanReference does it.
+  const double start_x = origin.x / resolution_ - sensor_x;
+  const double start_y = origin.y / resolution_ - sensor_y;
+  const auto trace = [&](const ClassifiedPoint& c) {
+    traceFree(RayLine(start_x, start_y, (origin.x + c.free_dx) / resolution_ - sensor_x,
+                      (origin.y + c.free_dy) / resolution_ - sensor_y),
+              start, window);
+  };
+  const bool merge = config_.ray_merge_angle > 0.0;
+  const auto merge_angle = static_cast<float>(config_.ray_merge_angle);
+  float run_azimuth = 0.0F;
+  double run_reach = -1.0;
+  std::size_t run_point = 0;
+  for (std::size_t i = 0; i < classified_.size(); ++i) {
+    const ClassifiedPoint& c = classified_[i];
+    if (c.kind == PointKind::kObstacle) {
+      window[window_index(cellOf(origin.x + c.dx, resolution_),
+                          cellOf(origin.y + c.dy, resolution_))] |= kReturn;
+    }
+    if (!merge) {
+      trace(c);
+      continue;
+    }
+    const float azimuth = common::fastAtan2(static_cast<float>(c.dy), static_cast<float>(c.dx));
+    const double reach = c.free_dx * c.free_dx + c.free_dy * c.free_dy;
+    if (run_reach >= 0.0 && std::fabs(azimuth - run_azimuth) <= merge_angle) {
+      if (reach > run_reach) {
+        run_reach = reach;
+        run_point = i;
+      }
+      continue;
+    }
+    if (run_reach >= 0.0) trace(classified_[run_point]);
+    run_azimuth = azimuth;
+    run_reach = reach;
+    run_point = i;
+  }
+  if (run_reach >= 0.0) trace(classified_[run_point]);
+
+  // Apply the window tile by tile; all-zero rows of 64 flags are skipped eight bytes at a time.
+  const float hit = grid->hitLogOdds();
+  const float miss = grid->missLogOdds();
+  for (int ty = 0; ty < window_tiles_; ++ty) {
+    for (int tx = 0; tx < window_tiles_; ++tx) {
+      OccupancyGrid2D::Tile* tile = nullptr;
+      for (int row = 0; row < kTile; ++row) {
+        std::uint8_t* flags = window + static_cast<std::int64_t>(ty * kTile + row) * window_side_ +
+                              tx * kTile;
+        std::uint64_t words[kTile / 8];
+        std::memcpy(words, flags, sizeof(words));
+        std::uint64_t any = 0;
+        for (const std::uint64_t w : words) any |= w;
+        if (any == 0) continue;
+        if (tile == nullptr) tile = grid->tile(first_tile_x + tx, first_tile_y + ty);
+        for (int col = 0; col < kTile; ++col) {
+          const std::uint8_t flag = flags[col];
+          if (flag == 0) continue;
+          const bool occupied = (flag & kReturn) != 0;
+          grid->addToCell(tile, (row << kTileBits) | col, occupied ? hit : miss);
+          stats.occupied_cells += occupied;
+          stats.free_cells += !occupied;
+        }
+        std::memset(flags, 0, kTile);
+      }
+    }
+  }
+  return stats;
+}
+
+}  // namespace lidar_active_slam::mapping

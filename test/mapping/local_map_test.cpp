@@ -1,0 +1,80 @@
+#include "lidar_active_slam/mapping/local_map.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace lidar_active_slam::mapping {
+namespace {
+
+void markDisc(OccupancyGrid2D* grid, double x, double y, double radius, bool hit) {
+  for (double dy = -radius; dy <= radius; dy += 0.1) {
+    for (double dx = -radius; dx <= radius; dx += 0.1) {
+      if (dx * dx + dy * dy <= radius * radius) grid->update(grid->cellOf(x + dx, y + dy), hit);
+    }
+  }
+}
+
+TEST(LocalMap, EmptyGridIsUnknownEverywhere) {
+  OccupancyGrid2D grid(OccupancyGridConfig{});
+  LocalMap map;
+  extractLocalMap(grid, {3.0, -2.0, 0.0, 1.0}, LocalMapConfig{}, &map);
+  ASSERT_EQ(map.size, 256);
+  ASSERT_EQ(map.cells.size(), 65536U);
+  for (const float v : map.cells) ASSERT_EQ(v, kLocalMapUnknown);
+}
+
+TEST(LocalMap, AnObstacleAheadIsAtTheTopCentreWhateverTheHeading) {
+  for (const double yaw : {0.0, 0.7, M_PI / 2.0, M_PI, -2.0, 3.0}) {
+    OccupancyGrid2D grid(OccupancyGridConfig{});
+    const RobotPose robot{12.3, -4.1, 0.0, yaw};
+    // Free ground around the robot, an obstacle 10 m ahead and one 8 m to its left.
+    markDisc(&grid, robot.x, robot.y, 3.0, false);
+    markDisc(&grid, robot.x + 10.0 * std::cos(yaw), robot.y + 10.0 * std::sin(yaw), 0.5, true);
+    markDisc(&grid, robot.x - 8.0 * std::sin(yaw), robot.y + 8.0 * std::cos(yaw), 0.5, true);
+    LocalMap map;
+    extractLocalMap(grid, robot, LocalMapConfig{}, &map);
+    // 10 m ahead = 25 pixels above the centre (rows 127/128 straddle the robot).
+    EXPECT_EQ(map.at(128 - 25, 127), kLocalMapOccupied) << "yaw " << yaw;
+    EXPECT_EQ(map.at(128 - 25, 128), kLocalMapOccupied) << "yaw " << yaw;
+    // 8 m to the left = 20 pixels left of the centre columns.
+    EXPECT_EQ(map.at(127, 128 - 20), kLocalMapOccupied) << "yaw " << yaw;
+    EXPECT_EQ(map.at(127, 127 + 20), kLocalMapUnknown) << "yaw " << yaw;
+    EXPECT_EQ(map.at(128 + 25, 127), kLocalMapUnknown) << "yaw " << yaw;
+    EXPECT_EQ(map.at(127, 127), kLocalMapFree) << "yaw " << yaw;
+    EXPECT_EQ(map.at(128, 128), kLocalMapFree) << "yaw " << yaw;
+    EXPECT_EQ(map.at(0, 0), kLocalMapUnknown) << "yaw " << yaw;
+  }
+}
+
+TEST(LocalMap, FastExtractionEqualsTheReference) {
+  OccupancyGrid2D grid(OccupancyGridConfig{});
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> coordinate(-400, 400);
+  std::bernoulli_distribution hit(0.3);
+  for (int i = 0; i < 300000; ++i) grid.update({coordinate(rng), coordinate(rng)}, hit(rng));
+  std::uniform_real_distribution<double> position(-60.0, 60.0);
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI);
+  for (int trial = 0; trial < 10; ++trial) {
+    const RobotPose robot{position(rng), position(rng), 0.0, heading(rng)};
+    LocalMap fast;
+    LocalMap reference;
+    extractLocalMap(grid, robot, LocalMapConfig{}, &fast);
+    extractLocalMapReference(grid, robot, LocalMapConfig{}, &reference);
+    ASSERT_EQ(fast.cells, reference.cells) << "trial " << trial;
+  }
+}
+
+TEST(LocalMap, CellEncodingIsFreeZeroUnknownHalfOccupiedOne) {
+  EXPECT_EQ(localMapValue(CellState::kFree), 0.0F);
+  EXPECT_EQ(localMapValue(CellState::kUnknown), 0.5F);
+  EXPECT_EQ(localMapValue(CellState::kOccupied), 1.0F);
+  LocalMapConfig config;
+  EXPECT_EQ(config.validate(), "");
+  config.size = 255;
+  EXPECT_NE(config.validate().find("size = 255"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::mapping

@@ -1,0 +1,220 @@
+#include "lidar_active_slam/mapping/scan_inserter.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "room_scan.hpp"
+
+namespace lidar_active_slam::mapping {
+namespace {
+
+using testing::roomScanInMap;
+
+common::LidarPoint point(double x, double y, double z) {
+  common::LidarPoint p;
+  p.x = static_cast<float>(x);
+  p.y = static_cast<float>(y);
+  p.z = static_cast<float>(z);
+  return p;
+}
+
+CellState stateAt(const OccupancyGrid2D& grid, double x, double y) {
+  return grid.state(grid.cellOf(x, y));
+}
+
+// Whether any cell within `radius` cells of (x, y) is occupied (walls fall on either side of a
+// cell border when they lie exactly on one).
+bool occupiedNear(const OccupancyGrid2D& grid, double x, double y, int radius = 1) {
+  const CellIndex c = grid.cellOf(x, y);
+  for (int dy = -radius; dy <= radius; ++dy) {
+    for (int dx = -radius; dx <= radius; ++dx) {
+      if (grid.state({c.x + dx, c.y + dy}) == CellState::kOccupied) return true;
+    }
+  }
+  return false;
+}
+
+TEST(ScanInserter, RoomGivesOccupiedWallsFreeInteriorUnknownOutside) {
+  const common::BoxRoom room;  // x in [-10, 10], y in [-6, 6], 3 m high
+  OccupancyGrid2D grid(OccupancyGridConfig{});
+  ScanInserter inserter(ProjectionConfig{}, grid.resolution());
+  const InsertStats stats =
+      inserter.insert(roomScanInMap(room, 1.0, 0.5, 0.5), {1.0, 0.5, 0.5, 0.0}, &grid);
+  ASSERT_TRUE(stats.accepted);
+  EXPECT_EQ(stats.points, 28800U);
+  EXPECT_GT(stats.ground, 5000U);
+  EXPECT_GT(stats.obstacle, 1000U);
+  for (double t = -5.0; t <= 5.0; t += 0.5) {
+    EXPECT_TRUE(occupiedNear(grid, 10.0, t)) << "east wall at y = " << t;
+    EXPECT_TRUE(occupiedNear(grid, -10.0, t)) << "west wall at y = " << t;
+  }
+  for (double t = -9.0; t <= 9.0; t += 0.5) {
+    EXPECT_TRUE(occupiedNear(grid, t, 6.0)) << "north wall at x = " << t;
+    EXPECT_TRUE(occupiedNear(grid, t, -6.0)) << "south wall at x = " << t;
+  }
+  for (double y = -5.5; y <= 5.5; y += 0.2) {
+    for (double x = -9.5; x <= 9.5; x += 0.2) {
+      ASSERT_EQ(stateAt(grid, x, y), CellState::kFree) << "interior " << x << ", " << y;
+    }
+  }
+  for (double t = -12.0; t <= 12.0; t += 0.5) {
+    EXPECT_EQ(stateAt(grid, 10.7, t), CellState::kUnknown) << "outside east at " << t;
+    EXPECT_EQ(stateAt(grid, t, -6.7), CellState::kUnknown) << "outside south at " << t;
+  }
+}
+
+TEST(ScanInserter, FastPathEqualsTheReferenceBitForBit) {
+  ProjectionConfig config;
+  config.ray_merge_angle = 0.0;  // one ray per return, as the reference traces them
+  OccupancyGridConfig grid_config;
+  OccupancyGrid2D fast(grid_config);
+  OccupancyGrid2D reference(grid_config);
+  ScanInserter inserter(config, grid_config.resolution);
+  common::BoxRoom room;
+  room.min_x = -25.0;
+  room.max_x = 14.0;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  const double xs[] = {0.0, -7.3, 5.1, -15.2};
+  for (const double x : xs) {
+    std::vector<common::LidarPoint> points = roomScanInMap(room, x, 1.3, 0.6);
+    for (common::LidarPoint& p : points) p.z += static_cast<float>(jitter(rng));  // clutter
+    const SensorOrigin origin{x, 1.3, 0.6, 0.0};
+    const InsertStats a = inserter.insert(points, origin, &fast);
+    const InsertStats b = insertScanReference(config, points, origin, &reference);
+    EXPECT_EQ(a.free_cells, b.free_cells);
+    EXPECT_EQ(a.occupied_cells, b.occupied_cells);
+  }
+  ASSERT_EQ(fast.tileCount(), reference.tileCount());
+  std::size_t compared = 0;
+  fast.forEachTile([&](const OccupancyGrid2D::Tile& tile) {
+    const OccupancyGrid2D::Tile* twin = reference.findTile(tile.tile_x, tile.tile_y);
+    ASSERT_NE(twin, nullptr);
+    for (std::size_t i = 0; i < tile.log_odds.size(); ++i) {
+      ASSERT_EQ(tile.log_odds[i], twin->log_odds[i]);
+      ++compared;
+    }
+  });
+  EXPECT_GT(compared, 0U);
+  EXPECT_EQ(fast.informationFixed(), reference.informationFixed());
+  EXPECT_EQ(fast.knownCells(), reference.knownCells());
+}
+
+TEST(ScanInserter, SharedAzimuthRaysAgreeWithPerPointRays) {
+  OccupancyGridConfig grid_config;
+  OccupancyGrid2D binned(grid_config);
+  OccupancyGrid2D reference(grid_config);
+  ProjectionConfig config;
+  ScanInserter inserter(config, grid_config.resolution);
+  common::BoxRoom room{-40.0, 30.0, -20.0, 25.0, 6.0};
+  const std::vector<common::LidarPoint> points = roomScanInMap(room, 2.0, -1.0, 0.5);
+  inserter.insert(points, {2.0, -1.0, 0.5, 0.0}, &binned);
+  ProjectionConfig per_point = config;
+  per_point.ray_merge_angle = 0.0;
+  insertScanReference(per_point, points, {2.0, -1.0, 0.5, 0.0}, &reference);
+  std::size_t known = 0;
+  std::size_t disagree = 0;
+  reference.forEachTile([&](const OccupancyGrid2D::Tile& tile) {
+    for (int i = 0; i < OccupancyGrid2D::kTileCells; ++i) {
+      const CellIndex cell{tile.tile_x * 64 + (i & 63), tile.tile_y * 64 + (i >> 6)};
+      const CellState expected = reference.stateOf(tile.log_odds[static_cast<std::size_t>(i)]);
+      if (expected == CellState::kUnknown) continue;
+      ++known;
+      disagree += binned.state(cell) != expected;
+    }
+  });
+  EXPECT_GT(known, 20000U);
+  EXPECT_LT(static_cast<double>(disagree), 0.01 * static_cast<double>(known));
+}
+
+TEST(ScanInserter, ClassifiesGroundObstacleAndOverhead) {
+  OccupancyGrid2D grid(OccupancyGridConfig{});
+  ScanInserter inserter(ProjectionConfig{}, grid.resolution());
+  // A floor return at 4 m, a 1 m high return at (0, 6) and a ceiling return 20 m out at 10 m height.
+  const std::vector<common::LidarPoint> points = {point(4.1, 0.1, 0.02), point(0.1, 6.1, 1.0),
+                                                  point(-20.1, 0.1, 10.0)};
+  const InsertStats stats = inserter.insert(points, {0.0, 0.0, 0.5, 0.0}, &grid);
+  EXPECT_EQ(stats.ground, 1U);
+  EXPECT_EQ(stats.obstacle, 1U);
+  EXPECT_EQ(stats.overhead, 1U);
+  EXPECT_EQ(stateAt(grid, 4.1, 0.1), CellState::kFree);
+  EXPECT_EQ(stateAt(grid, 2.0, 0.1), CellState::kFree);
+  EXPECT_EQ(stateAt(grid, 0.1, 6.1), CellState::kOccupied);
+  EXPECT_EQ(stateAt(grid, 0.1, 3.0), CellState::kFree);
+  // The ceiling beam leaves the band (local ground 0.3 m, the clamp at 20 m; top 2.3 m) after
+  // (2.3 - 0.5) / 9.5 of its 20 m: free to 3.8 m, unknown beyond.
+  EXPECT_EQ(stateAt(grid, -3.5, 0.1), CellState::kFree);
+  EXPECT_EQ(stateAt(grid, -4.3, 0.1), CellState::kUnknown);
+  EXPECT_EQ(stateAt(grid, -20.1, 0.1), CellState::kUnknown);
+}
+
+TEST(ScanInserter, DistantWallSeenAboveItsFootIsAnObstacle) {
+  OccupancyGrid2D grid(OccupancyGridConfig{});
+  ScanInserter inserter(ProjectionConfig{}, grid.resolution());
+  // The +1 deg beam meets a wall 50 m away at 1.37 m; no floor return lies near it.
+  const InsertStats stats =
+      inserter.insert({point(50.1, 0.1, 0.5 + 50.0 * std::tan(M_PI / 180.0))},
+                      {0.0, 0.0, 0.5, 0.0}, &grid);
+  EXPECT_EQ(stats.obstacle, 1U);
+  EXPECT_EQ(stateAt(grid, 50.1, 0.1), CellState::kOccupied);
+}
+
+TEST(ScanInserter, BadPointsAreCountedAndLeaveTheMapAlone) {
+  OccupancyGrid2D grid(OccupancyGridConfig{});
+  ScanInserter inserter(ProjectionConfig{}, grid.resolution());
+  const SensorOrigin origin{0.0, 0.0, 0.5, 0.0};
+  std::vector<common::LidarPoint> points = roomScanInMap(common::BoxRoom{}, 0.0, 0.0, 0.5);
+  inserter.insert(points, origin, &grid);
+  const std::size_t tiles = grid.tileCount();
+  const std::int64_t information = grid.informationFixed();
+
+  // Empty scan: accepted, nothing written.
+  InsertStats stats = inserter.insert({}, origin, &grid);
+  EXPECT_TRUE(stats.accepted);
+  EXPECT_EQ(grid.informationFixed(), information);
+
+  // NaN, infinite, kilometres away, inside the robot.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<common::LidarPoint> bad = {
+      point(nan, 1.0, 0.0), point(1.0, nan, 0.0), point(1.0, 1.0, nan), point(inf, 0.0, 0.0),
+      point(3000.0, 0.0, 0.5), point(-2.0e6, 4.0e6, 0.0), point(0.1, 0.1, 0.4)};
+  stats = inserter.insert(bad, origin, &grid);
+  EXPECT_TRUE(stats.accepted);
+  EXPECT_EQ(stats.nonfinite, 4U);
+  EXPECT_EQ(stats.too_far, 2U);
+  EXPECT_EQ(stats.too_close, 1U);
+  EXPECT_EQ(stats.free_cells + stats.occupied_cells, 0U);
+  EXPECT_EQ(grid.tileCount(), tiles);
+  EXPECT_EQ(grid.informationFixed(), information);
+
+  // A NaN or absurd sensor pose rejects the scan before anything is written.
+  stats = inserter.insert(points, {nan, 0.0, 0.5, 0.0}, &grid);
+  EXPECT_FALSE(stats.accepted);
+  EXPECT_NE(stats.rejection.find("not finite"), std::string::npos);
+  stats = inserter.insert(points, {5.0e7, 0.0, 0.5, 0.0}, &grid);
+  EXPECT_FALSE(stats.accepted);
+  EXPECT_NE(stats.rejection.find("max_coordinate"), std::string::npos);
+  EXPECT_EQ(grid.tileCount(), tiles);
+  EXPECT_EQ(grid.informationFixed(), information);
+  EXPECT_EQ(grid.informationFixed(), grid.recomputeInformationFixed());
+}
+
+TEST(ScanInserter, ConfigErrorsNameTheField) {
+  ProjectionConfig config;
+  EXPECT_EQ(config.validate(), "");
+  config.max_range = 0.1;
+  EXPECT_NE(config.validate().find("max_range"), std::string::npos);
+  config = ProjectionConfig{};
+  config.obstacle_max_height = 0.1;
+  EXPECT_NE(config.validate().find("obstacle_max_height"), std::string::npos);
+  config = ProjectionConfig{};
+  config.ray_merge_angle = -4.0;
+  EXPECT_NE(config.validate().find("ray_merge_angle = -4"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::mapping
