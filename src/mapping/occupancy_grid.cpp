@@ -119,18 +119,9 @@ void OccupancyGrid2D::setLogOdds(const CellIndex& cell, float log_odds) {
   addToCell(t, index, log_odds - t->log_odds[static_cast<std::size_t>(index)]);
 }
 
-void OccupancyGrid2D::addToCell(Tile* t, int index, float delta) {
-  float& cell = t->log_odds[static_cast<std::size_t>(index)];
-  const float old = cell;
-  float updated = old + delta;
-  updated = updated < min_l_ ? min_l_ : (updated > max_l_ ? max_l_ : updated);
-  if (updated == old) return;
-  cell = updated;
-  information_ += information_table_.information(updated) - information_table_.information(old);
-  const CellState old_state = stateOf(old);
-  const CellState new_state = stateOf(updated);
-  if (old_state == new_state) return;
-  known_cells_ += (new_state != CellState::kUnknown) - (old_state != CellState::kUnknown);
+void OccupancyGrid2D::onStateChange(Tile* t, int index, float old, float updated) {
+  known_cells_ += (stateOf(updated) != CellState::kUnknown);
+  known_cells_ -= (stateOf(old) != CellState::kUnknown);
   refreshPooled(t, index);
 }
 

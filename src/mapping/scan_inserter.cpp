@@ -133,33 +133,41 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
   }
   if (run_reach >= 0.0) trace(classified_[run_point]);
 
-  // Apply the window tile by tile; all-zero rows of 64 flags are skipped eight bytes at a time.
+  // Apply the window tile by tile, one hash lookup per touched tile. Flags are read eight at a
+  // time; the set bytes of a word are visited with count-trailing-zeros.
   const float hit = grid->hitLogOdds();
   const float miss = grid->missLogOdds();
+  std::size_t occupied_cells = 0;
+  std::size_t updated_cells = 0;
+  constexpr std::uint64_t kLowBits = 0x0101010101010101ULL;
   for (int ty = 0; ty < window_tiles_; ++ty) {
     for (int tx = 0; tx < window_tiles_; ++tx) {
       OccupancyGrid2D::Tile* tile = nullptr;
       for (int row = 0; row < kTile; ++row) {
         std::uint8_t* flags = window + static_cast<std::int64_t>(ty * kTile + row) * window_side_ +
                               tx * kTile;
-        std::uint64_t words[kTile / 8];
-        std::memcpy(words, flags, sizeof(words));
-        std::uint64_t any = 0;
-        for (const std::uint64_t w : words) any |= w;
-        if (any == 0) continue;
-        if (tile == nullptr) tile = grid->tile(first_tile_x + tx, first_tile_y + ty);
-        for (int col = 0; col < kTile; ++col) {
-          const std::uint8_t flag = flags[col];
-          if (flag == 0) continue;
-          const bool occupied = (flag & kReturn) != 0;
-          grid->addToCell(tile, (row << kTileBits) | col, occupied ? hit : miss);
-          stats.occupied_cells += occupied;
-          stats.free_cells += !occupied;
+        for (int word_index = 0; word_index < kTile / 8; ++word_index) {
+          std::uint64_t word;
+          std::memcpy(&word, flags + word_index * 8, sizeof(word));
+          if (word == 0) continue;
+          if (tile == nullptr) tile = grid->tile(first_tile_x + tx, first_tile_y + ty);
+          std::memset(flags + word_index * 8, 0, sizeof(word));
+          std::uint64_t set = (word | (word >> 1)) & kLowBits;
+          const int base = (row << kTileBits) | (word_index * 8);
+          while (set != 0) {
+            const int byte = __builtin_ctzll(set) >> 3;
+            set &= set - 1;
+            const bool occupied = ((word >> (byte * 8)) & kReturn) != 0;
+            grid->addToCell(tile, base + byte, occupied ? hit : miss);
+            occupied_cells += occupied;
+            ++updated_cells;
+          }
         }
-        std::memset(flags, 0, kTile);
       }
     }
   }
+  stats.occupied_cells = occupied_cells;
+  stats.free_cells = updated_cells - occupied_cells;
   return stats;
 }
 

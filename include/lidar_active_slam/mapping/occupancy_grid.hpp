@@ -76,8 +76,18 @@ class OccupancyGrid2D {
   void update(const CellIndex& cell, bool hit);
   /// Sets a cell's log-odds (clamped), e.g. when loading a saved map.
   void setLogOdds(const CellIndex& cell, float log_odds);
-  /// The bulk path of ScanInserter: adds delta to cell `index` of an allocated tile.
-  void addToCell(Tile* tile, int index, float delta);
+  /// The bulk path of ScanInserter: adds delta to cell `index` of an allocated tile. Inline: a
+  /// scan touches ~10^5 cells, most of which sit at a clamp or keep their state.
+  void addToCell(Tile* tile, int index, float delta) {
+    float& cell = tile->log_odds[static_cast<std::size_t>(index)];
+    const float old = cell;
+    float updated = old + delta;
+    updated = updated < min_l_ ? min_l_ : (updated > max_l_ ? max_l_ : updated);
+    if (updated == old) return;
+    cell = updated;
+    information_ += information_table_.information(updated) - information_table_.information(old);
+    if (stateOf(old) != stateOf(updated)) onStateChange(tile, index, old, updated);
+  }
 
   /// The tile with these tile coordinates, allocated (all unknown) when missing.
   Tile* tile(std::int32_t tile_x, std::int32_t tile_y);
@@ -109,6 +119,7 @@ class OccupancyGrid2D {
   }
 
  private:
+  void onStateChange(Tile* tile, int index, float old, float updated);
   void refreshPooled(Tile* tile, int index);
 
   OccupancyGridConfig config_;
