@@ -15,6 +15,8 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp
   sensor_msgs
   std_msgs
+  std_srvs
+  tf2_ros
 )
 find_package(Eigen3 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common)
@@ -30,7 +32,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES las_common las_encoding las_ros las_mapping las_ros_mapping
-  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs
+  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs std_srvs tf2_ros
   DEPENDS EIGEN3
 )
 

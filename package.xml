@@ -21,6 +21,9 @@
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>tf2_ros</depend>
+  <depend>octomap</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
 

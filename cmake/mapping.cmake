@@ -1,7 +1,7 @@
 # Occupancy mapping (issue 4): tiled 2D log-odds grid, 3D -> 2D projection, local map, entropy,
 # OctoMap wrapper, map_server I/O. ROS-free.
+# yaml-cpp is found by cmake/ros.cmake, included before this file.
 find_package(octomap REQUIRED)
-find_package(yaml-cpp REQUIRED)
 
 add_library(las_mapping
   src/mapping/cell_entropy.cpp
@@ -36,4 +36,32 @@ if(benchmark_FOUND)
   target_link_libraries(mapping_bench las_mapping ${OCTOMAP_LIBRARIES} benchmark::benchmark)
   las_strict_warnings(mapping_bench)
   install(TARGETS mapping_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+# ROS side: message conversions and parameters of occupancy_node, the node, its tests.
+add_library(las_ros_mapping src/ros/occupancy_conversion.cpp src/ros/occupancy_params.cpp)
+las_module(las_ros_mapping DEPENDS las_ros las_mapping ${catkin_LIBRARIES})
+add_dependencies(las_ros_mapping ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+add_executable(occupancy_node src/nodes/occupancy_node.cpp)
+target_link_libraries(occupancy_node las_ros_mapping)
+las_strict_warnings(occupancy_node)
+
+install(TARGETS las_ros_mapping
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS occupancy_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  las_add_gtest(ros_occupancy_config_test
+    SOURCES test/ros/occupancy_config_test.cpp DEPENDS las_ros_mapping)
+  las_add_gtest(ros_occupancy_conversion_test
+    SOURCES test/ros/occupancy_conversion_test.cpp DEPENDS las_ros_mapping)
+
+  add_rostest_gtest(occupancy_node_rostest test/mapping/occupancy_node.test
+                    test/mapping/occupancy_node_rostest.cpp)
+  target_link_libraries(occupancy_node_rostest las_ros_mapping ${GTEST_LIBRARIES})
+  target_compile_definitions(occupancy_node_rostest PRIVATE LAS_SOURCE_DIR="${LAS_REAL_SOURCE_DIR}")
+  las_strict_warnings(occupancy_node_rostest)
+  add_dependencies(occupancy_node_rostest occupancy_node)
 endif()
