@@ -194,8 +194,8 @@ TEST_F(OccupancyNodeTest, MapsTheRoomAndSurvivesBadInput) {
   far.push_back(distant);
   ASSERT_TRUE(send(far, 0.5, 0.0, 0.0, before + 1)) << "the node stopped after bad input";
   settle(0.5);
-  EXPECT_LT(map_.info.width * map_.info.resolution, 40.0F);
-  EXPECT_LT(map_.info.height * map_.info.resolution, 40.0F);
+  EXPECT_LT(static_cast<double>(map_.info.width) * map_.info.resolution, 40.0);
+  EXPECT_LT(static_cast<double>(map_.info.height) * map_.info.resolution, 40.0);
   EXPECT_TRUE(occupiedNear(10.0, 0.0)) << "the map was corrupted";
   EXPECT_LE(mapValue(3.0, 1.0), 45);
   EXPECT_GE(mapValue(3.0, 1.0), 0);
