@@ -12,10 +12,15 @@ import sys
 TARGETS = {
     "BM_DepthImageEncoderRing": 0.1,
     "BM_DepthImageEncoderElevation": 0.1,
+    "BM_GridInsertVlp16Scan": 2.0,
+    "BM_LocalMapExtraction": 0.5,
 }
 RATIOS = [
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderRing", 10.0),
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderElevation", 10.0),
+    ("BM_OctoMapInsertVlp16Scan", "BM_GridInsertVlp16Scan", 1.0),
+    ("BM_GridInsertReference", "BM_GridInsertVlp16Scan", 10.0),
+    ("BM_LocalMapExtractionReference", "BM_LocalMapExtraction", 1.0),
 ]
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 

@@ -11,7 +11,7 @@ constexpr float kValues[3] = {kLocalMapFree, kLocalMapUnknown, kLocalMapOccupied
 
 // World position of the centre of pixel (row, col): both extractors use exactly this arithmetic.
 struct PixelGeometry {
-  double x0, y0;      // centre of pixel (0, 0)
+  double x0, y0;          // centre of pixel (0, 0)
   double row_dx, row_dy;  // one row down = one cell backwards
   double col_dx, col_dy;  // one column right = one cell to the robot's right
   PixelGeometry(const RobotPose& pose, const LocalMapConfig& config) {
@@ -29,9 +29,7 @@ struct PixelGeometry {
   double y(int row, int col) const { return y0 + row * row_dy + col * col_dy; }
 };
 
-double blockSize(const OccupancyGrid2D& grid) {
-  return grid.resolution() * grid.config().pooling;
-}
+double blockSize(const OccupancyGrid2D& grid) { return grid.resolution() * grid.config().pooling; }
 
 }  // namespace
 
@@ -76,10 +74,11 @@ void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
         cached_y = ty;
         cached = true;
       }
-      *cell++ = tile == nullptr
-                    ? kLocalMapUnknown
-                    : kValues[static_cast<int>(
-                          tile->pooled[static_cast<std::size_t>(((by & mask) << shift) | (bx & mask))])];
+      *cell++ =
+          tile == nullptr
+              ? kLocalMapUnknown
+              : kValues[static_cast<int>(
+                    tile->pooled[static_cast<std::size_t>(((by & mask) << shift) | (bx & mask))])];
     }
   }
 }

@@ -99,8 +99,8 @@ void saveMapServer(const MapServerMap& map, const std::string& yaml_path) {
   std::ofstream out(yaml);
   if (!out) fail(yaml.string(), "cannot open for writing");
   out.precision(17);
-  out << "image: " << pgm.filename().string() << "\nresolution: " << map.resolution
-      << "\norigin: [" << map.origin_x << ", " << map.origin_y << ", " << map.origin_yaw
+  out << "image: " << pgm.filename().string() << "\nresolution: " << map.resolution << "\norigin: ["
+      << map.origin_x << ", " << map.origin_y << ", " << map.origin_yaw
       << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
   if (!out) fail(yaml.string(), "write failed");
 }
@@ -161,10 +161,11 @@ MapServerMap loadMapServer(const std::string& yaml_path) {
       const int px = pixels[static_cast<std::size_t>(row * map.width + x)];
       CellState state = CellState::kUnknown;
       if (mode == "raw") {
-        state = px > 100 ? CellState::kUnknown
-                         : (px / 100.0 > occupied_thresh
-                                ? CellState::kOccupied
-                                : (px / 100.0 < free_thresh ? CellState::kFree : CellState::kUnknown));
+        state = px > 100
+                    ? CellState::kUnknown
+                    : (px / 100.0 > occupied_thresh
+                           ? CellState::kOccupied
+                           : (px / 100.0 < free_thresh ? CellState::kFree : CellState::kUnknown));
       } else {
         // map_server: occupancy = (255 - pixel) / 255, or pixel / 255 when negated.
         const double p = negate != 0 ? px / 255.0 : (255 - px) / 255.0;
@@ -186,16 +187,15 @@ void loadIntoGrid(const MapServerMap& map, OccupancyGrid2D* grid) {
                                 " differs from the grid's " + std::to_string(grid->resolution()));
   }
   if (map.origin_yaw != 0.0) throw std::invalid_argument("rotated maps are not supported");
-  const CellIndex corner = grid->cellOf(map.origin_x + 0.5 * map.resolution,
-                                        map.origin_y + 0.5 * map.resolution);
+  const CellIndex corner =
+      grid->cellOf(map.origin_x + 0.5 * map.resolution, map.origin_y + 0.5 * map.resolution);
   const float free = logOddsOf(grid->config().min_probability);
   const float occupied = logOddsOf(grid->config().max_probability);
   for (int y = 0; y < map.height; ++y) {
     for (int x = 0; x < map.width; ++x) {
       const CellState state = map.at(x, y);
       if (state == CellState::kUnknown) continue;
-      grid->setLogOdds({corner.x + x, corner.y + y},
-                       state == CellState::kFree ? free : occupied);
+      grid->setLogOdds({corner.x + x, corner.y + y}, state == CellState::kFree ? free : occupied);
     }
   }
 }

@@ -23,7 +23,9 @@ float logOddsOf(double probability) {
   return static_cast<float>(std::log(probability / (1.0 - probability)));
 }
 
-double probabilityOf(float log_odds) { return 1.0 / (1.0 + std::exp(-static_cast<double>(log_odds))); }
+double probabilityOf(float log_odds) {
+  return 1.0 / (1.0 + std::exp(-static_cast<double>(log_odds)));
+}
 
 std::string OccupancyGridConfig::validate() const {
   if (!std::isfinite(resolution) || resolution <= 0.0 || resolution > 10.0) {
@@ -43,11 +45,9 @@ std::string OccupancyGridConfig::validate() const {
   }
   if (!isProbability(occupied_threshold) || occupied_threshold <= 0.5 ||
       occupied_threshold > max_probability) {
-    return describe("occupied_threshold", occupied_threshold,
-                    "must be in (0.5, max_probability]");
+    return describe("occupied_threshold", occupied_threshold, "must be in (0.5, max_probability]");
   }
-  if (!isProbability(free_threshold) || free_threshold >= 0.5 ||
-      free_threshold < min_probability) {
+  if (!isProbability(free_threshold) || free_threshold >= 0.5 || free_threshold < min_probability) {
     return describe("free_threshold", free_threshold, "must be in [min_probability, 0.5)");
   }
   if (pooling < 1 || pooling > OccupancyGrid2D::kTileSize || (pooling & (pooling - 1)) != 0) {
@@ -84,8 +84,7 @@ OccupancyGrid2D::Tile* OccupancyGrid2D::tile(std::int32_t tile_x, std::int32_t t
     slot = std::make_unique<Tile>();
     slot->tile_x = tile_x;
     slot->tile_y = tile_y;
-    slot->pooled.assign(static_cast<std::size_t>(pooled_side_ * pooled_side_),
-                        CellState::kUnknown);
+    slot->pooled.assign(static_cast<std::size_t>(pooled_side_ * pooled_side_), CellState::kUnknown);
   }
   return slot.get();
 }

@@ -43,13 +43,15 @@ std::size_t OctoMap3D::insert(const std::vector<common::LidarPoint>& points, dou
   octomap::Pointcloud cloud;
   cloud.reserve(points.size());
   for (const common::LidarPoint& p : points) {
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) cloud.push_back(p.x, p.y, p.z);
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+      cloud.push_back(p.x, p.y, p.z);
   }
   if (cloud.size() == 0) return 0;
-  tree_->insertPointCloud(cloud,
-                          octomap::point3d(static_cast<float>(origin_x), static_cast<float>(origin_y),
-                                           static_cast<float>(origin_z)),
-                          config_.max_range, false, config_.discretize);
+  tree_->insertPointCloud(
+      cloud,
+      octomap::point3d(static_cast<float>(origin_x), static_cast<float>(origin_y),
+                       static_cast<float>(origin_z)),
+      config_.max_range, false, config_.discretize);
   return cloud.size();
 }
 

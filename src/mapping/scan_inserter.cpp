@@ -144,8 +144,8 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
     for (int tx = 0; tx < window_tiles_; ++tx) {
       OccupancyGrid2D::Tile* tile = nullptr;
       for (int row = 0; row < kTile; ++row) {
-        std::uint8_t* flags = window + static_cast<std::int64_t>(ty * kTile + row) * window_side_ +
-                              tx * kTile;
+        std::uint8_t* flags =
+            window + static_cast<std::int64_t>(ty * kTile + row) * window_side_ + tx * kTile;
         for (int word_index = 0; word_index < kTile / 8; ++word_index) {
           std::uint64_t word;
           std::memcpy(&word, flags + word_index * 8, sizeof(word));

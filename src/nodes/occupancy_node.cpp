@@ -45,8 +45,7 @@ class OccupancyNode {
     if (config_.pose_source == "tf") {
       tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_);
     } else {
-      odometry_sub_ =
-          nh.subscribe(config_.odometry_topic, 50, &OccupancyNode::onOdometry, this);
+      odometry_sub_ = nh.subscribe(config_.odometry_topic, 50, &OccupancyNode::onOdometry, this);
     }
     cloud_sub_ = nh.subscribe(config_.cloud_topic, 5, &OccupancyNode::onCloud, this);
     save_map_srv_ = private_nh.advertiseService("save_map", &OccupancyNode::onSaveMap, this);
@@ -75,12 +74,14 @@ class OccupancyNode {
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     mapping::RobotPose robot;
     if (!ros_conversions::toRobotPose(msg->pose.pose, &robot)) {
-      ROS_WARN_THROTTLE(5.0, "occupancy_node: ignoring odometry with a non-finite pose or a "
-                             "non-unit quaternion");
+      ROS_WARN_THROTTLE(5.0,
+                        "occupancy_node: ignoring odometry with a non-finite pose or a "
+                        "non-unit quaternion");
       return;
     }
     const double stamp = msg->header.stamp.toSec();
-    if (!poses_.empty() && stamp < poses_.back().stamp) poses_.clear();  // time went back (bag loop)
+    if (!poses_.empty() && stamp < poses_.back().stamp)
+      poses_.clear();  // time went back (bag loop)
     poses_.push_back({stamp, msg->pose.pose});
     while (poses_.size() > 2 && poses_.front().stamp < stamp - 2.0) poses_.pop_front();
   }
@@ -91,7 +92,8 @@ class OccupancyNode {
     for (const StampedPose& p : poses_) {
       if (best == nullptr || std::fabs(p.stamp - stamp) < std::fabs(best->stamp - stamp)) best = &p;
     }
-    if (best == nullptr || std::fabs(best->stamp - stamp) > config_.max_odometry_age) return nullptr;
+    if (best == nullptr || std::fabs(best->stamp - stamp) > config_.max_odometry_age)
+      return nullptr;
     return &best->pose;
   }
 
@@ -100,8 +102,9 @@ class OccupancyNode {
               geometry_msgs::Point* sensor, mapping::RobotPose* robot) {
     if (config_.pose_source == "odometry") {
       if (msg.header.frame_id != config_.map_frame) {
-        ROS_WARN_THROTTLE(5.0, "occupancy_node: cloud frame '%s' is not map_frame '%s' (use "
-                               "pose_source tf for sensor-frame clouds); skipping",
+        ROS_WARN_THROTTLE(5.0,
+                          "occupancy_node: cloud frame '%s' is not map_frame '%s' (use "
+                          "pose_source tf for sensor-frame clouds); skipping",
                           msg.header.frame_id.c_str(), config_.map_frame.c_str());
         return false;
       }

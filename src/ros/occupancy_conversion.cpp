@@ -53,7 +53,8 @@ nav_msgs::OccupancyGrid toOccupancyGridMsg(const mapping::OccupancyGrid2D& grid,
   return msg;
 }
 
-sensor_msgs::Image localMapToImageMsg(const mapping::LocalMap& map, const std_msgs::Header& header) {
+sensor_msgs::Image localMapToImageMsg(const mapping::LocalMap& map,
+                                      const std_msgs::Header& header) {
   sensor_msgs::Image msg;
   msg.header = header;
   msg.height = static_cast<std::uint32_t>(map.size);

@@ -16,8 +16,8 @@ TEST(Exploration, KnownSquareGivesAreaRatioAndEntropy) {
   EXPECT_DOUBLE_EQ(stats.explorable_area, 400.0);
   EXPECT_NEAR(stats.explored_ratio, 0.25, 1e-12);
   // 10,000 cells in the explorable area, each one bit unless observed.
-  const double expected = 10000.0 - 2450.0 * (1.0 - binaryEntropyBits(0.4)) -
-                          50.0 * (1.0 - binaryEntropyBits(0.7));
+  const double expected =
+      10000.0 - 2450.0 * (1.0 - binaryEntropyBits(0.4)) - 50.0 * (1.0 - binaryEntropyBits(0.7));
   EXPECT_NEAR(stats.entropy, expected, 1e-3);
   EXPECT_LT(stats.entropy, 10000.0);
 }
@@ -36,8 +36,8 @@ TEST(Exploration, RatioIsClampedAndUnknownAreaGivesZero) {
   for (int x = 0; x < 100; ++x) grid.update({x, 0}, false);  // 4 m^2
   EXPECT_DOUBLE_EQ(computeExploration(grid, 2.0).explored_ratio, 1.0);
   // One miss leaves p = 0.4: the cells hold little information, so H stays near 2 m^2 of bits.
-  EXPECT_NEAR(computeExploration(grid, 2.0).entropy,
-              50.0 - 100.0 * (1.0 - binaryEntropyBits(0.4)), 1e-3);
+  EXPECT_NEAR(computeExploration(grid, 2.0).entropy, 50.0 - 100.0 * (1.0 - binaryEntropyBits(0.4)),
+              1e-3);
   for (int i = 0; i < 20; ++i) {
     for (int x = 0; x < 100; ++x) grid.update({x, 0}, false);
   }

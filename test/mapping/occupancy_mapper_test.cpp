@@ -58,8 +58,8 @@ TEST(OccupancyMapper, DrivingThroughTheRoomExploresItAndRefusesAPoseJump) {
   // A pose jump (odometry blunder) changes nothing.
   const std::int64_t information = smooth.grid().informationFixed();
   const RobotPose jumped{400.0, 80.0, 0.2, 0.0};
-  const ScanUpdate update = smooth.insertScan(testing::roomScanInMap(room, 5.0, 0.0, 0.5),
-                                              jumped.x, jumped.y, 0.5, jumped);
+  const ScanUpdate update = smooth.insertScan(testing::roomScanInMap(room, 5.0, 0.0, 0.5), jumped.x,
+                                              jumped.y, 0.5, jumped);
   EXPECT_EQ(update.pose, PoseJumpGuard::Verdict::kJumpRefused);
   EXPECT_FALSE(update.grid.accepted);
   EXPECT_EQ(smooth.grid().informationFixed(), information);
@@ -78,9 +78,8 @@ TEST(OccupancyMapper, DrivingThroughTheRoomExploresItAndRefusesAPoseJump) {
 TEST(OccupancyMapper, NonFinitePosesAreRefused) {
   OccupancyMapper mapper(smallConfig());
   const RobotPose bad{std::nan(""), 0.0, 0.0, 0.0};
-  const ScanUpdate update =
-      mapper.insertScan(testing::roomScanInMap(common::BoxRoom{}, 0.0, 0.0, 0.5), 0.0, 0.0, 0.5,
-                        bad);
+  const ScanUpdate update = mapper.insertScan(
+      testing::roomScanInMap(common::BoxRoom{}, 0.0, 0.0, 0.5), 0.0, 0.0, 0.5, bad);
   EXPECT_FALSE(update.grid.accepted);
   EXPECT_EQ(mapper.grid().tileCount(), 0U);
 }

@@ -30,8 +30,7 @@ class OccupancyNodeTest : public ::testing::Test {
     odometry_pub_ = nh_.advertise<nav_msgs::Odometry>("/test/odometry", 5);
     image_sub_ = nh_.subscribe("/active_slam/local_map", 5, &OccupancyNodeTest::onImage, this);
     map_sub_ = nh_.subscribe("/map", 5, &OccupancyNodeTest::onMap, this);
-    status_sub_ =
-        nh_.subscribe("/active_slam/exploration", 5, &OccupancyNodeTest::onStatus, this);
+    status_sub_ = nh_.subscribe("/active_slam/exploration", 5, &OccupancyNodeTest::onStatus, this);
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
     while (ros::ok() &&
            (cloud_pub_.getNumSubscribers() == 0 || odometry_pub_.getNumSubscribers() == 0 ||

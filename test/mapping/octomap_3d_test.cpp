@@ -17,8 +17,7 @@ TEST(OctoMap3D, RoomScanMarksWallsAndSavesAsBt) {
   OctoMapConfig config;
   config.resolution = 0.2;
   OctoMap3D map(config);
-  std::vector<common::LidarPoint> points =
-      testing::roomScanInMap(common::BoxRoom{}, 1.0, 0.5, 0.5);
+  std::vector<common::LidarPoint> points = testing::roomScanInMap(common::BoxRoom{}, 1.0, 0.5, 0.5);
   common::LidarPoint nan_point;
   nan_point.x = std::numeric_limits<float>::quiet_NaN();
   points.push_back(nan_point);
@@ -28,7 +27,7 @@ TEST(OctoMap3D, RoomScanMarksWallsAndSavesAsBt) {
     return std::max(m.occupancyAt(9.9, 0.5, 0.7), m.occupancyAt(10.1, 0.5, 0.7));
   };
   EXPECT_GT(wall(map), 0.5);
-  EXPECT_LT(map.occupancyAt(5.0, 0.5, 0.5), 0.5);   // air between
+  EXPECT_LT(map.occupancyAt(5.0, 0.5, 0.5), 0.5);  // air between
   EXPECT_DOUBLE_EQ(map.occupancyAt(15.0, 0.5, 0.5), 0.5);
   const auto voxels = map.occupiedVoxels();
   EXPECT_GT(voxels.size(), 1000U);

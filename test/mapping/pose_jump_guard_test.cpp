@@ -15,7 +15,7 @@ TEST(PoseJumpGuard, MotionIsAcceptedAndASingleJumpRefused) {
   EXPECT_EQ(guard.check({0.1, 0.0, 0.0, 0.05}), Verdict::kAccepted);
   EXPECT_EQ(guard.check({50.0, 0.0, 0.0, 0.05}), Verdict::kJumpRefused);
   EXPECT_EQ(guard.check({0.2, 0.0, 0.0, 0.1}), Verdict::kAccepted);
-  EXPECT_EQ(guard.check({0.2, 0.0, 0.0, 2.0}), Verdict::kJumpRefused);  // 1.9 rad turn
+  EXPECT_EQ(guard.check({0.2, 0.0, 0.0, 2.0}), Verdict::kJumpRefused);            // 1.9 rad turn
   EXPECT_EQ(guard.check({0.3, 0.0, 0.0, 0.1 - 2.0 * M_PI}), Verdict::kAccepted);  // wraps
 }
 

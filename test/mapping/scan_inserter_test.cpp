@@ -133,7 +133,8 @@ TEST(ScanInserter, SharedAzimuthRaysAgreeWithPerPointRays) {
 TEST(ScanInserter, ClassifiesGroundObstacleAndOverhead) {
   OccupancyGrid2D grid(OccupancyGridConfig{});
   ScanInserter inserter(ProjectionConfig{}, grid.resolution());
-  // A floor return at 4 m, a 1 m high return at (0, 6) and a ceiling return 20 m out at 10 m height.
+  // A floor return at 4 m, a 1 m high return at (0, 6) and a ceiling return 20 m out at 10 m
+  // height.
   const std::vector<common::LidarPoint> points = {point(4.1, 0.1, 0.02), point(0.1, 6.1, 1.0),
                                                   point(-20.1, 0.1, 10.0)};
   const InsertStats stats = inserter.insert(points, {0.0, 0.0, 0.5, 0.0}, &grid);
@@ -155,9 +156,8 @@ TEST(ScanInserter, DistantWallSeenAboveItsFootIsAnObstacle) {
   OccupancyGrid2D grid(OccupancyGridConfig{});
   ScanInserter inserter(ProjectionConfig{}, grid.resolution());
   // The +1 deg beam meets a wall 50 m away at 1.37 m; no floor return lies near it.
-  const InsertStats stats =
-      inserter.insert({point(50.1, 0.1, 0.5 + 50.0 * std::tan(M_PI / 180.0))},
-                      {0.0, 0.0, 0.5, 0.0}, &grid);
+  const InsertStats stats = inserter.insert({point(50.1, 0.1, 0.5 + 50.0 * std::tan(M_PI / 180.0))},
+                                            {0.0, 0.0, 0.5, 0.0}, &grid);
   EXPECT_EQ(stats.obstacle, 1U);
   EXPECT_EQ(stateAt(grid, 50.1, 0.1), CellState::kOccupied);
 }
@@ -179,9 +179,10 @@ TEST(ScanInserter, BadPointsAreCountedAndLeaveTheMapAlone) {
   // NaN, infinite, kilometres away, inside the robot.
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
-  const std::vector<common::LidarPoint> bad = {
-      point(nan, 1.0, 0.0), point(1.0, nan, 0.0), point(1.0, 1.0, nan), point(inf, 0.0, 0.0),
-      point(3000.0, 0.0, 0.5), point(-2.0e6, 4.0e6, 0.0), point(0.1, 0.1, 0.4)};
+  const std::vector<common::LidarPoint> bad = {point(nan, 1.0, 0.0),    point(1.0, nan, 0.0),
+                                               point(1.0, 1.0, nan),    point(inf, 0.0, 0.0),
+                                               point(3000.0, 0.0, 0.5), point(-2.0e6, 4.0e6, 0.0),
+                                               point(0.1, 0.1, 0.4)};
   stats = inserter.insert(bad, origin, &grid);
   EXPECT_TRUE(stats.accepted);
   EXPECT_EQ(stats.nonfinite, 4U);

@@ -29,7 +29,9 @@ TEST(OccupancyConversion, GlobalGridValuesAndOrigin) {
   EXPECT_FLOAT_EQ(msg.info.resolution, 0.2F);
   EXPECT_NEAR(msg.info.origin.position.x, -64 * 0.2, 1e-9);
   EXPECT_NEAR(msg.info.origin.position.y, 0.0, 1e-9);
-  const auto at = [&msg](int x, int y) { return msg.data[static_cast<std::size_t>((y - 0) * 64 + x + 64)]; };
+  const auto at = [&msg](int x, int y) {
+    return msg.data[static_cast<std::size_t>((y - 0) * 64 + x + 64)];
+  };
   EXPECT_EQ(at(-3, 5), 70);
   EXPECT_EQ(at(-2, 5), 40);
   EXPECT_EQ(at(-1, 5), -1);

@@ -9,8 +9,8 @@ namespace lidar_active_slam::mapping {
 /// cell (p = 0.5) carries one unit, a fully known one (p = 0 or 1) none.
 double binaryEntropyBits(double probability);
 
-/// The information one cell holds, 1 - H(cell), in fixed point (kInformationOne = one bit), looked up
-/// from its log-odds. Integers make the incrementally maintained map sum exactly equal to a full
+/// The information one cell holds, 1 - H(cell), in fixed point (kInformationOne = one bit), looked
+/// up from its log-odds. Integers make the incrementally maintained map sum exactly equal to a full
 /// recomputation however many updates it has seen; the table (linear interpolation over the clamp
 /// range) keeps the per-cell cost to a few nanoseconds instead of an exp and two logs.
 class CellInformationTable {

@@ -38,8 +38,8 @@ struct LocalMap {
 };
 
 /// Samples the grid's pooled level (a block is occupied if any of its cells is, else unknown if any
-/// is, else free) at the centre of every local-map pixel. One hash lookup per tile crossed: the last
-/// tile is cached, which is what keeps the 65,536 samples under half a millisecond.
+/// is, else free) at the centre of every local-map pixel. One hash lookup per tile crossed: the
+/// last tile is cached, which is what keeps the 65,536 samples under half a millisecond.
 void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
                      const LocalMapConfig& config, LocalMap* out);
 

@@ -29,7 +29,8 @@ MapServerMap toMapServerMap(const OccupancyGrid2D& grid);
 void saveMapServer(const MapServerMap& map, const std::string& yaml_path);
 
 /// Reads a map_server YAML and its image (binary PGM, P5, 8 bit) with the thresholds, negate and
-/// mode (trinary, scale or raw) of the YAML. Throws std::runtime_error naming the file and the fault.
+/// mode (trinary, scale or raw) of the YAML. Throws std::runtime_error naming the file and the
+/// fault.
 MapServerMap loadMapServer(const std::string& yaml_path);
 
 /// Writes a loaded map into the grid: free cells at the free clamp, occupied at the occupied clamp.

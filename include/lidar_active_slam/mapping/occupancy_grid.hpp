@@ -97,7 +97,8 @@ class OccupancyGrid2D {
     for (const auto& entry : tiles_) visit(*entry.second);
   }
 
-  /// Sum over all cells of 1 - H(cell) in bits (eq. 12): H(m) = cells of the explorable area - this.
+  /// Sum over all cells of 1 - H(cell) in bits (eq. 12): H(m) = cells of the explorable area -
+  /// this.
   double informationBits() const;
   std::int64_t informationFixed() const { return information_; }
   std::size_t knownCells() const { return known_cells_; }

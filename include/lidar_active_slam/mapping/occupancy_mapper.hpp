@@ -21,8 +21,8 @@ struct OccupancyMapperConfig {
   LocalMapConfig local_map;
   OctoMapConfig octomap;
   PoseJumpConfig pose_jump;
-  int octomap_every_n_scans = 1;   ///< OctoMap insertion is ~50x dearer than the grid's
-  double base_link_height = 0.0;   ///< m of the robot pose above the ground under the wheels
+  int octomap_every_n_scans = 1;     ///< OctoMap insertion is ~50x dearer than the grid's
+  double base_link_height = 0.0;     ///< m of the robot pose above the ground under the wheels
   double explorable_area = 40000.0;  ///< m^2, used until ground truth says otherwise; <= 0 unknown
   /// Fills grid.pooling from the resolutions, then validates; empty or a sentence.
   std::string finalise();

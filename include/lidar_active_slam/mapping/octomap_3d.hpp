@@ -17,13 +17,13 @@ namespace lidar_active_slam::mapping {
 /// Parameters of the 3D OctoMap built beside the 2D grid.
 struct OctoMapConfig {
   bool enabled = true;
-  double resolution = 0.2;        ///< m, leaf voxel size
-  double max_range = 30.0;        ///< m; longer rays are clipped (free up to here, no hit)
+  double resolution = 0.2;  ///< m, leaf voxel size
+  double max_range = 30.0;  ///< m; longer rays are clipped (free up to here, no hit)
   double hit_probability = 0.7;
   double miss_probability = 0.4;
   double min_probability = 0.12;
   double max_probability = 0.97;
-  bool discretize = true;         ///< octomap's discretised insertion: one ray per end voxel
+  bool discretize = true;  ///< octomap's discretised insertion: one ray per end voxel
   std::string validate() const;
 };
 

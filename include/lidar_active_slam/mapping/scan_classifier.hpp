@@ -11,16 +11,17 @@ namespace lidar_active_slam::mapping {
 
 /// How a registered 3D scan is projected onto the 2D grid.
 struct ProjectionConfig {
-  double min_range = 0.5;             ///< m (3D); closer returns are the robot itself
-  double max_range = 80.0;            ///< m (3D); farther returns are dropped, not clipped
-  double ground_tolerance = 0.15;     ///< m above the local ground that still count as ground
-  double obstacle_max_height = 2.0;   ///< m above the local ground; higher returns are overhead
-  double ground_cell_size = 1.0;      ///< m, cells of the local-ground estimate
-  double max_ground_slope = 0.015;    ///< local ground stays within +-slope * distance of the robot's
+  double min_range = 0.5;            ///< m (3D); closer returns are the robot itself
+  double max_range = 80.0;           ///< m (3D); farther returns are dropped, not clipped
+  double ground_tolerance = 0.15;    ///< m above the local ground that still count as ground
+  double obstacle_max_height = 2.0;  ///< m above the local ground; higher returns are overhead
+  double ground_cell_size = 1.0;     ///< m, cells of the local-ground estimate
+  double max_ground_slope = 0.015;  ///< local ground stays within +-slope * distance of the robot's
   /// Consecutive returns within this azimuth (rad) of the first of their run share one free-space
   /// ray, the longest: the 16 beams of a firing. 0: a ray per return.
   double ray_merge_angle = 0.001;
-  double max_coordinate = 1.0e6;      ///< m; poses and points beyond are refused (cell indices stay int32)
+  double max_coordinate =
+      1.0e6;  ///< m; poses and points beyond are refused (cell indices stay int32)
   std::string validate() const;
 };
 
@@ -60,8 +61,9 @@ struct InsertStats {
 };
 
 /// Splits a registered scan into ground, obstacle and overhead returns. The local ground is the
-/// lowest return in the 3 x 3 ground cells around a point, kept within +-max_ground_slope x distance
-/// of the robot's ground so that a distant wall seen only above its foot is not taken for a hill.
+/// lowest return in the 3 x 3 ground cells around a point, kept within +-max_ground_slope x
+/// distance of the robot's ground so that a distant wall seen only above its foot is not taken for
+/// a hill.
 class ScanClassifier {
  public:
   explicit ScanClassifier(const ProjectionConfig& config);

@@ -10,13 +10,14 @@
 namespace lidar_active_slam::mapping {
 
 /// Writes registered scans into an OccupancyGrid2D: obstacle returns mark their cell occupied, the
-/// 2D rays (RayLine: digital lines through the real segments) up to every return or to where it leaves the
-/// obstacle band mark cells free; a cell gets at most one update per scan and occupied wins.
+/// 2D rays (RayLine: digital lines through the real segments) up to every return or to where it
+/// leaves the obstacle band mark cells free; a cell gets at most one update per scan and occupied
+/// wins.
 ///
 /// Speed comes from three choices: consecutive returns of one azimuth (the 16 beams of a firing)
-/// share the ray to the farthest free end; rays are traced into a byte window around the sensor instead of
-/// the hash map; and the window is applied tile by tile, one hash lookup per touched tile.
-/// insertScanReference() is the plain twin the tests compare it with.
+/// share the ray to the farthest free end; rays are traced into a byte window around the sensor
+/// instead of the hash map; and the window is applied tile by tile, one hash lookup per touched
+/// tile. insertScanReference() is the plain twin the tests compare it with.
 class ScanInserter {
  public:
   ScanInserter(const ProjectionConfig& config, double grid_resolution);
@@ -40,10 +41,9 @@ class ScanInserter {
   std::vector<std::uint8_t> window_;  ///< row-major flags: 1 = ray passed, 2 = return
 };
 
-/// The naive twin of ScanInserter: every return traces its own ray (RayLine evaluated per column by multiplication), cells are
-/// collected in std::set
-/// and written one by one through OccupancyGrid2D::update. With ray_merge_angle = 0 the two must give
-/// the same grid bit for bit.
+/// The naive twin of ScanInserter: every return traces its own ray (RayLine evaluated per column by
+/// multiplication), cells are collected in std::set and written one by one through
+/// OccupancyGrid2D::update. With ray_merge_angle = 0 the two must give the same grid bit for bit.
 InsertStats insertScanReference(const ProjectionConfig& config,
                                 const std::vector<common::LidarPoint>& points,
                                 const SensorOrigin& origin, OccupancyGrid2D* grid);

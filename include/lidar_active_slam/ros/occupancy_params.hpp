@@ -13,7 +13,8 @@ struct OccupancyNodeConfig {
   std::string cloud_topic = "/lio/cloud_registered";
   std::string odometry_topic = "/lio/odometry";
   /// "odometry": the cloud is already in map_frame and the robot pose comes from odometry_topic;
-  /// "tf": the cloud is in its sensor frame and TF gives map_frame <- cloud frame and <- base_frame.
+  /// "tf": the cloud is in its sensor frame and TF gives map_frame <- cloud frame and <-
+  /// base_frame.
   std::string pose_source = "odometry";
   std::string map_frame = "odom";
   std::string base_frame = "base_link";
@@ -26,7 +27,7 @@ struct OccupancyNodeConfig {
   double octomap_publish_period = 2.0;  ///< s between occupied-voxel clouds
   double max_odometry_age = 0.1;        ///< s between a cloud's stamp and the nearest odometry
   double tf_timeout = 0.1;              ///< s to wait for a transform in tf mode
-  double sensor_offset_x = 0.0;  ///< m, LiDAR in base_frame (odometry mode: rays start here)
+  double sensor_offset_x = 0.0;         ///< m, LiDAR in base_frame (odometry mode: rays start here)
   double sensor_offset_y = 0.0;
   double sensor_offset_z = 0.3;
   std::string map_save_path = "occupancy_map.yaml";  ///< relative paths: the node's cwd (~/.ros)
