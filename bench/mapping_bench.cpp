@@ -21,21 +21,23 @@ constexpr double kSensorX = 3.1;
 constexpr double kSensorY = -2.3;
 constexpr double kSensorZ = 0.5;
 
+// The hall scan from (x, y), moved into the map frame.
+std::vector<common::LidarPoint> hallScanFrom(double x, double y) {
+  common::SpinningLidarPattern pattern;
+  pattern.max_range = 80.0;
+  std::vector<common::LidarPoint> p =
+      common::scanBoxRoom(common::BoxRoom{-57.0, 63.0, -38.0, 42.0, 8.0}, pattern, x, y, kSensorZ)
+          .points;
+  for (common::LidarPoint& q : p) {
+    q.x = static_cast<float>(q.x + x);
+    q.y = static_cast<float>(q.y + y);
+    q.z = static_cast<float>(q.z + kSensorZ);
+  }
+  return p;
+}
+
 const std::vector<common::LidarPoint>& hallScan() {
-  static const std::vector<common::LidarPoint> points = [] {
-    common::SpinningLidarPattern pattern;
-    pattern.max_range = 80.0;
-    std::vector<common::LidarPoint> p =
-        common::scanBoxRoom(common::BoxRoom{-57.0, 63.0, -38.0, 42.0, 8.0}, pattern, kSensorX,
-                            kSensorY, kSensorZ)
-            .points;
-    for (common::LidarPoint& q : p) {
-      q.x = static_cast<float>(q.x + kSensorX);
-      q.y = static_cast<float>(q.y + kSensorY);
-      q.z = static_cast<float>(q.z + kSensorZ);
-    }
-    return p;
-  }();
+  static const std::vector<common::LidarPoint> points = hallScanFrom(kSensorX, kSensorY);
   return points;
 }
 
@@ -51,6 +53,23 @@ void BM_GridInsertVlp16Scan(benchmark::State& state) {
   }
   state.counters["points"] = static_cast<double>(points.size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * points.size()));
+}
+
+// A robot driving at 1 m/s: each scan 0.1 m further, 40 scans cycled, so cells keep changing
+// (fewer sit at a clamp than when one pose repeats).
+void BM_GridInsertMovingRobot(benchmark::State& state) {
+  std::vector<std::vector<common::LidarPoint>> scans;
+  for (int i = 0; i < 40; ++i) scans.push_back(hallScanFrom(kSensorX + 0.1 * i, kSensorY));
+  mapping::OccupancyGrid2D grid(mapping::OccupancyGridConfig{});
+  mapping::ScanInserter inserter(mapping::ProjectionConfig{}, grid.resolution());
+  std::size_t next = 0;
+  for (auto _ : state) {
+    const mapping::SensorOrigin origin{kSensorX + 0.1 * static_cast<double>(next), kSensorY,
+                                       kSensorZ, 0.0};
+    const mapping::InsertStats stats = inserter.insert(scans[next], origin, &grid);
+    benchmark::DoNotOptimize(stats.free_cells);
+    next = (next + 1) % scans.size();
+  }
 }
 
 void BM_GridInsertReference(benchmark::State& state) {
@@ -124,6 +143,7 @@ void BM_Memory200mExploredMap(benchmark::State& state) {
 }
 
 BENCHMARK(BM_GridInsertVlp16Scan)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GridInsertMovingRobot)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridInsertReference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalMapExtraction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalMapExtractionReference)->Unit(benchmark::kMillisecond);

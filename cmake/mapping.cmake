@@ -61,7 +61,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(occupancy_node_rostest test/mapping/occupancy_node.test
                     test/mapping/occupancy_node_rostest.cpp)
   target_link_libraries(occupancy_node_rostest las_ros_mapping ${GTEST_LIBRARIES})
-  target_compile_definitions(occupancy_node_rostest PRIVATE LAS_SOURCE_DIR="${LAS_REAL_SOURCE_DIR}")
   las_strict_warnings(occupancy_node_rostest)
   add_dependencies(occupancy_node_rostest occupancy_node)
+
+  add_rostest_gtest(occupancy_node_tf_rostest test/mapping/occupancy_node_tf.test
+                    test/mapping/occupancy_node_tf_rostest.cpp)
+  target_link_libraries(occupancy_node_tf_rostest las_ros_mapping ${GTEST_LIBRARIES})
+  las_strict_warnings(occupancy_node_tf_rostest)
+  add_dependencies(occupancy_node_tf_rostest occupancy_node)
 endif()
