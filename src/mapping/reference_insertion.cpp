@@ -29,7 +29,7 @@ void rayCells(const RayLine& line, std::int32_t sensor_x, std::int32_t sensor_y,
 }
 
 std::int32_t cellOf(double coordinate, double resolution) {
-  return static_cast<std::int32_t>(std::floor(coordinate / resolution));
+  return floorToInt(coordinate / resolution);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "lidar_active_slam/mapping/ray_line.hpp"
+
 namespace lidar_active_slam::mapping {
 
 namespace {
@@ -63,6 +65,9 @@ void ScanClassifier::classify(const std::vector<common::LidarPoint>& points,
   kept_.clear();
   point_cell_.clear();
   stats->points += points.size();
+  std::size_t nonfinite = 0;
+  std::size_t too_close = 0;
+  std::size_t too_far = 0;
   const double min_range2 = config_.min_range * config_.min_range;
   const double max_range2 = config_.max_range * config_.max_range;
   const double inverse_cell = 1.0 / config_.ground_cell_size;
@@ -70,7 +75,7 @@ void ScanClassifier::classify(const std::vector<common::LidarPoint>& points,
   for (std::size_t i = 0; i < points.size(); ++i) {
     const common::LidarPoint& p = points[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      ++stats->nonfinite;
+      ++nonfinite;
       continue;
     }
     const double dx = p.x - origin.x;
@@ -78,15 +83,15 @@ void ScanClassifier::classify(const std::vector<common::LidarPoint>& points,
     const double dz = p.z - origin.z;
     const double range2 = dx * dx + dy * dy + dz * dz;
     if (range2 < min_range2) {
-      ++stats->too_close;
+      ++too_close;
       continue;
     }
     if (range2 > max_range2) {
-      ++stats->too_far;
+      ++too_far;
       continue;
     }
-    const int gx = static_cast<int>(std::floor(dx * inverse_cell)) + half_;
-    const int gy = static_cast<int>(std::floor(dy * inverse_cell)) + half_;
+    const int gx = floorToInt(dx * inverse_cell) + half_;
+    const int gy = floorToInt(dy * inverse_cell) + half_;
     const int cell = gy * side_ + gx;
     float& lowest = lowest_[static_cast<std::size_t>(cell)];
     if (lowest == kEmpty) touched_.push_back(cell);
@@ -94,6 +99,9 @@ void ScanClassifier::classify(const std::vector<common::LidarPoint>& points,
     kept_.push_back(i);
     point_cell_.push_back(cell);
   }
+  stats->nonfinite += nonfinite;
+  stats->too_close += too_close;
+  stats->too_far += too_far;
   // The 3 x 3 minimum lets floor returns beside a wall's foot define the ground under it.
   for (const int cell : touched_) {
     float m = kEmpty;

@@ -17,7 +17,7 @@ constexpr int kTile = OccupancyGrid2D::kTileSize;
 constexpr int kTileBits = OccupancyGrid2D::kTileBits;
 
 std::int32_t cellOf(double coordinate, double resolution) {
-  return static_cast<std::int32_t>(std::floor(coordinate / resolution));
+  return floorToInt(coordinate / resolution);
 }
 
 }  // namespace
@@ -133,10 +133,7 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
   }
   if (run_reach >= 0.0) trace(classified_[run_point]);
 
-  // Apply the window tile by tile, one hash lookup per touched tile. Flags are read eight at a
-  // time; the set bytes of a word are visited with count-trailing-zeros.
-  const float hit = grid->hitLogOdds();
-  const float miss = grid->missLogOdds();
+  // Apply the window tile by tile, one hash lookup per touched tile, eight flags at a time.
   std::size_t occupied_cells = 0;
   std::size_t updated_cells = 0;
   constexpr std::uint64_t kLowBits = 0x0101010101010101ULL;
@@ -152,16 +149,10 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
           if (word == 0) continue;
           if (tile == nullptr) tile = grid->tile(first_tile_x + tx, first_tile_y + ty);
           std::memset(flags + word_index * 8, 0, sizeof(word));
-          std::uint64_t set = (word | (word >> 1)) & kLowBits;
-          const int base = (row << kTileBits) | (word_index * 8);
-          while (set != 0) {
-            const int byte = __builtin_ctzll(set) >> 3;
-            set &= set - 1;
-            const bool occupied = ((word >> (byte * 8)) & kReturn) != 0;
-            grid->addToCell(tile, base + byte, occupied ? hit : miss);
-            occupied_cells += occupied;
-            ++updated_cells;
-          }
+          grid->applyFlags8(tile, (row << kTileBits) | (word_index * 8), word);
+          // One bit per byte at bit 0: a multiply sums the bytes into the top byte.
+          updated_cells += (((word | (word >> 1)) & kLowBits) * kLowBits) >> 56;
+          occupied_cells += (((word >> 1) & kLowBits) * kLowBits) >> 56;
         }
       }
     }

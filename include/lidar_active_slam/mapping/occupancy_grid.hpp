@@ -76,8 +76,7 @@ class OccupancyGrid2D {
   void update(const CellIndex& cell, bool hit);
   /// Sets a cell's log-odds (clamped), e.g. when loading a saved map.
   void setLogOdds(const CellIndex& cell, float log_odds);
-  /// The bulk path of ScanInserter: adds delta to cell `index` of an allocated tile. Inline: a
-  /// scan touches ~10^5 cells, most of which sit at a clamp or keep their state.
+  /// Adds delta to cell `index` of an allocated tile (clamped), keeping the sums up to date.
   void addToCell(Tile* tile, int index, float delta) {
     float& cell = tile->log_odds[static_cast<std::size_t>(index)];
     const float old = cell;
@@ -85,8 +84,32 @@ class OccupancyGrid2D {
     updated = updated < min_l_ ? min_l_ : (updated > max_l_ ? max_l_ : updated);
     if (updated == old) return;
     cell = updated;
-    information_ += information_table_.information(updated) - information_table_.information(old);
-    if (stateOf(old) != stateOf(updated)) onStateChange(tile, index, old, updated);
+    recordChange(tile, index, old, updated);
+  }
+
+  /// The bulk path of ScanInserter: eight consecutive cells from `index` (a multiple of 8), one
+  /// flag byte each in `flags` (0: untouched, 1: miss, 2 or 3: hit). The eight clamped sums are
+  /// computed branch-free; only cells whose value changed pay for the bookkeeping, and in a mapped
+  /// area most cells already sit at a clamp.
+  void applyFlags8(Tile* tile, int index, std::uint64_t flags) {
+    float* cells = tile->log_odds.data() + index;
+    float updated[8];
+    int changed = 0;
+    for (int j = 0; j < 8; ++j) {
+      const auto flag = static_cast<std::uint8_t>(flags >> (8 * j));
+      const float delta = (flag & 2) != 0 ? hit_ : ((flag & 1) != 0 ? miss_ : 0.0F);
+      float u = cells[j] + delta;
+      u = u < min_l_ ? min_l_ : (u > max_l_ ? max_l_ : u);
+      updated[j] = u;
+      changed |= static_cast<int>(u != cells[j]) << j;
+    }
+    while (changed != 0) {
+      const int j = __builtin_ctz(static_cast<unsigned>(changed));
+      changed &= changed - 1;
+      const float old = cells[j];
+      cells[j] = updated[j];
+      recordChange(tile, index + j, old, updated[j]);
+    }
   }
 
   /// The tile with these tile coordinates, allocated (all unknown) when missing.
@@ -120,6 +143,10 @@ class OccupancyGrid2D {
   }
 
  private:
+  void recordChange(Tile* tile, int index, float old, float updated) {
+    information_ += information_table_.information(updated) - information_table_.information(old);
+    if (stateOf(old) != stateOf(updated)) onStateChange(tile, index, old, updated);
+  }
   void onStateChange(Tile* tile, int index, float old, float updated);
   void refreshPooled(Tile* tile, int index);
 

@@ -5,6 +5,13 @@
 
 namespace lidar_active_slam::mapping {
 
+/// floor() to int for |value| < 2^31, without the libm call x86-64 makes for std::floor when
+/// SSE4.1 is not assumed; the same value std::floor gives.
+inline std::int32_t floorToInt(double value) {
+  const auto truncated = static_cast<std::int32_t>(value);
+  return truncated - static_cast<std::int32_t>(value < truncated);
+}
+
 /// The cells a 2D free-space ray crosses, as a digital line through the real segment (not from
 /// cell centre to cell centre, which makes all rays that end in one cell identical and leaves
 /// gaps in a fan of rays): the start and end cells, plus one cell per column of the major axis in
@@ -22,10 +29,10 @@ struct RayLine {
   std::int64_t slope = 0;  ///< minor change per column, fixed point
 
   RayLine(double x0, double y0, double x1, double y1) {
-    start_x = static_cast<std::int32_t>(std::floor(x0));
-    start_y = static_cast<std::int32_t>(std::floor(y0));
-    end_x = static_cast<std::int32_t>(std::floor(x1));
-    end_y = static_cast<std::int32_t>(std::floor(y1));
+    start_x = floorToInt(x0);
+    start_y = floorToInt(y0);
+    end_x = floorToInt(x1);
+    end_y = floorToInt(y1);
     const double dx = x1 - x0;
     const double dy = y1 - y0;
     x_major = std::fabs(dx) >= std::fabs(dy);
