@@ -69,7 +69,8 @@ ScanUpdate OccupancyMapper::insertScan(const std::vector<common::LidarPoint>& po
   last_pose_ = robot;
   update.grid = inserter_.insert(points, origin, &grid_);
   if (octomap_ && scans_ % config_.octomap_every_n_scans == 0 && update.grid.accepted) {
-    update.octomap_points = octomap_->insert(points, sensor_x, sensor_y, sensor_z);
+    update.octomap_points =
+        octomap_->insert(points, sensor_x, sensor_y, sensor_z, config_.projection.min_range);
   }
   ++scans_;
   return update;

@@ -38,13 +38,18 @@ OctoMap3D::OctoMap3D(const OctoMapConfig& config)
 OctoMap3D::~OctoMap3D() = default;
 
 std::size_t OctoMap3D::insert(const std::vector<common::LidarPoint>& points, double origin_x,
-                              double origin_y, double origin_z) {
+                              double origin_y, double origin_z, double min_range) {
   if (!std::isfinite(origin_x) || !std::isfinite(origin_y) || !std::isfinite(origin_z)) return 0;
   octomap::Pointcloud cloud;
   cloud.reserve(points.size());
+  const double min_range2 = min_range * min_range;
   for (const common::LidarPoint& p : points) {
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
-      cloud.push_back(p.x, p.y, p.z);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const double dx = p.x - origin_x;
+    const double dy = p.y - origin_y;
+    const double dz = p.z - origin_z;
+    if (dx * dx + dy * dy + dz * dz < min_range2) continue;
+    cloud.push_back(p.x, p.y, p.z);
   }
   if (cloud.size() == 0) return 0;
   tree_->insertPointCloud(

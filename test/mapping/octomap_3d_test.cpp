@@ -21,7 +21,13 @@ TEST(OctoMap3D, RoomScanMarksWallsAndSavesAsBt) {
   common::LidarPoint nan_point;
   nan_point.x = std::numeric_limits<float>::quiet_NaN();
   points.push_back(nan_point);
-  EXPECT_EQ(map.insert(points, 1.0, 0.5, 0.5), points.size() - 1);
+  common::LidarPoint body;  // a return off the robot itself, 0.2 m from the sensor
+  body.x = 1.2F;
+  body.y = 0.5F;
+  body.z = 0.5F;
+  points.push_back(body);
+  EXPECT_EQ(map.insert(points, 1.0, 0.5, 0.5, 0.5), points.size() - 2);
+  EXPECT_LT(map.occupancyAt(1.2, 0.5, 0.5), 0.5);
   // The +1 deg beam meets the east wall (x = 10) at z = 0.657, in the voxel [0.6, 0.8).
   const auto wall = [](const OctoMap3D& m) {
     return std::max(m.occupancyAt(9.9, 0.5, 0.7), m.occupancyAt(10.1, 0.5, 0.7));

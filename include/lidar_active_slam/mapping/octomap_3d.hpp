@@ -35,9 +35,10 @@ class OctoMap3D {
   OctoMap3D(const OctoMap3D&) = delete;
   OctoMap3D& operator=(const OctoMap3D&) = delete;
 
-  /// Points in the map frame; non-finite points are skipped. Returns the points inserted.
+  /// Points in the map frame; non-finite points and those within min_range of the origin (the
+  /// robot itself) are skipped. Returns the points inserted.
   std::size_t insert(const std::vector<common::LidarPoint>& points, double origin_x,
-                     double origin_y, double origin_z);
+                     double origin_y, double origin_z, double min_range = 0.0);
   /// Centres of the occupied leaves (pruned leaves expanded to their centre only).
   std::vector<std::array<float, 3>> occupiedVoxels() const;
   /// p(occupied) at a point; 0.5 where the tree knows nothing.
