@@ -17,9 +17,15 @@ std::string OccupancyMapperConfig::finalise() {
   }
   why = grid.validate();
   if (why.empty()) why = projection.validate();
+  std::ostringstream out;
+  if (why.empty() && projection.max_range / grid.resolution > 4096.0) {
+    // ScanInserter's byte window spans 2 max_range: keep it under 64 MiB.
+    out << "max_range = " << projection.max_range << ": at most 4096 cells (resolution "
+        << grid.resolution << " m)";
+    why = out.str();
+  }
   if (why.empty() && octomap.enabled) why = octomap.validate();
   if (why.empty()) why = pose_jump.validate();
-  std::ostringstream out;
   if (why.empty() && (octomap_every_n_scans < 1 || octomap_every_n_scans > 1000)) {
     out << "octomap_every_n_scans = " << octomap_every_n_scans << ": must be in [1, 1000]";
     why = out.str();

@@ -35,9 +35,9 @@ std::string ProjectionConfig::validate() const {
     return describe("obstacle_max_height", obstacle_max_height, "must be > ground_tolerance");
   }
   if (!std::isfinite(ground_cell_size) || ground_cell_size < 0.05 ||
-      max_range / ground_cell_size > 4000.0) {
+      max_range / ground_cell_size > 1000.0) {
     return describe("ground_cell_size", ground_cell_size,
-                    "must be >= 0.05 m and >= max_range / 4000");
+                    "must be >= 0.05 m and >= max_range / 1000");
   }
   if (!std::isfinite(max_ground_slope) || max_ground_slope < 0.0 || max_ground_slope > 1.0) {
     return describe("max_ground_slope", max_ground_slope, "must be in [0, 1]");

@@ -29,6 +29,9 @@ TEST(OccupancyMapper, PoolingFollowsTheLocalMapResolution) {
   EXPECT_EQ(config.grid.pooling, 1);
   config.octomap_every_n_scans = 0;
   EXPECT_NE(config.finalise().find("octomap_every_n_scans"), std::string::npos);
+  config = OccupancyMapperConfig{};
+  config.grid.resolution = 0.01;  // 80 m / 0.01 m: a 16,000-cell byte window per side
+  EXPECT_NE(config.finalise().find("max_range"), std::string::npos);
 }
 
 TEST(OccupancyMapper, DrivingThroughTheRoomExploresItAndRefusesAPoseJump) {
