@@ -2,6 +2,7 @@
 # OctoMap wrapper, map_server I/O. ROS-free.
 # yaml-cpp is found by cmake/ros.cmake, included before this file.
 find_package(octomap REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(las_mapping
   src/mapping/cell_entropy.cpp
@@ -11,19 +12,20 @@ add_library(las_mapping
   src/mapping/occupancy_grid.cpp
   src/mapping/occupancy_mapper.cpp
   src/mapping/octomap_3d.cpp
+  src/mapping/octomap_worker.cpp
   src/mapping/pose_jump_guard.cpp
   src/mapping/reference_insertion.cpp
   src/mapping/scan_classifier.cpp
   src/mapping/scan_inserter.cpp)
 target_include_directories(las_mapping SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-las_module(las_mapping DEPENDS las_common ${OCTOMAP_LIBRARIES} yaml-cpp)
+las_module(las_mapping DEPENDS las_common ${OCTOMAP_LIBRARIES} yaml-cpp Threads::Threads)
 
 install(TARGETS las_mapping
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 foreach(name occupancy_grid scan_inserter local_map exploration map_server_io octomap_3d
-             pose_jump_guard occupancy_mapper)
+             octomap_worker pose_jump_guard occupancy_mapper)
   las_add_gtest(mapping_${name}_test SOURCES test/mapping/${name}_test.cpp DEPENDS las_mapping)
 endforeach()
 if(TARGET mapping_octomap_3d_test)

@@ -51,10 +51,12 @@ local_map_resolution: 0.4
 # OctoMap
 octomap_enabled: true
 octomap_resolution: 0.2
-octomap_max_range: 30.0
+octomap_max_range: 15.0       # ~0.2 s an insertion at 15 m, ~1 s at 30 m (0.2 m voxels)
 octomap_hit_probability: 0.7
 octomap_miss_probability: 0.4
-octomap_every_n_scans: 5       # one scan in 5: the OctoMap costs ~1 s a scan at 80 m, 0.2 m
+octomap_every_n_scans: 5       # one scan in 5 goes to the OctoMap
+octomap_background: true       # insert in a worker thread (latest scan wins) so /map and the
+                               # local map never wait for it
 
 # Pose-jump guard
 max_pose_jump: 2.0             # m between consecutive scans

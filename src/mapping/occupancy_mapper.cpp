@@ -47,7 +47,9 @@ OccupancyMapper::OccupancyMapper(const OccupancyMapperConfig& config)
       inserter_(config.projection, config.grid.resolution),
       guard_(config.pose_jump),
       explorable_area_(config.explorable_area) {
-  if (config.octomap.enabled) octomap_ = std::make_unique<OctoMap3D>(config.octomap);
+  if (config.octomap.enabled) {
+    octomap_ = std::make_unique<OctoMapWorker>(config.octomap, config.octomap_background);
+  }
 }
 
 ScanUpdate OccupancyMapper::insertScan(const std::vector<common::LidarPoint>& points,
@@ -76,7 +78,7 @@ ScanUpdate OccupancyMapper::insertScan(const std::vector<common::LidarPoint>& po
   update.grid = inserter_.insert(points, origin, &grid_);
   if (octomap_ && scans_ % config_.octomap_every_n_scans == 0 && update.grid.accepted) {
     update.octomap_points =
-        octomap_->insert(points, sensor_x, sensor_y, sensor_z, config_.projection.min_range);
+        octomap_->submit(points, sensor_x, sensor_y, sensor_z, config_.projection.min_range);
   }
   ++scans_;
   return update;

@@ -1,5 +1,6 @@
 // occupancy_node: registered scans and poses in; the global 2D map, the policy's local map, the
 // exploration figures (eq. 12-13) and the OctoMap out. All mapping is in mapping::OccupancyMapper.
+#include <array>
 #include <cmath>
 #include <deque>
 #include <exception>
@@ -216,10 +217,12 @@ class OccupancyNode {
       map_pub_.publish(ros_conversions::toOccupancyGridMsg(mapper_.grid(), map_header));
       last_map_ = now;
     }
+    // The OctoMap may be busy inserting in its worker thread; then the cloud waits a scan.
+    std::vector<std::array<float, 3>> voxels;
     if (mapper_.octomap() != nullptr && octomap_pub_.getNumSubscribers() > 0 &&
-        (now - last_octomap_).toSec() >= config_.octomap_publish_period) {
-      octomap_pub_.publish(
-          ros_conversions::voxelsToPointCloud2(mapper_.octomap()->occupiedVoxels(), map_header));
+        (now - last_octomap_).toSec() >= config_.octomap_publish_period &&
+        mapper_.octomap()->tryOccupiedVoxels(&voxels)) {
+      octomap_pub_.publish(ros_conversions::voxelsToPointCloud2(voxels, map_header));
       last_octomap_ = now;
     }
   }
@@ -251,6 +254,7 @@ class OccupancyNode {
       return false;
     }
     std::string error;
+    mapper_.octomap()->waitIdle();  // include the scan being inserted
     if (!mapper_.octomap()->save(config_.octomap_save_path, &error)) {
       *message = error;
       return false;

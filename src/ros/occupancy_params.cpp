@@ -69,6 +69,7 @@ OccupancyNodeConfig loadOccupancyNodeConfig(const ParamReader& params) {
   params.get("octomap_hit_probability", &m.octomap.hit_probability);
   params.get("octomap_miss_probability", &m.octomap.miss_probability);
   params.get("octomap_every_n_scans", &m.octomap_every_n_scans);
+  params.get("octomap_background", &m.octomap_background);
   params.get("max_pose_jump", &m.pose_jump.max_translation);
   params.get("max_pose_rotation_jump", &m.pose_jump.max_rotation);
   params.get("pose_jump_confirm_scans", &m.pose_jump.confirm_scans);

@@ -23,6 +23,7 @@ TEST(OccupancyConfig, ShippedFileIsThePaperDefault) {
   EXPECT_EQ(config.mapper.grid.pooling, 2);
   EXPECT_DOUBLE_EQ(config.mapper.projection.max_range, 80.0);
   EXPECT_EQ(config.mapper.octomap_every_n_scans, 5);
+  EXPECT_TRUE(config.mapper.octomap_background);
   EXPECT_TRUE(config.save_on_shutdown);
 }
 

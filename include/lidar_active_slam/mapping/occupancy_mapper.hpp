@@ -9,6 +9,7 @@
 #include "lidar_active_slam/mapping/local_map.hpp"
 #include "lidar_active_slam/mapping/occupancy_grid.hpp"
 #include "lidar_active_slam/mapping/octomap_3d.hpp"
+#include "lidar_active_slam/mapping/octomap_worker.hpp"
 #include "lidar_active_slam/mapping/pose_jump_guard.hpp"
 #include "lidar_active_slam/mapping/scan_inserter.hpp"
 
@@ -21,7 +22,8 @@ struct OccupancyMapperConfig {
   LocalMapConfig local_map;
   OctoMapConfig octomap;
   PoseJumpConfig pose_jump;
-  int octomap_every_n_scans = 1;     ///< OctoMap insertion is ~50x dearer than the grid's
+  int octomap_every_n_scans = 1;     ///< OctoMap insertion is ~1000x dearer than the grid's
+  bool octomap_background = false;   ///< insert in a worker thread (the node does; tests need not)
   double base_link_height = 0.0;     ///< m of the robot pose above the ground under the wheels
   double explorable_area = 40000.0;  ///< m^2, used until ground truth says otherwise; <= 0 unknown
   /// Fills grid.pooling from the resolutions, then validates; empty or a sentence.
@@ -32,7 +34,7 @@ struct OccupancyMapperConfig {
 struct ScanUpdate {
   PoseJumpGuard::Verdict pose = PoseJumpGuard::Verdict::kAccepted;
   InsertStats grid;
-  std::size_t octomap_points = 0;  ///< 0 when the OctoMap skipped this scan
+  std::size_t octomap_points = 0;  ///< handed to the OctoMap; 0 when it skipped this scan
 };
 
 /// The mapping pipeline of occupancy_node, without ROS: registered scans and sensor poses in, the
@@ -53,7 +55,8 @@ class OccupancyMapper {
 
   const OccupancyGrid2D& grid() const { return grid_; }
   OccupancyGrid2D& grid() { return grid_; }
-  const OctoMap3D* octomap() const { return octomap_.get(); }
+  /// The OctoMap, or nullptr when disabled (thread-safe to read while it works in the background).
+  OctoMapWorker* octomap() const { return octomap_.get(); }
   const OccupancyMapperConfig& config() const { return config_; }
 
  private:
@@ -61,7 +64,7 @@ class OccupancyMapper {
   OccupancyGrid2D grid_;
   ScanInserter inserter_;
   PoseJumpGuard guard_;
-  std::unique_ptr<OctoMap3D> octomap_;
+  std::unique_ptr<OctoMapWorker> octomap_;
   double explorable_area_;
   bool has_pose_ = false;
   RobotPose last_pose_;
