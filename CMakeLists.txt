@@ -16,6 +16,8 @@ find_package(catkin REQUIRED COMPONENTS
   rosgraph_msgs
   sensor_msgs
   std_msgs
+  std_srvs
+  tf2_ros
 )
 find_package(Eigen3 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common)
@@ -33,9 +35,10 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES las_common las_encoding las_ros las_sim las_ros_sim las_exploration
-            las_ros_exploration
+  LIBRARIES las_common las_encoding las_ros las_sim las_ros_sim las_exploration las_mapping
+            las_ros_mapping las_ros_exploration
   CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp rosgraph_msgs sensor_msgs std_msgs
+                 std_srvs tf2_ros
   DEPENDS EIGEN3
 )
 
@@ -49,6 +52,7 @@ include(cmake/encoding.cmake)
 include(cmake/ros.cmake)
 include(cmake/sim.cmake)
 include(cmake/exploration.cmake)
+include(cmake/mapping.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
