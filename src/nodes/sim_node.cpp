@@ -1,4 +1,5 @@
 // sim_node: the Bullet/Embree simulator of the Scout-mini with its VLP-16 and IMU, on ROS.
+#include <cmath>
 #include <exception>
 #include <memory>
 
@@ -100,41 +101,66 @@ class SimPublisher {
   }
 
   void onCommand(const geometry_msgs::Twist::ConstPtr& msg) {
+    // The drive treats a non-finite component as zero (a stop); say so, since it is a sender's bug.
+    if (!std::isfinite(msg->linear.x) || !std::isfinite(msg->angular.z)) {
+      ROS_WARN_THROTTLE(5.0, "sim_node: non-finite /cmd_vel (%f, %f) taken as zero", msg->linear.x,
+                        msg->angular.z);
+    }
     env_.setCommand(sim::Twist2{msg->linear.x, msg->angular.z});
   }
 
+  /// Loads the world when the source changed and restarts the episode; a refused reset (a world
+  /// that does not load, a bad start) leaves the running episode, its world and its clock alone.
   bool startEpisode(const sim::WorldSource& source, bool use_world_start, const sim::Pose2& start,
                     std::uint64_t seed, std::string* why) {
     try {
-      if (!world_ || source.type != source_.type || source.file != source_.file ||
-          source.procedural.seed != source_.procedural.seed) {
-        world_ = sim::loadWorld(source);
+      std::shared_ptr<const sim::World> world = world_;
+      const bool new_source = !world_ || source.type != source_.type ||
+                              source.file != source_.file ||
+                              source.procedural.seed != source_.procedural.seed;
+      if (new_source) world = sim::loadWorld(source);
+      const sim::Pose2 pose = use_world_start && world->start ? *world->start : start;
+      const double episode_time = env_.time();
+      env_.reset(world, pose, seed);
+      time_offset_ += episode_time;
+      if (new_source) {
+        world_ = world;
         source_ = source;
         for (const std::string& item : world_->skipped) {
           ROS_WARN("sim_node: skipped %s", item.c_str());
         }
       }
-      const sim::Pose2 pose = use_world_start && world_->start ? *world_->start : start;
-      time_offset_ += env_.time();
-      env_.reset(world_, pose, seed);
-      if (!config_.ground_truth_stem.empty()) {
-        sim::GroundTruthMapConfig map_config;
-        map_config.sensor_range = config_.sim.lidar.max_range;
-        sim::writeGroundTruthMaps(sim::computeGroundTruthMap(*world_, pose, map_config),
-                                  config_.ground_truth_stem);
-      }
+      if (!config_.ground_truth_stem.empty()) writeGroundTruth(pose);
       ROS_INFO("sim_node: episode in %s (%zu shapes, %zu people) from (%.2f, %.2f, %.2f), seed %lu",
                world_->name.c_str(), world_->shapes.size(), world_->pedestrians.size(), pose.x,
                pose.y, pose.yaw, static_cast<unsigned long>(seed));
       return true;
     } catch (const std::exception& error) {
       *why = error.what();
+      ROS_WARN("sim_node: episode refused: %s", why->c_str());
       return false;
+    }
+  }
+
+  /// The episode has started by now, so a map that cannot be written is an error, not a refusal.
+  void writeGroundTruth(const sim::Pose2& pose) const {
+    try {
+      sim::GroundTruthMapConfig map_config;
+      map_config.sensor_range = config_.sim.lidar.max_range;
+      sim::writeGroundTruthMaps(sim::computeGroundTruthMap(*world_, pose, map_config),
+                                config_.ground_truth_stem);
+    } catch (const std::exception& error) {
+      ROS_ERROR("sim_node: ground-truth maps not written: %s", error.what());
     }
   }
 
   bool onReset(ResetEpisode::Request& request, ResetEpisode::Response& response) {
     sim::WorldSource source = source_;
+    if (request.world_type.empty() && !request.world_file.empty()) {
+      response.success = false;
+      response.message = "world_file '" + request.world_file + "' needs a world_type";
+      return true;
+    }
     if (!request.world_type.empty()) {
       source.type = request.world_type;
       source.file = request.world_file;

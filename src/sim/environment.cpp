@@ -38,20 +38,43 @@ SimEnvironment::SimEnvironment(const SimConfig& config)
 void SimEnvironment::reset(std::shared_ptr<const World> world, const Pose2& start,
                            std::uint64_t seed) {
   if (!world) throw std::invalid_argument("reset: no world");
-  if (world != world_) {
+  if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.yaw)) {
+    throw std::invalid_argument("reset: start pose (" + std::to_string(start.x) + ", " +
+                                std::to_string(start.y) + ", " + std::to_string(start.yaw) +
+                                ") must be finite");
+  }
+  // Everything is built aside and checked first, so that a refused reset leaves the running
+  // episode as it was.
+  const bool new_world = world != world_;
+  std::unique_ptr<CollisionWorld> collision_world;
+  std::unique_ptr<RayScene> ray_scene;
+  if (new_world) {
     std::shared_ptr<const World> used = world;
     if (config_.add_ground_plane && !world->hasPlane()) {
       auto grounded = std::make_shared<World>(*world);
       grounded->addGroundPlane();
       used = grounded;
     }
-    collision_world_ = std::make_unique<CollisionWorld>(*used, config_.drive);
-    ray_scene_ = std::make_unique<RayScene>(*used, config_.cylinder_segments);
-    pedestrians_ = std::make_unique<Pedestrians>(used->pedestrians);
+    collision_world = std::make_unique<CollisionWorld>(*used, config_.drive);
+    ray_scene = std::make_unique<RayScene>(*used, config_.cylinder_segments);
+  }
+  auto pedestrians = std::make_unique<Pedestrians>(world->pedestrians);
+  pedestrians->reset();
+  CollisionWorld& bodies = new_world ? *collision_world : *collision_world_;
+  bodies.setPedestrians(pedestrians->positions());
+  // A robot starting inside something would collide at every step and never move.
+  const std::string overlap = bodies.robotContact(start);
+  if (!overlap.empty()) {
+    if (!new_world) bodies.setPedestrians(pedestrians_->positions());
+    throw std::invalid_argument("reset: the robot at the start pose (" + std::to_string(start.x) +
+                                ", " + std::to_string(start.y) + ") overlaps " + overlap);
+  }
+  if (new_world) {
+    collision_world_ = std::move(collision_world);
+    ray_scene_ = std::move(ray_scene);
     world_ = world;
   }
-  pedestrians_->reset();
-  collision_world_->setPedestrians(pedestrians_->positions());
+  pedestrians_ = std::move(pedestrians);
   ray_scene_->setPedestrians(pedestrians_->capsules());
   drive_.reset(start);
   imu_.reset(splitMix(seed));

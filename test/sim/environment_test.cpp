@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
 
 #include "lidar_active_slam/sim/environment.hpp"
 #include "lidar_active_slam/sim/procedural_world.hpp"
@@ -101,6 +103,38 @@ TEST(SimEnvironment, RefusesBadConfigs) {
   EXPECT_THROW(SimEnvironment{config}, std::invalid_argument);
   SimEnvironment env{SimConfig{}};
   EXPECT_THROW(env.reset(nullptr, Pose2{}, 0), std::invalid_argument);
+}
+
+TEST(SimEnvironment, RefusesBadStartsAndKeepsTheRunningEpisode) {
+  auto world = std::make_shared<World>();
+  world->addGroundPlane();
+  world->addBox("pillar", 3.0, 0.0, 0.0, 1.0, 1.0, 2.0, 0.0);  // x 2.5 .. 3.5
+  SimEnvironment env{SimConfig{}};
+  env.reset(world, Pose2{0.0, 0.0, 0.0}, 1);
+  for (int i = 0; i < 5; ++i) env.step(Twist2{0.5, 0.0});
+  const Pose2 before = env.pose();
+  const double time_before = env.time();
+  ASSERT_GT(before.x, 0.1);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const Pose2& bad : {Pose2{nan, 0.0, 0.0}, Pose2{0.0, inf, 0.0}, Pose2{0.0, 0.0, nan}}) {
+    EXPECT_THROW(env.reset(world, bad, 2), std::invalid_argument);
+  }
+  try {
+    env.reset(world, Pose2{3.2, 0.1, 0.4}, 2);  // inside the pillar
+    ADD_FAILURE() << "a start inside an obstacle was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("pillar"), std::string::npos) << error.what();
+  }
+  // A start whose body (0.612 m long) only touches the pillar's face is refused as well.
+  EXPECT_THROW(env.reset(world, Pose2{2.3, 0.0, 0.0}, 2), std::invalid_argument);
+  EXPECT_EQ(env.pose().x, before.x);
+  EXPECT_EQ(env.time(), time_before);
+  const StepResult next = env.step(Twist2{0.5, 0.0});
+  EXPECT_FALSE(next.collision);
+  EXPECT_GT(next.pose.x, before.x) << "the episode goes on after refused resets";
+  env.reset(world, Pose2{1.5, 0.0, 0.0}, 2);  // free: the front is 0.69 m from the pillar
+  EXPECT_EQ(env.time(), 0.0);
 }
 
 // Measured once with the code as committed (see the printf below); any change must be explained.

@@ -1,6 +1,7 @@
 // Runs sim_node and checks its clock, scan and IMU rates, driving and the reset service.
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
@@ -163,6 +164,36 @@ TEST_F(SimNodeTest, DrivesOnCmdVelAndResetsTheEpisode) {
   EXPECT_NE(bad.response.message.find("nonexistent"), std::string::npos);
   clear();
   EXPECT_TRUE(waitFor([this] { return clouds_.size() >= 2; }, 10.0));
+}
+
+TEST_F(SimNodeTest, RefusesBadResetsAndKeepsTheEpisodeAndItsClock) {
+  ASSERT_TRUE(ros::service::waitForService("/sim_node/reset", ros::Duration(10.0)));
+  ASSERT_TRUE(waitFor([this] { return clouds_.size() >= 12; }, 20.0));  // > 1 s into the episode
+  std::vector<ResetEpisode> bad(4);
+  bad[0].request.x = std::numeric_limits<double>::quiet_NaN();  // use_world_start is false
+  bad[1].request.x = 10.0;  // on the outer east wall of the 20 x 20 m world centred on 0
+  bad[2].request.world_file = "/tmp/some.world";  // a file without its type
+  bad[3].request.world_type = "gazebo";
+  const std::vector<std::string> reasons = {"finite", "outer_east", "world_type", "gazebo"};
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    ASSERT_TRUE(waitFor([this] { return !odoms_.empty() && !clocks_.empty(); }, 10.0));
+    const double clock_before = clocks_.back();
+    const nav_msgs::Odometry odom_before = odoms_.back();
+    ASSERT_TRUE(ros::service::call("/sim_node/reset", bad[i]));
+    EXPECT_FALSE(bad[i].response.success) << "request " << i;
+    EXPECT_NE(bad[i].response.message.find(reasons[i]), std::string::npos)
+        << "request " << i << ": " << bad[i].response.message;
+    clear();
+    ASSERT_TRUE(waitFor([this] { return odoms_.size() >= 2; }, 10.0));
+    // The clock goes on from where it was (a refused reset adds no episode time) and the robot
+    // stays where it was.
+    EXPECT_GT(clocks_.front(), clock_before);
+    EXPECT_LT(clocks_.front(), clock_before + 0.5) << "request " << i;
+    EXPECT_NEAR(odoms_.front().pose.pose.position.x, odom_before.pose.pose.position.x, 0.05);
+    EXPECT_NEAR(odoms_.front().pose.pose.position.y, odom_before.pose.pose.position.y, 0.05);
+  }
+  clear();
+  EXPECT_TRUE(waitFor([this] { return clouds_.size() >= 2; }, 10.0)) << "the node stalled";
 }
 
 }  // namespace

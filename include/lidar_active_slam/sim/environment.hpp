@@ -47,7 +47,9 @@ class SimEnvironment {
   /// Throws std::invalid_argument when config.validate() complains.
   explicit SimEnvironment(const SimConfig& config);
 
-  /// Starts an episode. Bullet and Embree scenes are rebuilt only when the world changes.
+  /// Starts an episode. Bullet and Embree scenes are rebuilt only when the world changes. Throws
+  /// std::invalid_argument (and keeps the running episode) for no world, a non-finite start or a
+  /// start where the body overlaps an obstacle or a person.
   void reset(std::shared_ptr<const World> world, const Pose2& start, std::uint64_t seed);
   /// The command to follow from now on (cmd_vel).
   void setCommand(const Twist2& command);
