@@ -16,6 +16,7 @@ find_package(catkin REQUIRED COMPONENTS
   rosgraph_msgs
   sensor_msgs
   std_msgs
+  tf2_ros
 )
 find_package(Eigen3 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common)

@@ -22,6 +22,7 @@ seed: 1                   # noise seed; the same seed, world and commands repeat
 real_time_factor: 1.0     # sim seconds per wall second; 0 = as fast as possible
 physics_rate: 200.0       # Hz; collisions are checked every step
 odom_rate: 50.0           # Hz of /ground_truth/odom (divides physics_rate)
+publish_tf: false         # broadcast world_frame -> base_frame (ground truth) on /tf at odom_rate
 ground_truth_stem: ""     # when set, each reset writes <stem>_occupancy/_explorable map_server maps
 cylinder_segments: 32     # facets of cylinders in the ray-cast scene
 # Scout-mini drive

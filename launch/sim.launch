@@ -4,6 +4,8 @@
   <arg name="world_type" default="procedural"/>
   <arg name="world_file" default=""/>
   <arg name="real_time_factor" default="1.0"/>
+  <!-- true: sim_node broadcasts the ground-truth world -> base_link (no odometry node running) -->
+  <arg name="publish_tf" default="false"/>
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find lidar_active_slam)/urdf/scout_mini.urdf"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
@@ -12,5 +14,6 @@
     <param name="world_type" value="$(arg world_type)"/>
     <param name="world_file" value="$(arg world_file)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
   </node>
 </launch>

@@ -10,6 +10,7 @@
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/String.h>
+#include <tf2_ros/transform_broadcaster.h>
 
 #include "lidar_active_slam/ResetEpisode.h"
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
@@ -35,6 +36,7 @@ class SimPublisher {
     // The name of what was hit, once per collision step; nothing while the robot is free.
     collision_ = nh.advertise<std_msgs::String>("/sim/collision", 10);
     command_ = nh.subscribe("/cmd_vel", 5, &SimPublisher::onCommand, this);
+    if (config_.publish_tf) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
     reset_ = private_nh.advertiseService("reset", &SimPublisher::onReset, this);
     std::string why;
     if (!startEpisode(config_.world, config_.use_world_start, config_.start, config_.seed, &why)) {
@@ -84,8 +86,10 @@ class SimPublisher {
     }
     if (++ticks_since_odom_ >= ticks_per_odom_) {
       ticks_since_odom_ = 0;
-      odom_.publish(ros_conversions::toOdometryMsg(env_.pose(), env_.twist(), stamp,
-                                                   config_.world_frame, config_.base_frame));
+      const nav_msgs::Odometry odom = ros_conversions::toOdometryMsg(
+          env_.pose(), env_.twist(), stamp, config_.world_frame, config_.base_frame);
+      odom_.publish(odom);
+      if (tf_) tf_->sendTransform(ros_conversions::toTransformMsg(odom));
     }
     if (tick.collision) {
       std_msgs::String msg;
@@ -190,6 +194,7 @@ class SimPublisher {
   ros::Publisher clock_, cloud_, imu_, odom_, collision_;
   ros::Subscriber command_;
   ros::ServiceServer reset_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;  ///< only with publish_tf
 };
 
 }  // namespace lidar_active_slam

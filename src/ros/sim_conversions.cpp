@@ -41,4 +41,15 @@ nav_msgs::Odometry toOdometryMsg(const sim::Pose2& pose, const sim::Twist2& twis
   return msg;
 }
 
+geometry_msgs::TransformStamped toTransformMsg(const nav_msgs::Odometry& odom) {
+  geometry_msgs::TransformStamped msg;
+  msg.header = odom.header;
+  msg.child_frame_id = odom.child_frame_id;
+  msg.transform.translation.x = odom.pose.pose.position.x;
+  msg.transform.translation.y = odom.pose.pose.position.y;
+  msg.transform.translation.z = odom.pose.pose.position.z;
+  msg.transform.rotation = odom.pose.pose.orientation;
+  return msg;
+}
+
 }  // namespace lidar_active_slam::ros_conversions

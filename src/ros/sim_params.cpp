@@ -86,6 +86,7 @@ SimNodeConfig loadSimNodeConfig(const ParamReader& params) {
   params.get("lidar_frame", &config.lidar_frame);
   params.get("imu_frame", &config.imu_frame);
   params.get("ground_truth_stem", &config.ground_truth_stem);
+  params.get("publish_tf", &config.publish_tf);
 
   if (procedural_seed < 0) throw std::invalid_argument("procedural_seed must be >= 0");
   if (seed < 0) throw std::invalid_argument("seed must be >= 0");
@@ -110,6 +111,10 @@ SimNodeConfig loadSimNodeConfig(const ParamReader& params) {
   for (const std::string* frame :
        {&config.world_frame, &config.base_frame, &config.lidar_frame, &config.imu_frame}) {
     if (frame->empty()) throw std::invalid_argument("a frame id parameter is empty");
+  }
+  if (config.world_frame == config.base_frame) {
+    throw std::invalid_argument("world_frame and base_frame are both '" + config.world_frame +
+                                "': a transform needs two frames");
   }
   return config;
 }

@@ -27,6 +27,7 @@ TEST(SimConfig, ShippedYamlIsTheVlp16OnAScoutMini) {
   EXPECT_EQ(config.world.type, "procedural");
   EXPECT_DOUBLE_EQ(config.real_time_factor, 1.0);
   EXPECT_EQ(config.imu_frame, "imu_link");
+  EXPECT_FALSE(config.publish_tf) << "an odometry node owns world -> base_link unless asked";
 }
 
 TEST(SimConfig, BadValuesAreNamed) {
@@ -49,6 +50,10 @@ TEST(SimConfig, BadValuesAreNamed) {
   EXPECT_NE(message("seed: -3").find("seed"), std::string::npos);
   EXPECT_NE(message("max_linear_speed: fast").find("max_linear_speed"), std::string::npos);
   EXPECT_NE(message("base_frame: ''").find("frame"), std::string::npos);
+  EXPECT_NE(message("publish_tf: maybe").find("publish_tf"), std::string::npos);
+  EXPECT_NE(message("publish_tf: 1").find("publish_tf"), std::string::npos);
+  EXPECT_NE(message("world_frame: base_link").find("world_frame"), std::string::npos);
+  EXPECT_EQ(message("publish_tf: true"), "accepted");
   EXPECT_EQ(message("lidar_rings: 32\nlidar_firings_per_revolution: 2048"), "accepted");
 }
 
@@ -96,6 +101,21 @@ TEST(SimConversions, OdometryIsPlanarGroundTruth) {
   EXPECT_NEAR(msg.pose.pose.orientation.z, std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(msg.pose.pose.orientation.w, std::sqrt(0.5), 1e-12);
   EXPECT_DOUBLE_EQ(msg.twist.twist.angular.z, -0.1);
+}
+
+TEST(SimConversions, TransformIsTheOdometryPose) {
+  const nav_msgs::Odometry odom =
+      toOdometryMsg(sim::Pose2{-4.0, 2.5, -2.0}, sim::Twist2{0.5, 0.2}, 12.345, "map_gt", "robot");
+  const geometry_msgs::TransformStamped tf = toTransformMsg(odom);
+  EXPECT_EQ(tf.header.frame_id, "map_gt");
+  EXPECT_EQ(tf.child_frame_id, "robot");
+  EXPECT_EQ(tf.header.stamp, ros::Time(12.345));
+  EXPECT_DOUBLE_EQ(tf.transform.translation.x, -4.0);
+  EXPECT_DOUBLE_EQ(tf.transform.translation.y, 2.5);
+  EXPECT_DOUBLE_EQ(tf.transform.translation.z, 0.0);
+  EXPECT_NEAR(tf.transform.rotation.z, std::sin(-1.0), 1e-12);
+  EXPECT_NEAR(tf.transform.rotation.w, std::cos(-1.0), 1e-12);
+  EXPECT_DOUBLE_EQ(tf.transform.rotation.x, 0.0);
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "lidar_active_slam/ResetEpisode.h"
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
@@ -164,6 +166,42 @@ TEST_F(SimNodeTest, DrivesOnCmdVelAndResetsTheEpisode) {
   EXPECT_NE(bad.response.message.find("nonexistent"), std::string::npos);
   clear();
   EXPECT_TRUE(waitFor([this] { return clouds_.size() >= 2; }, 10.0));
+}
+
+TEST_F(SimNodeTest, BroadcastsTheGroundTruthTransformAtTheOdometryStamps) {
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);  // its own spinner thread
+  geometry_msgs::Twist drive;
+  drive.linear.x = 0.4;
+  drive.angular.z = 0.6;
+  clear();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        command_.publish(drive);
+        return odoms_.size() >= 40;  // 0.8 s of driving
+      },
+      20.0));
+  const std::vector<nav_msgs::Odometry> odoms = odoms_;
+  ASSERT_GT(std::fabs(odoms.back().pose.pose.orientation.z - odoms.front().pose.pose.orientation.z),
+            1e-3)
+      << "the robot should have turned";
+  std::size_t matched = 0;
+  for (std::size_t i = odoms.size() / 2; i < odoms.size(); ++i) {
+    const nav_msgs::Odometry& odom = odoms[i];
+    ASSERT_TRUE(
+        waitFor([&] { return buffer.canTransform("world", "base_link", odom.header.stamp); }, 5.0))
+        << "no world -> base_link at " << odom.header.stamp;
+    const geometry_msgs::TransformStamped tf =
+        buffer.lookupTransform("world", "base_link", odom.header.stamp);
+    // The transform is the odometry message's pose, at the same sim-time stamp (no interpolation).
+    EXPECT_EQ(tf.header.stamp, odom.header.stamp);
+    EXPECT_NEAR(tf.transform.translation.x, odom.pose.pose.position.x, 1e-9);
+    EXPECT_NEAR(tf.transform.translation.y, odom.pose.pose.position.y, 1e-9);
+    EXPECT_NEAR(tf.transform.rotation.z, odom.pose.pose.orientation.z, 1e-9);
+    EXPECT_NEAR(tf.transform.rotation.w, odom.pose.pose.orientation.w, 1e-9);
+    ++matched;
+  }
+  EXPECT_GE(matched, 20U) << "a transform at every odometry stamp: the odometry rate";
 }
 
 TEST_F(SimNodeTest, RefusesBadResetsAndKeepsTheEpisodeAndItsClock) {

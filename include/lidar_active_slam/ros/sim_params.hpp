@@ -23,6 +23,9 @@ struct SimNodeConfig {
   std::string base_frame = "base_link";
   std::string lidar_frame = "velodyne";
   std::string imu_frame = "imu_link";
+  /// Broadcast world_frame -> base_frame on /tf (ground truth, at odom_rate) for nodes that need
+  /// TF while no odometry node runs.
+  bool publish_tf = false;
   std::string ground_truth_stem;  ///< when set, each reset writes <stem>_{occupancy,explorable}
 };
 
