@@ -157,8 +157,9 @@ TEST(LidarRayCaster, RangeLimitsDropReturns) {
 TEST(LidarRayCaster, SomethingCloserThanMinRangeBlocksTheBeam) {
   const SimConfig config = noiseFreeConfig();
   auto world = testing::boxRoomWorld(kRoom);
-  // A post 0.2 m in front of the sensor: inside min_range, so no return, and no wall behind it.
-  world->addBox("post", 0.25, 0.0, 0.0, 0.1, 0.1, 3.0);
+  // A post 0.34 m in front of the sensor, just clear of the body (its front is at 0.306 m): inside
+  // min_range, so no return, and no wall behind it.
+  world->addBox("post", 0.36, 0.0, 0.0, 0.04, 0.12, 3.0);
   SimEnvironment env(config);
   env.reset(world, Pose2{}, 1);
   const common::LidarScan scan = env.step(Twist2{}).scan;
