@@ -54,6 +54,10 @@ MapImage loadMapImage(const std::string& yaml_path) {
   if (!(map.resolution > 0.0 && std::isfinite(map.resolution))) {
     throw std::invalid_argument(yaml_path + ": resolution must be > 0");
   }
+  if (!std::isfinite(map.origin_x) || !std::isfinite(map.origin_y) ||
+      !std::isfinite(map.origin_yaw)) {
+    throw std::invalid_argument(yaml_path + ": origin must be finite");
+  }
   if (!(map.occupied_thresh > 0.0 && map.occupied_thresh <= 1.0)) {
     throw std::invalid_argument(yaml_path + ": occupied_thresh must be in (0, 1]");
   }

@@ -47,7 +47,10 @@ std::vector<PedestrianRoute> loadPedestrianRoutes(const std::string& path) {
       throw std::invalid_argument(where + ": speed " + std::to_string(route.speed) +
                                   " is outside [0, 10) m/s");
     }
-    if (!(route.radius > 0.0 && route.height > 2.0 * route.radius)) {
+    for (const Eigen::Vector2d& point : route.waypoints) {
+      if (!point.allFinite()) throw std::invalid_argument(where + ": a waypoint is not finite");
+    }
+    if (!(route.radius > 0.0 && route.height > 2.0 * route.radius && std::isfinite(route.height))) {
       throw std::invalid_argument(where + ": needs radius > 0 and height > 2 radius");
     }
     routes.push_back(std::move(route));

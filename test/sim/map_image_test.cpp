@@ -100,6 +100,20 @@ TEST(MapImageWorld, BadFilesAreRefusedWithTheReason) {
   refuses("image: x.pgm\nresolution: 0.1\norigin: [0, 0]\n", "origin");
   refuses("image: x.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "resolution");
   refuses("image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "cannot read");
+  refuses("image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "missing.pgm");
+  refuses("image: x.pgm\nresolution: 0.1\norigin: [.nan, 0, 0]\n", "origin");
+  refuses("image: x.pgm\nresolution: .inf\norigin: [0, 0, 0]\n", "resolution");
+  std::ofstream(dir + "garbage.pgm") << "P5\n10 10\n255\n";  // a header without its pixels
+  refuses("image: garbage.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "garbage.pgm");
+  // Every refusal names the YAML file it came from.
+  refuses("image: x.pgm\norigin: [0, 0, 0]\n", "bad_map.yaml");
+  try {
+    loadMapImage(dir + "no_such_map.yaml");
+    ADD_FAILURE() << "a missing YAML file was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("no_such_map.yaml"), std::string::npos)
+        << error.what();
+  }
   refuses("image: [\n", "bad_map.yaml");
 }
 

@@ -83,7 +83,17 @@ TEST(Pedestrians, BadYamlIsRefusedWithItsReason) {
   refuses("pedestrians:\n  - {speed: fast, waypoints: [[0, 0], [1, 1]]}", "pedestrian 0");
   refuses("pedestrians:\n  - {radius: 1.0, height: 1.0, waypoints: [[0, 0], [1, 1]]}", "radius");
   refuses("pedestrians: [", "bad_people.yaml");
-  EXPECT_THROW(loadPedestrianRoutes("/nonexistent/people.yaml"), std::invalid_argument);
+  refuses("pedestrians:\n  - {waypoints: [[0, .nan], [1, 1]]}", "finite");
+  refuses("pedestrians:\n  - {height: .inf, waypoints: [[0, 0], [1, 1]]}", "height");
+  refuses("pedestrians:\n  - {speed: 1.0, waypoints: [[0, 0], [1, 1]]}\n  - {waypoints: [[0, 0]]}",
+          "bad_people.yaml");
+  try {
+    loadPedestrianRoutes("/nonexistent/people.yaml");
+    ADD_FAILURE() << "a missing file was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/people.yaml"), std::string::npos)
+        << error.what();
+  }
 }
 
 }  // namespace

@@ -169,11 +169,16 @@ TEST_F(SyntheticSdf, ComposesPosesResolvesIncludesAndMeshesAndNamesWhatIsMissing
 }
 
 TEST_F(SyntheticSdf, RefusesFilesWithoutAWorld) {
-  EXPECT_THROW(loadSdfWorld((root_ / "missing.world").string(), {}), std::invalid_argument);
   std::ofstream(root_ / "broken.world") << "<sdf version='1.6'><world name='w'><model";
-  EXPECT_THROW(loadSdfWorld((root_ / "broken.world").string(), {}), std::invalid_argument);
   std::ofstream(root_ / "text.world") << "this is not xml";
-  EXPECT_THROW(loadSdfWorld((root_ / "text.world").string(), {}), std::invalid_argument);
+  for (const std::string name : {"missing.world", "broken.world", "text.world"}) {
+    try {
+      loadSdfWorld((root_ / name).string(), {});
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+    }
+  }
 }
 
 TEST(SdfWorldLoader, SplitsModelPaths) {
