@@ -11,6 +11,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -27,6 +28,7 @@ class SimNodeTest : public ::testing::Test {
     cloud_sub_ = nh_.subscribe("/velodyne_points", 10, &SimNodeTest::onCloud, this);
     imu_sub_ = nh_.subscribe("/imu/data", 500, &SimNodeTest::onImu, this);
     odom_sub_ = nh_.subscribe("/ground_truth/odom", 100, &SimNodeTest::onOdom, this);
+    collision_sub_ = nh_.subscribe("/sim/collision", 100, &SimNodeTest::onCollision, this);
     command_ = nh_.advertise<geometry_msgs::Twist>("/cmd_vel", 5);
     ASSERT_TRUE(
         waitFor([this] { return clouds_.size() >= 2 && command_.getNumSubscribers() > 0; }, 30.0))
@@ -47,21 +49,24 @@ class SimNodeTest : public ::testing::Test {
   void onCloud(const sensor_msgs::PointCloud2& msg) { clouds_.push_back(msg); }
   void onImu(const sensor_msgs::Imu& msg) { imus_.push_back(msg); }
   void onOdom(const nav_msgs::Odometry& msg) { odoms_.push_back(msg); }
+  void onCollision(const std_msgs::String& msg) { collisions_.push_back(msg.data); }
 
   void clear() {
     clocks_.clear();
     clouds_.clear();
     imus_.clear();
     odoms_.clear();
+    collisions_.clear();
   }
 
   ros::NodeHandle nh_;
-  ros::Subscriber clock_sub_, cloud_sub_, imu_sub_, odom_sub_;
+  ros::Subscriber clock_sub_, cloud_sub_, imu_sub_, odom_sub_, collision_sub_;
   ros::Publisher command_;
   std::vector<double> clocks_;
   std::vector<sensor_msgs::PointCloud2> clouds_;
   std::vector<sensor_msgs::Imu> imus_;
   std::vector<nav_msgs::Odometry> odoms_;
+  std::vector<std::string> collisions_;
 };
 
 TEST_F(SimNodeTest, PublishesClockScansAt10HzAndImuAt200Hz) {
@@ -202,6 +207,46 @@ TEST_F(SimNodeTest, BroadcastsTheGroundTruthTransformAtTheOdometryStamps) {
     ++matched;
   }
   EXPECT_GE(matched, 20U) << "a transform at every odometry stamp: the odometry rate";
+}
+
+TEST_F(SimNodeTest, DrivingIntoTheOuterWallReportsACollisionAndStops) {
+  ASSERT_TRUE(ros::service::waitForService("/sim_node/reset", ros::Duration(10.0)));
+  // Somewhere free, facing the east wall (x = 10 m) of the 20 x 20 m world centred on 0.
+  bool started = false;
+  for (double y = -8.0; y <= 8.0 && !started; y += 1.0) {
+    ResetEpisode reset;
+    reset.request.x = 8.5;
+    reset.request.y = y;
+    reset.request.seed = 5;
+    ASSERT_TRUE(ros::service::call("/sim_node/reset", reset));
+    started = reset.response.success;
+  }
+  ASSERT_TRUE(started) << "no free start facing the east wall";
+  geometry_msgs::Twist ahead;
+  ahead.linear.x = 1.0;
+  clear();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        command_.publish(ahead);
+        return !collisions_.empty();
+      },
+      20.0))
+      << "driving 1 m/s at a wall 1.2 m ahead never collided";
+  EXPECT_FALSE(collisions_.front().empty()) << "the collision names what was hit";
+  // Still pushing into the wall: each blocked step stops the robot again and is reported, so it
+  // only creeps (up to 5 mm at the acceleration limit) and never regains the commanded speed.
+  clear();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        command_.publish(ahead);
+        return odoms_.size() >= 5;
+      },
+      10.0));
+  EXPECT_FALSE(collisions_.empty());
+  for (const nav_msgs::Odometry& odom : odoms_) {
+    EXPECT_LT(odom.pose.pose.position.x, 10.0 - 0.3) << "the body never passes into the wall";
+    EXPECT_LT(odom.twist.twist.linear.x, 0.5) << "a collision stops the robot";
+  }
 }
 
 TEST_F(SimNodeTest, RefusesBadResetsAndKeepsTheEpisodeAndItsClock) {
