@@ -1,5 +1,9 @@
 // Runs sim_node and checks its clock, scan and IMU rates, driving and the reset service.
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -277,6 +281,60 @@ TEST_F(SimNodeTest, RefusesBadResetsAndKeepsTheEpisodeAndItsClock) {
   }
   clear();
   EXPECT_TRUE(waitFor([this] { return clouds_.size() >= 2; }, 10.0)) << "the node stalled";
+}
+
+TEST_F(SimNodeTest, ResetsIntoAnotherWorldAtTheRequestedPoseAndBack) {
+  ASSERT_TRUE(ros::service::waitForService("/sim_node/reset", ros::Duration(10.0)));
+  // A 4 x 4 m map_server room: a one-pixel black border (occupied) around white (free) pixels.
+  const std::string stem = "/tmp/sim_node_rostest_room_" + std::to_string(::getpid());
+  {
+    std::ofstream image(stem + ".pgm", std::ios::binary);
+    image << "P5\n40 40\n255\n";
+    for (int row = 0; row < 40; ++row) {
+      for (int col = 0; col < 40; ++col) {
+        const bool border = row == 0 || row == 39 || col == 0 || col == 39;
+        image.put(static_cast<char>(border ? 0 : 254));
+      }
+    }
+    std::ofstream(stem + ".yaml") << "image: " << stem << ".pgm\nresolution: 0.1\n"
+                                  << "origin: [-2.0, -2.0, 0.0]\nnegate: 0\n"
+                                  << "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  }
+  ResetEpisode room;
+  room.request.world_type = "map";
+  room.request.world_file = stem + ".yaml";
+  room.request.x = 0.5;
+  room.request.y = -0.3;
+  room.request.yaw = 1.0;
+  room.request.seed = 11;
+  ASSERT_TRUE(ros::service::call("/sim_node/reset", room));
+  ASSERT_TRUE(room.response.success) << room.response.message;
+  // Four merged walls and the ground.
+  EXPECT_EQ(room.response.obstacles, 5U);
+  clear();
+  ASSERT_TRUE(waitFor([this] { return odoms_.size() >= 3 && clouds_.size() >= 2; }, 10.0));
+  EXPECT_NEAR(odoms_.back().pose.pose.position.x, 0.5, 1e-9);
+  EXPECT_NEAR(odoms_.back().pose.pose.position.y, -0.3, 1e-9);
+  EXPECT_NEAR(odoms_.back().pose.pose.orientation.z, std::sin(0.5), 1e-9);
+  // Inside a closed 4 m room every return is within its diagonal of the sensor.
+  common::LidarScan scan;
+  ASSERT_TRUE(ros_conversions::fromPointCloud2(clouds_.back(),
+                                               ros_conversions::CloudConversionConfig{}, &scan)
+                  .ok);
+  ASSERT_GT(scan.points.size(), 1000U);
+  for (const common::LidarPoint& p : scan.points) {
+    ASSERT_LT(std::sqrt(p.x * p.x + p.y * p.y), 4.0 * std::sqrt(2.0));
+  }
+  // Back to the configured procedural world and its start.
+  ResetEpisode back;
+  back.request.world_type = "procedural";
+  back.request.use_world_start = true;
+  back.request.seed = 1;
+  ASSERT_TRUE(ros::service::call("/sim_node/reset", back));
+  EXPECT_TRUE(back.response.success) << back.response.message;
+  EXPECT_GT(back.response.obstacles, 10U);
+  std::remove((stem + ".pgm").c_str());
+  std::remove((stem + ".yaml").c_str());
 }
 
 }  // namespace
