@@ -1,4 +1,5 @@
 // sim_node: the Bullet/Embree simulator of the Scout-mini with its VLP-16 and IMU, on ROS.
+#include <cmath>
 #include <exception>
 #include <memory>
 
@@ -9,6 +10,7 @@
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/String.h>
+#include <tf2_ros/transform_broadcaster.h>
 
 #include "lidar_active_slam/ResetEpisode.h"
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
@@ -34,6 +36,7 @@ class SimPublisher {
     // The name of what was hit, once per collision step; nothing while the robot is free.
     collision_ = nh.advertise<std_msgs::String>("/sim/collision", 10);
     command_ = nh.subscribe("/cmd_vel", 5, &SimPublisher::onCommand, this);
+    if (config_.publish_tf) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
     reset_ = private_nh.advertiseService("reset", &SimPublisher::onReset, this);
     std::string why;
     if (!startEpisode(config_.world, config_.use_world_start, config_.start, config_.seed, &why)) {
@@ -83,8 +86,10 @@ class SimPublisher {
     }
     if (++ticks_since_odom_ >= ticks_per_odom_) {
       ticks_since_odom_ = 0;
-      odom_.publish(ros_conversions::toOdometryMsg(env_.pose(), env_.twist(), stamp,
-                                                   config_.world_frame, config_.base_frame));
+      const nav_msgs::Odometry odom = ros_conversions::toOdometryMsg(
+          env_.pose(), env_.twist(), stamp, config_.world_frame, config_.base_frame);
+      odom_.publish(odom);
+      if (tf_) tf_->sendTransform(ros_conversions::toTransformMsg(odom));
     }
     if (tick.collision) {
       std_msgs::String msg;
@@ -100,41 +105,66 @@ class SimPublisher {
   }
 
   void onCommand(const geometry_msgs::Twist::ConstPtr& msg) {
+    // The drive treats a non-finite component as zero (a stop); say so, since it is a sender's bug.
+    if (!std::isfinite(msg->linear.x) || !std::isfinite(msg->angular.z)) {
+      ROS_WARN_THROTTLE(5.0, "sim_node: non-finite /cmd_vel (%f, %f) taken as zero", msg->linear.x,
+                        msg->angular.z);
+    }
     env_.setCommand(sim::Twist2{msg->linear.x, msg->angular.z});
   }
 
+  /// Loads the world when the source changed and restarts the episode; a refused reset (a world
+  /// that does not load, a bad start) leaves the running episode, its world and its clock alone.
   bool startEpisode(const sim::WorldSource& source, bool use_world_start, const sim::Pose2& start,
                     std::uint64_t seed, std::string* why) {
     try {
-      if (!world_ || source.type != source_.type || source.file != source_.file ||
-          source.procedural.seed != source_.procedural.seed) {
-        world_ = sim::loadWorld(source);
+      std::shared_ptr<const sim::World> world = world_;
+      const bool new_source = !world_ || source.type != source_.type ||
+                              source.file != source_.file ||
+                              source.procedural.seed != source_.procedural.seed;
+      if (new_source) world = sim::loadWorld(source);
+      const sim::Pose2 pose = use_world_start && world->start ? *world->start : start;
+      const double episode_time = env_.time();
+      env_.reset(world, pose, seed);
+      time_offset_ += episode_time;
+      if (new_source) {
+        world_ = world;
         source_ = source;
         for (const std::string& item : world_->skipped) {
           ROS_WARN("sim_node: skipped %s", item.c_str());
         }
       }
-      const sim::Pose2 pose = use_world_start && world_->start ? *world_->start : start;
-      time_offset_ += env_.time();
-      env_.reset(world_, pose, seed);
-      if (!config_.ground_truth_stem.empty()) {
-        sim::GroundTruthMapConfig map_config;
-        map_config.sensor_range = config_.sim.lidar.max_range;
-        sim::writeGroundTruthMaps(sim::computeGroundTruthMap(*world_, pose, map_config),
-                                  config_.ground_truth_stem);
-      }
+      if (!config_.ground_truth_stem.empty()) writeGroundTruth(pose);
       ROS_INFO("sim_node: episode in %s (%zu shapes, %zu people) from (%.2f, %.2f, %.2f), seed %lu",
                world_->name.c_str(), world_->shapes.size(), world_->pedestrians.size(), pose.x,
                pose.y, pose.yaw, static_cast<unsigned long>(seed));
       return true;
     } catch (const std::exception& error) {
       *why = error.what();
+      ROS_WARN("sim_node: episode refused: %s", why->c_str());
       return false;
+    }
+  }
+
+  /// The episode has started by now, so a map that cannot be written is an error, not a refusal.
+  void writeGroundTruth(const sim::Pose2& pose) const {
+    try {
+      sim::GroundTruthMapConfig map_config;
+      map_config.sensor_range = config_.sim.lidar.max_range;
+      sim::writeGroundTruthMaps(sim::computeGroundTruthMap(*world_, pose, map_config),
+                                config_.ground_truth_stem);
+    } catch (const std::exception& error) {
+      ROS_ERROR("sim_node: ground-truth maps not written: %s", error.what());
     }
   }
 
   bool onReset(ResetEpisode::Request& request, ResetEpisode::Response& response) {
     sim::WorldSource source = source_;
+    if (request.world_type.empty() && !request.world_file.empty()) {
+      response.success = false;
+      response.message = "world_file '" + request.world_file + "' needs a world_type";
+      return true;
+    }
     if (!request.world_type.empty()) {
       source.type = request.world_type;
       source.file = request.world_file;
@@ -164,6 +194,7 @@ class SimPublisher {
   ros::Publisher clock_, cloud_, imu_, odom_, collision_;
   ros::Subscriber command_;
   ros::ServiceServer reset_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;  ///< only with publish_tf
 };
 
 }  // namespace lidar_active_slam

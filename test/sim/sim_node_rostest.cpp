@@ -1,6 +1,11 @@
 // Runs sim_node and checks its clock, scan and IMU rates, driving and the reset service.
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
@@ -10,6 +15,9 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "lidar_active_slam/ResetEpisode.h"
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
@@ -24,6 +32,7 @@ class SimNodeTest : public ::testing::Test {
     cloud_sub_ = nh_.subscribe("/velodyne_points", 10, &SimNodeTest::onCloud, this);
     imu_sub_ = nh_.subscribe("/imu/data", 500, &SimNodeTest::onImu, this);
     odom_sub_ = nh_.subscribe("/ground_truth/odom", 100, &SimNodeTest::onOdom, this);
+    collision_sub_ = nh_.subscribe("/sim/collision", 100, &SimNodeTest::onCollision, this);
     command_ = nh_.advertise<geometry_msgs::Twist>("/cmd_vel", 5);
     ASSERT_TRUE(
         waitFor([this] { return clouds_.size() >= 2 && command_.getNumSubscribers() > 0; }, 30.0))
@@ -44,21 +53,24 @@ class SimNodeTest : public ::testing::Test {
   void onCloud(const sensor_msgs::PointCloud2& msg) { clouds_.push_back(msg); }
   void onImu(const sensor_msgs::Imu& msg) { imus_.push_back(msg); }
   void onOdom(const nav_msgs::Odometry& msg) { odoms_.push_back(msg); }
+  void onCollision(const std_msgs::String& msg) { collisions_.push_back(msg.data); }
 
   void clear() {
     clocks_.clear();
     clouds_.clear();
     imus_.clear();
     odoms_.clear();
+    collisions_.clear();
   }
 
   ros::NodeHandle nh_;
-  ros::Subscriber clock_sub_, cloud_sub_, imu_sub_, odom_sub_;
+  ros::Subscriber clock_sub_, cloud_sub_, imu_sub_, odom_sub_, collision_sub_;
   ros::Publisher command_;
   std::vector<double> clocks_;
   std::vector<sensor_msgs::PointCloud2> clouds_;
   std::vector<sensor_msgs::Imu> imus_;
   std::vector<nav_msgs::Odometry> odoms_;
+  std::vector<std::string> collisions_;
 };
 
 TEST_F(SimNodeTest, PublishesClockScansAt10HzAndImuAt200Hz) {
@@ -163,6 +175,166 @@ TEST_F(SimNodeTest, DrivesOnCmdVelAndResetsTheEpisode) {
   EXPECT_NE(bad.response.message.find("nonexistent"), std::string::npos);
   clear();
   EXPECT_TRUE(waitFor([this] { return clouds_.size() >= 2; }, 10.0));
+}
+
+TEST_F(SimNodeTest, BroadcastsTheGroundTruthTransformAtTheOdometryStamps) {
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);  // its own spinner thread
+  geometry_msgs::Twist drive;
+  drive.linear.x = 0.4;
+  drive.angular.z = 0.6;
+  clear();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        command_.publish(drive);
+        return odoms_.size() >= 40;  // 0.8 s of driving
+      },
+      20.0));
+  const std::vector<nav_msgs::Odometry> odoms = odoms_;
+  ASSERT_GT(std::fabs(odoms.back().pose.pose.orientation.z - odoms.front().pose.pose.orientation.z),
+            1e-3)
+      << "the robot should have turned";
+  std::size_t matched = 0;
+  for (std::size_t i = odoms.size() / 2; i < odoms.size(); ++i) {
+    const nav_msgs::Odometry& odom = odoms[i];
+    ASSERT_TRUE(
+        waitFor([&] { return buffer.canTransform("world", "base_link", odom.header.stamp); }, 5.0))
+        << "no world -> base_link at " << odom.header.stamp;
+    const geometry_msgs::TransformStamped tf =
+        buffer.lookupTransform("world", "base_link", odom.header.stamp);
+    // The transform is the odometry message's pose, at the same sim-time stamp (no interpolation).
+    EXPECT_EQ(tf.header.stamp, odom.header.stamp);
+    EXPECT_NEAR(tf.transform.translation.x, odom.pose.pose.position.x, 1e-9);
+    EXPECT_NEAR(tf.transform.translation.y, odom.pose.pose.position.y, 1e-9);
+    EXPECT_NEAR(tf.transform.rotation.z, odom.pose.pose.orientation.z, 1e-9);
+    EXPECT_NEAR(tf.transform.rotation.w, odom.pose.pose.orientation.w, 1e-9);
+    ++matched;
+  }
+  EXPECT_GE(matched, 20U) << "a transform at every odometry stamp: the odometry rate";
+}
+
+TEST_F(SimNodeTest, DrivingIntoTheOuterWallReportsACollisionAndStops) {
+  ASSERT_TRUE(ros::service::waitForService("/sim_node/reset", ros::Duration(10.0)));
+  // Somewhere free, facing the east wall (x = 10 m) of the 20 x 20 m world centred on 0.
+  bool started = false;
+  for (double y = -8.0; y <= 8.0 && !started; y += 1.0) {
+    ResetEpisode reset;
+    reset.request.x = 8.5;
+    reset.request.y = y;
+    reset.request.seed = 5;
+    ASSERT_TRUE(ros::service::call("/sim_node/reset", reset));
+    started = reset.response.success;
+  }
+  ASSERT_TRUE(started) << "no free start facing the east wall";
+  geometry_msgs::Twist ahead;
+  ahead.linear.x = 1.0;
+  clear();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        command_.publish(ahead);
+        return !collisions_.empty();
+      },
+      20.0))
+      << "driving 1 m/s at a wall 1.2 m ahead never collided";
+  EXPECT_FALSE(collisions_.front().empty()) << "the collision names what was hit";
+  // Still pushing into the wall: each blocked step stops the robot again and is reported, so it
+  // only creeps (up to 5 mm at the acceleration limit) and never regains the commanded speed.
+  clear();
+  ASSERT_TRUE(waitFor(
+      [&] {
+        command_.publish(ahead);
+        return odoms_.size() >= 5;
+      },
+      10.0));
+  EXPECT_FALSE(collisions_.empty());
+  for (const nav_msgs::Odometry& odom : odoms_) {
+    EXPECT_LT(odom.pose.pose.position.x, 10.0 - 0.3) << "the body never passes into the wall";
+    EXPECT_LT(odom.twist.twist.linear.x, 0.5) << "a collision stops the robot";
+  }
+}
+
+TEST_F(SimNodeTest, RefusesBadResetsAndKeepsTheEpisodeAndItsClock) {
+  ASSERT_TRUE(ros::service::waitForService("/sim_node/reset", ros::Duration(10.0)));
+  ASSERT_TRUE(waitFor([this] { return clouds_.size() >= 12; }, 20.0));  // > 1 s into the episode
+  std::vector<ResetEpisode> bad(4);
+  bad[0].request.x = std::numeric_limits<double>::quiet_NaN();  // use_world_start is false
+  bad[1].request.x = 10.0;  // on the outer east wall of the 20 x 20 m world centred on 0
+  bad[2].request.world_file = "/tmp/some.world";  // a file without its type
+  bad[3].request.world_type = "gazebo";
+  const std::vector<std::string> reasons = {"finite", "outer_east", "world_type", "gazebo"};
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    ASSERT_TRUE(waitFor([this] { return !odoms_.empty() && !clocks_.empty(); }, 10.0));
+    const double clock_before = clocks_.back();
+    const nav_msgs::Odometry odom_before = odoms_.back();
+    ASSERT_TRUE(ros::service::call("/sim_node/reset", bad[i]));
+    EXPECT_FALSE(bad[i].response.success) << "request " << i;
+    EXPECT_NE(bad[i].response.message.find(reasons[i]), std::string::npos)
+        << "request " << i << ": " << bad[i].response.message;
+    clear();
+    ASSERT_TRUE(waitFor([this] { return odoms_.size() >= 2; }, 10.0));
+    // The clock goes on from where it was (a refused reset adds no episode time) and the robot
+    // stays where it was.
+    EXPECT_GT(clocks_.front(), clock_before);
+    EXPECT_LT(clocks_.front(), clock_before + 0.5) << "request " << i;
+    EXPECT_NEAR(odoms_.front().pose.pose.position.x, odom_before.pose.pose.position.x, 0.05);
+    EXPECT_NEAR(odoms_.front().pose.pose.position.y, odom_before.pose.pose.position.y, 0.05);
+  }
+  clear();
+  EXPECT_TRUE(waitFor([this] { return clouds_.size() >= 2; }, 10.0)) << "the node stalled";
+}
+
+TEST_F(SimNodeTest, ResetsIntoAnotherWorldAtTheRequestedPoseAndBack) {
+  ASSERT_TRUE(ros::service::waitForService("/sim_node/reset", ros::Duration(10.0)));
+  // A 4 x 4 m map_server room: a one-pixel black border (occupied) around white (free) pixels.
+  const std::string stem = "/tmp/sim_node_rostest_room_" + std::to_string(::getpid());
+  {
+    std::ofstream image(stem + ".pgm", std::ios::binary);
+    image << "P5\n40 40\n255\n";
+    for (int row = 0; row < 40; ++row) {
+      for (int col = 0; col < 40; ++col) {
+        const bool border = row == 0 || row == 39 || col == 0 || col == 39;
+        image.put(static_cast<char>(border ? 0 : 254));
+      }
+    }
+    std::ofstream(stem + ".yaml") << "image: " << stem << ".pgm\nresolution: 0.1\n"
+                                  << "origin: [-2.0, -2.0, 0.0]\nnegate: 0\n"
+                                  << "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  }
+  ResetEpisode room;
+  room.request.world_type = "map";
+  room.request.world_file = stem + ".yaml";
+  room.request.x = 0.5;
+  room.request.y = -0.3;
+  room.request.yaw = 1.0;
+  room.request.seed = 11;
+  ASSERT_TRUE(ros::service::call("/sim_node/reset", room));
+  ASSERT_TRUE(room.response.success) << room.response.message;
+  // Four merged walls and the ground.
+  EXPECT_EQ(room.response.obstacles, 5U);
+  clear();
+  ASSERT_TRUE(waitFor([this] { return odoms_.size() >= 3 && clouds_.size() >= 2; }, 10.0));
+  EXPECT_NEAR(odoms_.back().pose.pose.position.x, 0.5, 1e-9);
+  EXPECT_NEAR(odoms_.back().pose.pose.position.y, -0.3, 1e-9);
+  EXPECT_NEAR(odoms_.back().pose.pose.orientation.z, std::sin(0.5), 1e-9);
+  // Inside a closed 4 m room every return is within its diagonal of the sensor.
+  common::LidarScan scan;
+  ASSERT_TRUE(ros_conversions::fromPointCloud2(clouds_.back(),
+                                               ros_conversions::CloudConversionConfig{}, &scan)
+                  .ok);
+  ASSERT_GT(scan.points.size(), 1000U);
+  for (const common::LidarPoint& p : scan.points) {
+    ASSERT_LT(std::sqrt(p.x * p.x + p.y * p.y), 4.0 * std::sqrt(2.0));
+  }
+  // Back to the configured procedural world and its start.
+  ResetEpisode back;
+  back.request.world_type = "procedural";
+  back.request.use_world_start = true;
+  back.request.seed = 1;
+  ASSERT_TRUE(ros::service::call("/sim_node/reset", back));
+  EXPECT_TRUE(back.response.success) << back.response.message;
+  EXPECT_GT(back.response.obstacles, 10U);
+  std::remove((stem + ".pgm").c_str());
+  std::remove((stem + ".yaml").c_str());
 }
 
 }  // namespace
