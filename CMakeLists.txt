@@ -18,7 +18,7 @@ find_package(catkin REQUIRED COMPONENTS
 )
 find_package(Eigen3 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn)
 find_package(benchmark QUIET)
 
 add_message_files(FILES
@@ -29,7 +29,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES las_common las_encoding las_ros
+  LIBRARIES las_common las_encoding las_nn las_ros
   CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs
   DEPENDS EIGEN3
 )
@@ -41,6 +41,7 @@ include(cmake/strict_warnings.cmake)
 # One file per module; each defines its library, nodes, tests and benchmarks.
 include(cmake/common.cmake)
 include(cmake/encoding.cmake)
+include(cmake/nn.cmake)
 include(cmake/ros.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lidar_active_slam::nn {
+
+/// The geometry of one 2-D convolution over a (C, H, W) input.
+struct ConvGeometry {
+  int in_channels = 1;
+  int in_height = 1;
+  int in_width = 1;
+  int out_channels = 1;
+  int kernel_h = 1;
+  int kernel_w = 1;
+  int stride_h = 1;
+  int stride_w = 1;
+  int pad_h = 0;
+  int pad_w = 0;
+
+  int outHeight() const { return (in_height + 2 * pad_h - kernel_h) / stride_h + 1; }
+  int outWidth() const { return (in_width + 2 * pad_w - kernel_w) / stride_w + 1; }
+  /// Rows of the im2col matrix: C * kh * kw.
+  int patchSize() const { return in_channels * kernel_h * kernel_w; }
+  /// Empty, or a sentence naming the field that makes the convolution impossible.
+  std::string validate() const;
+};
+
+/// Unfolds the input into the (C*kh*kw) x (OH*OW) patch matrix, zeros where the kernel hangs over
+/// the padding, so that the convolution becomes one matrix product.
+void im2col(const float* input, const ConvGeometry& g, float* columns);
+
+/// C (m x n) = A (m x k) B (k x n) + bias (one per row of C, may be null). Row-major throughout.
+/// Blocked 6 x 16 register tiles, vectorised for AVX-512 / AVX2+FMA with a portable fallback.
+void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c);
+
+/// y (rows) = W (rows x cols, row-major) x + bias (may be null); four rows per pass over x.
+void gemv(int rows, int cols, const float* w, const float* x, const float* bias, float* y);
+
+/// A weight matrix stored as int8 with one scale per output row (w ~= scale[r] * q[r][c]): a
+/// quarter of the fp32 memory traffic for the bandwidth-bound big Linear layers.
+struct QuantizedMatrix {
+  int rows = 0;
+  int cols = 0;
+  std::vector<std::int8_t> values;
+  std::vector<float> scales;
+};
+
+/// Symmetric per-row quantisation: scale = max|w| / 127, q = round(w / scale).
+QuantizedMatrix quantizeRows(int rows, int cols, const float* w);
+
+/// y = dequantised(W) x + bias (may be null).
+void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
+
+/// Which instruction set the dispatched kernels run with on this CPU ("avx512", "avx2", "generic").
+std::string kernelIsa();
+
+}  // namespace lidar_active_slam::nn

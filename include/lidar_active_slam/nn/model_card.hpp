@@ -1,0 +1,64 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace lidar_active_slam::nn {
+
+/// One entry of a card's layer list.
+struct LayerSpec {
+  std::string type;  ///< conv2d | linear | noisy_linear | relu
+  int out = 0;       ///< output channels (conv2d) or features (linear, noisy_linear)
+  int kernel_h = 1;
+  int kernel_w = 1;
+  int stride_h = 1;
+  int stride_w = 1;
+  int pad_h = 0;
+  int pad_w = 0;
+};
+
+/// x' = clamp(x / divide_by, clamp_min, clamp_max); NaN and inf become non_finite.
+struct InputNormalisation {
+  double divide_by = 1.0;
+  double clamp_min = 0.0;
+  double clamp_max = 1.0;
+  double non_finite = 1.0;
+};
+
+/// One input of the network: a stack of `channels` images of height x width.
+struct InputSpec {
+  int channels = 3;
+  int height = 0;
+  int width = 0;
+  std::string encoding;  ///< what the raw pixel values mean, in words
+  InputNormalisation normalisation;
+};
+
+/// The YAML model card: architecture, input sizes and normalisation, action tables. The weights
+/// file must match it tensor for tensor.
+struct ModelCard {
+  std::string name;
+  std::string architecture = "dual_branch_d3qn";
+  std::string weights;  ///< weights file name, relative to the card's folder
+  double noisy_sigma0 = 0.5;
+  InputSpec depth_input;
+  InputSpec map_input;
+  std::vector<LayerSpec> depth_branch;
+  std::vector<LayerSpec> map_branch;
+  std::vector<LayerSpec> value_stream;
+  std::vector<LayerSpec> linear_advantage_stream;
+  std::vector<LayerSpec> angular_advantage_stream;
+  std::vector<double> linear_actions;   ///< m/s
+  std::vector<double> angular_actions;  ///< rad/s
+
+  /// Throws std::invalid_argument naming the file and the bad key.
+  static ModelCard fromFile(const std::string& path);
+  static ModelCard fromYaml(const std::string& text, const std::string& source = "model card");
+  /// Empty, or a sentence naming what is inconsistent (shapes are checked by the network).
+  std::string validate() const;
+};
+
+/// The folder of a card file, to resolve its `weights` entry.
+std::string cardDirectory(const std::string& card_path);
+
+}  // namespace lidar_active_slam::nn

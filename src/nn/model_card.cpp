@@ -1,0 +1,196 @@
+#include "lidar_active_slam/nn/model_card.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace lidar_active_slam::nn {
+
+namespace {
+
+// Every failure names the source and the key path so that a card author finds the line.
+class CardReader {
+ public:
+  explicit CardReader(std::string source) : source_(std::move(source)) {}
+
+  std::invalid_argument error(const std::string& key, const std::string& what) const {
+    return std::invalid_argument(source_ + ": " + key + ": " + what);
+  }
+
+  YAML::Node child(const YAML::Node& node, const std::string& key, const std::string& path) const {
+    const YAML::Node value = node[key];
+    if (!value) throw error(path + key, "missing");
+    return value;
+  }
+
+  template <typename T>
+  T scalar(const YAML::Node& node, const std::string& path, const char* type) const {
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      throw error(path, std::string("is not ") + type);
+    }
+  }
+
+  std::vector<int> ints(const YAML::Node& node, const std::string& path, std::size_t n) const {
+    if (!node.IsSequence() || node.size() != n) {
+      throw error(path, "must be a list of " + std::to_string(n) + " integers");
+    }
+    std::vector<int> out;
+    for (std::size_t i = 0; i < n; ++i) out.push_back(scalar<int>(node[i], path, "an integer"));
+    return out;
+  }
+
+  std::vector<double> numbers(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsSequence() || node.size() == 0) throw error(path, "must be a non-empty list");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      out.push_back(scalar<double>(node[i], path + "[" + std::to_string(i) + "]", "a number"));
+    }
+    return out;
+  }
+
+  InputSpec input(const YAML::Node& node, const std::string& path) const {
+    InputSpec spec;
+    const std::vector<int> shape = ints(child(node, "shape", path), path + "shape", 3);
+    spec.channels = shape[0];
+    spec.height = shape[1];
+    spec.width = shape[2];
+    spec.encoding = scalar<std::string>(child(node, "encoding", path), path + "encoding", "text");
+    const std::string npath = path + "normalisation.";
+    const YAML::Node norm = child(node, "normalisation", path);
+    InputNormalisation& n = spec.normalisation;
+    n.divide_by = scalar<double>(child(norm, "divide_by", npath), npath + "divide_by", "a number");
+    n.clamp_min = scalar<double>(child(norm, "clamp_min", npath), npath + "clamp_min", "a number");
+    n.clamp_max = scalar<double>(child(norm, "clamp_max", npath), npath + "clamp_max", "a number");
+    n.non_finite = scalar<double>(child(norm, "non_finite", npath), npath + "non_finite", "a number");
+    return spec;
+  }
+
+  std::vector<LayerSpec> layers(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsSequence() || node.size() == 0) throw error(path, "must be a non-empty layer list");
+    std::vector<LayerSpec> out;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string lpath = path + "[" + std::to_string(i) + "].";
+      const YAML::Node layer = node[i];
+      LayerSpec spec;
+      spec.type = scalar<std::string>(child(layer, "type", lpath), lpath + "type", "text");
+      if (spec.type == "relu") {
+        out.push_back(spec);
+        continue;
+      }
+      if (spec.type != "conv2d" && spec.type != "linear" && spec.type != "noisy_linear") {
+        throw error(lpath + "type", "'" + spec.type +
+                                        "' is not one of conv2d, linear, noisy_linear, relu");
+      }
+      spec.out = scalar<int>(child(layer, "out", lpath), lpath + "out", "an integer");
+      if (spec.type == "conv2d") {
+        const auto kernel = ints(child(layer, "kernel", lpath), lpath + "kernel", 2);
+        const auto stride = ints(child(layer, "stride", lpath), lpath + "stride", 2);
+        std::vector<int> pad = {0, 0};
+        if (layer["padding"]) pad = ints(layer["padding"], lpath + "padding", 2);
+        spec.kernel_h = kernel[0];
+        spec.kernel_w = kernel[1];
+        spec.stride_h = stride[0];
+        spec.stride_w = stride[1];
+        spec.pad_h = pad[0];
+        spec.pad_w = pad[1];
+      }
+      out.push_back(spec);
+    }
+    return out;
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace
+
+ModelCard ModelCard::fromFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& error) {
+    throw std::invalid_argument("cannot read model card " + path + ": " + error.what());
+  }
+  return fromYaml(YAML::Dump(root), path);
+}
+
+ModelCard ModelCard::fromYaml(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw std::invalid_argument(source + ": not YAML: " + error.what());
+  }
+  if (!root.IsMap()) throw std::invalid_argument(source + ": a model card must be a YAML map");
+  const CardReader r(source);
+  ModelCard card;
+  card.name = r.scalar<std::string>(r.child(root, "name", ""), "name", "text");
+  card.architecture =
+      r.scalar<std::string>(r.child(root, "architecture", ""), "architecture", "text");
+  if (root["weights"]) card.weights = r.scalar<std::string>(root["weights"], "weights", "text");
+  card.noisy_sigma0 =
+      r.scalar<double>(r.child(root, "noisy_sigma0", ""), "noisy_sigma0", "a number");
+  const YAML::Node inputs = r.child(root, "inputs", "");
+  card.depth_input = r.input(r.child(inputs, "depth", "inputs."), "inputs.depth.");
+  card.map_input = r.input(r.child(inputs, "map", "inputs."), "inputs.map.");
+  const YAML::Node branches = r.child(root, "branches", "");
+  card.depth_branch = r.layers(r.child(branches, "depth", "branches."), "branches.depth");
+  card.map_branch = r.layers(r.child(branches, "map", "branches."), "branches.map");
+  const YAML::Node streams = r.child(root, "streams", "");
+  card.value_stream = r.layers(r.child(streams, "value", "streams."), "streams.value");
+  card.linear_advantage_stream =
+      r.layers(r.child(streams, "linear_advantage", "streams."), "streams.linear_advantage");
+  card.angular_advantage_stream =
+      r.layers(r.child(streams, "angular_advantage", "streams."), "streams.angular_advantage");
+  const YAML::Node actions = r.child(root, "actions", "");
+  card.linear_actions = r.numbers(r.child(actions, "linear", "actions."), "actions.linear");
+  card.angular_actions = r.numbers(r.child(actions, "angular", "actions."), "actions.angular");
+  const std::string why = card.validate();
+  if (!why.empty()) throw std::invalid_argument(source + ": " + why);
+  return card;
+}
+
+std::string ModelCard::validate() const {
+  if (name.empty()) return "name is empty";
+  if (architecture != "dual_branch_d3qn") {
+    return "architecture = '" + architecture + "': only dual_branch_d3qn is known";
+  }
+  if (!std::isfinite(noisy_sigma0) || noisy_sigma0 < 0.0) {
+    return "noisy_sigma0 = " + std::to_string(noisy_sigma0) + ": must be >= 0";
+  }
+  for (const auto& [label, in] : {std::pair<const char*, const InputSpec*>{"depth", &depth_input},
+                                  {"map", &map_input}}) {
+    if (in->channels <= 0 || in->height <= 0 || in->width <= 0) {
+      return std::string("inputs.") + label + ".shape must be positive";
+    }
+    const InputNormalisation& n = in->normalisation;
+    if (!std::isfinite(n.divide_by) || n.divide_by <= 0.0) {
+      return std::string("inputs.") + label + ".normalisation.divide_by = " +
+             std::to_string(n.divide_by) + ": must be > 0";
+    }
+    if (!(n.clamp_min < n.clamp_max)) {
+      return std::string("inputs.") + label + ".normalisation: clamp_min must be < clamp_max";
+    }
+  }
+  if (linear_actions.size() > 255 || angular_actions.size() > 255) {
+    return "an action table has more than 255 entries";
+  }
+  for (const double v : linear_actions) {
+    if (!std::isfinite(v) || v < 0.0) return "actions.linear holds " + std::to_string(v);
+  }
+  for (const double w : angular_actions) {
+    if (!std::isfinite(w)) return "actions.angular holds a non-finite value";
+  }
+  return "";
+}
+
+std::string cardDirectory(const std::string& card_path) {
+  const std::size_t slash = card_path.find_last_of('/');
+  return slash == std::string::npos ? "." : card_path.substr(0, slash);
+}
+
+}  // namespace lidar_active_slam::nn

@@ -1,0 +1,230 @@
+// Every fast layer and kernel against its plain reference twin on seeded random tensors.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "lidar_active_slam/nn/dual_branch_network.hpp"
+#include "lidar_active_slam/nn/kernels.hpp"
+#include "lidar_active_slam/nn/layers.hpp"
+#include "lidar_active_slam/nn/reference.hpp"
+
+namespace lidar_active_slam::nn {
+namespace {
+
+void randomFill(Tensor* t, std::mt19937_64& rng, float lo = -1.0F, float hi = 1.0F) {
+  std::uniform_real_distribution<float> u(lo, hi);
+  for (std::size_t i = 0; i < t->size(); ++i) (*t)[i] = u(rng);
+}
+
+// Max |a - b| relative to the larger magnitude of the reference (absolute near zero).
+void expectClose(const Tensor& fast, const Tensor& ref, double tolerance, const std::string& what) {
+  ASSERT_EQ(fast.shape(), ref.shape()) << what;
+  double scale = 1.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) scale = std::max(scale, std::fabs(double(ref[i])));
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    ASSERT_NEAR(fast[i], ref[i], tolerance * scale) << what << " at element " << i;
+  }
+}
+
+TEST(Conv2d, MatchesTheReferenceOnManyShapes) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> pick(0, 1 << 20);
+  int checked = 0;
+  for (int trial = 0; trial < 300 && checked < 120; ++trial) {
+    ConvGeometry g;
+    g.in_channels = 1 + pick(rng) % 5;
+    g.in_height = 1 + pick(rng) % 20;
+    g.in_width = 1 + pick(rng) % 40;
+    g.out_channels = 1 + pick(rng) % 20;  // not a multiple of the 6-row tile, often
+    g.kernel_h = 1 + pick(rng) % 5;
+    g.kernel_w = 1 + pick(rng) % 9;
+    g.stride_h = 1 + pick(rng) % 3;
+    g.stride_w = 1 + pick(rng) % 4;
+    g.pad_h = pick(rng) % 3;
+    g.pad_w = pick(rng) % 3;
+    if (!g.validate().empty()) continue;
+    Conv2d conv(g);
+    randomFill(&conv.weight, rng);
+    randomFill(&conv.bias, rng);
+    Tensor input({g.in_channels, g.in_height, g.in_width});
+    randomFill(&input, rng);
+    Tensor out;
+    conv.forward(input, &out);
+    expectClose(out, reference::conv2d(input, conv.weight, conv.bias, g), 1e-5,
+                "conv " + g.validate() + std::to_string(trial));
+    ++checked;
+  }
+  EXPECT_GE(checked, 100);
+}
+
+TEST(Conv2d, MatchesTheReferenceOnThePaperShapes) {
+  std::mt19937_64 rng(12);
+  const std::vector<ConvGeometry> shapes = {
+      {3, 16, 256, 32, 4, 8, 2, 4, 0, 0}, {32, 7, 63, 64, 3, 4, 1, 2, 0, 0},
+      {64, 5, 30, 64, 3, 3, 1, 1, 0, 0},  {3, 256, 256, 32, 8, 8, 4, 4, 0, 0},
+      {32, 63, 63, 64, 4, 4, 2, 2, 0, 0}, {64, 30, 30, 64, 3, 3, 1, 1, 0, 0}};
+  for (const ConvGeometry& g : shapes) {
+    Conv2d conv(g);
+    randomFill(&conv.weight, rng, -0.1F, 0.1F);
+    randomFill(&conv.bias, rng);
+    Tensor input({g.in_channels, g.in_height, g.in_width});
+    randomFill(&input, rng, 0.0F, 1.0F);
+    Tensor out;
+    conv.forward(input, &out);
+    expectClose(out, reference::conv2d(input, conv.weight, conv.bias, g), 1e-5, "paper conv");
+  }
+}
+
+TEST(Gemm, MatchesNaiveProductsIncludingEdges) {
+  std::mt19937_64 rng(13);
+  for (int m : {1, 5, 6, 7, 13, 64}) {
+    for (int n : {1, 15, 16, 17, 50}) {
+      for (int k : {1, 3, 33}) {
+        Tensor a({m, k}), b({k, n}), bias({m}), c({m, n});
+        randomFill(&a, rng);
+        randomFill(&b, rng);
+        randomFill(&bias, rng);
+        gemm(m, n, k, a.data(), b.data(), bias.data(), c.data());
+        for (int i = 0; i < m; ++i) {
+          for (int j = 0; j < n; ++j) {
+            double s = bias[i];
+            for (int p = 0; p < k; ++p) s += double(a[i * k + p]) * b[p * n + j];
+            ASSERT_NEAR(c[i * n + j], s, 1e-4) << m << "x" << n << "x" << k;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Linear, MatchesTheReferenceOnManyShapes) {
+  std::mt19937_64 rng(14);
+  for (int rows : {1, 3, 4, 9, 64, 130}) {
+    for (int cols : {1, 7, 16, 31, 100, 1000}) {
+      Linear layer(cols, rows);
+      randomFill(&layer.weight, rng);
+      randomFill(&layer.bias, rng);
+      Tensor input({1, cols});  // any shape with the right size is flattened
+      randomFill(&input, rng);
+      Tensor out;
+      layer.forward(input, &out);
+      expectClose(out, reference::linear(input, layer.weight, layer.bias), 1e-5, "linear");
+    }
+  }
+}
+
+TEST(Linear, Int8StorageStaysCloseToFp32AndFp32StaysExact) {
+  std::mt19937_64 rng(15);
+  for (int rows : {1, 4, 7, 64}) {
+    for (int cols : {5, 16, 300, 5376}) {
+      Linear layer(cols, rows);
+      randomFill(&layer.weight, rng);
+      randomFill(&layer.bias, rng);
+      Tensor input({cols});
+      randomFill(&input, rng, 0.0F, 1.0F);
+      const Tensor ref = reference::linear(input, layer.weight, layer.bias);
+      layer.setPrecision(WeightPrecision::kInt8);
+      Tensor out;
+      layer.forward(input, &out);
+      // Rounding error per weight is at most scale / 2 = max|w| / 254; summed over |x| <= 1.
+      double bound = 0.0;
+      for (int c = 0; c < cols; ++c) bound += std::fabs(input[c]) / 254.0;
+      for (int r = 0; r < rows; ++r) EXPECT_LE(std::fabs(out[r] - ref[r]), bound + 1e-4);
+      layer.setPrecision(WeightPrecision::kFloat32);
+      layer.forward(input, &out);
+      expectClose(out, ref, 1e-5, "linear back to fp32");
+    }
+  }
+}
+
+TEST(QuantizeRows, RoundsEachRowWithItsOwnScale) {
+  const float w[6] = {1.0F, -0.5F, 0.25F, 0.0F, 0.0F, 0.0F};
+  const QuantizedMatrix q = quantizeRows(2, 3, w);
+  EXPECT_FLOAT_EQ(q.scales[0], 1.0F / 127.0F);
+  EXPECT_EQ(q.values[0], 127);
+  EXPECT_EQ(q.values[1], -64);  // -63.5 rounds to even
+  EXPECT_EQ(q.values[2], 32);
+  EXPECT_FLOAT_EQ(q.scales[1], 1.0F);  // an all-zero row keeps a harmless scale
+  EXPECT_EQ(q.values[3], 0);
+}
+
+TEST(NoisyLinear, MeanAndNoisyForwardMatchTheExplicitNoisyMatrix) {
+  std::mt19937_64 rng(16);
+  for (int rows : {1, 9, 33}) {
+    for (int cols : {2, 17, 512}) {
+      NoisyLinear layer(cols, rows);
+      randomFill(&layer.weight_mu, rng);
+      randomFill(&layer.weight_sigma, rng, 0.0F, 0.5F);
+      randomFill(&layer.bias_mu, rng);
+      randomFill(&layer.bias_sigma, rng, 0.0F, 0.5F);
+      layer.resampleNoise(rng);
+      Tensor input({cols});
+      randomFill(&input, rng);
+      Tensor out;
+      layer.forward(input, &out);
+      expectClose(out, reference::linear(input, layer.weight_mu, layer.bias_mu), 1e-5, "mean");
+      layer.setNoisy(true);
+      layer.forward(input, &out);
+      expectClose(out,
+                  reference::noisyLinear(input, layer.weight_mu, layer.weight_sigma,
+                                         layer.bias_mu, layer.bias_sigma, layer.noise_in,
+                                         layer.noise_out),
+                  1e-5, "noisy");
+    }
+  }
+}
+
+TEST(NoisyLinear, NoiseIsShapedBySignedSquareRoot) {
+  EXPECT_FLOAT_EQ(noiseShape(4.0F), 2.0F);
+  EXPECT_FLOAT_EQ(noiseShape(-0.25F), -0.5F);
+  EXPECT_FLOAT_EQ(noiseShape(0.0F), 0.0F);
+  NoisyLinear layer(4000, 3);
+  std::mt19937_64 rng(17);
+  layer.resampleNoise(rng);
+  // E|f(e)|^2 = E|e| = sqrt(2/pi) for e ~ N(0, 1).
+  double mean_square = 0.0;
+  for (std::size_t i = 0; i < layer.noise_in.size(); ++i) {
+    mean_square += double(layer.noise_in[i]) * layer.noise_in[i];
+  }
+  EXPECT_NEAR(mean_square / 4000.0, std::sqrt(2.0 / M_PI), 0.03);
+}
+
+TEST(Relu, MatchesTheReference) {
+  std::mt19937_64 rng(18);
+  Tensor input({3, 5, 7});
+  randomFill(&input, rng);
+  Tensor out;
+  Relu().forward(input, &out);
+  expectClose(out, reference::relu(input), 0.0, "relu");
+}
+
+TEST(Dueling, SubtractsTheMeanAdvantage) {
+  const float a[3] = {1.0F, 2.0F, 6.0F};
+  float q[3];
+  duelingAggregate(10.0F, a, 3, q);
+  EXPECT_FLOAT_EQ(q[0], 8.0F);
+  EXPECT_FLOAT_EQ(q[1], 9.0F);
+  EXPECT_FLOAT_EQ(q[2], 13.0F);
+  const std::vector<float> ref = reference::dueling(10.0F, {1.0F, 2.0F, 6.0F});
+  for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(q[i], ref[i]);
+}
+
+TEST(Tensor, StorageIsAlignedAndCopiesAreDeep) {
+  Tensor a({3, 5});
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a.data()) % 64, 0U);
+  a[4] = 2.0F;
+  Tensor b = a;
+  b[4] = 3.0F;
+  EXPECT_EQ(a[4], 2.0F);
+  EXPECT_EQ(b.shape(), (std::vector<int>{3, 5}));
+  EXPECT_THROW(Tensor({-1}), std::invalid_argument);
+}
+
+TEST(Tensor, KernelsReportTheirInstructionSet) {
+  const std::string isa = kernelIsa();
+  EXPECT_TRUE(isa == "avx512" || isa == "avx2" || isa == "generic") << isa;
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::nn

@@ -1,0 +1,173 @@
+// The dual-branch D3QN built from its cards: shapes, initialisation, forward pass against the
+// reference layers, noisy acting, and int8 storage of the branch Linear layers against fp32.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "lidar_active_slam/nn/dual_branch_network.hpp"
+#include "lidar_active_slam/nn/reference.hpp"
+
+namespace lidar_active_slam::nn {
+namespace {
+
+const std::string kModels = std::string(LAS_SOURCE_DIR) + "/models/";
+
+void randomInputs(const ModelCard& card, std::mt19937_64& rng, Tensor* depth, Tensor* map) {
+  depth->reshape({card.depth_input.channels, card.depth_input.height, card.depth_input.width});
+  map->reshape({card.map_input.channels, card.map_input.height, card.map_input.width});
+  std::uniform_real_distribution<float> u(0.0F, 1.0F);
+  for (std::size_t i = 0; i < depth->size(); ++i) (*depth)[i] = u(rng);
+  const float levels[3] = {0.0F, 0.5F, 1.0F};  // free, unknown, occupied
+  for (std::size_t i = 0; i < map->size(); ++i) (*map)[i] = levels[rng() % 3];
+}
+
+// The stack recomputed with the reference layers from the same parameters.
+Tensor referenceStack(Sequential& stack, const Tensor& input) {
+  Tensor x = input;
+  for (auto& layer : stack.layers()) {
+    if (auto* conv = dynamic_cast<Conv2d*>(layer.get())) {
+      x = reference::conv2d(x, conv->weight, conv->bias, conv->geometry());
+    } else if (auto* linear = dynamic_cast<Linear*>(layer.get())) {
+      x = reference::linear(x, linear->weight, linear->bias);
+    } else if (auto* noisy = dynamic_cast<NoisyLinear*>(layer.get())) {
+      x = noisy->noisy() ? reference::noisyLinear(x, noisy->weight_mu, noisy->weight_sigma,
+                                                  noisy->bias_mu, noisy->bias_sigma,
+                                                  noisy->noise_in, noisy->noise_out)
+                         : reference::linear(x, noisy->weight_mu, noisy->bias_mu);
+    } else {
+      x = reference::relu(x);
+    }
+  }
+  return x;
+}
+
+QValues referenceForward(DualBranchQNetwork& net, const Tensor& depth, const Tensor& map) {
+  const Tensor d = referenceStack(net.depthBranch(), depth);
+  const Tensor m = referenceStack(net.mapBranch(), map);
+  const Tensor joint = reference::concat({&d, &m});
+  const float v = referenceStack(net.valueStream(), joint)[0];
+  const Tensor a1 = referenceStack(net.linearAdvantageStream(), joint);
+  const Tensor a2 = referenceStack(net.angularAdvantageStream(), joint);
+  return {reference::dueling(v, std::vector<float>(a1.data(), a1.data() + a1.size())),
+          reference::dueling(v, std::vector<float>(a2.data(), a2.data() + a2.size()))};
+}
+
+void expectSameQ(const QValues& a, const QValues& b, double rel) {
+  ASSERT_EQ(a.linear.size(), b.linear.size());
+  for (std::size_t i = 0; i < a.linear.size(); ++i) {
+    EXPECT_NEAR(a.linear[i], b.linear[i], rel * std::max(1.0F, std::fabs(b.linear[i])));
+    EXPECT_NEAR(a.angular[i], b.angular[i], rel * std::max(1.0F, std::fabs(b.angular[i])));
+  }
+}
+
+int argmax(const std::vector<float>& q) {
+  return static_cast<int>(std::max_element(q.begin(), q.end()) - q.begin());
+}
+
+TEST(DualBranchQNetwork, PaperCardHasTheSizeTableShapes) {
+  DualBranchQNetwork net(ModelCard::fromFile(kModels + "paper.yaml"));
+  EXPECT_EQ(net.depthBranch().outputShape({3, 16, 256}), (std::vector<int>{1024}));
+  const auto shapes = net.expectedShapes();
+  const auto shape_of = [&shapes](const std::string& name) {
+    for (const auto& [n, s] : shapes) {
+      if (n == name) return s;
+    }
+    return std::vector<int>{};
+  };
+  EXPECT_EQ(shape_of("depth.0.weight"), (std::vector<int>{32, 3, 4, 8}));
+  EXPECT_EQ(shape_of("depth.6.weight"), (std::vector<int>{1024, 5376}));  // 64 x 3 x 28
+  EXPECT_EQ(shape_of("map.0.weight"), (std::vector<int>{32, 3, 8, 8}));
+  EXPECT_EQ(shape_of("map.6.weight"), (std::vector<int>{1024, 50176}));  // 64 x 28 x 28
+  EXPECT_EQ(shape_of("value.0.weight_mu"), (std::vector<int>{512, 2048}));
+  EXPECT_EQ(shape_of("angular_advantage.2.weight_sigma"), (std::vector<int>{9, 512}));
+  EXPECT_GT(net.parameterCount(), 62'000'000U);
+  EXPECT_LT(net.parameterCount(), 64'000'000U);
+}
+
+TEST(DualBranchQNetwork, InitialisationFollowsTheNoisyNetRules) {
+  const ModelCard card = ModelCard::fromFile(kModels + "compact.yaml");
+  DualBranchQNetwork net(card);
+  net.initialise(5);
+  auto& layer = dynamic_cast<NoisyLinear&>(*net.valueStream().layers()[0]);
+  const float p = 512.0F;
+  float lo = 1.0F, hi = -1.0F;
+  for (std::size_t i = 0; i < layer.weight_mu.size(); ++i) {
+    lo = std::min(lo, layer.weight_mu[i]);
+    hi = std::max(hi, layer.weight_mu[i]);
+  }
+  EXPECT_GE(lo, -1.0F / std::sqrt(p));
+  EXPECT_LE(hi, 1.0F / std::sqrt(p));
+  EXPECT_LT(lo, -0.9F / std::sqrt(p));  // the whole interval is used
+  EXPECT_GT(hi, 0.9F / std::sqrt(p));
+  EXPECT_FLOAT_EQ(layer.weight_sigma[123], 0.5F / std::sqrt(p));
+  EXPECT_FLOAT_EQ(layer.bias_sigma[7], 0.5F / std::sqrt(p));
+  // Seeded: the same seed gives the same weights, another seed other weights.
+  DualBranchQNetwork same(card), other(card);
+  same.initialise(5);
+  other.initialise(6);
+  const auto& l_same = dynamic_cast<NoisyLinear&>(*same.valueStream().layers()[0]);
+  const auto& l_other = dynamic_cast<NoisyLinear&>(*other.valueStream().layers()[0]);
+  EXPECT_EQ(layer.weight_mu[99], l_same.weight_mu[99]);
+  EXPECT_NE(layer.weight_mu[99], l_other.weight_mu[99]);
+}
+
+TEST(DualBranchQNetwork, ForwardMatchesTheReferenceLayersForBothCards) {
+  for (const std::string name : {"compact", "paper"}) {
+    DualBranchQNetwork net(ModelCard::fromFile(kModels + name + ".yaml"));
+    net.initialise(7);
+    std::mt19937_64 rng(8);
+    Tensor depth, map;
+    randomInputs(net.card(), rng, &depth, &map);
+    const QValues fast = net.forward(depth, map);
+    expectSameQ(fast, referenceForward(net, depth, map), 1e-4);
+    // Noisy acting: a different but still matching answer.
+    net.setNoisy(true);
+    net.resampleNoise(rng);
+    const QValues noisy = net.forward(depth, map);
+    expectSameQ(noisy, referenceForward(net, depth, map), 1e-4);
+    EXPECT_NE(noisy.linear, fast.linear) << name;
+  }
+}
+
+TEST(DualBranchQNetwork, BadInputShapesAreRefused) {
+  DualBranchQNetwork net(ModelCard::fromFile(kModels + "compact.yaml"));
+  Tensor depth({3, 16, 256}), map({3, 256, 256});
+  try {
+    net.forward(depth, map);
+    FAIL() << "a 256 x 256 map went into the 64 x 64 card";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("[3, 256, 256]"), std::string::npos);
+  }
+}
+
+// The reduced-precision option: int8 branch Linear layers choose the same actions as fp32 on at
+// least 99 % of 1000 random observations (the acceptance rule), on the paper network.
+TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
+  DualBranchQNetwork fp32(ModelCard::fromFile(kModels + "paper.yaml"));
+  fp32.initialise(1);
+  DualBranchQNetwork int8(fp32.card());
+  int8.initialise(1);
+  int8.setLinearPrecision(WeightPrecision::kInt8);
+  std::mt19937_64 rng(9);
+  Tensor depth, map;
+  int agree = 0;
+  double worst = 0.0;
+  constexpr int kTrials = 1000;
+  for (int t = 0; t < kTrials; ++t) {
+    randomInputs(fp32.card(), rng, &depth, &map);
+    const QValues a = fp32.forward(depth, map);
+    const QValues b = int8.forward(depth, map);
+    agree += argmax(a.linear) == argmax(b.linear) && argmax(a.angular) == argmax(b.angular);
+    for (std::size_t i = 0; i < a.linear.size(); ++i) {
+      worst = std::max(worst, double(std::fabs(a.linear[i] - b.linear[i])));
+    }
+  }
+  std::printf("int8 vs fp32: %d / %d decisions agree, largest |dQ1| %.3g\n", agree, kTrials, worst);
+  EXPECT_GE(agree, 990);
+  EXPECT_GT(worst, 0.0);  // the int8 path really ran
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::nn
