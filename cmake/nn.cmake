@@ -1,7 +1,7 @@
 # The hand-written CNN / NoisyNet engine: tensors, layers with plain reference twins, weight files.
 find_package(nlohmann_json REQUIRED)
 
-add_library(las_nn src/nn/tensor.cpp src/nn/kernels.cpp src/nn/layers.cpp src/nn/reference.cpp
+add_library(las_nn src/nn/tensor.cpp src/nn/kernels.cpp src/nn/kernels_x86.cpp src/nn/layers.cpp src/nn/reference.cpp
                    src/nn/model_card.cpp src/nn/safetensors.cpp src/nn/dual_branch_network.cpp)
 las_module(las_nn DEPENDS las_common yaml-cpp)
 target_link_libraries(las_nn PRIVATE nlohmann_json::nlohmann_json)

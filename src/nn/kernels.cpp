@@ -5,108 +5,27 @@
 #include <cstring>
 #include <vector>
 
-// The kernels are written once with GCC vector extensions and compiled three times
-// (target_clones): the build is plain -O3 without -march, so the loader picks the widest
-// instruction set the CPU has at run time.
-#define LAS_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#include "kernels_x86.hpp"
 
 namespace lidar_active_slam::nn {
 
 namespace {
 
-typedef float V16 __attribute__((vector_size(64), aligned(4), may_alias));
-typedef signed char V16i8 __attribute__((vector_size(16), aligned(1), may_alias));
+using x86::kTileRows;
 
-constexpr int kTileRows = 6;
-constexpr int kTileCols = 16;
+using x86::kDotRows;
 
-// A macro, not a function: a vector return value would change the ABI of the default clone.
-#define LAS_LOAD_V16(p) (*reinterpret_cast<const V16*>(p))
-
-// One 6 x 16 tile of C over the whole depth k. `a` is packed k-major ([k][6]); `b` has row stride
-// ldb. Results go to `tile` ([6][16]); the caller adds the bias and clips to the matrix edge.
-LAS_KERNEL_CLONES
-void gemmTile(int k, const float* a, const float* b, int ldb, float* tile) {
-  V16 c0 = {}, c1 = {}, c2 = {}, c3 = {}, c4 = {}, c5 = {};
-  for (int p = 0; p < k; ++p) {
-    const V16 bv = LAS_LOAD_V16(b + static_cast<std::ptrdiff_t>(p) * ldb);
-    const float* ap = a + p * kTileRows;
-    c0 += ap[0] * bv;
-    c1 += ap[1] * bv;
-    c2 += ap[2] * bv;
-    c3 += ap[3] * bv;
-    c4 += ap[4] * bv;
-    c5 += ap[5] * bv;
+// Applies `dot` to kDotRows rows at a time; a last partial group repeats its final row.
+template <typename W, typename Dot>
+void rowGroups(int rows, int cols, const W* w, const float* x, Dot dot, float* y) {
+  const std::size_t stride = static_cast<std::size_t>(cols);
+  float out[kDotRows];
+  for (int r = 0; r < rows; r += kDotRows) {
+    const W* group[kDotRows];
+    for (int i = 0; i < kDotRows; ++i) group[i] = w + std::min(r + i, rows - 1) * stride;
+    dot(cols, group, x, out);
+    for (int i = 0; i < kDotRows && r + i < rows; ++i) y[r + i] = out[i];
   }
-  std::memcpy(tile + 0 * kTileCols, &c0, sizeof(V16));
-  std::memcpy(tile + 1 * kTileCols, &c1, sizeof(V16));
-  std::memcpy(tile + 2 * kTileCols, &c2, sizeof(V16));
-  std::memcpy(tile + 3 * kTileCols, &c3, sizeof(V16));
-  std::memcpy(tile + 4 * kTileCols, &c4, sizeof(V16));
-  std::memcpy(tile + 5 * kTileCols, &c5, sizeof(V16));
-}
-
-// Four dot products with one pass over x; returns them in out[0..3].
-LAS_KERNEL_CLONES
-void dot4(int cols, const float* w0, const float* w1, const float* w2, const float* w3,
-          const float* x, float* out) {
-  V16 s0 = {}, s1 = {}, s2 = {}, s3 = {};
-  int c = 0;
-  for (; c + kTileCols <= cols; c += kTileCols) {
-    const V16 xv = LAS_LOAD_V16(x + c);
-    s0 += LAS_LOAD_V16(w0 + c) * xv;
-    s1 += LAS_LOAD_V16(w1 + c) * xv;
-    s2 += LAS_LOAD_V16(w2 + c) * xv;
-    s3 += LAS_LOAD_V16(w3 + c) * xv;
-  }
-  float r0 = 0.0F, r1 = 0.0F, r2 = 0.0F, r3 = 0.0F;
-  for (int i = 0; i < kTileCols; ++i) {
-    r0 += s0[i];
-    r1 += s1[i];
-    r2 += s2[i];
-    r3 += s3[i];
-  }
-  for (; c < cols; ++c) {
-    r0 += w0[c] * x[c];
-    r1 += w1[c] * x[c];
-    r2 += w2[c] * x[c];
-    r3 += w3[c] * x[c];
-  }
-  out[0] = r0;
-  out[1] = r1;
-  out[2] = r2;
-  out[3] = r3;
-}
-
-LAS_KERNEL_CLONES
-void dot4Int8(int cols, const std::int8_t* w0, const std::int8_t* w1, const std::int8_t* w2,
-              const std::int8_t* w3, const float* x, float* out) {
-  V16 s0 = {}, s1 = {}, s2 = {}, s3 = {};
-  int c = 0;
-  for (; c + kTileCols <= cols; c += kTileCols) {
-    const V16 xv = LAS_LOAD_V16(x + c);
-    s0 += __builtin_convertvector(*reinterpret_cast<const V16i8*>(w0 + c), V16) * xv;
-    s1 += __builtin_convertvector(*reinterpret_cast<const V16i8*>(w1 + c), V16) * xv;
-    s2 += __builtin_convertvector(*reinterpret_cast<const V16i8*>(w2 + c), V16) * xv;
-    s3 += __builtin_convertvector(*reinterpret_cast<const V16i8*>(w3 + c), V16) * xv;
-  }
-  float r0 = 0.0F, r1 = 0.0F, r2 = 0.0F, r3 = 0.0F;
-  for (int i = 0; i < kTileCols; ++i) {
-    r0 += s0[i];
-    r1 += s1[i];
-    r2 += s2[i];
-    r3 += s3[i];
-  }
-  for (; c < cols; ++c) {
-    r0 += static_cast<float>(w0[c]) * x[c];
-    r1 += static_cast<float>(w1[c]) * x[c];
-    r2 += static_cast<float>(w2[c]) * x[c];
-    r3 += static_cast<float>(w3[c]) * x[c];
-  }
-  out[0] = r0;
-  out[1] = r1;
-  out[2] = r2;
-  out[3] = r3;
 }
 
 }  // namespace
@@ -115,10 +34,14 @@ std::string ConvGeometry::validate() const {
   const auto positive = [](const char* name, int value) -> std::string {
     return value > 0 ? "" : std::string(name) + " = " + std::to_string(value) + ": must be > 0";
   };
-  for (const auto& [name, value] :
-       {std::pair<const char*, int>{"in_channels", in_channels}, {"in_height", in_height},
-        {"in_width", in_width}, {"out_channels", out_channels}, {"kernel_h", kernel_h},
-        {"kernel_w", kernel_w}, {"stride_h", stride_h}, {"stride_w", stride_w}}) {
+  for (const auto& [name, value] : {std::pair<const char*, int>{"in_channels", in_channels},
+                                    {"in_height", in_height},
+                                    {"in_width", in_width},
+                                    {"out_channels", out_channels},
+                                    {"kernel_h", kernel_h},
+                                    {"kernel_w", kernel_w},
+                                    {"stride_h", stride_h},
+                                    {"stride_w", stride_w}}) {
     const std::string why = positive(name, value);
     if (!why.empty()) return why;
   }
@@ -171,54 +94,51 @@ void im2col(const float* input, const ConvGeometry& g, float* columns) {
 }
 
 void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c) {
+  const x86::Kernels& kern = x86::kernels();
+  const int tile_cols = kern.tile_cols;
   // A packed into k-major panels of six rows (zero rows past m), so the tile reads it linearly.
   const int row_blocks = (m + kTileRows - 1) / kTileRows;
   std::vector<float> packed(static_cast<std::size_t>(row_blocks) * k * kTileRows, 0.0F);
   for (int r = 0; r < m; ++r) {
     float* panel = packed.data() + static_cast<std::size_t>(r / kTileRows) * k * kTileRows;
-    for (int p = 0; p < k; ++p) panel[p * kTileRows + r % kTileRows] = a[static_cast<std::size_t>(r) * k + p];
+    for (int p = 0; p < k; ++p) {
+      panel[p * kTileRows + r % kTileRows] = a[static_cast<std::size_t>(r) * k + p];
+    }
   }
-  std::vector<float> edge;  // the last, partial column block, zero-padded to 16 columns
-  float tile[kTileRows * kTileCols];
-  for (int j0 = 0; j0 < n; j0 += kTileCols) {
-    const int cols = std::min(kTileCols, n - j0);
+  std::vector<float> edge;  // the last, partial column block, zero-padded to a whole tile
+  std::vector<float> tile(static_cast<std::size_t>(kTileRows) * tile_cols);
+  for (int j0 = 0; j0 < n; j0 += tile_cols) {
+    const int cols = std::min(tile_cols, n - j0);
     const float* bp = b + j0;
     int ldb = n;
-    if (cols < kTileCols) {
-      edge.assign(static_cast<std::size_t>(k) * kTileCols, 0.0F);
+    if (cols < tile_cols) {
+      edge.assign(static_cast<std::size_t>(k) * tile_cols, 0.0F);
       for (int p = 0; p < k; ++p) {
-        std::memcpy(edge.data() + static_cast<std::size_t>(p) * kTileCols,
+        std::memcpy(edge.data() + static_cast<std::size_t>(p) * tile_cols,
                     b + static_cast<std::size_t>(p) * n + j0, cols * sizeof(float));
       }
       bp = edge.data();
-      ldb = kTileCols;
+      ldb = tile_cols;
     }
     for (int blk = 0; blk < row_blocks; ++blk) {
-      gemmTile(k, packed.data() + static_cast<std::size_t>(blk) * k * kTileRows, bp, ldb, tile);
+      kern.gemm_tile(k, packed.data() + static_cast<std::size_t>(blk) * k * kTileRows, bp, ldb,
+                     tile.data());
       const int rows = std::min(kTileRows, m - blk * kTileRows);
       for (int r = 0; r < rows; ++r) {
         const int row = blk * kTileRows + r;
         const float add = bias != nullptr ? bias[row] : 0.0F;
         float* dst = c + static_cast<std::size_t>(row) * n + j0;
-        for (int j = 0; j < cols; ++j) dst[j] = tile[r * kTileCols + j] + add;
+        const float* src = tile.data() + r * tile_cols;
+        for (int j = 0; j < cols; ++j) dst[j] = src[j] + add;
       }
     }
   }
 }
 
 void gemv(int rows, int cols, const float* w, const float* x, const float* bias, float* y) {
-  const std::size_t stride = static_cast<std::size_t>(cols);
-  int r = 0;
-  float out[4];
-  for (; r + 4 <= rows; r += 4) {
-    const float* w0 = w + r * stride;
-    dot4(cols, w0, w0 + stride, w0 + 2 * stride, w0 + 3 * stride, x, out);
-    for (int i = 0; i < 4; ++i) y[r + i] = out[i] + (bias != nullptr ? bias[r + i] : 0.0F);
-  }
-  for (; r < rows; ++r) {
-    const float* wr = w + r * stride;
-    dot4(cols, wr, wr, wr, wr, x, out);
-    y[r] = out[0] + (bias != nullptr ? bias[r] : 0.0F);
+  rowGroups(rows, cols, w, x, x86::kernels().dot, y);
+  if (bias != nullptr) {
+    for (int r = 0; r < rows; ++r) y[r] += bias[r];
   }
 }
 
@@ -244,32 +164,10 @@ QuantizedMatrix quantizeRows(int rows, int cols, const float* w) {
 }
 
 void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
-  const std::size_t stride = static_cast<std::size_t>(w.cols);
-  const std::int8_t* base = w.values.data();
-  int r = 0;
-  float out[4];
-  for (; r + 4 <= w.rows; r += 4) {
-    const std::int8_t* w0 = base + r * stride;
-    dot4Int8(w.cols, w0, w0 + stride, w0 + 2 * stride, w0 + 3 * stride, x, out);
-    for (int i = 0; i < 4; ++i) {
-      y[r + i] = out[i] * w.scales[r + i] + (bias != nullptr ? bias[r + i] : 0.0F);
-    }
-  }
-  for (; r < w.rows; ++r) {
-    const std::int8_t* wr = base + r * stride;
-    dot4Int8(w.cols, wr, wr, wr, wr, x, out);
-    y[r] = out[0] * w.scales[r] + (bias != nullptr ? bias[r] : 0.0F);
-  }
+  rowGroups(w.rows, w.cols, w.values.data(), x, x86::kernels().dot_int8, y);
+  for (int r = 0; r < w.rows; ++r) y[r] = y[r] * w.scales[r] + (bias != nullptr ? bias[r] : 0.0F);
 }
 
-std::string kernelIsa() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq")) {
-    return "avx512";
-  }
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "avx2";
-  return "generic";
-}
+std::string kernelIsa() { return x86::kernels().isa; }
 
 }  // namespace lidar_active_slam::nn

@@ -45,7 +45,10 @@ void Conv2d::forward(const Tensor& input, Tensor* output) {
 }
 
 Linear::Linear(int in_features, int out_features)
-    : weight({out_features, in_features}), bias({out_features}), in_(in_features), out_(out_features) {
+    : weight({out_features, in_features}),
+      bias({out_features}),
+      in_(in_features),
+      out_(out_features) {
   if (in_features <= 0 || out_features <= 0) {
     throw std::invalid_argument("linear: features must be > 0, got " + std::to_string(in_features) +
                                 " -> " + std::to_string(out_features));
@@ -114,8 +117,7 @@ void NoisyLinear::forward(const Tensor& input, Tensor* output) {
   scaled_input_.reshape({in_});
   for (int i = 0; i < in_; ++i) scaled_input_[i] = input[i] * noise_in[i];
   sigma_term_.reshape({out_});
-  gemv(out_, in_, weight_sigma.data(), scaled_input_.data(), bias_sigma.data(),
-       sigma_term_.data());
+  gemv(out_, in_, weight_sigma.data(), scaled_input_.data(), bias_sigma.data(), sigma_term_.data());
   for (int j = 0; j < out_; ++j) (*output)[j] += noise_out[j] * sigma_term_[j];
 }
 

@@ -64,7 +64,8 @@ class CardReader {
     n.divide_by = scalar<double>(child(norm, "divide_by", npath), npath + "divide_by", "a number");
     n.clamp_min = scalar<double>(child(norm, "clamp_min", npath), npath + "clamp_min", "a number");
     n.clamp_max = scalar<double>(child(norm, "clamp_max", npath), npath + "clamp_max", "a number");
-    n.non_finite = scalar<double>(child(norm, "non_finite", npath), npath + "non_finite", "a number");
+    n.non_finite =
+        scalar<double>(child(norm, "non_finite", npath), npath + "non_finite", "a number");
     return spec;
   }
 
@@ -81,8 +82,8 @@ class CardReader {
         continue;
       }
       if (spec.type != "conv2d" && spec.type != "linear" && spec.type != "noisy_linear") {
-        throw error(lpath + "type", "'" + spec.type +
-                                        "' is not one of conv2d, linear, noisy_linear, relu");
+        throw error(lpath + "type",
+                    "'" + spec.type + "' is not one of conv2d, linear, noisy_linear, relu");
       }
       spec.out = scalar<int>(child(layer, "out", lpath), lpath + "out", "an integer");
       if (spec.type == "conv2d") {
@@ -162,15 +163,15 @@ std::string ModelCard::validate() const {
   if (!std::isfinite(noisy_sigma0) || noisy_sigma0 < 0.0) {
     return "noisy_sigma0 = " + std::to_string(noisy_sigma0) + ": must be >= 0";
   }
-  for (const auto& [label, in] : {std::pair<const char*, const InputSpec*>{"depth", &depth_input},
-                                  {"map", &map_input}}) {
+  for (const auto& [label, in] :
+       {std::pair<const char*, const InputSpec*>{"depth", &depth_input}, {"map", &map_input}}) {
     if (in->channels <= 0 || in->height <= 0 || in->width <= 0) {
       return std::string("inputs.") + label + ".shape must be positive";
     }
     const InputNormalisation& n = in->normalisation;
     if (!std::isfinite(n.divide_by) || n.divide_by <= 0.0) {
-      return std::string("inputs.") + label + ".normalisation.divide_by = " +
-             std::to_string(n.divide_by) + ": must be > 0";
+      return std::string("inputs.") + label +
+             ".normalisation.divide_by = " + std::to_string(n.divide_by) + ": must be > 0";
     }
     if (!(n.clamp_min < n.clamp_max)) {
       return std::string("inputs.") + label + ".normalisation: clamp_min must be < clamp_max";

@@ -22,7 +22,8 @@ Tensor conv2d(const Tensor& input, const Tensor& weight, const Tensor& bias,
               if (iy < 0 || iy >= g.in_height || ix < 0 || ix >= g.in_width) continue;
               const std::size_t wi =
                   ((static_cast<std::size_t>(o) * g.in_channels + c) * g.kernel_h + i) *
-                      g.kernel_w + j;
+                      g.kernel_w +
+                  j;
               const std::size_t ii =
                   (static_cast<std::size_t>(c) * g.in_height + iy) * g.in_width + ix;
               sum += static_cast<double>(weight[wi]) * input[ii];

@@ -35,7 +35,8 @@ void writeSafetensors(const std::string& path, const std::vector<NamedTensor>& t
   std::uint64_t offset = 0;
   for (const NamedTensor& t : tensors) {
     const std::uint64_t bytes = shapeSize(t.shape) * sizeof(float);
-    header[t.name] = {{"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {offset, offset + bytes}}};
+    header[t.name] = {
+        {"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {offset, offset + bytes}}};
     offset += bytes;
   }
   if (!metadata.empty()) header["__metadata__"] = metadata;
@@ -120,8 +121,7 @@ SafetensorsFile readSafetensors(const std::string& path) {
     }
     if (end > data_size) {
       throw fail(path, "truncated: " + where + " ends at data byte " + std::to_string(end) +
-                           " but the file holds only " + std::to_string(data_size) +
-                           " data bytes");
+                           " but the file holds only " + std::to_string(data_size) + " data bytes");
     }
     ranges.emplace_back(begin, end);
     Tensor tensor(shape);

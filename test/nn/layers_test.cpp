@@ -167,9 +167,8 @@ TEST(NoisyLinear, MeanAndNoisyForwardMatchTheExplicitNoisyMatrix) {
       layer.setNoisy(true);
       layer.forward(input, &out);
       expectClose(out,
-                  reference::noisyLinear(input, layer.weight_mu, layer.weight_sigma,
-                                         layer.bias_mu, layer.bias_sigma, layer.noise_in,
-                                         layer.noise_out),
+                  reference::noisyLinear(input, layer.weight_mu, layer.weight_sigma, layer.bias_mu,
+                                         layer.bias_sigma, layer.noise_in, layer.noise_out),
                   1e-5, "noisy");
     }
   }

@@ -32,10 +32,10 @@ Tensor referenceStack(Sequential& stack, const Tensor& input) {
     } else if (auto* linear = dynamic_cast<Linear*>(layer.get())) {
       x = reference::linear(x, linear->weight, linear->bias);
     } else if (auto* noisy = dynamic_cast<NoisyLinear*>(layer.get())) {
-      x = noisy->noisy() ? reference::noisyLinear(x, noisy->weight_mu, noisy->weight_sigma,
-                                                  noisy->bias_mu, noisy->bias_sigma,
-                                                  noisy->noise_in, noisy->noise_out)
-                         : reference::linear(x, noisy->weight_mu, noisy->bias_mu);
+      x = noisy->noisy()
+              ? reference::noisyLinear(x, noisy->weight_mu, noisy->weight_sigma, noisy->bias_mu,
+                                       noisy->bias_sigma, noisy->noise_in, noisy->noise_out)
+              : reference::linear(x, noisy->weight_mu, noisy->bias_mu);
     } else {
       x = reference::relu(x);
     }

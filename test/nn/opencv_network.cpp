@@ -62,8 +62,7 @@ int addStack(cv::dnn::Net& net, const std::string& prefix, Sequential& stack, in
 }
 
 // Q_i = V + A_i - mean(A): a fixed linear map of [V, A_1..A_n] with rows [1, e_i - 1/n].
-int addDueling(cv::dnn::Net& net, const std::string& name, int value_id, int advantage_id,
-               int n) {
+int addDueling(cv::dnn::Net& net, const std::string& name, int value_id, int advantage_id, int n) {
   cv::dnn::LayerParams concat;
   concat.set("axis", 1);
   const int joined = net.addLayer(name + ".va", "Concat", concat);

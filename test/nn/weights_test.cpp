@@ -114,8 +114,9 @@ TEST(ModelCard, BadCardsNameTheKey) {
   EXPECT_NE(error("{type: noisy_linear, out: 1}", "{type: noisy_linear, out: 2}")
                 .find("streams.value ends in [2]"),
             std::string::npos);
-  EXPECT_NE(errorOf([] { ModelCard::fromFile("/nonexistent/card.yaml"); })
-                .find("cannot read model card /nonexistent/card.yaml"),
+  EXPECT_NE(errorOf([] {
+              ModelCard::fromFile("/nonexistent/card.yaml");
+            }).find("cannot read model card /nonexistent/card.yaml"),
             std::string::npos);
 }
 
@@ -174,8 +175,8 @@ TEST_F(WeightFiles, AWrongDtypeIsRefused) {
 }
 
 TEST_F(WeightFiles, NaNAndInfiniteWeightsAreRefused) {
-  for (const float bad : {std::numeric_limits<float>::quiet_NaN(),
-                          std::numeric_limits<float>::infinity()}) {
+  for (const float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
     std::string bytes = bytes_;
     std::memcpy(bytes.data() + 8 + header_length_ + 40, &bad, 4);  // element 10 of the data
     writeAll(path_, bytes);
@@ -214,7 +215,8 @@ TEST_F(WeightFiles, AFileOfAnotherCardIsRefused) {
   EXPECT_NE(loadError().find("lacks tensor 'angular_advantage.2.bias_sigma'"), std::string::npos)
       << loadError();
   const float extra = 1.0F;
-  tensors.push_back({"angular_advantage.2.bias_sigma", {9}, network.namedParameters().back().second->data()});
+  tensors.push_back(
+      {"angular_advantage.2.bias_sigma", {9}, network.namedParameters().back().second->data()});
   tensors.push_back({"spare", {1}, &extra});
   writeSafetensors(path_, tensors);
   EXPECT_NE(loadError().find("holds tensor 'spare' that the model card does not name"),

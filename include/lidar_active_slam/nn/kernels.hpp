@@ -35,7 +35,7 @@ void im2col(const float* input, const ConvGeometry& g, float* columns);
 /// Blocked 6 x 16 register tiles, vectorised for AVX-512 / AVX2+FMA with a portable fallback.
 void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c);
 
-/// y (rows) = W (rows x cols, row-major) x + bias (may be null); four rows per pass over x.
+/// y (rows) = W (rows x cols, row-major) x + bias (may be null); eight rows per pass over x.
 void gemv(int rows, int cols, const float* w, const float* x, const float* bias, float* y);
 
 /// A weight matrix stored as int8 with one scale per output row (w ~= scale[r] * q[r][c]): a

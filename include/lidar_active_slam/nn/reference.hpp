@@ -10,8 +10,7 @@
 namespace lidar_active_slam::nn::reference {
 
 /// out[o][y][x] = b[o] + sum_{c,i,j} w[o][c][i][j] in[c][y*sh - ph + i][x*sw - pw + j].
-Tensor conv2d(const Tensor& input, const Tensor& weight, const Tensor& bias,
-              const ConvGeometry& g);
+Tensor conv2d(const Tensor& input, const Tensor& weight, const Tensor& bias, const ConvGeometry& g);
 
 /// out[j] = b[j] + sum_i w[j][i] x[i] over the flattened input.
 Tensor linear(const Tensor& input, const Tensor& weight, const Tensor& bias);

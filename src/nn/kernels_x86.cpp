@@ -1,0 +1,194 @@
+#include "kernels_x86.hpp"
+
+// GCC 12's AVX-512 headers start results from _mm512_undefined_*(), which its own
+// -Wuninitialized flags when inlined into our code (a false positive in the headers).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+
+// The build is plain -O3 without -march: each fast loop is compiled for its instruction set with
+// a target attribute and picked at run time from what the CPU reports.
+namespace lidar_active_slam::nn::x86 {
+
+namespace {
+
+// ---- portable ----------------------------------------------------------------------------------
+
+void tileGeneric(int k, const float* a, const float* b, int ldb, float* out) {
+  float acc[kTileRows][16] = {};
+  for (int p = 0; p < k; ++p) {
+    const float* bp = b + static_cast<std::ptrdiff_t>(p) * ldb;
+    for (int r = 0; r < kTileRows; ++r) {
+      const float ar = a[p * kTileRows + r];
+      for (int j = 0; j < 16; ++j) acc[r][j] += ar * bp[j];
+    }
+  }
+  for (int r = 0; r < kTileRows; ++r) {
+    for (int j = 0; j < 16; ++j) out[r * 16 + j] = acc[r][j];
+  }
+}
+
+template <typename W>
+void dotGeneric(int cols, const W* const* w, const float* x, float* out) {
+  for (int i = 0; i < kDotRows; ++i) {
+    float s = 0.0F;
+    for (int c = 0; c < cols; ++c) s += static_cast<float>(w[i][c]) * x[c];
+    out[i] = s;
+  }
+}
+
+// ---- AVX2 + FMA --------------------------------------------------------------------------------
+
+__attribute__((target("avx2,fma"))) float sum8(__m256 v) {
+  __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+  s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  s = _mm_add_ss(s, _mm_movehdup_ps(s));
+  return _mm_cvtss_f32(s);
+}
+
+// 6 x 16: twelve accumulators, two B vectors and one broadcast fill the 16 ymm registers.
+__attribute__((target("avx2,fma"))) void tileAvx2(int k, const float* a, const float* b, int ldb,
+                                                  float* out) {
+  __m256 c[kTileRows][2];
+  for (auto& row : c) row[0] = row[1] = _mm256_setzero_ps();
+  for (int p = 0; p < k; ++p) {
+    const float* bp = b + static_cast<std::ptrdiff_t>(p) * ldb;
+    const __m256 b0 = _mm256_loadu_ps(bp);
+    const __m256 b1 = _mm256_loadu_ps(bp + 8);
+    const float* ap = a + p * kTileRows;
+    for (int r = 0; r < kTileRows; ++r) {
+      const __m256 ar = _mm256_broadcast_ss(ap + r);
+      c[r][0] = _mm256_fmadd_ps(ar, b0, c[r][0]);
+      c[r][1] = _mm256_fmadd_ps(ar, b1, c[r][1]);
+    }
+  }
+  for (int r = 0; r < kTileRows; ++r) {
+    _mm256_storeu_ps(out + r * 16, c[r][0]);
+    _mm256_storeu_ps(out + r * 16 + 8, c[r][1]);
+  }
+}
+
+__attribute__((target("avx2,fma"))) void dotAvx2(int cols, const float* const* w, const float* x,
+                                                 float* out) {
+  __m256 s[kDotRows];
+  for (auto& v : s) v = _mm256_setzero_ps();
+  int c = 0;
+  for (; c + 8 <= cols; c += 8) {
+    const __m256 xv = _mm256_loadu_ps(x + c);
+    for (int i = 0; i < kDotRows; ++i) s[i] = _mm256_fmadd_ps(_mm256_loadu_ps(w[i] + c), xv, s[i]);
+  }
+  for (int i = 0; i < kDotRows; ++i) {
+    float t = sum8(s[i]);
+    for (int j = c; j < cols; ++j) t += w[i][j] * x[j];
+    out[i] = t;
+  }
+}
+
+__attribute__((target("avx2,fma"))) void dotInt8Avx2(int cols, const std::int8_t* const* w,
+                                                     const float* x, float* out) {
+  __m256 s[kDotRows];
+  for (auto& v : s) v = _mm256_setzero_ps();
+  int c = 0;
+  for (; c + 8 <= cols; c += 8) {
+    const __m256 xv = _mm256_loadu_ps(x + c);
+    for (int i = 0; i < kDotRows; ++i) {
+      const __m128i q = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(w[i] + c));
+      const __m256 wf = _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(q));
+      s[i] = _mm256_fmadd_ps(wf, xv, s[i]);
+    }
+  }
+  for (int i = 0; i < kDotRows; ++i) {
+    float t = sum8(s[i]);
+    for (int j = c; j < cols; ++j) t += static_cast<float>(w[i][j]) * x[j];
+    out[i] = t;
+  }
+}
+
+// ---- AVX-512 -----------------------------------------------------------------------------------
+
+// 6 x 32: twelve zmm accumulators keep both FMA pipes busy through their latency.
+__attribute__((target("avx512f"))) void tileAvx512(int k, const float* a, const float* b, int ldb,
+                                                   float* out) {
+  __m512 c[kTileRows][2];
+  for (auto& row : c) row[0] = row[1] = _mm512_setzero_ps();
+  for (int p = 0; p < k; ++p) {
+    const float* bp = b + static_cast<std::ptrdiff_t>(p) * ldb;
+    const __m512 b0 = _mm512_loadu_ps(bp);
+    const __m512 b1 = _mm512_loadu_ps(bp + 16);
+    const float* ap = a + p * kTileRows;
+    for (int r = 0; r < kTileRows; ++r) {
+      const __m512 ar = _mm512_set1_ps(ap[r]);
+      c[r][0] = _mm512_fmadd_ps(ar, b0, c[r][0]);
+      c[r][1] = _mm512_fmadd_ps(ar, b1, c[r][1]);
+    }
+  }
+  for (int r = 0; r < kTileRows; ++r) {
+    _mm512_storeu_ps(out + r * 32, c[r][0]);
+    _mm512_storeu_ps(out + r * 32 + 16, c[r][1]);
+  }
+}
+
+__attribute__((target("avx512f"))) void dotAvx512(int cols, const float* const* w, const float* x,
+                                                  float* out) {
+  __m512 s[kDotRows];
+  for (auto& v : s) v = _mm512_setzero_ps();
+  int c = 0;
+  for (; c + 16 <= cols; c += 16) {
+    const __m512 xv = _mm512_loadu_ps(x + c);
+    for (int i = 0; i < kDotRows; ++i) s[i] = _mm512_fmadd_ps(_mm512_loadu_ps(w[i] + c), xv, s[i]);
+  }
+  for (int i = 0; i < kDotRows; ++i) {
+    float t = _mm512_reduce_add_ps(s[i]);
+    for (int j = c; j < cols; ++j) t += w[i][j] * x[j];
+    out[i] = t;
+  }
+}
+
+__attribute__((target("avx512f"))) void dotInt8Avx512(int cols, const std::int8_t* const* w,
+                                                      const float* x, float* out) {
+  __m512 s[kDotRows];
+  for (auto& v : s) v = _mm512_setzero_ps();
+  int c = 0;
+  for (; c + 16 <= cols; c += 16) {
+    const __m512 xv = _mm512_loadu_ps(x + c);
+    for (int i = 0; i < kDotRows; ++i) {
+      const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w[i] + c));
+      const __m512 wf = _mm512_cvtepi32_ps(_mm512_cvtepi8_epi32(q));
+      s[i] = _mm512_fmadd_ps(wf, xv, s[i]);
+    }
+  }
+  for (int i = 0; i < kDotRows; ++i) {
+    float t = _mm512_reduce_add_ps(s[i]);
+    for (int j = c; j < cols; ++j) t += static_cast<float>(w[i][j]) * x[j];
+    out[i] = t;
+  }
+}
+
+Kernels choose() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) {
+    return {"avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512};
+  }
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    return {"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2};
+  }
+  return genericKernels();
+}
+
+}  // namespace
+
+const Kernels& genericKernels() {
+  static const Kernels generic{"generic", 16, tileGeneric, dotGeneric<float>,
+                               dotGeneric<std::int8_t>};
+  return generic;
+}
+
+const Kernels& kernels() {
+  static const Kernels chosen = choose();
+  return chosen;
+}
+
+}  // namespace lidar_active_slam::nn::x86
+
+#pragma GCC diagnostic pop

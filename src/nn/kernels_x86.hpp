@@ -1,0 +1,33 @@
+#pragma once
+
+#include <cstdint>
+
+// The instruction-set-specific inner loops behind kernels.cpp (private to the nn module).
+namespace lidar_active_slam::nn::x86 {
+
+constexpr int kTileRows = 6;
+/// Rows of W per pass over x in the matrix-vector products: x (up to 200 kB, in L2) is read once
+/// per eight rows, not once per row.
+constexpr int kDotRows = 8;
+
+/// One kTileRows x cols() tile of C = A B over the depth k: `a` packed k-major ([k][6]), `b` with
+/// row stride ldb and at least cols() readable columns; the tile goes to out ([6][cols()]).
+using GemmTile = void (*)(int k, const float* a, const float* b, int ldb, float* out);
+/// out[i] = w_i . x for kDotRows rows of `cols` floats (or int8 values) each.
+using Dot = void (*)(int cols, const float* const* w, const float* x, float* out);
+using DotInt8 = void (*)(int cols, const std::int8_t* const* w, const float* x, float* out);
+
+struct Kernels {
+  const char* isa;
+  int tile_cols;
+  GemmTile gemm_tile;
+  Dot dot;
+  DotInt8 dot_int8;
+};
+
+/// The widest set this CPU runs: AVX-512 (6 x 32 tiles), AVX2 + FMA (6 x 16) or portable code.
+const Kernels& kernels();
+/// The portable kernels, whatever the CPU (for tests of the dispatch itself).
+const Kernels& genericKernels();
+
+}  // namespace lidar_active_slam::nn::x86
