@@ -29,7 +29,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES las_common las_encoding las_nn las_ros
+  LIBRARIES las_common las_encoding las_nn las_policy las_ros las_ros_policy
   CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs
   DEPENDS EIGEN3
 )
@@ -43,6 +43,7 @@ include(cmake/common.cmake)
 include(cmake/encoding.cmake)
 include(cmake/nn.cmake)
 include(cmake/ros.cmake)
+include(cmake/policy.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

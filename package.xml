@@ -26,6 +26,7 @@
 
   <build_depend>libpcl-all-dev</build_depend>
   <build_depend>libopencv-dev</build_depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
   <build_depend>benchmark</build_depend>
 
   <test_depend>rostest</test_depend>

@@ -12,10 +12,14 @@ import sys
 TARGETS = {
     "BM_DepthImageEncoderRing": 0.1,
     "BM_DepthImageEncoderElevation": 0.1,
+    "BM_PaperForwardInt8": 5.0,
+    "BM_CompactForwardFp32": 0.5,
 }
 RATIOS = [
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderRing", 10.0),
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderElevation", 10.0),
+    # ours / OpenCV dnn <= 0.5, i.e. OpenCV / ours >= 2.
+    ("BM_OpenCvPaperForward", "BM_PaperForwardInt8", 2.0),
 ]
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 

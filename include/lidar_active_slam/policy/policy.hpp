@@ -1,0 +1,63 @@
+#pragma once
+
+#include <random>
+#include <string>
+
+#include "lidar_active_slam/nn/dual_branch_network.hpp"
+#include "lidar_active_slam/policy/observation_stack.hpp"
+
+namespace lidar_active_slam::policy {
+
+/// The policy's settings; defaults are the paper's deployment values.
+struct PolicyConfig {
+  std::string model_card;  ///< YAML model card path (required)
+  std::string weights;     ///< safetensors path; empty: the card's `weights` beside it
+  double beta = 0.05;      ///< eq. 7 threshold, the end of the training schedule
+  bool noisy = false;      ///< act with fresh NoisyNet noise each decision
+  int noise_seed = 1;      ///< seed of that noise
+  double max_linear_speed =
+      0.8;  ///< m/s cap on the chosen linear action (the paper's, among people)
+  std::string linear_precision = "fp32";  ///< fp32 | int8 storage of the branches' Linear layers
+
+  /// Empty, or a sentence naming the bad field and its value.
+  std::string validate() const;
+};
+
+/// One decision of the policy (eq. 3 and 7).
+struct Decision {
+  bool ok = false;
+  std::string reason;  ///< why there is no decision when !ok
+  nn::QValues q;
+  int linear_index = 0;
+  int angular_index = 0;
+  double linear_velocity = 0.0;   ///< m/s, after the speed cap
+  double angular_velocity = 0.0;  ///< rad/s
+  bool kept_previous_turn = false;
+  double inference_ms = 0.0;
+};
+
+/// The dual-branch D3QN policy: model card + weights, the observation stacks, the action tables,
+/// beta-consistency over the previous turn. Construction refuses (throws) a bad model with the
+/// reason: an unreadable or inconsistent card, weights that do not match it, NaN weights.
+class Policy {
+ public:
+  explicit Policy(const PolicyConfig& config);
+
+  ObservationStack& observations() { return observations_; }
+  /// Decides from the current stacks; never throws.
+  Decision decide();
+  /// Forgets the stacks and the previous turn (after an input gap).
+  void reset();
+
+  const nn::ModelCard& card() const { return network_.card(); }
+  nn::DualBranchQNetwork& network() { return network_; }
+
+ private:
+  PolicyConfig config_;
+  nn::DualBranchQNetwork network_;
+  ObservationStack observations_;
+  std::mt19937_64 noise_rng_;
+  int previous_angular_ = -1;
+};
+
+}  // namespace lidar_active_slam::policy

@@ -1,0 +1,100 @@
+#include "lidar_active_slam/policy/policy.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "lidar_active_slam/policy/beta_consistency.hpp"
+
+namespace lidar_active_slam::policy {
+
+namespace {
+
+nn::ModelCard loadCard(const PolicyConfig& config) {
+  const std::string why = config.validate();
+  if (!why.empty()) throw std::invalid_argument(why);
+  return nn::ModelCard::fromFile(config.model_card);
+}
+
+bool allFinite(const std::vector<float>& values) {
+  return std::all_of(values.begin(), values.end(), [](float v) { return std::isfinite(v); });
+}
+
+}  // namespace
+
+std::string PolicyConfig::validate() const {
+  if (model_card.empty()) return "model_card is empty: the policy needs a model card path";
+  if (!std::isfinite(beta) || beta < 0.0 || beta > 1.0) {
+    return "beta = " + std::to_string(beta) + ": must be in [0, 1] (a softmax difference)";
+  }
+  if (!std::isfinite(max_linear_speed) || max_linear_speed <= 0.0) {
+    return "max_linear_speed = " + std::to_string(max_linear_speed) + ": must be > 0 m/s";
+  }
+  if (linear_precision != "fp32" && linear_precision != "int8") {
+    return "linear_precision = '" + linear_precision + "': must be fp32 or int8";
+  }
+  return "";
+}
+
+Policy::Policy(const PolicyConfig& config)
+    : config_(config),
+      network_(loadCard(config)),
+      observations_(network_.card()),
+      noise_rng_(static_cast<std::uint64_t>(config.noise_seed)) {
+  std::string weights = config.weights;
+  if (weights.empty()) {
+    if (network_.card().weights.empty()) {
+      throw std::invalid_argument("model card " + config.model_card +
+                                  " names no weights file and no weights path is given");
+    }
+    weights = nn::cardDirectory(config.model_card) + "/" + network_.card().weights;
+  }
+  network_.loadWeights(weights);
+  network_.setLinearPrecision(config.linear_precision == "int8" ? nn::WeightPrecision::kInt8
+                                                                : nn::WeightPrecision::kFloat32);
+  network_.setNoisy(config.noisy);
+}
+
+void Policy::reset() {
+  observations_.clear();
+  previous_angular_ = -1;
+}
+
+Decision Policy::decide() {
+  Decision d;
+  if (observations_.depth.empty()) {
+    d.reason = "no depth image in the observation stack";
+    return d;
+  }
+  if (observations_.map.empty()) {
+    d.reason = "no local map in the observation stack";
+    return d;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    if (config_.noisy) network_.resampleNoise(noise_rng_);
+    d.q = network_.forward(observations_.depth.tensor(), observations_.map.tensor());
+  } catch (const std::exception& error) {
+    d.reason = std::string("forward pass failed: ") + error.what();
+    return d;
+  }
+  d.inference_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!allFinite(d.q.linear) || !allFinite(d.q.angular)) {
+    d.reason = "the network returned NaN or infinite Q values";
+    return d;
+  }
+  const nn::ModelCard& card = network_.card();
+  d.linear_index = argmax(d.q.linear);
+  const AngularChoice turn = selectAngular(d.q.angular, previous_angular_, config_.beta);
+  d.angular_index = turn.index;
+  d.kept_previous_turn = turn.kept_previous;
+  d.linear_velocity = std::min(card.linear_actions[d.linear_index], config_.max_linear_speed);
+  d.angular_velocity = card.angular_actions[d.angular_index];
+  previous_angular_ = d.angular_index;
+  d.ok = true;
+  return d;
+}
+
+}  // namespace lidar_active_slam::policy

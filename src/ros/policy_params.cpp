@@ -1,0 +1,59 @@
+#include "lidar_active_slam/ros/policy_params.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "lidar_active_slam/policy/policy_controller.hpp"
+#include "lidar_active_slam/ros/image_conversion.hpp"
+
+namespace lidar_active_slam::ros_conversions {
+
+PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
+  PolicyNodeConfig config;
+  params.get("depth_topic", &config.depth_topic);
+  params.get("map_topic", &config.map_topic);
+  params.get("cmd_vel_topic", &config.cmd_vel_topic);
+  params.get("decision_topic", &config.decision_topic);
+  policy::PolicyConfig& p = config.policy;
+  params.get("model_card", &p.model_card);
+  params.get("weights", &p.weights);
+  params.get("beta", &p.beta);
+  params.get("noisy", &p.noisy);
+  params.get("noise_seed", &p.noise_seed);
+  params.get("max_linear_speed", &p.max_linear_speed);
+  params.get("linear_precision", &p.linear_precision);
+  params.get("max_input_age", &config.max_input_age);
+  params.get("watchdog_rate", &config.watchdog_rate);
+  params.get("warn_period", &config.warn_period);
+
+  for (const auto& [name, topic] :
+       {std::pair<const char*, const std::string*>{"depth_topic", &config.depth_topic},
+        {"map_topic", &config.map_topic},
+        {"cmd_vel_topic", &config.cmd_vel_topic},
+        {"decision_topic", &config.decision_topic}}) {
+    if (topic->empty()) throw std::invalid_argument(std::string(name) + " is empty");
+  }
+  std::string why = p.validate();
+  if (why.empty()) why = policy::validateMaxInputAge(config.max_input_age);
+  if (!why.empty()) throw std::invalid_argument(why);
+  if (!std::isfinite(config.watchdog_rate) || config.watchdog_rate <= 0.0) {
+    throw std::invalid_argument("watchdog_rate = " + std::to_string(config.watchdog_rate) +
+                                ": must be > 0 Hz");
+  }
+  if (!std::isfinite(config.warn_period) || config.warn_period < 0.0) {
+    throw std::invalid_argument("warn_period = " + std::to_string(config.warn_period) +
+                                ": must be >= 0 s");
+  }
+  return config;
+}
+
+policy::Frame frameFromImageMsg(const sensor_msgs::Image& msg) {
+  encoding::DepthImage image = fromImageMsg(msg);
+  policy::Frame frame;
+  frame.height = image.height;
+  frame.width = image.width;
+  frame.values = std::move(image.range);
+  return frame;
+}
+
+}  // namespace lidar_active_slam::ros_conversions

@@ -1,0 +1,77 @@
+// Loads config/policy.yaml through the loader policy_node uses, without a ROS master.
+#include <cstring>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "lidar_active_slam/ros/policy_params.hpp"
+
+namespace lidar_active_slam::ros_conversions {
+namespace {
+
+const std::string kConfig = std::string(LAS_SOURCE_DIR) + "/config/policy.yaml";
+
+std::string message(const std::string& extra) {
+  YAML::Node root = YAML::LoadFile(kConfig);
+  root["model_card"] = "models/compact.yaml";
+  const YAML::Node more = YAML::Load(extra);
+  for (const auto& item : more) root[item.first.as<std::string>()] = item.second;
+  try {
+    loadPolicyNodeConfig(YamlParamReader(root));
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(PolicyConfig, ShippedFileHoldsThePaperDefaults) {
+  YAML::Node root = YAML::LoadFile(kConfig);
+  root["model_card"] = "models/compact.yaml";  // the launch file passes the absolute path
+  const PolicyNodeConfig config = loadPolicyNodeConfig(YamlParamReader(root));
+  EXPECT_EQ(config.depth_topic, "/active_slam/depth_image");
+  EXPECT_EQ(config.map_topic, "/active_slam/local_map");
+  EXPECT_EQ(config.cmd_vel_topic, "/cmd_vel");
+  EXPECT_EQ(config.decision_topic, "/active_slam/decision");
+  EXPECT_DOUBLE_EQ(config.policy.beta, 0.05);
+  EXPECT_DOUBLE_EQ(config.policy.max_linear_speed, 0.8);
+  EXPECT_FALSE(config.policy.noisy);
+  EXPECT_EQ(config.policy.linear_precision, "fp32");
+  EXPECT_DOUBLE_EQ(config.max_input_age, 0.5);
+}
+
+TEST(PolicyConfig, TheFileAloneLacksTheModelCard) {
+  EXPECT_THROW(loadPolicyNodeConfig(YamlParamReader::fromFile(kConfig)), std::invalid_argument);
+}
+
+TEST(PolicyConfig, BadValuesAreNamed) {
+  EXPECT_EQ(message(""), "no error");
+  EXPECT_NE(message("beta: -0.1").find("beta = -0.1"), std::string::npos);
+  EXPECT_NE(message("beta: high").find("beta"), std::string::npos);
+  EXPECT_NE(message("max_linear_speed: 0").find("max_linear_speed"), std::string::npos);
+  EXPECT_NE(message("max_input_age: -1").find("max_input_age = -1"), std::string::npos);
+  EXPECT_NE(message("watchdog_rate: 0").find("watchdog_rate"), std::string::npos);
+  EXPECT_NE(message("linear_precision: fp16").find("linear_precision = 'fp16'"), std::string::npos);
+  EXPECT_NE(message("map_topic: ''").find("map_topic is empty"), std::string::npos);
+  EXPECT_NE(message("noisy: 3").find("noisy"), std::string::npos);
+}
+
+TEST(PolicyConfig, ImagesBecomeFrames) {
+  sensor_msgs::Image msg;
+  msg.encoding = "32FC1";
+  msg.height = 2;
+  msg.width = 3;
+  msg.step = 16;  // padded rows
+  msg.data.resize(32);
+  const float v = 7.5F;
+  std::memcpy(msg.data.data() + 16 + 8, &v, 4);  // row 1, column 2
+  const policy::Frame frame = frameFromImageMsg(msg);
+  EXPECT_EQ(frame.height, 2);
+  EXPECT_EQ(frame.width, 3);
+  EXPECT_FLOAT_EQ(frame.values[5], 7.5F);
+  msg.encoding = "mono8";
+  EXPECT_THROW(frameFromImageMsg(msg), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::ros_conversions
