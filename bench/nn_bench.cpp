@@ -83,6 +83,18 @@ void BM_PaperMapBranchConvs(benchmark::State& state) {
     benchmark::DoNotOptimize(buffers[5].data());
   }
 }
+// One convolution of the map branch (state.range(0): 0, 2, 4 = conv1..3), im2col + GEMM.
+void BM_PaperMapConv(benchmark::State& state) {
+  Sequential& map = paper().network.mapBranch();
+  map.forward(paper().map);
+  const int i = static_cast<int>(state.range(0));
+  const Tensor& input = i == 0 ? paper().map : map.activations()[i - 1];
+  Tensor out;
+  for (auto _ : state) {
+    map.layers()[i]->forward(input, &out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
 void bigLinear(benchmark::State& state, WeightPrecision precision) {
   auto& linear = dynamic_cast<Linear&>(*paper().network.mapBranch().layers()[6]);
   linear.setPrecision(precision);
@@ -108,6 +120,7 @@ BENCHMARK(BM_CompactForwardFp32)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CompactForwardInt8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvCompactForward)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperMapBranchConvs)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperMapConv)->Arg(0)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperMapLinearFp32)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperMapLinearInt8)->Unit(benchmark::kMillisecond);
 

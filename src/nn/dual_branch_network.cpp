@@ -168,7 +168,6 @@ void DualBranchQNetwork::initialise(std::uint64_t seed) {
         const float bound = 1.0F / std::sqrt(static_cast<float>(linear->inFeatures()));
         uniformFill(&linear->weight, bound, rng);
         uniformFill(&linear->bias, bound, rng);
-        linear->setPrecision(linear->precision());
       } else if (auto* noisy = dynamic_cast<NoisyLinear*>(layer.get())) {
         const float p = static_cast<float>(noisy->inFeatures());
         const float bound = 1.0F / std::sqrt(p);
@@ -179,6 +178,7 @@ void DualBranchQNetwork::initialise(std::uint64_t seed) {
       }
     }
   }
+  setLinearPrecision(linear_precision_);  // re-quantises the new weights
 }
 
 void DualBranchQNetwork::loadWeights(const std::string& path) {
@@ -204,7 +204,7 @@ void DualBranchQNetwork::loadWeights(const std::string& path) {
     }
     *target = std::move(found->second);
   }
-  setLinearPrecision(WeightPrecision::kFloat32);
+  setLinearPrecision(linear_precision_);
 }
 
 void DualBranchQNetwork::saveWeights(const std::string& path) const {
@@ -232,9 +232,11 @@ void DualBranchQNetwork::resampleNoise(std::mt19937_64& rng) {
 }
 
 void DualBranchQNetwork::setLinearPrecision(WeightPrecision precision) {
-  for (Sequential* branch : {&depth_, &map_}) {
-    for (auto& layer : branch->layers()) {
+  linear_precision_ = precision;
+  for (auto& [prefix, stack] : parts()) {
+    for (auto& layer : stack->layers()) {
       if (auto* linear = dynamic_cast<Linear*>(layer.get())) linear->setPrecision(precision);
+      if (auto* noisy = dynamic_cast<NoisyLinear*>(layer.get())) noisy->setPrecision(precision);
     }
   }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -15,7 +16,7 @@ using x86::kTileRows;
 
 using x86::kDotRows;
 
-// Applies `dot` to kDotRows rows at a time; a last partial group repeats its final row.
+// Applies `dot` to kDotRows fp32 rows at a time; a last partial group repeats its final row.
 template <typename W, typename Dot>
 void rowGroups(int rows, int cols, const W* w, const float* x, Dot dot, float* y) {
   const std::size_t stride = static_cast<std::size_t>(cols);
@@ -143,10 +144,14 @@ void gemv(int rows, int cols, const float* w, const float* x, const float* bias,
 }
 
 QuantizedMatrix quantizeRows(int rows, int cols, const float* w) {
+  static_assert(QuantizedMatrix::kGroupRows == kDotRows, "one group per kernel call");
+  static_assert(QuantizedMatrix::kBlockCols == x86::kBlockCols, "one layout");
   QuantizedMatrix q;
   q.rows = rows;
   q.cols = cols;
-  q.values.resize(static_cast<std::size_t>(rows) * cols);
+  q.values.assign(static_cast<std::size_t>(q.groups()) * q.blocks() * QuantizedMatrix::kGroupRows *
+                      QuantizedMatrix::kBlockCols,
+                  0);
   q.scales.resize(rows);
   for (int r = 0; r < rows; ++r) {
     const float* wr = w + static_cast<std::size_t>(r) * cols;
@@ -154,18 +159,63 @@ QuantizedMatrix quantizeRows(int rows, int cols, const float* w) {
     for (int c = 0; c < cols; ++c) largest = std::max(largest, std::fabs(wr[c]));
     const float scale = largest > 0.0F ? largest / 127.0F : 1.0F;
     q.scales[r] = scale;
-    std::int8_t* qr = q.values.data() + static_cast<std::size_t>(r) * cols;
     for (int c = 0; c < cols; ++c) {
       const float v = std::nearbyint(wr[c] / scale);
-      qr[c] = static_cast<std::int8_t>(std::clamp(v, -127.0F, 127.0F));
+      q.values[q.offset(r, c)] = static_cast<std::int8_t>(std::clamp(v, -127.0F, 127.0F));
     }
   }
   return q;
 }
 
+namespace {
+
+// Runs `dot` over every row group; `finish(row, raw)` turns a raw dot product into y[row].
+template <typename X, typename Raw, typename Dot, typename Finish>
+void overGroups(const QuantizedMatrix& w, const X* x_padded, Dot dot, Finish finish) {
+  const std::size_t group_size = static_cast<std::size_t>(w.blocks()) *
+                                 QuantizedMatrix::kGroupRows * QuantizedMatrix::kBlockCols;
+  Raw out[kDotRows];
+  for (int g = 0; g < w.groups(); ++g) {
+    dot(w.blocks(), w.values.data() + g * group_size, x_padded, out);
+    for (int i = 0; i < kDotRows && g * kDotRows + i < w.rows; ++i)
+      finish(g * kDotRows + i, out[i]);
+  }
+}
+
+}  // namespace
+
 void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
-  rowGroups(w.rows, w.cols, w.values.data(), x, x86::kernels().dot_int8, y);
-  for (int r = 0; r < w.rows; ++r) y[r] = y[r] * w.scales[r] + (bias != nullptr ? bias[r] : 0.0F);
+  const x86::Kernels& kern = x86::kernels();
+  float largest = 0.0F;
+  bool non_negative = true;
+  for (int c = 0; c < w.cols; ++c) {
+    non_negative = non_negative && x[c] >= 0.0F;
+    largest = std::max(largest, x[c]);
+  }
+  if (kern.dot_u8 == nullptr || !non_negative || !(largest > 0.0F)) {
+    gemvInt8FloatInput(w, x, bias, y);
+    return;
+  }
+  // Non-negative input (the layers behind a ReLU): 8-bit input too, exact int32 dot products.
+  const float input_scale = largest / 255.0F;
+  const float inverse = 1.0F / input_scale;
+  std::vector<std::uint8_t> xq(static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols,
+                               0);
+  for (int c = 0; c < w.cols; ++c) {
+    xq[c] = static_cast<std::uint8_t>(std::min(std::nearbyint(x[c] * inverse), 255.0F));
+  }
+  overGroups<std::uint8_t, std::int32_t>(w, xq.data(), kern.dot_u8, [&](int r, std::int32_t raw) {
+    y[r] = static_cast<float>(raw) * w.scales[r] * input_scale + (bias != nullptr ? bias[r] : 0.0F);
+  });
+}
+
+void gemvInt8FloatInput(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
+  std::vector<float> padded(static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols,
+                            0.0F);
+  std::copy(x, x + w.cols, padded.begin());
+  overGroups<float, float>(w, padded.data(), x86::kernels().dot_int8, [&](int r, float raw) {
+    y[r] = raw * w.scales[r] + (bias != nullptr ? bias[r] : 0.0F);
+  });
 }
 
 std::string kernelIsa() { return x86::kernels().isa; }

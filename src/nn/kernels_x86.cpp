@@ -29,12 +29,23 @@ void tileGeneric(int k, const float* a, const float* b, int ldb, float* out) {
   }
 }
 
-template <typename W>
-void dotGeneric(int cols, const W* const* w, const float* x, float* out) {
+void dotGeneric(int cols, const float* const* w, const float* x, float* out) {
   for (int i = 0; i < kDotRows; ++i) {
     float s = 0.0F;
-    for (int c = 0; c < cols; ++c) s += static_cast<float>(w[i][c]) * x[c];
+    for (int c = 0; c < cols; ++c) s += w[i][c] * x[c];
     out[i] = s;
+  }
+}
+
+void dotInt8Generic(int blocks, const std::int8_t* group, const float* x, float* out) {
+  for (int i = 0; i < kDotRows; ++i) out[i] = 0.0F;
+  for (int b = 0; b < blocks; ++b) {
+    for (int i = 0; i < kDotRows; ++i) {
+      const std::int8_t* w = group + (static_cast<std::size_t>(b) * kDotRows + i) * kBlockCols;
+      float s = 0.0F;
+      for (int c = 0; c < kBlockCols; ++c) s += static_cast<float>(w[c]) * x[b * kBlockCols + c];
+      out[i] += s;
+    }
   }
 }
 
@@ -85,24 +96,22 @@ __attribute__((target("avx2,fma"))) void dotAvx2(int cols, const float* const* w
   }
 }
 
-__attribute__((target("avx2,fma"))) void dotInt8Avx2(int cols, const std::int8_t* const* w,
+__attribute__((target("avx2,fma"))) void dotInt8Avx2(int blocks, const std::int8_t* group,
                                                      const float* x, float* out) {
   __m256 s[kDotRows];
   for (auto& v : s) v = _mm256_setzero_ps();
-  int c = 0;
-  for (; c + 8 <= cols; c += 8) {
-    const __m256 xv = _mm256_loadu_ps(x + c);
-    for (int i = 0; i < kDotRows; ++i) {
-      const __m128i q = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(w[i] + c));
-      const __m256 wf = _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(q));
-      s[i] = _mm256_fmadd_ps(wf, xv, s[i]);
+  const std::int8_t* w = group;
+  for (int b = 0; b < blocks; ++b, x += kBlockCols) {
+    for (int j = 0; j < kBlockCols; j += 8) {
+      const __m256 xv = _mm256_loadu_ps(x + j);
+      for (int i = 0; i < kDotRows; ++i) {
+        const __m128i q = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(w + i * kBlockCols + j));
+        s[i] = _mm256_fmadd_ps(_mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(q)), xv, s[i]);
+      }
     }
+    w += kDotRows * kBlockCols;
   }
-  for (int i = 0; i < kDotRows; ++i) {
-    float t = sum8(s[i]);
-    for (int j = c; j < cols; ++j) t += static_cast<float>(w[i][j]) * x[j];
-    out[i] = t;
-  }
+  for (int i = 0; i < kDotRows; ++i) out[i] = sum8(s[i]);
 }
 
 // ---- AVX-512 -----------------------------------------------------------------------------------
@@ -145,33 +154,50 @@ __attribute__((target("avx512f"))) void dotAvx512(int cols, const float* const* 
   }
 }
 
-__attribute__((target("avx512f"))) void dotInt8Avx512(int cols, const std::int8_t* const* w,
+__attribute__((target("avx512f"))) void dotInt8Avx512(int blocks, const std::int8_t* group,
                                                       const float* x, float* out) {
   __m512 s[kDotRows];
   for (auto& v : s) v = _mm512_setzero_ps();
-  int c = 0;
-  for (; c + 16 <= cols; c += 16) {
-    const __m512 xv = _mm512_loadu_ps(x + c);
+  const std::int8_t* w = group;
+  for (int b = 0; b < blocks; ++b, x += kBlockCols) {
+    for (int j = 0; j < kBlockCols; j += 16) {
+      const __m512 xv = _mm512_loadu_ps(x + j);
+      for (int i = 0; i < kDotRows; ++i) {
+        const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + i * kBlockCols + j));
+        s[i] = _mm512_fmadd_ps(_mm512_cvtepi32_ps(_mm512_cvtepi8_epi32(q)), xv, s[i]);
+      }
+    }
+    w += kDotRows * kBlockCols;
+  }
+  for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_ps(s[i]);
+}
+
+// ---- AVX-512 VNNI: 64 int8 products per instruction -------------------------------------------
+
+__attribute__((target("avx512f,avx512vnni"))) void dotU8Vnni(int blocks, const std::int8_t* group,
+                                                             const std::uint8_t* x,
+                                                             std::int32_t* out) {
+  __m512i s[kDotRows];
+  for (auto& v : s) v = _mm512_setzero_si512();
+  const std::int8_t* w = group;
+  for (int b = 0; b < blocks; ++b, x += kBlockCols, w += kDotRows * kBlockCols) {
+    const __m512i xv = _mm512_loadu_si512(x);
     for (int i = 0; i < kDotRows; ++i) {
-      const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w[i] + c));
-      const __m512 wf = _mm512_cvtepi32_ps(_mm512_cvtepi8_epi32(q));
-      s[i] = _mm512_fmadd_ps(wf, xv, s[i]);
+      s[i] = _mm512_dpbusd_epi32(s[i], xv, _mm512_loadu_si512(w + i * kBlockCols));
     }
   }
-  for (int i = 0; i < kDotRows; ++i) {
-    float t = _mm512_reduce_add_ps(s[i]);
-    for (int j = c; j < cols; ++j) t += static_cast<float>(w[i][j]) * x[j];
-    out[i] = t;
-  }
+  for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_epi32(s[i]);
 }
 
 Kernels choose() {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f")) {
-    return {"avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512};
+    const bool vnni = __builtin_cpu_supports("avx512vnni");
+    return {vnni ? "avx512+vnni" : "avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512,
+            vnni ? dotU8Vnni : nullptr};
   }
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    return {"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2};
+    return {"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2, nullptr};
   }
   return genericKernels();
 }
@@ -179,8 +205,7 @@ Kernels choose() {
 }  // namespace
 
 const Kernels& genericKernels() {
-  static const Kernels generic{"generic", 16, tileGeneric, dotGeneric<float>,
-                               dotGeneric<std::int8_t>};
+  static const Kernels generic{"generic", 16, tileGeneric, dotGeneric, dotInt8Generic, nullptr};
   return generic;
 }
 

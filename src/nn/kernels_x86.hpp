@@ -9,13 +9,20 @@ constexpr int kTileRows = 6;
 /// Rows of W per pass over x in the matrix-vector products: x (up to 200 kB, in L2) is read once
 /// per eight rows, not once per row.
 constexpr int kDotRows = 8;
+/// Columns of one block of the int8 layout (QuantizedMatrix::kBlockCols).
+constexpr int kBlockCols = 64;
 
 /// One kTileRows x cols() tile of C = A B over the depth k: `a` packed k-major ([k][6]), `b` with
 /// row stride ldb and at least cols() readable columns; the tile goes to out ([6][cols()]).
 using GemmTile = void (*)(int k, const float* a, const float* b, int ldb, float* out);
 /// out[i] = w_i . x for kDotRows rows of `cols` floats (or int8 values) each.
 using Dot = void (*)(int cols, const float* const* w, const float* x, float* out);
-using DotInt8 = void (*)(int cols, const std::int8_t* const* w, const float* x, float* out);
+/// out[i] = q_i . x for the kDotRows rows of one blocked int8 group (QuantizedMatrix layout:
+/// `blocks` blocks of kDotRows x 64 values), x fp32 zero-padded to blocks * 64.
+using DotInt8 = void (*)(int blocks, const std::int8_t* group, const float* x, float* out);
+/// The same in exact int32 arithmetic with unsigned 8-bit x (zero-padded likewise).
+using DotU8 = void (*)(int blocks, const std::int8_t* group, const std::uint8_t* x,
+                       std::int32_t* out);
 
 struct Kernels {
   const char* isa;
@@ -23,6 +30,7 @@ struct Kernels {
   GemmTile gemm_tile;
   Dot dot;
   DotInt8 dot_int8;
+  DotU8 dot_u8;  ///< null where the CPU has no 8-bit dot product instruction (AVX-512 VNNI)
 };
 
 /// The widest set this CPU runs: AVX-512 (6 x 32 tiles), AVX2 + FMA (6 x 16) or portable code.

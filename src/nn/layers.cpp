@@ -109,9 +109,22 @@ void NoisyLinear::resampleNoise(std::mt19937_64& rng) {
   for (std::size_t i = 0; i < noise_out.size(); ++i) noise_out[i] = noiseShape(normal(rng));
 }
 
+void NoisyLinear::setPrecision(WeightPrecision precision) {
+  precision_ = precision;
+  if (precision == WeightPrecision::kInt8) {
+    quantized_mu_ = quantizeRows(out_, in_, weight_mu.data());
+  } else {
+    quantized_mu_ = QuantizedMatrix{};
+  }
+}
+
 void NoisyLinear::forward(const Tensor& input, Tensor* output) {
   output->reshape(outputShape(input.shape()));
-  gemv(out_, in_, weight_mu.data(), input.data(), bias_mu.data(), output->data());
+  if (precision_ == WeightPrecision::kInt8) {
+    gemvInt8(quantized_mu_, input.data(), bias_mu.data(), output->data());
+  } else {
+    gemv(out_, in_, weight_mu.data(), input.data(), bias_mu.data(), output->data());
+  }
   if (!noisy_) return;
   // Factorised noise never forms the noisy matrix: sigma_W (f(e_in) * x), scaled by f(e_out).
   scaled_input_.reshape({in_});

@@ -1,5 +1,6 @@
 // Every fast layer and kernel against its plain reference twin on seeded random tensors.
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -8,6 +9,8 @@
 #include "lidar_active_slam/nn/kernels.hpp"
 #include "lidar_active_slam/nn/layers.hpp"
 #include "lidar_active_slam/nn/reference.hpp"
+// The private per-instruction-set kernels, to test them against the portable ones.
+#include "../../src/nn/kernels_x86.hpp"
 
 namespace lidar_active_slam::nn {
 namespace {
@@ -114,26 +117,129 @@ TEST(Linear, MatchesTheReferenceOnManyShapes) {
   }
 }
 
+// The int8 error bound of one output: weight rounding (<= max|w_r| / 254 per weight) and, on the
+// 8-bit input path, input rounding (<= max(x) / 510 per input) and their product.
+double int8Bound(const Tensor& w, int r, const Tensor& x) {
+  const int cols = w.dim(1);
+  double w_max = 0.0, x_max = 0.0, x_sum = 0.0, w_sum = 0.0;
+  for (int c = 0; c < cols; ++c) {
+    w_max = std::max(w_max, std::fabs(double(w[r * cols + c])));
+    w_sum += std::fabs(w[r * cols + c]);
+    x_max = std::max(x_max, std::fabs(double(x[c])));
+    x_sum += std::fabs(x[c]);
+  }
+  return x_sum * w_max / 254.0 + w_sum * x_max / 510.0 + cols * w_max * x_max / 1e5 + 1e-4;
+}
+
 TEST(Linear, Int8StorageStaysCloseToFp32AndFp32StaysExact) {
   std::mt19937_64 rng(15);
   for (int rows : {1, 4, 7, 64}) {
-    for (int cols : {5, 16, 300, 5376}) {
-      Linear layer(cols, rows);
-      randomFill(&layer.weight, rng);
-      randomFill(&layer.bias, rng);
-      Tensor input({cols});
-      randomFill(&input, rng, 0.0F, 1.0F);
-      const Tensor ref = reference::linear(input, layer.weight, layer.bias);
-      layer.setPrecision(WeightPrecision::kInt8);
-      Tensor out;
-      layer.forward(input, &out);
-      // Rounding error per weight is at most scale / 2 = max|w| / 254; summed over |x| <= 1.
-      double bound = 0.0;
-      for (int c = 0; c < cols; ++c) bound += std::fabs(input[c]) / 254.0;
-      for (int r = 0; r < rows; ++r) EXPECT_LE(std::fabs(out[r] - ref[r]), bound + 1e-4);
-      layer.setPrecision(WeightPrecision::kFloat32);
-      layer.forward(input, &out);
-      expectClose(out, ref, 1e-5, "linear back to fp32");
+    for (int cols : {5, 16, 63, 64, 300, 5376}) {
+      for (const float input_low : {0.0F, -1.0F}) {  // the 8-bit input path and the fp32 one
+        Linear layer(cols, rows);
+        randomFill(&layer.weight, rng);
+        randomFill(&layer.bias, rng);
+        Tensor input({cols});
+        randomFill(&input, rng, input_low, 1.0F);
+        const Tensor ref = reference::linear(input, layer.weight, layer.bias);
+        layer.setPrecision(WeightPrecision::kInt8);
+        Tensor out;
+        layer.forward(input, &out);
+        for (int r = 0; r < rows; ++r) {
+          EXPECT_LE(std::fabs(out[r] - ref[r]), int8Bound(layer.weight, r, input))
+              << rows << " x " << cols << " from " << input_low;
+        }
+        // The fp32-input int8 kernel has only the weight rounding error.
+        const QuantizedMatrix q = quantizeRows(rows, cols, layer.weight.data());
+        Tensor y({rows});
+        gemvInt8FloatInput(q, input.data(), layer.bias.data(), y.data());
+        for (int r = 0; r < rows; ++r) {
+          double bound = 1e-4;
+          for (int c = 0; c < cols; ++c) bound += std::fabs(input[c]) * q.scales[r] / 2.0;
+          EXPECT_LE(std::fabs(y[r] - ref[r]), bound);
+        }
+        layer.setPrecision(WeightPrecision::kFloat32);
+        layer.forward(input, &out);
+        expectClose(out, ref, 1e-5, "linear back to fp32");
+      }
+    }
+  }
+}
+
+TEST(NoisyLinear, Int8MeanWeightsStayClose) {
+  std::mt19937_64 rng(19);
+  NoisyLinear layer(2048, 512);
+  randomFill(&layer.weight_mu, rng, -0.02F, 0.02F);
+  randomFill(&layer.bias_mu, rng, -0.02F, 0.02F);
+  Tensor input({2048});
+  randomFill(&input, rng, 0.0F, 1.0F);
+  const Tensor ref = reference::linear(input, layer.weight_mu, layer.bias_mu);
+  layer.setPrecision(WeightPrecision::kInt8);
+  Tensor out;
+  layer.forward(input, &out);
+  for (int r = 0; r < 512; ++r)
+    EXPECT_LE(std::fabs(out[r] - ref[r]), int8Bound(layer.weight_mu, r, input));
+}
+
+// The dispatched vector kernels against the portable ones they replace.
+TEST(Kernels, VectorKernelsMatchThePortableOnes) {
+  const x86::Kernels& fast = x86::kernels();
+  const x86::Kernels& plain = x86::genericKernels();
+  std::mt19937_64 rng(20);
+  for (int k : {1, 7, 64, 577}) {
+    Tensor a({k * x86::kTileRows}), b({k * fast.tile_cols});
+    randomFill(&a, rng);
+    randomFill(&b, rng);
+    std::vector<float> t_fast(x86::kTileRows * fast.tile_cols), t_plain(x86::kTileRows * 16);
+    fast.gemm_tile(k, a.data(), b.data(), fast.tile_cols, t_fast.data());
+    for (int j0 = 0; j0 < fast.tile_cols; j0 += 16) {
+      plain.gemm_tile(k, a.data(), b.data() + j0, fast.tile_cols, t_plain.data());
+      for (int r = 0; r < x86::kTileRows; ++r) {
+        for (int j = 0; j < 16; ++j) {
+          ASSERT_NEAR(t_fast[r * fast.tile_cols + j0 + j], t_plain[r * 16 + j], 1e-4);
+        }
+      }
+    }
+  }
+  for (int cols : {1, 15, 64, 129, 1000}) {
+    std::vector<std::vector<float>> wf(x86::kDotRows, std::vector<float>(cols));
+    const float* wf_rows[x86::kDotRows];
+    for (int i = 0; i < x86::kDotRows; ++i) {
+      for (float& v : wf[i]) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      wf_rows[i] = wf[i].data();
+    }
+    Tensor x({cols});
+    randomFill(&x, rng);
+    float a[x86::kDotRows], b[x86::kDotRows];
+    fast.dot(cols, wf_rows, x.data(), a);
+    plain.dot(cols, wf_rows, x.data(), b);
+    for (int i = 0; i < x86::kDotRows; ++i) ASSERT_NEAR(a[i], b[i], 1e-3);
+    // One blocked int8 group, against a dot product over the logical layout.
+    std::vector<float> flat;
+    for (const auto& row : wf) flat.insert(flat.end(), row.begin(), row.end());
+    const QuantizedMatrix q = quantizeRows(x86::kDotRows, cols, flat.data());
+    std::vector<float> xp(static_cast<std::size_t>(q.blocks()) * 64, 0.0F);
+    std::vector<std::uint8_t> xq(xp.size(), 0);
+    for (int c = 0; c < cols; ++c) {
+      xp[c] = x[c];
+      xq[c] = static_cast<std::uint8_t>(rng() % 256);
+    }
+    fast.dot_int8(q.blocks(), q.values.data(), xp.data(), a);
+    plain.dot_int8(q.blocks(), q.values.data(), xp.data(), b);
+    for (int i = 0; i < x86::kDotRows; ++i) {
+      double sum = 0.0;
+      for (int c = 0; c < cols; ++c) sum += double(q.at(i, c)) * x[c];
+      ASSERT_NEAR(a[i], sum, 1e-3 * std::max(1.0, std::fabs(sum)));
+      ASSERT_NEAR(b[i], sum, 1e-3 * std::max(1.0, std::fabs(sum)));
+    }
+    if (fast.dot_u8 != nullptr) {
+      std::int32_t exact[x86::kDotRows];
+      fast.dot_u8(q.blocks(), q.values.data(), xq.data(), exact);
+      for (int i = 0; i < x86::kDotRows; ++i) {
+        std::int64_t sum = 0;
+        for (int c = 0; c < cols; ++c) sum += std::int64_t(q.at(i, c)) * xq[c];
+        ASSERT_EQ(exact[i], sum) << cols;
+      }
     }
   }
 }
@@ -142,11 +248,19 @@ TEST(QuantizeRows, RoundsEachRowWithItsOwnScale) {
   const float w[6] = {1.0F, -0.5F, 0.25F, 0.0F, 0.0F, 0.0F};
   const QuantizedMatrix q = quantizeRows(2, 3, w);
   EXPECT_FLOAT_EQ(q.scales[0], 1.0F / 127.0F);
-  EXPECT_EQ(q.values[0], 127);
-  EXPECT_EQ(q.values[1], -64);  // -63.5 rounds to even
-  EXPECT_EQ(q.values[2], 32);
+  EXPECT_EQ(q.at(0, 0), 127);
+  EXPECT_EQ(q.at(0, 1), -64);  // -63.5 rounds to even
+  EXPECT_EQ(q.at(0, 2), 32);
   EXPECT_FLOAT_EQ(q.scales[1], 1.0F);  // an all-zero row keeps a harmless scale
-  EXPECT_EQ(q.values[3], 0);
+  EXPECT_EQ(q.at(1, 0), 0);
+  // Blocked layout: one group of 8 rows x one block of 64 columns, zero-padded.
+  EXPECT_EQ(q.values.size(), 8U * 64U);
+  EXPECT_EQ(q.offset(1, 2), 64U + 2U);
+  const std::vector<float> wide(9 * 130, 0.5F);
+  const QuantizedMatrix big = quantizeRows(9, 130, wide.data());
+  EXPECT_EQ(big.values.size(), 2U * 3U * 8U * 64U);
+  EXPECT_EQ(big.offset(8, 129), ((1 * 3 + 2) * 8 + 0) * 64U + 1U);
+  EXPECT_EQ(big.at(8, 129), 127);
 }
 
 TEST(NoisyLinear, MeanAndNoisyForwardMatchTheExplicitNoisyMatrix) {
@@ -222,7 +336,7 @@ TEST(Tensor, StorageIsAlignedAndCopiesAreDeep) {
 
 TEST(Tensor, KernelsReportTheirInstructionSet) {
   const std::string isa = kernelIsa();
-  EXPECT_TRUE(isa == "avx512" || isa == "avx2" || isa == "generic") << isa;
+  EXPECT_TRUE(isa == "avx512+vnni" || isa == "avx512" || isa == "avx2" || isa == "generic") << isa;
 }
 
 }  // namespace

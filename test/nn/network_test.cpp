@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <set>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -154,18 +156,22 @@ TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
   Tensor depth, map;
   int agree = 0;
   double worst = 0.0;
+  std::set<std::pair<int, int>> chosen;  // the fp32 decisions must vary, or agreement is trivial
   constexpr int kTrials = 1000;
   for (int t = 0; t < kTrials; ++t) {
     randomInputs(fp32.card(), rng, &depth, &map);
     const QValues a = fp32.forward(depth, map);
     const QValues b = int8.forward(depth, map);
     agree += argmax(a.linear) == argmax(b.linear) && argmax(a.angular) == argmax(b.angular);
+    chosen.insert({argmax(a.linear), argmax(a.angular)});
     for (std::size_t i = 0; i < a.linear.size(); ++i) {
       worst = std::max(worst, double(std::fabs(a.linear[i] - b.linear[i])));
     }
   }
-  std::printf("int8 vs fp32: %d / %d decisions agree, largest |dQ1| %.3g\n", agree, kTrials, worst);
+  std::printf("int8 vs fp32: %d / %d decisions agree, largest |dQ1| %.3g, %zu distinct decisions\n",
+              agree, kTrials, worst, chosen.size());
   EXPECT_GE(agree, 990);
+  EXPECT_GE(chosen.size(), 2U);
   EXPECT_GT(worst, 0.0);  // the int8 path really ran
 }
 

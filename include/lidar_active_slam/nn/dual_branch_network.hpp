@@ -42,8 +42,12 @@ class DualBranchQNetwork {
   /// Noisy acting: NoisyLinear layers use their current noise (resampleNoise draws new noise).
   void setNoisy(bool noisy);
   void resampleNoise(std::mt19937_64& rng);
-  /// Storage of the branches' Linear layers (the bandwidth-bound 50176 -> 1024 one above all).
+  /// Storage of every fully connected layer's (mean) weights for the forward pass: batch-1
+  /// inference reads each weight once, so int8 cuts the time of these bandwidth-bound layers
+  /// (the 50176 -> 1024 one above all). The fp32 weights stay the master copy; call again after
+  /// changing weights by hand (initialise and loadWeights do it themselves).
   void setLinearPrecision(WeightPrecision precision);
+  WeightPrecision linearPrecision() const { return linear_precision_; }
 
   /// Every learnable tensor with its weights-file name, in a fixed order.
   std::vector<std::pair<std::string, Tensor*>> namedParameters();
@@ -73,6 +77,7 @@ class DualBranchQNetwork {
   Sequential angular_advantage_;
   Tensor features_;
   QValues q_;
+  WeightPrecision linear_precision_ = WeightPrecision::kFloat32;
 };
 
 }  // namespace lidar_active_slam::nn

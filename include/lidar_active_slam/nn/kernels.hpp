@@ -39,19 +39,38 @@ void gemm(int m, int n, int k, const float* a, const float* b, const float* bias
 void gemv(int rows, int cols, const float* w, const float* x, const float* bias, float* y);
 
 /// A weight matrix stored as int8 with one scale per output row (w ~= scale[r] * q[r][c]): a
-/// quarter of the fp32 memory traffic for the bandwidth-bound big Linear layers.
+/// quarter of the fp32 memory traffic for the bandwidth-bound big Linear layers. The values are
+/// blocked so that the matrix-vector product reads them as one sequential stream: for each group
+/// of kGroupRows rows, for each block of kBlockCols columns, the block of every row of the group
+/// (zero-padded past the last row and column).
 struct QuantizedMatrix {
+  static constexpr int kGroupRows = 8;
+  static constexpr int kBlockCols = 64;
   int rows = 0;
   int cols = 0;
   std::vector<std::int8_t> values;
   std::vector<float> scales;
+
+  int groups() const { return (rows + kGroupRows - 1) / kGroupRows; }
+  int blocks() const { return (cols + kBlockCols - 1) / kBlockCols; }
+  std::size_t offset(int r, int c) const {
+    return ((static_cast<std::size_t>(r / kGroupRows) * blocks() + c / kBlockCols) * kGroupRows +
+            r % kGroupRows) *
+               kBlockCols +
+           c % kBlockCols;
+  }
+  std::int8_t at(int r, int c) const { return values[offset(r, c)]; }
 };
 
 /// Symmetric per-row quantisation: scale = max|w| / 127, q = round(w / scale).
 QuantizedMatrix quantizeRows(int rows, int cols, const float* w);
 
-/// y = dequantised(W) x + bias (may be null).
+/// y = dequantised(W) x + bias (may be null). Where the CPU has AVX-512 VNNI and x >= 0 (a layer
+/// behind a ReLU), x is quantised to 8 bits too (scale max(x) / 255) and the dot products run in
+/// exact int32; otherwise x stays fp32 (gemvInt8FloatInput).
 void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
+/// The same with fp32 input whatever the CPU.
+void gemvInt8FloatInput(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
 
 /// Which instruction set the dispatched kernels run with on this CPU ("avx512", "avx2", "generic").
 std::string kernelIsa();

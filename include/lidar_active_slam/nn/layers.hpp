@@ -78,7 +78,8 @@ class Linear : public Layer {
 
 /// NoisyNet linear layer with factorised Gaussian noise (paper eq. 4-5):
 /// W = mu_W + sigma_W * (f(e_out) f(e_in)^T), b = mu_b + sigma_b * f(e_out), f(x) = sgn(x)sqrt|x|.
-/// Mean weights unless noise is switched on.
+/// Mean weights unless noise is switched on. kInt8 keeps an int8 copy of mu_W for the forward pass
+/// (the noise term sigma_W stays fp32).
 class NoisyLinear : public Layer {
  public:
   NoisyLinear(int in_features, int out_features);
@@ -95,6 +96,9 @@ class NoisyLinear : public Layer {
   void resampleNoise(std::mt19937_64& rng);
   void setNoisy(bool noisy) { noisy_ = noisy; }
   bool noisy() const { return noisy_; }
+  /// Chooses the storage of mu_W used by forward(); call again after the weights change.
+  void setPrecision(WeightPrecision precision);
+  WeightPrecision precision() const { return precision_; }
   int inFeatures() const { return in_; }
   int outFeatures() const { return out_; }
 
@@ -109,6 +113,8 @@ class NoisyLinear : public Layer {
   int in_;
   int out_;
   bool noisy_ = false;
+  WeightPrecision precision_ = WeightPrecision::kFloat32;
+  QuantizedMatrix quantized_mu_;
   Tensor scaled_input_;  // x * f(e_in), kept for the backward pass of sigma
   Tensor sigma_term_;
 };
