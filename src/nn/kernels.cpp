@@ -185,31 +185,6 @@ void overGroups(const QuantizedMatrix& w, const X* x_padded, Dot dot, Finish fin
 }  // namespace
 
 void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
-  const x86::Kernels& kern = x86::kernels();
-  float largest = 0.0F;
-  bool non_negative = true;
-  for (int c = 0; c < w.cols; ++c) {
-    non_negative = non_negative && x[c] >= 0.0F;
-    largest = std::max(largest, x[c]);
-  }
-  if (kern.dot_u8 == nullptr || !non_negative || !(largest > 0.0F)) {
-    gemvInt8FloatInput(w, x, bias, y);
-    return;
-  }
-  // Non-negative input (the layers behind a ReLU): 8-bit input too, exact int32 dot products.
-  const float input_scale = largest / 255.0F;
-  const float inverse = 1.0F / input_scale;
-  std::vector<std::uint8_t> xq(static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols,
-                               0);
-  for (int c = 0; c < w.cols; ++c) {
-    xq[c] = static_cast<std::uint8_t>(std::min(std::nearbyint(x[c] * inverse), 255.0F));
-  }
-  overGroups<std::uint8_t, std::int32_t>(w, xq.data(), kern.dot_u8, [&](int r, std::int32_t raw) {
-    y[r] = static_cast<float>(raw) * w.scales[r] * input_scale + (bias != nullptr ? bias[r] : 0.0F);
-  });
-}
-
-void gemvInt8FloatInput(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
   std::vector<float> padded(static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols,
                             0.0F);
   std::copy(x, x + w.cols, padded.begin());

@@ -172,32 +172,13 @@ __attribute__((target("avx512f"))) void dotInt8Avx512(int blocks, const std::int
   for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_ps(s[i]);
 }
 
-// ---- AVX-512 VNNI: 64 int8 products per instruction -------------------------------------------
-
-__attribute__((target("avx512f,avx512vnni"))) void dotU8Vnni(int blocks, const std::int8_t* group,
-                                                             const std::uint8_t* x,
-                                                             std::int32_t* out) {
-  __m512i s[kDotRows];
-  for (auto& v : s) v = _mm512_setzero_si512();
-  const std::int8_t* w = group;
-  for (int b = 0; b < blocks; ++b, x += kBlockCols, w += kDotRows * kBlockCols) {
-    const __m512i xv = _mm512_loadu_si512(x);
-    for (int i = 0; i < kDotRows; ++i) {
-      s[i] = _mm512_dpbusd_epi32(s[i], xv, _mm512_loadu_si512(w + i * kBlockCols));
-    }
-  }
-  for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_epi32(s[i]);
-}
-
 Kernels choose() {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f")) {
-    const bool vnni = __builtin_cpu_supports("avx512vnni");
-    return {vnni ? "avx512+vnni" : "avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512,
-            vnni ? dotU8Vnni : nullptr};
+    return {"avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512};
   }
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    return {"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2, nullptr};
+    return {"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2};
   }
   return genericKernels();
 }
@@ -205,7 +186,7 @@ Kernels choose() {
 }  // namespace
 
 const Kernels& genericKernels() {
-  static const Kernels generic{"generic", 16, tileGeneric, dotGeneric, dotInt8Generic, nullptr};
+  static const Kernels generic{"generic", 16, tileGeneric, dotGeneric, dotInt8Generic};
   return generic;
 }
 

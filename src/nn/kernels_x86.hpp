@@ -20,9 +20,6 @@ using Dot = void (*)(int cols, const float* const* w, const float* x, float* out
 /// out[i] = q_i . x for the kDotRows rows of one blocked int8 group (QuantizedMatrix layout:
 /// `blocks` blocks of kDotRows x 64 values), x fp32 zero-padded to blocks * 64.
 using DotInt8 = void (*)(int blocks, const std::int8_t* group, const float* x, float* out);
-/// The same in exact int32 arithmetic with unsigned 8-bit x (zero-padded likewise).
-using DotU8 = void (*)(int blocks, const std::int8_t* group, const std::uint8_t* x,
-                       std::int32_t* out);
 
 struct Kernels {
   const char* isa;
@@ -30,7 +27,6 @@ struct Kernels {
   GemmTile gemm_tile;
   Dot dot;
   DotInt8 dot_int8;
-  DotU8 dot_u8;  ///< null where the CPU has no 8-bit dot product instruction (AVX-512 VNNI)
 };
 
 /// The widest set this CPU runs: AVX-512 (6 x 32 tiles), AVX2 + FMA (6 x 16) or portable code.

@@ -117,25 +117,22 @@ TEST(Linear, MatchesTheReferenceOnManyShapes) {
   }
 }
 
-// The int8 error bound of one output: weight rounding (<= max|w_r| / 254 per weight) and, on the
-// 8-bit input path, input rounding (<= max(x) / 510 per input) and their product.
+// The int8 error bound of one output: weight rounding, at most max|w_r| / 254 per weight.
 double int8Bound(const Tensor& w, int r, const Tensor& x) {
   const int cols = w.dim(1);
-  double w_max = 0.0, x_max = 0.0, x_sum = 0.0, w_sum = 0.0;
+  double w_max = 0.0, x_sum = 0.0;
   for (int c = 0; c < cols; ++c) {
     w_max = std::max(w_max, std::fabs(double(w[r * cols + c])));
-    w_sum += std::fabs(w[r * cols + c]);
-    x_max = std::max(x_max, std::fabs(double(x[c])));
     x_sum += std::fabs(x[c]);
   }
-  return x_sum * w_max / 254.0 + w_sum * x_max / 510.0 + cols * w_max * x_max / 1e5 + 1e-4;
+  return x_sum * w_max / 254.0 + 1e-4;
 }
 
 TEST(Linear, Int8StorageStaysCloseToFp32AndFp32StaysExact) {
   std::mt19937_64 rng(15);
   for (int rows : {1, 4, 7, 64}) {
     for (int cols : {5, 16, 63, 64, 300, 5376}) {
-      for (const float input_low : {0.0F, -1.0F}) {  // the 8-bit input path and the fp32 one
+      for (const float input_low : {0.0F, -1.0F}) {
         Linear layer(cols, rows);
         randomFill(&layer.weight, rng);
         randomFill(&layer.bias, rng);
@@ -148,15 +145,6 @@ TEST(Linear, Int8StorageStaysCloseToFp32AndFp32StaysExact) {
         for (int r = 0; r < rows; ++r) {
           EXPECT_LE(std::fabs(out[r] - ref[r]), int8Bound(layer.weight, r, input))
               << rows << " x " << cols << " from " << input_low;
-        }
-        // The fp32-input int8 kernel has only the weight rounding error.
-        const QuantizedMatrix q = quantizeRows(rows, cols, layer.weight.data());
-        Tensor y({rows});
-        gemvInt8FloatInput(q, input.data(), layer.bias.data(), y.data());
-        for (int r = 0; r < rows; ++r) {
-          double bound = 1e-4;
-          for (int c = 0; c < cols; ++c) bound += std::fabs(input[c]) * q.scales[r] / 2.0;
-          EXPECT_LE(std::fabs(y[r] - ref[r]), bound);
         }
         layer.setPrecision(WeightPrecision::kFloat32);
         layer.forward(input, &out);
@@ -219,10 +207,8 @@ TEST(Kernels, VectorKernelsMatchThePortableOnes) {
     for (const auto& row : wf) flat.insert(flat.end(), row.begin(), row.end());
     const QuantizedMatrix q = quantizeRows(x86::kDotRows, cols, flat.data());
     std::vector<float> xp(static_cast<std::size_t>(q.blocks()) * 64, 0.0F);
-    std::vector<std::uint8_t> xq(xp.size(), 0);
     for (int c = 0; c < cols; ++c) {
       xp[c] = x[c];
-      xq[c] = static_cast<std::uint8_t>(rng() % 256);
     }
     fast.dot_int8(q.blocks(), q.values.data(), xp.data(), a);
     plain.dot_int8(q.blocks(), q.values.data(), xp.data(), b);
@@ -231,15 +217,6 @@ TEST(Kernels, VectorKernelsMatchThePortableOnes) {
       for (int c = 0; c < cols; ++c) sum += double(q.at(i, c)) * x[c];
       ASSERT_NEAR(a[i], sum, 1e-3 * std::max(1.0, std::fabs(sum)));
       ASSERT_NEAR(b[i], sum, 1e-3 * std::max(1.0, std::fabs(sum)));
-    }
-    if (fast.dot_u8 != nullptr) {
-      std::int32_t exact[x86::kDotRows];
-      fast.dot_u8(q.blocks(), q.values.data(), xq.data(), exact);
-      for (int i = 0; i < x86::kDotRows; ++i) {
-        std::int64_t sum = 0;
-        for (int c = 0; c < cols; ++c) sum += std::int64_t(q.at(i, c)) * xq[c];
-        ASSERT_EQ(exact[i], sum) << cols;
-      }
     }
   }
 }
@@ -336,7 +313,7 @@ TEST(Tensor, StorageIsAlignedAndCopiesAreDeep) {
 
 TEST(Tensor, KernelsReportTheirInstructionSet) {
   const std::string isa = kernelIsa();
-  EXPECT_TRUE(isa == "avx512+vnni" || isa == "avx512" || isa == "avx2" || isa == "generic") << isa;
+  EXPECT_TRUE(isa == "avx512" || isa == "avx2" || isa == "generic") << isa;
 }
 
 }  // namespace

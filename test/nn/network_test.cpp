@@ -148,9 +148,16 @@ TEST(DualBranchQNetwork, BadInputShapesAreRefused) {
 // least 99 % of 1000 random observations (the acceptance rule), on the paper network.
 TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
   DualBranchQNetwork fp32(ModelCard::fromFile(kModels + "paper.yaml"));
-  fp32.initialise(1);
   DualBranchQNetwork int8(fp32.card());
-  int8.initialise(1);
+  for (DualBranchQNetwork* net : {&fp32, &int8}) {
+    net->initialise(1);
+    // Without the output biases the decision depends on the observation, not on a fixed random
+    // offset: a harder test with many distinct decisions.
+    for (Sequential* stream :
+         {&net->valueStream(), &net->linearAdvantageStream(), &net->angularAdvantageStream()}) {
+      dynamic_cast<NoisyLinear&>(*stream->layers().back()).bias_mu.fill(0.0F);
+    }
+  }
   int8.setLinearPrecision(WeightPrecision::kInt8);
   std::mt19937_64 rng(9);
   Tensor depth, map;
@@ -171,7 +178,7 @@ TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
   std::printf("int8 vs fp32: %d / %d decisions agree, largest |dQ1| %.3g, %zu distinct decisions\n",
               agree, kTrials, worst, chosen.size());
   EXPECT_GE(agree, 990);
-  EXPECT_GE(chosen.size(), 2U);
+  EXPECT_GE(chosen.size(), 10U);
   EXPECT_GT(worst, 0.0);  // the int8 path really ran
 }
 

@@ -65,12 +65,10 @@ struct QuantizedMatrix {
 /// Symmetric per-row quantisation: scale = max|w| / 127, q = round(w / scale).
 QuantizedMatrix quantizeRows(int rows, int cols, const float* w);
 
-/// y = dequantised(W) x + bias (may be null). Where the CPU has AVX-512 VNNI and x >= 0 (a layer
-/// behind a ReLU), x is quantised to 8 bits too (scale max(x) / 255) and the dot products run in
-/// exact int32; otherwise x stays fp32 (gemvInt8FloatInput).
+/// y = dequantised(W) x + bias (may be null), x in fp32. (Quantising x to 8 bits as well, for
+/// AVX-512 VNNI, was measured: no faster, the layer is bound by memory, and it lost agreement
+/// with the fp32 decisions.)
 void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
-/// The same with fp32 input whatever the CPU.
-void gemvInt8FloatInput(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
 
 /// Which instruction set the dispatched kernels run with on this CPU ("avx512", "avx2", "generic").
 std::string kernelIsa();
