@@ -58,21 +58,46 @@ std::string ConvGeometry::validate() const {
   return "";
 }
 
-void im2col(const float* input, const ConvGeometry& g, float* columns) {
+void im2col(const float* input, const ConvGeometry& g, float* columns,
+            std::vector<float>* scratch) {
   const int oh = g.outHeight();
   const int ow = g.outWidth();
+  const int sw = g.stride_w;
   const std::size_t n = static_cast<std::size_t>(oh) * ow;
+  // A strided tap reads every sw-th input column. Splitting each input row once into its sw
+  // phases (columns p, p + sw, p + 2 sw, ...) turns every tap into a contiguous copy.
+  const int phase_len = (g.in_width + sw - 1) / sw;
+  const float* source = input;
+  std::size_t row_len = static_cast<std::size_t>(g.in_width);
+  std::vector<float> local;
+  if (sw > 1) {
+    std::vector<float>& phases = scratch != nullptr ? *scratch : local;
+    row_len = static_cast<std::size_t>(sw) * phase_len;
+    phases.resize(static_cast<std::size_t>(g.in_channels) * g.in_height * row_len);
+    for (int r = 0; r < g.in_channels * g.in_height; ++r) {
+      const float* src = input + static_cast<std::size_t>(r) * g.in_width;
+      float* dst = phases.data() + static_cast<std::size_t>(r) * row_len;
+      for (int p = 0; p < sw; ++p) {
+        float* phase = dst + static_cast<std::size_t>(p) * phase_len;
+        int j = 0;
+        for (int x = p; x < g.in_width; x += sw) phase[j++] = src[x];
+      }
+    }
+    source = phases.data();
+  }
   float* row = columns;
   for (int c = 0; c < g.in_channels; ++c) {
-    const float* plane = input + static_cast<std::size_t>(c) * g.in_height * g.in_width;
+    const float* plane = source + static_cast<std::size_t>(c) * g.in_height * row_len;
     for (int ki = 0; ki < g.kernel_h; ++ki) {
       for (int kj = 0; kj < g.kernel_w; ++kj, row += n) {
-        // The output columns whose input column lies inside the image, found once per kernel tap.
+        // Output column ox reads input column ox * sw + shift = (ox + offset) * sw + phase.
         const int shift = kj - g.pad_w;
+        const int phase = ((shift % sw) + sw) % sw;
+        const int offset = (shift - phase) / sw;
         int ox_begin = 0;
-        while (ox_begin < ow && ox_begin * g.stride_w + shift < 0) ++ox_begin;
+        while (ox_begin < ow && ox_begin * sw + shift < 0) ++ox_begin;
         int ox_end = ow;
-        while (ox_end > ox_begin && (ox_end - 1) * g.stride_w + shift >= g.in_width) --ox_end;
+        while (ox_end > ox_begin && (ox_end - 1) * sw + shift >= g.in_width) --ox_end;
         for (int oy = 0; oy < oh; ++oy) {
           float* dst = row + static_cast<std::size_t>(oy) * ow;
           const int iy = oy * g.stride_h - g.pad_h + ki;
@@ -80,13 +105,11 @@ void im2col(const float* input, const ConvGeometry& g, float* columns) {
             std::fill(dst, dst + ow, 0.0F);
             continue;
           }
-          const float* src = plane + static_cast<std::size_t>(iy) * g.in_width + shift;
+          const float* src = plane + static_cast<std::size_t>(iy) * row_len +
+                             (sw > 1 ? static_cast<std::ptrdiff_t>(phase) * phase_len : 0) +
+                             (sw > 1 ? offset : shift);
           std::fill(dst, dst + ox_begin, 0.0F);
-          if (g.stride_w == 1) {
-            std::memcpy(dst + ox_begin, src + ox_begin, (ox_end - ox_begin) * sizeof(float));
-          } else {
-            for (int ox = ox_begin; ox < ox_end; ++ox) dst[ox] = src[ox * g.stride_w];
-          }
+          std::memcpy(dst + ox_begin, src + ox_begin, (ox_end - ox_begin) * sizeof(float));
           std::fill(dst + ox_end, dst + ow, 0.0F);
         }
       }

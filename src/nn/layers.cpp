@@ -39,7 +39,7 @@ void Conv2d::forward(const Tensor& input, Tensor* output) {
   const ConvGeometry& g = geometry_;
   const int n = g.outHeight() * g.outWidth();
   columns_.reshape({g.patchSize(), n});
-  im2col(input.data(), g, columns_.data());
+  im2col(input.data(), g, columns_.data(), &phases_);
   gemm(g.out_channels, n, g.patchSize(), weight.data(), columns_.data(), bias.data(),
        output->data());
 }

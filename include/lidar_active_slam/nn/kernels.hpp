@@ -28,8 +28,10 @@ struct ConvGeometry {
 };
 
 /// Unfolds the input into the (C*kh*kw) x (OH*OW) patch matrix, zeros where the kernel hangs over
-/// the padding, so that the convolution becomes one matrix product.
-void im2col(const float* input, const ConvGeometry& g, float* columns);
+/// the padding, so that the convolution becomes one matrix product. `scratch` (may be null) keeps
+/// the phase-split input of a strided convolution between calls.
+void im2col(const float* input, const ConvGeometry& g, float* columns,
+            std::vector<float>* scratch = nullptr);
 
 /// C (m x n) = A (m x k) B (k x n) + bias (one per row of C, may be null). Row-major throughout.
 /// Blocked 6 x 16 register tiles, vectorised for AVX-512 / AVX2+FMA with a portable fallback.

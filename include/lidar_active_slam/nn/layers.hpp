@@ -46,6 +46,7 @@ class Conv2d : public Layer {
  private:
   ConvGeometry geometry_;
   Tensor columns_;
+  std::vector<float> phases_;
 };
 
 /// How a Linear layer stores its weights for the forward pass.
