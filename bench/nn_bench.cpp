@@ -113,9 +113,9 @@ void bigLinear(benchmark::State& state, WeightPrecision precision) {
 void BM_PaperMapLinearFp32(benchmark::State& state) { bigLinear(state, WeightPrecision::kFloat32); }
 void BM_PaperMapLinearInt8(benchmark::State& state) { bigLinear(state, WeightPrecision::kInt8); }
 
-BENCHMARK(BM_PaperForwardFp32)->Unit(benchmark::kMillisecond)->MinTime(0.5);
-BENCHMARK(BM_PaperForwardInt8)->Unit(benchmark::kMillisecond)->MinTime(0.5);
-BENCHMARK(BM_OpenCvPaperForward)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_PaperForwardFp32)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperForwardInt8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvPaperForward)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CompactForwardFp32)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CompactForwardInt8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvCompactForward)->Unit(benchmark::kMillisecond);

@@ -208,6 +208,35 @@ void overGroups(const QuantizedMatrix& w, const X* x_padded, Dot dot, Finish fin
 }  // namespace
 
 void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
+  const x86::Kernels& kern = x86::kernels();
+  const std::size_t padded_cols =
+      static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols;
+  float largest = 0.0F;
+  for (int c = 0; c < w.cols; ++c) largest = std::max(largest, std::fabs(x[c]));
+  // Few rows do not repay quantising x; too many columns could overflow the int32 lanes.
+  if (w.rows < 32 || w.cols > x86::kMaxInt16Cols || !std::isfinite(largest)) {
+    gemvInt8FloatInput(w, x, bias, y);
+    return;
+  }
+  // x as 12-bit integers (error at most max|x| / 4094 per input, 16 times below the weights'
+  // rounding), then exact int32 dot products.
+  const float input_scale = largest > 0.0F ? largest / x86::kInt16InputLimit : 1.0F;
+  const float inverse = 1.0F / input_scale;
+  std::vector<std::int16_t> xq(padded_cols, 0);
+  for (int c = 0; c < w.cols; ++c) {
+    // Round half away from zero with a truncating conversion: this loop vectorises, unlike
+    // nearbyint(), and it runs once per input of the 50176-wide layer.
+    const float v = x[c] * inverse;
+    xq[c] = static_cast<std::int16_t>(static_cast<int>(v + std::copysign(0.5F, v)));
+  }
+  overGroups<std::int16_t, std::int32_t>(
+      w, xq.data(), kern.dot_int16, [&](int r, std::int32_t raw) {
+        y[r] = static_cast<float>(raw) * (w.scales[r] * input_scale) +
+               (bias != nullptr ? bias[r] : 0.0F);
+      });
+}
+
+void gemvInt8FloatInput(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
   std::vector<float> padded(static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols,
                             0.0F);
   std::copy(x, x + w.cols, padded.begin());

@@ -49,6 +49,17 @@ void dotInt8Generic(int blocks, const std::int8_t* group, const float* x, float*
   }
 }
 
+void dotInt16Generic(int blocks, const std::int8_t* group, const std::int16_t* x,
+                     std::int32_t* out) {
+  for (int i = 0; i < kDotRows; ++i) out[i] = 0;
+  for (int b = 0; b < blocks; ++b) {
+    for (int i = 0; i < kDotRows; ++i) {
+      const std::int8_t* w = group + (static_cast<std::size_t>(b) * kDotRows + i) * kBlockCols;
+      for (int c = 0; c < kBlockCols; ++c) out[i] += w[c] * x[b * kBlockCols + c];
+    }
+  }
+}
+
 // ---- AVX2 + FMA --------------------------------------------------------------------------------
 
 __attribute__((target("avx2,fma"))) float sum8(__m256 v) {
@@ -114,6 +125,30 @@ __attribute__((target("avx2,fma"))) void dotInt8Avx2(int blocks, const std::int8
   for (int i = 0; i < kDotRows; ++i) out[i] = sum8(s[i]);
 }
 
+__attribute__((target("avx2"))) std::int32_t sum8i(__m256i v) {
+  __m128i s = _mm_add_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+  s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0x4e));
+  s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0xb1));
+  return _mm_cvtsi128_si32(s);
+}
+
+__attribute__((target("avx2"))) void dotInt16Avx2(int blocks, const std::int8_t* group,
+                                                  const std::int16_t* x, std::int32_t* out) {
+  __m256i s[kDotRows];
+  for (auto& v : s) v = _mm256_setzero_si256();
+  const std::int8_t* w = group;
+  for (int b = 0; b < blocks; ++b, x += kBlockCols, w += kDotRows * kBlockCols) {
+    for (int j = 0; j < kBlockCols; j += 16) {
+      const __m256i xv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + j));
+      for (int i = 0; i < kDotRows; ++i) {
+        const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + i * kBlockCols + j));
+        s[i] = _mm256_add_epi32(s[i], _mm256_madd_epi16(_mm256_cvtepi8_epi16(q), xv));
+      }
+    }
+  }
+  for (int i = 0; i < kDotRows; ++i) out[i] = sum8i(s[i]);
+}
+
 // ---- AVX-512 -----------------------------------------------------------------------------------
 
 // 6 x 32: twelve zmm accumulators keep both FMA pipes busy through their latency.
@@ -172,13 +207,36 @@ __attribute__((target("avx512f"))) void dotInt8Avx512(int blocks, const std::int
   for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_ps(s[i]);
 }
 
+__attribute__((target("avx512f,avx512bw"))) void dotInt16Avx512(int blocks,
+                                                                const std::int8_t* group,
+                                                                const std::int16_t* x,
+                                                                std::int32_t* out) {
+  __m512i s[kDotRows];
+  for (auto& v : s) v = _mm512_setzero_si512();
+  const std::int8_t* w = group;
+  for (int b = 0; b < blocks; ++b, x += kBlockCols, w += kDotRows * kBlockCols) {
+    const __m512i x0 = _mm512_loadu_si512(x);
+    const __m512i x1 = _mm512_loadu_si512(x + 32);
+    for (int i = 0; i < kDotRows; ++i) {
+      const std::int8_t* wi = w + i * kBlockCols;
+      const __m512i w0 =
+          _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(wi)));
+      const __m512i w1 =
+          _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(wi + 32)));
+      s[i] = _mm512_add_epi32(
+          s[i], _mm512_add_epi32(_mm512_madd_epi16(w0, x0), _mm512_madd_epi16(w1, x1)));
+    }
+  }
+  for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_epi32(s[i]);
+}
+
 Kernels choose() {
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) {
-    return {"avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512};
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw")) {
+    return {"avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512, dotInt16Avx512};
   }
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    return {"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2};
+    return {"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2, dotInt16Avx2};
   }
   return genericKernels();
 }
@@ -186,7 +244,8 @@ Kernels choose() {
 }  // namespace
 
 const Kernels& genericKernels() {
-  static const Kernels generic{"generic", 16, tileGeneric, dotGeneric, dotInt8Generic};
+  static const Kernels generic{"generic",      16, tileGeneric, dotGeneric, dotInt8Generic,
+                               dotInt16Generic};
   return generic;
 }
 

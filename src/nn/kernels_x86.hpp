@@ -20,6 +20,14 @@ using Dot = void (*)(int cols, const float* const* w, const float* x, float* out
 /// out[i] = q_i . x for the kDotRows rows of one blocked int8 group (QuantizedMatrix layout:
 /// `blocks` blocks of kDotRows x 64 values), x fp32 zero-padded to blocks * 64.
 using DotInt8 = void (*)(int blocks, const std::int8_t* group, const float* x, float* out);
+/// The same in exact int32 arithmetic with x quantised to int16 (|x| <= kInt16InputLimit, so that
+/// no int32 lane overflows for up to kMaxInt16Cols columns): int8 -> int16 widening and a pairwise
+/// multiply-add cost half the instructions of the int8 -> fp32 conversion.
+using DotInt16 = void (*)(int blocks, const std::int8_t* group, const std::int16_t* x,
+                          std::int32_t* out);
+constexpr int kInt16InputLimit = 2047;
+/// Each int32 lane adds cols / 16 pairs of products of at most 127 * 2047.
+constexpr int kMaxInt16Cols = 131072;
 
 struct Kernels {
   const char* isa;
@@ -27,6 +35,7 @@ struct Kernels {
   GemmTile gemm_tile;
   Dot dot;
   DotInt8 dot_int8;
+  DotInt16 dot_int16;
 };
 
 /// The widest set this CPU runs: AVX-512 (6 x 32 tiles), AVX2 + FMA (6 x 16) or portable code.

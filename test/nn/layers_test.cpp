@@ -117,15 +117,18 @@ TEST(Linear, MatchesTheReferenceOnManyShapes) {
   }
 }
 
-// The int8 error bound of one output: weight rounding, at most max|w_r| / 254 per weight.
+// The int8 error bound of one output: weight rounding (at most max|w_r| / 254 per weight) and
+// input rounding to 12 bits (at most max|x| / 4094 per input).
 double int8Bound(const Tensor& w, int r, const Tensor& x) {
   const int cols = w.dim(1);
-  double w_max = 0.0, x_sum = 0.0;
+  double w_max = 0.0, w_sum = 0.0, x_max = 0.0, x_sum = 0.0;
   for (int c = 0; c < cols; ++c) {
     w_max = std::max(w_max, std::fabs(double(w[r * cols + c])));
+    w_sum += std::fabs(w[r * cols + c]);
+    x_max = std::max(x_max, std::fabs(double(x[c])));
     x_sum += std::fabs(x[c]);
   }
-  return x_sum * w_max / 254.0 + 1e-4;
+  return x_sum * w_max / 254.0 + (w_sum + cols * w_max / 254.0) * x_max / 4094.0 + 1e-4;
 }
 
 TEST(Linear, Int8StorageStaysCloseToFp32AndFp32StaysExact) {
@@ -145,6 +148,15 @@ TEST(Linear, Int8StorageStaysCloseToFp32AndFp32StaysExact) {
         for (int r = 0; r < rows; ++r) {
           EXPECT_LE(std::fabs(out[r] - ref[r]), int8Bound(layer.weight, r, input))
               << rows << " x " << cols << " from " << input_low;
+        }
+        // The fp32-input kernel has the weight rounding only.
+        const QuantizedMatrix q = quantizeRows(rows, cols, layer.weight.data());
+        Tensor y({rows});
+        gemvInt8FloatInput(q, input.data(), layer.bias.data(), y.data());
+        for (int r = 0; r < rows; ++r) {
+          double bound = 1e-4;
+          for (int c = 0; c < cols; ++c) bound += std::fabs(input[c]) * q.scales[r] / 2.0;
+          EXPECT_LE(std::fabs(y[r] - ref[r]), bound);
         }
         layer.setPrecision(WeightPrecision::kFloat32);
         layer.forward(input, &out);
@@ -217,6 +229,21 @@ TEST(Kernels, VectorKernelsMatchThePortableOnes) {
       for (int c = 0; c < cols; ++c) sum += double(q.at(i, c)) * x[c];
       ASSERT_NEAR(a[i], sum, 1e-3 * std::max(1.0, std::fabs(sum)));
       ASSERT_NEAR(b[i], sum, 1e-3 * std::max(1.0, std::fabs(sum)));
+    }
+    // The int16-input kernels are exact, at the largest allowed inputs too.
+    std::vector<std::int16_t> xi(xp.size(), 0);
+    for (int c = 0; c < cols; ++c) {
+      xi[c] = static_cast<std::int16_t>(static_cast<int>(rng() % (2 * x86::kInt16InputLimit + 1)) -
+                                        x86::kInt16InputLimit);
+    }
+    std::int32_t ia[x86::kDotRows], ib[x86::kDotRows];
+    fast.dot_int16(q.blocks(), q.values.data(), xi.data(), ia);
+    plain.dot_int16(q.blocks(), q.values.data(), xi.data(), ib);
+    for (int i = 0; i < x86::kDotRows; ++i) {
+      std::int64_t sum = 0;
+      for (int c = 0; c < cols; ++c) sum += std::int64_t(q.at(i, c)) * xi[c];
+      ASSERT_EQ(ia[i], sum);
+      ASSERT_EQ(ib[i], sum);
     }
   }
 }

@@ -67,10 +67,14 @@ struct QuantizedMatrix {
 /// Symmetric per-row quantisation: scale = max|w| / 127, q = round(w / scale).
 QuantizedMatrix quantizeRows(int rows, int cols, const float* w);
 
-/// y = dequantised(W) x + bias (may be null), x in fp32. (Quantising x to 8 bits as well, for
-/// AVX-512 VNNI, was measured: no faster, the layer is bound by memory, and it lost agreement
-/// with the fp32 decisions.)
+/// y = dequantised(W) x + bias (may be null). x is quantised to 12-bit integers for the product
+/// (scale max|x| / 2047) and the dot products run exactly in int32: widening int8 to int16 costs
+/// half the instructions of converting it to fp32, which keeps the product at memory speed.
+/// (8-bit x for AVX-512 VNNI was tried: no faster and it lost agreement with the fp32 decisions.)
 void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
+/// The same with fp32 x (used below 32 rows, and beyond 131072 columns where int32 lanes could
+/// overflow).
+void gemvInt8FloatInput(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
 
 /// Which instruction set the dispatched kernels run with on this CPU ("avx512", "avx2", "generic").
 std::string kernelIsa();
