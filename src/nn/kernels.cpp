@@ -58,38 +58,37 @@ std::string ConvGeometry::validate() const {
   return "";
 }
 
-void im2col(const float* input, const ConvGeometry& g, float* columns,
-            std::vector<float>* scratch) {
-  const int oh = g.outHeight();
-  const int ow = g.outWidth();
+PatchSource preparePatches(const float* input, const ConvGeometry& g, std::vector<float>* scratch) {
   const int sw = g.stride_w;
-  const std::size_t n = static_cast<std::size_t>(oh) * ow;
+  PatchSource source{input, static_cast<std::size_t>(g.in_width), g.in_width};
+  if (sw == 1) return source;
   // A strided tap reads every sw-th input column. Splitting each input row once into its sw
   // phases (columns p, p + sw, p + 2 sw, ...) turns every tap into a contiguous copy.
-  const int phase_len = (g.in_width + sw - 1) / sw;
-  const float* source = input;
-  std::size_t row_len = static_cast<std::size_t>(g.in_width);
-  std::vector<float> local;
-  if (sw > 1) {
-    std::vector<float>& phases = scratch != nullptr ? *scratch : local;
-    row_len = static_cast<std::size_t>(sw) * phase_len;
-    phases.resize(static_cast<std::size_t>(g.in_channels) * g.in_height * row_len);
-    for (int r = 0; r < g.in_channels * g.in_height; ++r) {
-      const float* src = input + static_cast<std::size_t>(r) * g.in_width;
-      float* dst = phases.data() + static_cast<std::size_t>(r) * row_len;
-      for (int p = 0; p < sw; ++p) {
-        float* phase = dst + static_cast<std::size_t>(p) * phase_len;
-        int j = 0;
-        for (int x = p; x < g.in_width; x += sw) phase[j++] = src[x];
-      }
+  source.phase_len = (g.in_width + sw - 1) / sw;
+  source.row_len = static_cast<std::size_t>(sw) * source.phase_len;
+  scratch->resize(static_cast<std::size_t>(g.in_channels) * g.in_height * source.row_len);
+  for (int r = 0; r < g.in_channels * g.in_height; ++r) {
+    const float* src = input + static_cast<std::size_t>(r) * g.in_width;
+    float* dst = scratch->data() + static_cast<std::size_t>(r) * source.row_len;
+    for (int p = 0; p < sw; ++p) {
+      float* phase = dst + static_cast<std::size_t>(p) * source.phase_len;
+      int j = 0;
+      for (int x = p; x < g.in_width; x += sw) phase[j++] = src[x];
     }
-    source = phases.data();
   }
+  source.data = scratch->data();
+  return source;
+}
+
+void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n1, float* columns) {
+  const int ow = g.outWidth();
+  const int sw = g.stride_w;
+  const std::size_t width = static_cast<std::size_t>(n1 - n0);
   float* row = columns;
   for (int c = 0; c < g.in_channels; ++c) {
-    const float* plane = source + static_cast<std::size_t>(c) * g.in_height * row_len;
+    const float* plane = source.data + static_cast<std::size_t>(c) * g.in_height * source.row_len;
     for (int ki = 0; ki < g.kernel_h; ++ki) {
-      for (int kj = 0; kj < g.kernel_w; ++kj, row += n) {
+      for (int kj = 0; kj < g.kernel_w; ++kj, row += width) {
         // Output column ox reads input column ox * sw + shift = (ox + offset) * sw + phase.
         const int shift = kj - g.pad_w;
         const int phase = ((shift % sw) + sw) % sw;
@@ -98,65 +97,94 @@ void im2col(const float* input, const ConvGeometry& g, float* columns,
         while (ox_begin < ow && ox_begin * sw + shift < 0) ++ox_begin;
         int ox_end = ow;
         while (ox_end > ox_begin && (ox_end - 1) * sw + shift >= g.in_width) --ox_end;
-        for (int oy = 0; oy < oh; ++oy) {
-          float* dst = row + static_cast<std::size_t>(oy) * ow;
+        // One output row at a time, clipped to [n0, n1).
+        for (int p = n0; p < n1;) {
+          const int oy = p / ow;
+          const int x0 = p - oy * ow;
+          const int x1 = std::min(ow, x0 + (n1 - p));
+          float* dst = row + (p - n0) - x0;  // dst[ox] is output column ox of this row
+          p += x1 - x0;
           const int iy = oy * g.stride_h - g.pad_h + ki;
           if (iy < 0 || iy >= g.in_height) {
-            std::fill(dst, dst + ow, 0.0F);
+            std::fill(dst + x0, dst + x1, 0.0F);
             continue;
           }
-          const float* src = plane + static_cast<std::size_t>(iy) * row_len +
-                             (sw > 1 ? static_cast<std::ptrdiff_t>(phase) * phase_len : 0) +
-                             (sw > 1 ? offset : shift);
-          std::fill(dst, dst + ox_begin, 0.0F);
-          std::memcpy(dst + ox_begin, src + ox_begin, (ox_end - ox_begin) * sizeof(float));
-          std::fill(dst + ox_end, dst + ow, 0.0F);
+          const float* src =
+              plane + static_cast<std::size_t>(iy) * source.row_len +
+              (sw > 1 ? static_cast<std::ptrdiff_t>(phase) * source.phase_len + offset : shift);
+          const int copy_begin = std::clamp(ox_begin, x0, x1);
+          const int copy_end = std::clamp(ox_end, copy_begin, x1);
+          std::fill(dst + x0, dst + copy_begin, 0.0F);
+          std::memcpy(dst + copy_begin, src + copy_begin, (copy_end - copy_begin) * sizeof(float));
+          std::fill(dst + copy_end, dst + x1, 0.0F);
         }
       }
     }
   }
 }
 
-void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c) {
-  const x86::Kernels& kern = x86::kernels();
-  const int tile_cols = kern.tile_cols;
-  // A packed into k-major panels of six rows (zero rows past m), so the tile reads it linearly.
+void im2col(const float* input, const ConvGeometry& g, float* columns,
+            std::vector<float>* scratch) {
+  std::vector<float> local;
+  const PatchSource source = preparePatches(input, g, scratch != nullptr ? scratch : &local);
+  im2colRange(source, g, 0, g.outHeight() * g.outWidth(), columns);
+}
+
+PackedRows packRows(int m, int k, const float* a) {
+  // k-major panels of six rows (zero rows past m), so the tile reads A linearly.
+  PackedRows packed;
+  packed.rows = m;
+  packed.depth = k;
   const int row_blocks = (m + kTileRows - 1) / kTileRows;
-  std::vector<float> packed(static_cast<std::size_t>(row_blocks) * k * kTileRows, 0.0F);
+  packed.panels.assign(static_cast<std::size_t>(row_blocks) * k * kTileRows, 0.0F);
   for (int r = 0; r < m; ++r) {
-    float* panel = packed.data() + static_cast<std::size_t>(r / kTileRows) * k * kTileRows;
+    float* panel = packed.panels.data() + static_cast<std::size_t>(r / kTileRows) * k * kTileRows;
     for (int p = 0; p < k; ++p) {
       panel[p * kTileRows + r % kTileRows] = a[static_cast<std::size_t>(r) * k + p];
     }
   }
+  return packed;
+}
+
+void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float* bias, float* c,
+                int ldc) {
+  const x86::Kernels& kern = x86::kernels();
+  const int tile_cols = kern.tile_cols;
+  const int m = a.rows;
+  const int k = a.depth;
+  const int row_blocks = (m + kTileRows - 1) / kTileRows;
   std::vector<float> edge;  // the last, partial column block, zero-padded to a whole tile
   std::vector<float> tile(static_cast<std::size_t>(kTileRows) * tile_cols);
   for (int j0 = 0; j0 < n; j0 += tile_cols) {
     const int cols = std::min(tile_cols, n - j0);
     const float* bp = b + j0;
-    int ldb = n;
+    int ld = ldb;
     if (cols < tile_cols) {
       edge.assign(static_cast<std::size_t>(k) * tile_cols, 0.0F);
       for (int p = 0; p < k; ++p) {
         std::memcpy(edge.data() + static_cast<std::size_t>(p) * tile_cols,
-                    b + static_cast<std::size_t>(p) * n + j0, cols * sizeof(float));
+                    b + static_cast<std::size_t>(p) * ldb + j0, cols * sizeof(float));
       }
       bp = edge.data();
-      ldb = tile_cols;
+      ld = tile_cols;
     }
     for (int blk = 0; blk < row_blocks; ++blk) {
-      kern.gemm_tile(k, packed.data() + static_cast<std::size_t>(blk) * k * kTileRows, bp, ldb,
+      kern.gemm_tile(k, a.panels.data() + static_cast<std::size_t>(blk) * k * kTileRows, bp, ld,
                      tile.data());
       const int rows = std::min(kTileRows, m - blk * kTileRows);
       for (int r = 0; r < rows; ++r) {
         const int row = blk * kTileRows + r;
         const float add = bias != nullptr ? bias[row] : 0.0F;
-        float* dst = c + static_cast<std::size_t>(row) * n + j0;
+        float* dst = c + static_cast<std::size_t>(row) * ldc + j0;
         const float* src = tile.data() + r * tile_cols;
         for (int j = 0; j < cols; ++j) dst[j] = src[j] + add;
       }
     }
   }
+}
+
+void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c) {
+  gemmPacked(packRows(m, k, a), n, b, n, bias, c, n);
 }
 
 void gemv(int rows, int cols, const float* w, const float* x, const float* bias, float* y) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,14 +28,41 @@ struct ConvGeometry {
   std::string validate() const;
 };
 
-/// Unfolds the input into the (C*kh*kw) x (OH*OW) patch matrix, zeros where the kernel hangs over
-/// the padding, so that the convolution becomes one matrix product. `scratch` (may be null) keeps
-/// the phase-split input of a strided convolution between calls.
+/// The input of a convolution ready for im2col: rows of row_len floats; for a strided one each
+/// input row split into its stride_w phases of phase_len floats (columns p, p + s, p + 2s, ...),
+/// so that every kernel tap becomes a contiguous copy.
+struct PatchSource {
+  const float* data;
+  std::size_t row_len;
+  int phase_len;
+};
+
+/// Prepares `input` (C, H, W); a strided convolution keeps its phase-split copy in `scratch`.
+PatchSource preparePatches(const float* input, const ConvGeometry& g, std::vector<float>* scratch);
+
+/// Columns [n0, n1) (output pixels, row-major) of the (C*kh*kw) x (OH*OW) patch matrix, zeros
+/// where the kernel hangs over the padding; row stride n1 - n0.
+void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n1, float* columns);
+
+/// The whole patch matrix, so that the convolution becomes one matrix product. `scratch` (may be
+/// null) keeps the phase-split input of a strided convolution between calls.
 void im2col(const float* input, const ConvGeometry& g, float* columns,
             std::vector<float>* scratch = nullptr);
 
+/// The left operand of gemmPacked: A (rows x depth) in k-major panels of the tile height.
+struct PackedRows {
+  int rows = 0;
+  int depth = 0;
+  std::vector<float> panels;
+};
+PackedRows packRows(int m, int k, const float* a);
+
+/// C (m x n, row stride ldc) = A B (k x n, row stride ldb) + bias (one per row, may be null).
+/// Blocked 6 x 32 (AVX-512) or 6 x 16 (AVX2 + FMA) register tiles with a portable fallback.
+void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float* bias, float* c,
+                int ldc);
+
 /// C (m x n) = A (m x k) B (k x n) + bias (one per row of C, may be null). Row-major throughout.
-/// Blocked 6 x 16 register tiles, vectorised for AVX-512 / AVX2+FMA with a portable fallback.
 void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c);
 
 /// y (rows) = W (rows x cols, row-major) x + bias (may be null); eight rows per pass over x.
