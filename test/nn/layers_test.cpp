@@ -79,6 +79,52 @@ TEST(Conv2d, MatchesTheReferenceOnThePaperShapes) {
   }
 }
 
+TEST(Im2col, SlicesOfColumnsMatchTheWholePatchMatrix) {
+  std::mt19937_64 rng(22);
+  for (const ConvGeometry& g :
+       {ConvGeometry{3, 17, 29, 4, 3, 8, 2, 4, 1, 2}, ConvGeometry{2, 9, 9, 1, 3, 3, 1, 1, 1, 1}}) {
+    Tensor input({g.in_channels, g.in_height, g.in_width});
+    randomFill(&input, rng);
+    const int k = g.patchSize();
+    const int n = g.outHeight() * g.outWidth();
+    Tensor whole({k, n});
+    im2col(input.data(), g, whole.data());
+    std::vector<float> scratch;
+    const PatchSource source = preparePatches(input.data(), g, &scratch);
+    for (int n0 = 0; n0 < n; n0 += 5) {
+      const int n1 = std::min(n, n0 + 5);
+      std::vector<float> slice(static_cast<std::size_t>(k) * (n1 - n0));
+      im2colRange(source, g, n0, n1, slice.data());
+      for (int r = 0; r < k; ++r) {
+        for (int j = n0; j < n1; ++j) {
+          ASSERT_EQ(slice[r * (n1 - n0) + (j - n0)], whole[r * n + j]) << r << ", " << j;
+        }
+      }
+    }
+  }
+}
+
+TEST(Gemm, PackedProductWritesIntoStridedOutput) {
+  std::mt19937_64 rng(23);
+  const int m = 7, n = 37, k = 5, ldb = 40, ldc = 50;
+  Tensor a({m, k}), b({k, ldb}), c({m, ldc});
+  randomFill(&a, rng);
+  randomFill(&b, rng);
+  c.fill(-9.0F);
+  gemmPacked(packRows(m, k, a.data()), n, b.data(), ldb, nullptr, c.data(), ldc);
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < ldc; ++j) {
+      double s = 0.0;
+      for (int p = 0; p < k; ++p) s += double(a[i * k + p]) * b[p * ldb + j];
+      if (j < n) {
+        ASSERT_NEAR(c[i * ldc + j], s, 1e-4);
+      } else {
+        ASSERT_EQ(c[i * ldc + j], -9.0F);  // past n: untouched
+      }
+    }
+  }
+}
+
 TEST(Gemm, MatchesNaiveProductsIncludingEdges) {
   std::mt19937_64 rng(13);
   for (int m : {1, 5, 6, 7, 13, 64}) {
