@@ -1,7 +1,6 @@
 #include "lidar_active_slam/nn/dual_branch_network.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <map>
 #include <stdexcept>
 
@@ -244,10 +243,7 @@ void DualBranchQNetwork::setLinearPrecision(WeightPrecision precision) {
 const QValues& DualBranchQNetwork::forward(const Tensor& depth, const Tensor& map) {
   const Tensor& depth_features = depth_.forward(depth);
   const Tensor& map_features = map_.forward(map);
-  features_.reshape({static_cast<int>(depth_features.size() + map_features.size())});
-  std::memcpy(features_.data(), depth_features.data(), depth_features.size() * sizeof(float));
-  std::memcpy(features_.data() + depth_features.size(), map_features.data(),
-              map_features.size() * sizeof(float));
+  concatenate({&depth_features, &map_features}, &features_);
   const float value = value_.forward(features_)[0];
   const Tensor& a1 = linear_advantage_.forward(features_);
   const Tensor& a2 = angular_advantage_.forward(features_);

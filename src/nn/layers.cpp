@@ -16,6 +16,17 @@ std::invalid_argument misfit(const std::string& layer, const std::vector<int>& i
 
 }  // namespace
 
+void concatenate(const std::vector<const Tensor*>& parts, Tensor* out) {
+  std::size_t total = 0;
+  for (const Tensor* part : parts) total += part->size();
+  out->reshape({static_cast<int>(total)});
+  float* at = out->data();
+  for (const Tensor* part : parts) {
+    std::copy(part->data(), part->data() + part->size(), at);
+    at += part->size();
+  }
+}
+
 float noiseShape(float x) { return std::copysign(std::sqrt(std::fabs(x)), x); }
 
 Conv2d::Conv2d(const ConvGeometry& geometry)

@@ -362,6 +362,16 @@ TEST(Relu, MatchesTheReference) {
   expectClose(out, reference::relu(input), 0.0, "relu");
 }
 
+TEST(Concatenate, MatchesTheReference) {
+  std::mt19937_64 rng(24);
+  Tensor a({2, 3, 4}), b({5}), c({1, 7});
+  for (Tensor* t : {&a, &b, &c}) randomFill(t, rng);
+  Tensor out;
+  concatenate({&a, &b, &c}, &out);
+  expectClose(out, reference::concat({&a, &b, &c}), 0.0, "concat");
+  EXPECT_EQ(out.shape(), (std::vector<int>{36}));
+}
+
 TEST(Dueling, SubtractsTheMeanAdvantage) {
   const float a[3] = {1.0F, 2.0F, 6.0F};
   float q[3];

@@ -128,6 +128,10 @@ class Relu : public Layer {
   void forward(const Tensor& input, Tensor* output) override;
 };
 
+/// The flattened parts one after another (the joining of the two branches, Fig. 2). The
+/// backward pass splits the gradient at the same offsets.
+void concatenate(const std::vector<const Tensor*>& parts, Tensor* out);
+
 /// f(x) = sgn(x) sqrt(|x|), the noise shaping of factorised NoisyNet (eq. 5).
 float noiseShape(float x);
 
