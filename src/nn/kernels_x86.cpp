@@ -230,16 +230,18 @@ __attribute__((target("avx512f,avx512bw"))) void dotInt16Avx512(int blocks,
   for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_epi32(s[i]);
 }
 
-Kernels choose() {
+bool cpuHasAvx512() {
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw")) {
-    return {"avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512, dotInt16Avx512};
-  }
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    return {"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2, dotInt16Avx2};
-  }
-  return genericKernels();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
 }
+
+bool cpuHasAvx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+}
+
+const Kernels kAvx512{"avx512", 32, tileAvx512, dotAvx512, dotInt8Avx512, dotInt16Avx512};
+const Kernels kAvx2{"avx2", 16, tileAvx2, dotAvx2, dotInt8Avx2, dotInt16Avx2};
 
 }  // namespace
 
@@ -250,8 +252,15 @@ const Kernels& genericKernels() {
 }
 
 const Kernels& kernels() {
-  static const Kernels chosen = choose();
+  static const Kernels& chosen = cpuHasAvx512() ? kAvx512 : cpuHasAvx2() ? kAvx2 : genericKernels();
   return chosen;
+}
+
+std::vector<const Kernels*> runnableKernels() {
+  std::vector<const Kernels*> sets = {&genericKernels()};
+  if (cpuHasAvx2()) sets.push_back(&kAvx2);
+  if (cpuHasAvx512()) sets.push_back(&kAvx512);
+  return sets;
 }
 
 }  // namespace lidar_active_slam::nn::x86

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 // The instruction-set-specific inner loops behind kernels.cpp (private to the nn module).
 namespace lidar_active_slam::nn::x86 {
@@ -42,5 +43,7 @@ struct Kernels {
 const Kernels& kernels();
 /// The portable kernels, whatever the CPU (for tests of the dispatch itself).
 const Kernels& genericKernels();
+/// Every set this CPU can run, the portable one first (the tests check each against it).
+std::vector<const Kernels*> runnableKernels();
 
 }  // namespace lidar_active_slam::nn::x86

@@ -227,9 +227,9 @@ TEST(NoisyLinear, Int8MeanWeightsStayClose) {
     EXPECT_LE(std::fabs(out[r] - ref[r]), int8Bound(layer.weight_mu, r, input));
 }
 
-// The dispatched vector kernels against the portable ones they replace.
-TEST(Kernels, VectorKernelsMatchThePortableOnes) {
-  const x86::Kernels& fast = x86::kernels();
+// Every vector kernel set this CPU runs (not only the dispatched one) against the portable one.
+void checkKernels(const x86::Kernels& fast) {
+  SCOPED_TRACE(fast.isa);
   const x86::Kernels& plain = x86::genericKernels();
   std::mt19937_64 rng(20);
   for (int k : {1, 7, 64, 577}) {
@@ -292,6 +292,12 @@ TEST(Kernels, VectorKernelsMatchThePortableOnes) {
       ASSERT_EQ(ib[i], sum);
     }
   }
+}
+
+TEST(Kernels, VectorKernelsMatchThePortableOnes) {
+  const auto sets = x86::runnableKernels();
+  for (const x86::Kernels* set : sets) checkKernels(*set);
+  EXPECT_EQ(std::string(sets.back()->isa), kernelIsa());  // the widest one is dispatched
 }
 
 TEST(QuantizeRows, RoundsEachRowWithItsOwnScale) {
