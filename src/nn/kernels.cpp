@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <vector>
 
 #include "kernels_x86.hpp"
@@ -11,8 +12,6 @@
 namespace lidar_active_slam::nn {
 
 namespace {
-
-using x86::kTileRows;
 
 using x86::kDotRows;
 
@@ -131,16 +130,18 @@ void im2col(const float* input, const ConvGeometry& g, float* columns,
 }
 
 PackedRows packRows(int m, int k, const float* a) {
-  // k-major panels of six rows (zero rows past m), so the tile reads A linearly.
+  // k-major panels of the tile height (zero rows past m), so the tile reads A linearly.
   PackedRows packed;
   packed.rows = m;
   packed.depth = k;
-  const int row_blocks = (m + kTileRows - 1) / kTileRows;
-  packed.panels.assign(static_cast<std::size_t>(row_blocks) * k * kTileRows, 0.0F);
+  packed.tile_rows = x86::kernels().tile_rows;
+  const int tile_rows = packed.tile_rows;
+  const int row_blocks = (m + tile_rows - 1) / tile_rows;
+  packed.panels.assign(static_cast<std::size_t>(row_blocks) * k * tile_rows, 0.0F);
   for (int r = 0; r < m; ++r) {
-    float* panel = packed.panels.data() + static_cast<std::size_t>(r / kTileRows) * k * kTileRows;
+    float* panel = packed.panels.data() + static_cast<std::size_t>(r / tile_rows) * k * tile_rows;
     for (int p = 0; p < k; ++p) {
-      panel[p * kTileRows + r % kTileRows] = a[static_cast<std::size_t>(r) * k + p];
+      panel[p * tile_rows + r % tile_rows] = a[static_cast<std::size_t>(r) * k + p];
     }
   }
   return packed;
@@ -152,9 +153,11 @@ void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float
   const int tile_cols = kern.tile_cols;
   const int m = a.rows;
   const int k = a.depth;
-  const int row_blocks = (m + kTileRows - 1) / kTileRows;
+  const int tile_rows = kern.tile_rows;
+  if (a.tile_rows != tile_rows) throw std::logic_error("gemmPacked: A packed for another tile");
+  const int row_blocks = (m + tile_rows - 1) / tile_rows;
   std::vector<float> edge;  // the last, partial column block, zero-padded to a whole tile
-  std::vector<float> tile(static_cast<std::size_t>(kTileRows) * tile_cols);
+  std::vector<float> tile(static_cast<std::size_t>(tile_rows) * tile_cols);
   for (int j0 = 0; j0 < n; j0 += tile_cols) {
     const int cols = std::min(tile_cols, n - j0);
     const float* bp = b + j0;
@@ -169,11 +172,11 @@ void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float
       ld = tile_cols;
     }
     for (int blk = 0; blk < row_blocks; ++blk) {
-      kern.gemm_tile(k, a.panels.data() + static_cast<std::size_t>(blk) * k * kTileRows, bp, ld,
+      kern.gemm_tile(k, a.panels.data() + static_cast<std::size_t>(blk) * k * tile_rows, bp, ld,
                      tile.data());
-      const int rows = std::min(kTileRows, m - blk * kTileRows);
+      const int rows = std::min(tile_rows, m - blk * tile_rows);
       for (int r = 0; r < rows; ++r) {
-        const int row = blk * kTileRows + r;
+        const int row = blk * tile_rows + r;
         const float add = bias != nullptr ? bias[row] : 0.0F;
         float* dst = c + static_cast<std::size_t>(row) * ldc + j0;
         const float* src = tile.data() + r * tile_cols;

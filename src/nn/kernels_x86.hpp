@@ -6,6 +6,7 @@
 // The instruction-set-specific inner loops behind kernels.cpp (private to the nn module).
 namespace lidar_active_slam::nn::x86 {
 
+/// Rows of the GEMM register tile of the portable and AVX2 kernels (AVX-512 uses 8).
 constexpr int kTileRows = 6;
 /// Rows of W per pass over x in the matrix-vector products: x (up to 200 kB, in L2) is read once
 /// per eight rows, not once per row.
@@ -13,8 +14,8 @@ constexpr int kDotRows = 8;
 /// Columns of one block of the int8 layout (QuantizedMatrix::kBlockCols).
 constexpr int kBlockCols = 64;
 
-/// One kTileRows x cols() tile of C = A B over the depth k: `a` packed k-major ([k][6]), `b` with
-/// row stride ldb and at least cols() readable columns; the tile goes to out ([6][cols()]).
+/// One tile_rows x tile_cols tile of C = A B over the depth k: `a` packed k-major ([k][rows]), `b`
+/// with row stride ldb and at least cols() readable columns; the tile goes to out ([6][cols()]).
 using GemmTile = void (*)(int k, const float* a, const float* b, int ldb, float* out);
 /// out[i] = w_i . x for kDotRows rows of `cols` floats (or int8 values) each.
 using Dot = void (*)(int cols, const float* const* w, const float* x, float* out);
@@ -32,6 +33,7 @@ constexpr int kMaxInt16Cols = 131072;
 
 struct Kernels {
   const char* isa;
+  int tile_rows;
   int tile_cols;
   GemmTile gemm_tile;
   Dot dot;

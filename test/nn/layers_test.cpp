@@ -233,17 +233,17 @@ void checkKernels(const x86::Kernels& fast) {
   const x86::Kernels& plain = x86::genericKernels();
   std::mt19937_64 rng(20);
   for (int k : {1, 7, 64, 577}) {
-    Tensor a({k * x86::kTileRows}), b({k * fast.tile_cols});
+    const int rows = fast.tile_rows;
+    Tensor a({k * rows}), b({k * fast.tile_cols});
     randomFill(&a, rng);
     randomFill(&b, rng);
-    std::vector<float> t_fast(x86::kTileRows * fast.tile_cols), t_plain(x86::kTileRows * 16);
-    fast.gemm_tile(k, a.data(), b.data(), fast.tile_cols, t_fast.data());
-    for (int j0 = 0; j0 < fast.tile_cols; j0 += 16) {
-      plain.gemm_tile(k, a.data(), b.data() + j0, fast.tile_cols, t_plain.data());
-      for (int r = 0; r < x86::kTileRows; ++r) {
-        for (int j = 0; j < 16; ++j) {
-          ASSERT_NEAR(t_fast[r * fast.tile_cols + j0 + j], t_plain[r * 16 + j], 1e-4);
-        }
+    std::vector<float> tile(static_cast<std::size_t>(rows) * fast.tile_cols);
+    fast.gemm_tile(k, a.data(), b.data(), fast.tile_cols, tile.data());
+    for (int r = 0; r < rows; ++r) {
+      for (int j = 0; j < fast.tile_cols; ++j) {
+        double sum = 0.0;
+        for (int p = 0; p < k; ++p) sum += double(a[p * rows + r]) * b[p * fast.tile_cols + j];
+        ASSERT_NEAR(tile[r * fast.tile_cols + j], sum, 1e-4) << k;
       }
     }
   }

@@ -53,12 +53,13 @@ void im2col(const float* input, const ConvGeometry& g, float* columns,
 struct PackedRows {
   int rows = 0;
   int depth = 0;
+  int tile_rows = 0;
   std::vector<float> panels;
 };
 PackedRows packRows(int m, int k, const float* a);
 
 /// C (m x n, row stride ldc) = A B (k x n, row stride ldb) + bias (one per row, may be null).
-/// Blocked 6 x 32 (AVX-512) or 6 x 16 (AVX2 + FMA) register tiles with a portable fallback.
+/// Blocked 8 x 32 (AVX-512) or 6 x 16 (AVX2 + FMA) register tiles with a portable fallback.
 void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float* bias, float* c,
                 int ldc);
 
