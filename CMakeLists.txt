@@ -21,7 +21,7 @@ find_package(catkin REQUIRED COMPONENTS
 )
 find_package(Eigen3 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn)
 find_package(benchmark QUIET)
 
 add_message_files(FILES
@@ -35,8 +35,8 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES las_common las_encoding las_ros las_sim las_ros_sim las_exploration las_mapping
-            las_ros_mapping las_ros_exploration
+  LIBRARIES las_common las_encoding las_ros las_sim las_ros_sim las_exploration las_mapping las_nn
+            las_policy las_ros_policy las_ros_mapping las_ros_exploration
   CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp rosgraph_msgs sensor_msgs std_msgs
                  std_srvs tf2_ros
   DEPENDS EIGEN3
@@ -49,10 +49,12 @@ include(cmake/strict_warnings.cmake)
 # One file per module; each defines its library, nodes, tests and benchmarks.
 include(cmake/common.cmake)
 include(cmake/encoding.cmake)
+include(cmake/nn.cmake)
 include(cmake/ros.cmake)
 include(cmake/sim.cmake)
 include(cmake/exploration.cmake)
 include(cmake/mapping.cmake)
+include(cmake/policy.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

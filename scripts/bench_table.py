@@ -16,6 +16,8 @@ TARGETS = {
     "BM_EnvironmentStepTraining16x256": 1.0,
     "BM_GridInsertVlp16Scan": 2.0,
     "BM_LocalMapExtraction": 0.5,
+    "BM_PaperForwardInt8": 5.0,
+    "BM_CompactForwardFp32": 0.5,
 }
 RATIOS = [
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderRing", 10.0),
@@ -24,6 +26,8 @@ RATIOS = [
     ("BM_OctoMapInsertVlp16Scan", "BM_GridInsertVlp16Scan", 1.0),
     ("BM_GridInsertReference", "BM_GridInsertVlp16Scan", 10.0),
     ("BM_LocalMapExtractionReference", "BM_LocalMapExtraction", 1.0),
+    # ours / OpenCV dnn <= 0.5, i.e. OpenCV / ours >= 2.
+    ("BM_OpenCvPaperForward", "BM_PaperForwardInt8", 2.0),
 ]
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 

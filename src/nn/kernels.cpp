@@ -1,0 +1,281 @@
+#include "lidar_active_slam/nn/kernels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "kernels_x86.hpp"
+
+namespace lidar_active_slam::nn {
+
+namespace {
+
+using x86::kDotRows;
+
+// Applies `dot` to kDotRows fp32 rows at a time; a last partial group repeats its final row.
+template <typename W, typename Dot>
+void rowGroups(int rows, int cols, const W* w, const float* x, Dot dot, float* y) {
+  const std::size_t stride = static_cast<std::size_t>(cols);
+  float out[kDotRows];
+  for (int r = 0; r < rows; r += kDotRows) {
+    const W* group[kDotRows];
+    for (int i = 0; i < kDotRows; ++i) group[i] = w + std::min(r + i, rows - 1) * stride;
+    dot(cols, group, x, out);
+    for (int i = 0; i < kDotRows && r + i < rows; ++i) y[r + i] = out[i];
+  }
+}
+
+}  // namespace
+
+std::string ConvGeometry::validate() const {
+  const auto positive = [](const char* name, int value) -> std::string {
+    return value > 0 ? "" : std::string(name) + " = " + std::to_string(value) + ": must be > 0";
+  };
+  for (const auto& [name, value] : {std::pair<const char*, int>{"in_channels", in_channels},
+                                    {"in_height", in_height},
+                                    {"in_width", in_width},
+                                    {"out_channels", out_channels},
+                                    {"kernel_h", kernel_h},
+                                    {"kernel_w", kernel_w},
+                                    {"stride_h", stride_h},
+                                    {"stride_w", stride_w}}) {
+    const std::string why = positive(name, value);
+    if (!why.empty()) return why;
+  }
+  if (pad_h < 0 || pad_w < 0) return "padding must be >= 0";
+  if (in_height + 2 * pad_h < kernel_h) {
+    return "kernel_h = " + std::to_string(kernel_h) + " is taller than the padded input (" +
+           std::to_string(in_height + 2 * pad_h) + " rows)";
+  }
+  if (in_width + 2 * pad_w < kernel_w) {
+    return "kernel_w = " + std::to_string(kernel_w) + " is wider than the padded input (" +
+           std::to_string(in_width + 2 * pad_w) + " columns)";
+  }
+  return "";
+}
+
+PatchSource preparePatches(const float* input, const ConvGeometry& g, std::vector<float>* scratch) {
+  const int sw = g.stride_w;
+  PatchSource source{input, static_cast<std::size_t>(g.in_width), g.in_width};
+  if (sw == 1) return source;
+  // A strided tap reads every sw-th input column. Splitting each input row once into its sw
+  // phases (columns p, p + sw, p + 2 sw, ...) turns every tap into a contiguous copy.
+  source.phase_len = (g.in_width + sw - 1) / sw;
+  source.row_len = static_cast<std::size_t>(sw) * source.phase_len;
+  scratch->resize(static_cast<std::size_t>(g.in_channels) * g.in_height * source.row_len);
+  for (int r = 0; r < g.in_channels * g.in_height; ++r) {
+    const float* src = input + static_cast<std::size_t>(r) * g.in_width;
+    float* dst = scratch->data() + static_cast<std::size_t>(r) * source.row_len;
+    for (int p = 0; p < sw; ++p) {
+      float* phase = dst + static_cast<std::size_t>(p) * source.phase_len;
+      int j = 0;
+      for (int x = p; x < g.in_width; x += sw) phase[j++] = src[x];
+    }
+  }
+  source.data = scratch->data();
+  return source;
+}
+
+void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n1, float* columns) {
+  const int ow = g.outWidth();
+  const int sw = g.stride_w;
+  const std::size_t width = static_cast<std::size_t>(n1 - n0);
+  float* row = columns;
+  for (int c = 0; c < g.in_channels; ++c) {
+    const float* plane = source.data + static_cast<std::size_t>(c) * g.in_height * source.row_len;
+    for (int ki = 0; ki < g.kernel_h; ++ki) {
+      for (int kj = 0; kj < g.kernel_w; ++kj, row += width) {
+        // Output column ox reads input column ox * sw + shift = (ox + offset) * sw + phase.
+        const int shift = kj - g.pad_w;
+        const int phase = ((shift % sw) + sw) % sw;
+        const int offset = (shift - phase) / sw;
+        int ox_begin = 0;
+        while (ox_begin < ow && ox_begin * sw + shift < 0) ++ox_begin;
+        int ox_end = ow;
+        while (ox_end > ox_begin && (ox_end - 1) * sw + shift >= g.in_width) --ox_end;
+        // One output row at a time, clipped to [n0, n1).
+        for (int p = n0; p < n1;) {
+          const int oy = p / ow;
+          const int x0 = p - oy * ow;
+          const int x1 = std::min(ow, x0 + (n1 - p));
+          float* dst = row + (p - n0) - x0;  // dst[ox] is output column ox of this row
+          p += x1 - x0;
+          const int iy = oy * g.stride_h - g.pad_h + ki;
+          if (iy < 0 || iy >= g.in_height) {
+            std::fill(dst + x0, dst + x1, 0.0F);
+            continue;
+          }
+          const float* src =
+              plane + static_cast<std::size_t>(iy) * source.row_len +
+              (sw > 1 ? static_cast<std::ptrdiff_t>(phase) * source.phase_len + offset : shift);
+          const int copy_begin = std::clamp(ox_begin, x0, x1);
+          const int copy_end = std::clamp(ox_end, copy_begin, x1);
+          std::fill(dst + x0, dst + copy_begin, 0.0F);
+          std::memcpy(dst + copy_begin, src + copy_begin, (copy_end - copy_begin) * sizeof(float));
+          std::fill(dst + copy_end, dst + x1, 0.0F);
+        }
+      }
+    }
+  }
+}
+
+void im2col(const float* input, const ConvGeometry& g, float* columns,
+            std::vector<float>* scratch) {
+  std::vector<float> local;
+  const PatchSource source = preparePatches(input, g, scratch != nullptr ? scratch : &local);
+  im2colRange(source, g, 0, g.outHeight() * g.outWidth(), columns);
+}
+
+PackedRows packRows(int m, int k, const float* a) {
+  // k-major panels of the tile height (zero rows past m), so the tile reads A linearly.
+  PackedRows packed;
+  packed.rows = m;
+  packed.depth = k;
+  packed.tile_rows = x86::kernels().tile_rows;
+  const int tile_rows = packed.tile_rows;
+  const int row_blocks = (m + tile_rows - 1) / tile_rows;
+  packed.panels.assign(static_cast<std::size_t>(row_blocks) * k * tile_rows, 0.0F);
+  for (int r = 0; r < m; ++r) {
+    float* panel = packed.panels.data() + static_cast<std::size_t>(r / tile_rows) * k * tile_rows;
+    for (int p = 0; p < k; ++p) {
+      panel[p * tile_rows + r % tile_rows] = a[static_cast<std::size_t>(r) * k + p];
+    }
+  }
+  return packed;
+}
+
+void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float* bias, float* c,
+                int ldc) {
+  const x86::Kernels& kern = x86::kernels();
+  const int tile_cols = kern.tile_cols;
+  const int m = a.rows;
+  const int k = a.depth;
+  const int tile_rows = kern.tile_rows;
+  if (a.tile_rows != tile_rows) throw std::logic_error("gemmPacked: A packed for another tile");
+  const int row_blocks = (m + tile_rows - 1) / tile_rows;
+  std::vector<float> edge;  // the last, partial column block, zero-padded to a whole tile
+  std::vector<float> tile(static_cast<std::size_t>(tile_rows) * tile_cols);
+  for (int j0 = 0; j0 < n; j0 += tile_cols) {
+    const int cols = std::min(tile_cols, n - j0);
+    const float* bp = b + j0;
+    int ld = ldb;
+    if (cols < tile_cols) {
+      edge.assign(static_cast<std::size_t>(k) * tile_cols, 0.0F);
+      for (int p = 0; p < k; ++p) {
+        std::memcpy(edge.data() + static_cast<std::size_t>(p) * tile_cols,
+                    b + static_cast<std::size_t>(p) * ldb + j0, cols * sizeof(float));
+      }
+      bp = edge.data();
+      ld = tile_cols;
+    }
+    for (int blk = 0; blk < row_blocks; ++blk) {
+      kern.gemm_tile(k, a.panels.data() + static_cast<std::size_t>(blk) * k * tile_rows, bp, ld,
+                     tile.data());
+      const int rows = std::min(tile_rows, m - blk * tile_rows);
+      for (int r = 0; r < rows; ++r) {
+        const int row = blk * tile_rows + r;
+        const float add = bias != nullptr ? bias[row] : 0.0F;
+        float* dst = c + static_cast<std::size_t>(row) * ldc + j0;
+        const float* src = tile.data() + r * tile_cols;
+        for (int j = 0; j < cols; ++j) dst[j] = src[j] + add;
+      }
+    }
+  }
+}
+
+void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c) {
+  gemmPacked(packRows(m, k, a), n, b, n, bias, c, n);
+}
+
+void gemv(int rows, int cols, const float* w, const float* x, const float* bias, float* y) {
+  rowGroups(rows, cols, w, x, x86::kernels().dot, y);
+  if (bias != nullptr) {
+    for (int r = 0; r < rows; ++r) y[r] += bias[r];
+  }
+}
+
+QuantizedMatrix quantizeRows(int rows, int cols, const float* w) {
+  static_assert(QuantizedMatrix::kGroupRows == kDotRows, "one group per kernel call");
+  static_assert(QuantizedMatrix::kBlockCols == x86::kBlockCols, "one layout");
+  QuantizedMatrix q;
+  q.rows = rows;
+  q.cols = cols;
+  q.values.assign(static_cast<std::size_t>(q.groups()) * q.blocks() * QuantizedMatrix::kGroupRows *
+                      QuantizedMatrix::kBlockCols,
+                  0);
+  q.scales.resize(rows);
+  for (int r = 0; r < rows; ++r) {
+    const float* wr = w + static_cast<std::size_t>(r) * cols;
+    float largest = 0.0F;
+    for (int c = 0; c < cols; ++c) largest = std::max(largest, std::fabs(wr[c]));
+    const float scale = largest > 0.0F ? largest / 127.0F : 1.0F;
+    q.scales[r] = scale;
+    for (int c = 0; c < cols; ++c) {
+      const float v = std::nearbyint(wr[c] / scale);
+      q.values[q.offset(r, c)] = static_cast<std::int8_t>(std::clamp(v, -127.0F, 127.0F));
+    }
+  }
+  return q;
+}
+
+namespace {
+
+// Runs `dot` over every row group; `finish(row, raw)` turns a raw dot product into y[row].
+template <typename X, typename Raw, typename Dot, typename Finish>
+void overGroups(const QuantizedMatrix& w, const X* x_padded, Dot dot, Finish finish) {
+  const std::size_t group_size = static_cast<std::size_t>(w.blocks()) *
+                                 QuantizedMatrix::kGroupRows * QuantizedMatrix::kBlockCols;
+  Raw out[kDotRows];
+  for (int g = 0; g < w.groups(); ++g) {
+    dot(w.blocks(), w.values.data() + g * group_size, x_padded, out);
+    for (int i = 0; i < kDotRows && g * kDotRows + i < w.rows; ++i)
+      finish(g * kDotRows + i, out[i]);
+  }
+}
+
+}  // namespace
+
+void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
+  const x86::Kernels& kern = x86::kernels();
+  const std::size_t padded_cols =
+      static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols;
+  float largest = 0.0F;
+  for (int c = 0; c < w.cols; ++c) largest = std::max(largest, std::fabs(x[c]));
+  // Few rows do not repay quantising x; too many columns could overflow the int32 lanes.
+  if (w.rows < 32 || w.cols > x86::kMaxInt16Cols || !std::isfinite(largest)) {
+    gemvInt8FloatInput(w, x, bias, y);
+    return;
+  }
+  // x as 12-bit integers (error at most max|x| / 4094 per input, 16 times below the weights'
+  // rounding), then exact int32 dot products.
+  const float input_scale = largest > 0.0F ? largest / x86::kInt16InputLimit : 1.0F;
+  const float inverse = 1.0F / input_scale;
+  std::vector<std::int16_t> xq(padded_cols, 0);
+  for (int c = 0; c < w.cols; ++c) {
+    // Round half away from zero with a truncating conversion: this loop vectorises, unlike
+    // nearbyint(), and it runs once per input of the 50176-wide layer.
+    const float v = x[c] * inverse;
+    xq[c] = static_cast<std::int16_t>(static_cast<int>(v + std::copysign(0.5F, v)));
+  }
+  overGroups<std::int16_t, std::int32_t>(
+      w, xq.data(), kern.dot_int16, [&](int r, std::int32_t raw) {
+        y[r] = static_cast<float>(raw) * (w.scales[r] * input_scale) +
+               (bias != nullptr ? bias[r] : 0.0F);
+      });
+}
+
+void gemvInt8FloatInput(const QuantizedMatrix& w, const float* x, const float* bias, float* y) {
+  std::vector<float> padded(static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols,
+                            0.0F);
+  std::copy(x, x + w.cols, padded.begin());
+  overGroups<float, float>(w, padded.data(), x86::kernels().dot_int8, [&](int r, float raw) {
+    y[r] = raw * w.scales[r] + (bias != nullptr ? bias[r] : 0.0F);
+  });
+}
+
+std::string kernelIsa() { return x86::kernels().isa; }
+
+}  // namespace lidar_active_slam::nn

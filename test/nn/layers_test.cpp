@@ -1,0 +1,409 @@
+// Every fast layer and kernel against its plain reference twin on seeded random tensors.
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "lidar_active_slam/nn/dual_branch_network.hpp"
+#include "lidar_active_slam/nn/kernels.hpp"
+#include "lidar_active_slam/nn/layers.hpp"
+#include "lidar_active_slam/nn/reference.hpp"
+// The private per-instruction-set kernels, to test them against the portable ones.
+#include "../../src/nn/kernels_x86.hpp"
+
+namespace lidar_active_slam::nn {
+namespace {
+
+void randomFill(Tensor* t, std::mt19937_64& rng, float lo = -1.0F, float hi = 1.0F) {
+  std::uniform_real_distribution<float> u(lo, hi);
+  for (std::size_t i = 0; i < t->size(); ++i) (*t)[i] = u(rng);
+}
+
+// Max |a - b| relative to the larger magnitude of the reference (absolute near zero).
+void expectClose(const Tensor& fast, const Tensor& ref, double tolerance, const std::string& what) {
+  ASSERT_EQ(fast.shape(), ref.shape()) << what;
+  double scale = 1.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) scale = std::max(scale, std::fabs(double(ref[i])));
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    ASSERT_NEAR(fast[i], ref[i], tolerance * scale) << what << " at element " << i;
+  }
+}
+
+TEST(Conv2d, MatchesTheReferenceOnManyShapes) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> pick(0, 1 << 20);
+  int checked = 0;
+  for (int trial = 0; trial < 300 && checked < 120; ++trial) {
+    ConvGeometry g;
+    g.in_channels = 1 + pick(rng) % 5;
+    g.in_height = 1 + pick(rng) % 20;
+    g.in_width = 1 + pick(rng) % 40;
+    g.out_channels = 1 + pick(rng) % 20;  // not a multiple of the 6-row tile, often
+    g.kernel_h = 1 + pick(rng) % 5;
+    g.kernel_w = 1 + pick(rng) % 9;
+    g.stride_h = 1 + pick(rng) % 3;
+    g.stride_w = 1 + pick(rng) % 4;
+    g.pad_h = pick(rng) % 3;
+    g.pad_w = pick(rng) % 3;
+    if (!g.validate().empty()) continue;
+    Conv2d conv(g);
+    randomFill(&conv.weight, rng);
+    randomFill(&conv.bias, rng);
+    Tensor input({g.in_channels, g.in_height, g.in_width});
+    randomFill(&input, rng);
+    Tensor out;
+    conv.forward(input, &out);
+    expectClose(out, reference::conv2d(input, conv.weight, conv.bias, g), 1e-5,
+                "conv " + g.validate() + std::to_string(trial));
+    ++checked;
+  }
+  EXPECT_GE(checked, 100);
+}
+
+TEST(Conv2d, MatchesTheReferenceOnThePaperShapes) {
+  std::mt19937_64 rng(12);
+  const std::vector<ConvGeometry> shapes = {
+      {3, 16, 256, 32, 4, 8, 2, 4, 0, 0}, {32, 7, 63, 64, 3, 4, 1, 2, 0, 0},
+      {64, 5, 30, 64, 3, 3, 1, 1, 0, 0},  {3, 256, 256, 32, 8, 8, 4, 4, 0, 0},
+      {32, 63, 63, 64, 4, 4, 2, 2, 0, 0}, {64, 30, 30, 64, 3, 3, 1, 1, 0, 0}};
+  for (const ConvGeometry& g : shapes) {
+    Conv2d conv(g);
+    randomFill(&conv.weight, rng, -0.1F, 0.1F);
+    randomFill(&conv.bias, rng);
+    Tensor input({g.in_channels, g.in_height, g.in_width});
+    randomFill(&input, rng, 0.0F, 1.0F);
+    Tensor out;
+    conv.forward(input, &out);
+    expectClose(out, reference::conv2d(input, conv.weight, conv.bias, g), 1e-5, "paper conv");
+  }
+}
+
+TEST(Im2col, SlicesOfColumnsMatchTheWholePatchMatrix) {
+  std::mt19937_64 rng(22);
+  for (const ConvGeometry& g :
+       {ConvGeometry{3, 17, 29, 4, 3, 8, 2, 4, 1, 2}, ConvGeometry{2, 9, 9, 1, 3, 3, 1, 1, 1, 1}}) {
+    Tensor input({g.in_channels, g.in_height, g.in_width});
+    randomFill(&input, rng);
+    const int k = g.patchSize();
+    const int n = g.outHeight() * g.outWidth();
+    Tensor whole({k, n});
+    im2col(input.data(), g, whole.data());
+    std::vector<float> scratch;
+    const PatchSource source = preparePatches(input.data(), g, &scratch);
+    for (int n0 = 0; n0 < n; n0 += 5) {
+      const int n1 = std::min(n, n0 + 5);
+      std::vector<float> slice(static_cast<std::size_t>(k) * (n1 - n0));
+      im2colRange(source, g, n0, n1, slice.data());
+      for (int r = 0; r < k; ++r) {
+        for (int j = n0; j < n1; ++j) {
+          ASSERT_EQ(slice[r * (n1 - n0) + (j - n0)], whole[r * n + j]) << r << ", " << j;
+        }
+      }
+    }
+  }
+}
+
+TEST(Gemm, PackedProductWritesIntoStridedOutput) {
+  std::mt19937_64 rng(23);
+  const int m = 7, n = 37, k = 5, ldb = 40, ldc = 50;
+  Tensor a({m, k}), b({k, ldb}), c({m, ldc});
+  randomFill(&a, rng);
+  randomFill(&b, rng);
+  c.fill(-9.0F);
+  gemmPacked(packRows(m, k, a.data()), n, b.data(), ldb, nullptr, c.data(), ldc);
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < ldc; ++j) {
+      double s = 0.0;
+      for (int p = 0; p < k; ++p) s += double(a[i * k + p]) * b[p * ldb + j];
+      if (j < n) {
+        ASSERT_NEAR(c[i * ldc + j], s, 1e-4);
+      } else {
+        ASSERT_EQ(c[i * ldc + j], -9.0F);  // past n: untouched
+      }
+    }
+  }
+}
+
+TEST(Gemm, MatchesNaiveProductsIncludingEdges) {
+  std::mt19937_64 rng(13);
+  for (int m : {1, 5, 6, 7, 13, 64}) {
+    for (int n : {1, 15, 16, 17, 50}) {
+      for (int k : {1, 3, 33}) {
+        Tensor a({m, k}), b({k, n}), bias({m}), c({m, n});
+        randomFill(&a, rng);
+        randomFill(&b, rng);
+        randomFill(&bias, rng);
+        gemm(m, n, k, a.data(), b.data(), bias.data(), c.data());
+        for (int i = 0; i < m; ++i) {
+          for (int j = 0; j < n; ++j) {
+            double s = bias[i];
+            for (int p = 0; p < k; ++p) s += double(a[i * k + p]) * b[p * n + j];
+            ASSERT_NEAR(c[i * n + j], s, 1e-4) << m << "x" << n << "x" << k;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Linear, MatchesTheReferenceOnManyShapes) {
+  std::mt19937_64 rng(14);
+  for (int rows : {1, 3, 4, 9, 64, 130}) {
+    for (int cols : {1, 7, 16, 31, 100, 1000}) {
+      Linear layer(cols, rows);
+      randomFill(&layer.weight, rng);
+      randomFill(&layer.bias, rng);
+      Tensor input({1, cols});  // any shape with the right size is flattened
+      randomFill(&input, rng);
+      Tensor out;
+      layer.forward(input, &out);
+      expectClose(out, reference::linear(input, layer.weight, layer.bias), 1e-5, "linear");
+    }
+  }
+}
+
+// The int8 error bound of one output: weight rounding (at most max|w_r| / 254 per weight) and
+// input rounding to 12 bits (at most max|x| / 4094 per input).
+double int8Bound(const Tensor& w, int r, const Tensor& x) {
+  const int cols = w.dim(1);
+  double w_max = 0.0, w_sum = 0.0, x_max = 0.0, x_sum = 0.0;
+  for (int c = 0; c < cols; ++c) {
+    w_max = std::max(w_max, std::fabs(double(w[r * cols + c])));
+    w_sum += std::fabs(w[r * cols + c]);
+    x_max = std::max(x_max, std::fabs(double(x[c])));
+    x_sum += std::fabs(x[c]);
+  }
+  return x_sum * w_max / 254.0 + (w_sum + cols * w_max / 254.0) * x_max / 4094.0 + 1e-4;
+}
+
+TEST(Linear, Int8StorageStaysCloseToFp32AndFp32StaysExact) {
+  std::mt19937_64 rng(15);
+  for (int rows : {1, 4, 7, 64}) {
+    for (int cols : {5, 16, 63, 64, 300, 5376}) {
+      for (const float input_low : {0.0F, -1.0F}) {
+        Linear layer(cols, rows);
+        randomFill(&layer.weight, rng);
+        randomFill(&layer.bias, rng);
+        Tensor input({cols});
+        randomFill(&input, rng, input_low, 1.0F);
+        const Tensor ref = reference::linear(input, layer.weight, layer.bias);
+        layer.setPrecision(WeightPrecision::kInt8);
+        Tensor out;
+        layer.forward(input, &out);
+        for (int r = 0; r < rows; ++r) {
+          EXPECT_LE(std::fabs(out[r] - ref[r]), int8Bound(layer.weight, r, input))
+              << rows << " x " << cols << " from " << input_low;
+        }
+        // The fp32-input kernel has the weight rounding only.
+        const QuantizedMatrix q = quantizeRows(rows, cols, layer.weight.data());
+        Tensor y({rows});
+        gemvInt8FloatInput(q, input.data(), layer.bias.data(), y.data());
+        for (int r = 0; r < rows; ++r) {
+          double bound = 1e-4;
+          for (int c = 0; c < cols; ++c) bound += std::fabs(input[c]) * q.scales[r] / 2.0;
+          EXPECT_LE(std::fabs(y[r] - ref[r]), bound);
+        }
+        layer.setPrecision(WeightPrecision::kFloat32);
+        layer.forward(input, &out);
+        expectClose(out, ref, 1e-5, "linear back to fp32");
+      }
+    }
+  }
+}
+
+TEST(NoisyLinear, Int8MeanWeightsStayClose) {
+  std::mt19937_64 rng(19);
+  NoisyLinear layer(2048, 512);
+  randomFill(&layer.weight_mu, rng, -0.02F, 0.02F);
+  randomFill(&layer.bias_mu, rng, -0.02F, 0.02F);
+  Tensor input({2048});
+  randomFill(&input, rng, 0.0F, 1.0F);
+  const Tensor ref = reference::linear(input, layer.weight_mu, layer.bias_mu);
+  layer.setPrecision(WeightPrecision::kInt8);
+  Tensor out;
+  layer.forward(input, &out);
+  for (int r = 0; r < 512; ++r)
+    EXPECT_LE(std::fabs(out[r] - ref[r]), int8Bound(layer.weight_mu, r, input));
+}
+
+// Every vector kernel set this CPU runs (not only the dispatched one) against the portable one.
+void checkKernels(const x86::Kernels& fast) {
+  SCOPED_TRACE(fast.isa);
+  const x86::Kernels& plain = x86::genericKernels();
+  std::mt19937_64 rng(20);
+  for (int k : {1, 7, 64, 577}) {
+    const int rows = fast.tile_rows;
+    Tensor a({k * rows}), b({k * fast.tile_cols});
+    randomFill(&a, rng);
+    randomFill(&b, rng);
+    std::vector<float> tile(static_cast<std::size_t>(rows) * fast.tile_cols);
+    fast.gemm_tile(k, a.data(), b.data(), fast.tile_cols, tile.data());
+    for (int r = 0; r < rows; ++r) {
+      for (int j = 0; j < fast.tile_cols; ++j) {
+        double sum = 0.0;
+        for (int p = 0; p < k; ++p) sum += double(a[p * rows + r]) * b[p * fast.tile_cols + j];
+        ASSERT_NEAR(tile[r * fast.tile_cols + j], sum, 1e-4) << k;
+      }
+    }
+  }
+  for (int cols : {1, 15, 64, 129, 1000}) {
+    std::vector<std::vector<float>> wf(x86::kDotRows, std::vector<float>(cols));
+    const float* wf_rows[x86::kDotRows];
+    for (int i = 0; i < x86::kDotRows; ++i) {
+      for (float& v : wf[i]) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      wf_rows[i] = wf[i].data();
+    }
+    Tensor x({cols});
+    randomFill(&x, rng);
+    float a[x86::kDotRows], b[x86::kDotRows];
+    fast.dot(cols, wf_rows, x.data(), a);
+    plain.dot(cols, wf_rows, x.data(), b);
+    for (int i = 0; i < x86::kDotRows; ++i) ASSERT_NEAR(a[i], b[i], 1e-3);
+    // One blocked int8 group, against a dot product over the logical layout.
+    std::vector<float> flat;
+    for (const auto& row : wf) flat.insert(flat.end(), row.begin(), row.end());
+    const QuantizedMatrix q = quantizeRows(x86::kDotRows, cols, flat.data());
+    std::vector<float> xp(static_cast<std::size_t>(q.blocks()) * 64, 0.0F);
+    for (int c = 0; c < cols; ++c) {
+      xp[c] = x[c];
+    }
+    fast.dot_int8(q.blocks(), q.values.data(), xp.data(), a);
+    plain.dot_int8(q.blocks(), q.values.data(), xp.data(), b);
+    for (int i = 0; i < x86::kDotRows; ++i) {
+      double sum = 0.0;
+      for (int c = 0; c < cols; ++c) sum += double(q.at(i, c)) * x[c];
+      ASSERT_NEAR(a[i], sum, 1e-3 * std::max(1.0, std::fabs(sum)));
+      ASSERT_NEAR(b[i], sum, 1e-3 * std::max(1.0, std::fabs(sum)));
+    }
+    // The int16-input kernels are exact, at the largest allowed inputs too.
+    std::vector<std::int16_t> xi(xp.size(), 0);
+    for (int c = 0; c < cols; ++c) {
+      xi[c] = static_cast<std::int16_t>(static_cast<int>(rng() % (2 * x86::kInt16InputLimit + 1)) -
+                                        x86::kInt16InputLimit);
+    }
+    std::int32_t ia[x86::kDotRows], ib[x86::kDotRows];
+    fast.dot_int16(q.blocks(), q.values.data(), xi.data(), ia);
+    plain.dot_int16(q.blocks(), q.values.data(), xi.data(), ib);
+    for (int i = 0; i < x86::kDotRows; ++i) {
+      std::int64_t sum = 0;
+      for (int c = 0; c < cols; ++c) sum += std::int64_t(q.at(i, c)) * xi[c];
+      ASSERT_EQ(ia[i], sum);
+      ASSERT_EQ(ib[i], sum);
+    }
+  }
+}
+
+TEST(Kernels, VectorKernelsMatchThePortableOnes) {
+  const auto sets = x86::runnableKernels();
+  for (const x86::Kernels* set : sets) checkKernels(*set);
+  EXPECT_EQ(std::string(sets.back()->isa), kernelIsa());  // the widest one is dispatched
+}
+
+TEST(QuantizeRows, RoundsEachRowWithItsOwnScale) {
+  const float w[6] = {1.0F, -0.5F, 0.25F, 0.0F, 0.0F, 0.0F};
+  const QuantizedMatrix q = quantizeRows(2, 3, w);
+  EXPECT_FLOAT_EQ(q.scales[0], 1.0F / 127.0F);
+  EXPECT_EQ(q.at(0, 0), 127);
+  EXPECT_EQ(q.at(0, 1), -64);  // -63.5 rounds to even
+  EXPECT_EQ(q.at(0, 2), 32);
+  EXPECT_FLOAT_EQ(q.scales[1], 1.0F);  // an all-zero row keeps a harmless scale
+  EXPECT_EQ(q.at(1, 0), 0);
+  // Blocked layout: one group of 8 rows x one block of 64 columns, zero-padded.
+  EXPECT_EQ(q.values.size(), 8U * 64U);
+  EXPECT_EQ(q.offset(1, 2), 64U + 2U);
+  const std::vector<float> wide(9 * 130, 0.5F);
+  const QuantizedMatrix big = quantizeRows(9, 130, wide.data());
+  EXPECT_EQ(big.values.size(), 2U * 3U * 8U * 64U);
+  EXPECT_EQ(big.offset(8, 129), ((1 * 3 + 2) * 8 + 0) * 64U + 1U);
+  EXPECT_EQ(big.at(8, 129), 127);
+}
+
+TEST(NoisyLinear, MeanAndNoisyForwardMatchTheExplicitNoisyMatrix) {
+  std::mt19937_64 rng(16);
+  for (int rows : {1, 9, 33}) {
+    for (int cols : {2, 17, 512}) {
+      NoisyLinear layer(cols, rows);
+      randomFill(&layer.weight_mu, rng);
+      randomFill(&layer.weight_sigma, rng, 0.0F, 0.5F);
+      randomFill(&layer.bias_mu, rng);
+      randomFill(&layer.bias_sigma, rng, 0.0F, 0.5F);
+      layer.resampleNoise(rng);
+      Tensor input({cols});
+      randomFill(&input, rng);
+      Tensor out;
+      layer.forward(input, &out);
+      expectClose(out, reference::linear(input, layer.weight_mu, layer.bias_mu), 1e-5, "mean");
+      layer.setNoisy(true);
+      layer.forward(input, &out);
+      expectClose(out,
+                  reference::noisyLinear(input, layer.weight_mu, layer.weight_sigma, layer.bias_mu,
+                                         layer.bias_sigma, layer.noise_in, layer.noise_out),
+                  1e-5, "noisy");
+    }
+  }
+}
+
+TEST(NoisyLinear, NoiseIsShapedBySignedSquareRoot) {
+  EXPECT_FLOAT_EQ(noiseShape(4.0F), 2.0F);
+  EXPECT_FLOAT_EQ(noiseShape(-0.25F), -0.5F);
+  EXPECT_FLOAT_EQ(noiseShape(0.0F), 0.0F);
+  NoisyLinear layer(4000, 3);
+  std::mt19937_64 rng(17);
+  layer.resampleNoise(rng);
+  // E|f(e)|^2 = E|e| = sqrt(2/pi) for e ~ N(0, 1).
+  double mean_square = 0.0;
+  for (std::size_t i = 0; i < layer.noise_in.size(); ++i) {
+    mean_square += double(layer.noise_in[i]) * layer.noise_in[i];
+  }
+  EXPECT_NEAR(mean_square / 4000.0, std::sqrt(2.0 / M_PI), 0.03);
+}
+
+TEST(Relu, MatchesTheReference) {
+  std::mt19937_64 rng(18);
+  Tensor input({3, 5, 7});
+  randomFill(&input, rng);
+  Tensor out;
+  Relu().forward(input, &out);
+  expectClose(out, reference::relu(input), 0.0, "relu");
+}
+
+TEST(Concatenate, MatchesTheReference) {
+  std::mt19937_64 rng(24);
+  Tensor a({2, 3, 4}), b({5}), c({1, 7});
+  for (Tensor* t : {&a, &b, &c}) randomFill(t, rng);
+  Tensor out;
+  concatenate({&a, &b, &c}, &out);
+  expectClose(out, reference::concat({&a, &b, &c}), 0.0, "concat");
+  EXPECT_EQ(out.shape(), (std::vector<int>{36}));
+}
+
+TEST(Dueling, SubtractsTheMeanAdvantage) {
+  const float a[3] = {1.0F, 2.0F, 6.0F};
+  float q[3];
+  duelingAggregate(10.0F, a, 3, q);
+  EXPECT_FLOAT_EQ(q[0], 8.0F);
+  EXPECT_FLOAT_EQ(q[1], 9.0F);
+  EXPECT_FLOAT_EQ(q[2], 13.0F);
+  const std::vector<float> ref = reference::dueling(10.0F, {1.0F, 2.0F, 6.0F});
+  for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(q[i], ref[i]);
+}
+
+TEST(Tensor, StorageIsAlignedAndCopiesAreDeep) {
+  Tensor a({3, 5});
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a.data()) % 64, 0U);
+  a[4] = 2.0F;
+  Tensor b = a;
+  b[4] = 3.0F;
+  EXPECT_EQ(a[4], 2.0F);
+  EXPECT_EQ(b.shape(), (std::vector<int>{3, 5}));
+  EXPECT_THROW(Tensor({-1}), std::invalid_argument);
+}
+
+TEST(Tensor, KernelsReportTheirInstructionSet) {
+  const std::string isa = kernelIsa();
+  EXPECT_TRUE(isa == "avx512" || isa == "avx2" || isa == "generic") << isa;
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::nn
