@@ -22,6 +22,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(nlohmann_json REQUIRED)
 find_package(benchmark QUIET)
 
 add_message_files(FILES

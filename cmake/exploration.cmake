@@ -1,5 +1,4 @@
 # Run metrics and the exploration map picture; frontier exploration joins this module later.
-find_package(nlohmann_json REQUIRED)
 
 include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS})
 add_library(las_exploration src/exploration/run_record.cpp src/exploration/map_picture.cpp)

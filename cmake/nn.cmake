@@ -1,5 +1,4 @@
 # The hand-written CNN / NoisyNet engine: tensors, layers with plain reference twins, weight files.
-find_package(nlohmann_json REQUIRED)
 
 add_library(las_nn src/nn/tensor.cpp src/nn/kernels.cpp src/nn/kernels_x86.cpp src/nn/layers.cpp src/nn/reference.cpp
                    src/nn/model_card.cpp src/nn/safetensors.cpp src/nn/dual_branch_network.cpp)
