@@ -14,8 +14,9 @@ function(las_module target)
   las_strict_warnings(${target})
 endfunction()
 
-# The repository itself, not the workspace's symlink to it, so that ../shared resolves.
-get_filename_component(LAS_REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
+# The repository itself, not the workspace's folder of links to it, so that ../shared resolves.
+get_filename_component(las_package_xml ${PROJECT_SOURCE_DIR}/package.xml REALPATH)
+get_filename_component(LAS_REAL_SOURCE_DIR ${las_package_xml} DIRECTORY)
 
 # A gtest of pure code: test/<module>/<name>.cpp, needs no ROS master.
 function(las_add_gtest name)

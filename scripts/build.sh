@@ -3,8 +3,18 @@
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 bash "${LAS_ROOT}/scripts/install-deps.sh" build
-mkdir -p "${LAS_WS}/src"
-ln -sfn ../../.. "${LAS_WS}/src/lidar_active_slam"
+# The package folder of the workspace links to every top-level entry of the repository except
+# build/ (a link to the root itself would put the workspace inside its own package, and roslaunch,
+# rosrun and rostest, which walk the package following links, would loop). Links are made anew on
+# every build, so new top-level folders appear.
+package="${LAS_WS}/src/lidar_active_slam"
+if [ -L "${package}" ]; then rm -f "${package}"; fi
+mkdir -p "${package}"
+find "${package}" -maxdepth 1 -type l -delete
+for entry in "${LAS_ROOT}"/*; do
+  name=$(basename "${entry}")
+  [ "${name}" = build ] || ln -s "../../../../${name}" "${package}/${name}"
+done
 cd "${LAS_WS}"
 log="${LAS_ROOT}/build/build.log"
 if ! catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
