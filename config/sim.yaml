@@ -23,7 +23,7 @@ real_time_factor: 1.0     # sim seconds per wall second; 0 = as fast as possible
 physics_rate: 200.0       # Hz; collisions are checked every step
 odom_rate: 50.0           # Hz of /ground_truth/odom (divides physics_rate)
 publish_tf: false         # broadcast world_frame -> base_frame (ground truth) on /tf at odom_rate
-ground_truth_stem: ""     # when set, each reset writes <stem>_occupancy/_explorable map_server maps
+ground_truth_stem: ""     # when set, each reset writes <stem>_occupancy/_explorable map_server maps and sets /sim/explorable_area (m^2)
 cylinder_segments: 32     # facets of cylinders in the ray-cast scene
 # Scout-mini drive
 max_linear_speed: 2.0         # m/s

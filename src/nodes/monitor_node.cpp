@@ -1,5 +1,6 @@
 // monitor_node: records one exploration run (explored area against time and path length,
 // collisions, success) and writes run.csv, run.json and map.png into output_dir.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -8,6 +9,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
+#include <opencv2/imgproc.hpp>
 
 #include "lidar_active_slam/ExplorationStatus.h"
 #include "lidar_active_slam/exploration/map_picture.hpp"
@@ -43,8 +45,11 @@ class RunMonitor {
       if (have_map_) {
         std::vector<exploration::PathPoint> hits;
         for (const auto& c : record_.collisions()) hits.push_back(placeAt(c.time));
-        exploration::writePng(exploration::drawExplorationMap(map_, record_.path(), hits),
-                              dir + "map.png");
+        cv::Mat picture = exploration::drawExplorationMap(map_, record_.path(), hits);
+        // Small maps are enlarged (whole pixels per cell) so that a person can read them.
+        const int scale = std::max(1, 800 / std::max(picture.cols, picture.rows));
+        cv::resize(picture, picture, cv::Size(), scale, scale, cv::INTER_NEAREST);
+        exploration::writePng(picture, dir + "map.png");
       }
     } catch (const std::exception& error) {
       ROS_ERROR("monitor_node: %s", error.what());
@@ -99,10 +104,13 @@ class RunMonitor {
 
   void onCollision(const std_msgs::String::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    // The simulator reports every physics step in contact; one contact counts once.
+    // The simulator reports every physics step in contact; a contact counts once, however long
+    // the robot keeps pushing, until a second passes without a report.
     const double time = sinceStart(ros::Time::now());
-    if (!record_.collisions().empty() && time - record_.collisions().back().time < 1.0) return;
-    record_.addCollision(time, msg->data);
+    const bool same_contact = have_contact_ && time - last_contact_report_ < 1.0;
+    last_contact_report_ = time;
+    have_contact_ = true;
+    if (!same_contact) record_.addCollision(time, msg->data);
   }
 
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
@@ -140,6 +148,8 @@ class RunMonitor {
   exploration::GridPicture map_;
   bool have_map_ = false;
   bool finished_ = false;
+  bool have_contact_ = false;
+  double last_contact_report_ = 0.0;
   ros::Time start_;
   std::vector<ros::Subscriber> subscribers_;
   ros::Timer timer_;

@@ -151,8 +151,12 @@ class SimPublisher {
     try {
       sim::GroundTruthMapConfig map_config;
       map_config.sensor_range = config_.sim.lidar.max_range;
-      sim::writeGroundTruthMaps(sim::computeGroundTruthMap(*world_, pose, map_config),
-                                config_.ground_truth_stem);
+      const sim::GroundTruthMap truth = sim::computeGroundTruthMap(*world_, pose, map_config);
+      sim::writeGroundTruthMaps(truth, config_.ground_truth_stem);
+      // occupancy_node reads this global parameter as the denominator of rho (eq. 13).
+      ros::param::set("/sim/explorable_area", truth.explorableArea());
+      ROS_INFO("sim_node: explorable area %.1f m^2 (/sim/explorable_area), maps %s_*.yaml",
+               truth.explorableArea(), config_.ground_truth_stem.c_str());
     } catch (const std::exception& error) {
       ROS_ERROR("sim_node: ground-truth maps not written: %s", error.what());
     }
