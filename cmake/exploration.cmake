@@ -29,3 +29,12 @@ if(CATKIN_ENABLE_TESTING)
   las_add_gtest(ros_monitor_config_test SOURCES test/ros/monitor_config_test.cpp
                 DEPENDS las_ros_exploration)
 endif()
+
+if(CATKIN_ENABLE_TESTING)
+  add_rostest_gtest(monitor_node_rostest test/exploration/monitor_node.test
+                    test/exploration/monitor_node_rostest.cpp)
+  target_link_libraries(monitor_node_rostest ${catkin_LIBRARIES} nlohmann_json::nlohmann_json
+                        ${GTEST_LIBRARIES})
+  add_dependencies(monitor_node_rostest monitor_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  las_strict_warnings(monitor_node_rostest)
+endif()

@@ -40,6 +40,7 @@ class RunMonitor {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::string dir = config_.output_dir + "/";
     try {
+      std::filesystem::create_directories(config_.output_dir);
       record_.writeCsv(dir + "run.csv");
       record_.writeJson(dir + "run.json");
       if (have_map_) {
