@@ -3,17 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
+
+#include "lidar_active_slam/common/config_error.hpp"
 
 namespace lidar_active_slam::mapping {
 
 namespace {
 
-std::string describe(const char* field, double value, const char* rule) {
-  std::ostringstream out;
-  out << field << " = " << value << ": " << rule;
-  return out.str();
-}
+using common::badValue;
 
 bool isProbability(double p) { return std::isfinite(p) && p > 0.0 && p < 1.0; }
 
@@ -29,29 +26,29 @@ double probabilityOf(float log_odds) {
 
 std::string OccupancyGridConfig::validate() const {
   if (!std::isfinite(resolution) || resolution <= 0.0 || resolution > 10.0) {
-    return describe("resolution", resolution, "must be in (0, 10] m");
+    return badValue("resolution", resolution, "must be in (0, 10] m");
   }
   if (!isProbability(hit_probability) || hit_probability <= 0.5) {
-    return describe("hit_probability", hit_probability, "must be in (0.5, 1)");
+    return badValue("hit_probability", hit_probability, "must be in (0.5, 1)");
   }
   if (!isProbability(miss_probability) || miss_probability >= 0.5) {
-    return describe("miss_probability", miss_probability, "must be in (0, 0.5)");
+    return badValue("miss_probability", miss_probability, "must be in (0, 0.5)");
   }
   if (!isProbability(min_probability) || min_probability >= 0.5) {
-    return describe("min_probability", min_probability, "must be in (0, 0.5)");
+    return badValue("min_probability", min_probability, "must be in (0, 0.5)");
   }
   if (!isProbability(max_probability) || max_probability <= 0.5) {
-    return describe("max_probability", max_probability, "must be in (0.5, 1)");
+    return badValue("max_probability", max_probability, "must be in (0.5, 1)");
   }
   if (!isProbability(occupied_threshold) || occupied_threshold <= 0.5 ||
       occupied_threshold > max_probability) {
-    return describe("occupied_threshold", occupied_threshold, "must be in (0.5, max_probability]");
+    return badValue("occupied_threshold", occupied_threshold, "must be in (0.5, max_probability]");
   }
   if (!isProbability(free_threshold) || free_threshold >= 0.5 || free_threshold < min_probability) {
-    return describe("free_threshold", free_threshold, "must be in [min_probability, 0.5)");
+    return badValue("free_threshold", free_threshold, "must be in [min_probability, 0.5)");
   }
   if (pooling < 1 || pooling > OccupancyGrid2D::kTileSize || (pooling & (pooling - 1)) != 0) {
-    return describe("pooling", pooling, "must be a power of two from 1 to 64");
+    return badValue("pooling", pooling, "must be a power of two from 1 to 64");
   }
   return "";
 }

@@ -3,19 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
+#include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/mapping/ray_line.hpp"
 
 namespace lidar_active_slam::mapping {
 
 namespace {
 
-std::string describe(const char* field, double value, const char* rule) {
-  std::ostringstream out;
-  out << field << " = " << value << ": " << rule;
-  return out.str();
-}
+using common::badValue;
 
 constexpr float kEmpty = std::numeric_limits<float>::infinity();
 
@@ -23,30 +19,30 @@ constexpr float kEmpty = std::numeric_limits<float>::infinity();
 
 std::string ProjectionConfig::validate() const {
   if (!std::isfinite(min_range) || min_range < 0.0) {
-    return describe("min_range", min_range, "must be >= 0 m");
+    return badValue("min_range", min_range, "must be >= 0 m");
   }
   if (!std::isfinite(max_range) || max_range <= min_range || max_range > 1000.0) {
-    return describe("max_range", max_range, "must be in (min_range, 1000] m");
+    return badValue("max_range", max_range, "must be in (min_range, 1000] m");
   }
   if (!std::isfinite(ground_tolerance) || ground_tolerance < 0.0) {
-    return describe("ground_tolerance", ground_tolerance, "must be >= 0 m");
+    return badValue("ground_tolerance", ground_tolerance, "must be >= 0 m");
   }
   if (!std::isfinite(obstacle_max_height) || obstacle_max_height <= ground_tolerance) {
-    return describe("obstacle_max_height", obstacle_max_height, "must be > ground_tolerance");
+    return badValue("obstacle_max_height", obstacle_max_height, "must be > ground_tolerance");
   }
   if (!std::isfinite(ground_cell_size) || ground_cell_size < 0.05 ||
       max_range / ground_cell_size > 1000.0) {
-    return describe("ground_cell_size", ground_cell_size,
+    return badValue("ground_cell_size", ground_cell_size,
                     "must be >= 0.05 m and >= max_range / 1000");
   }
   if (!std::isfinite(max_ground_slope) || max_ground_slope < 0.0 || max_ground_slope > 1.0) {
-    return describe("max_ground_slope", max_ground_slope, "must be in [0, 1]");
+    return badValue("max_ground_slope", max_ground_slope, "must be in [0, 1]");
   }
   if (!std::isfinite(ray_merge_angle) || ray_merge_angle < 0.0 || ray_merge_angle > 0.1) {
-    return describe("ray_merge_angle", ray_merge_angle, "must be in [0, 0.1] rad");
+    return badValue("ray_merge_angle", ray_merge_angle, "must be in [0, 0.1] rad");
   }
   if (!std::isfinite(max_coordinate) || max_coordinate <= max_range || max_coordinate > 1.0e7) {
-    return describe("max_coordinate", max_coordinate, "must be in (max_range, 1e7] m");
+    return badValue("max_coordinate", max_coordinate, "must be in (max_range, 1e7] m");
   }
   return "";
 }
