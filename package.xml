@@ -37,7 +37,6 @@
   <build_depend>libopencv-dev</build_depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <build_depend>benchmark</build_depend>
-  <build_depend>nlohmann-json3-dev</build_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>

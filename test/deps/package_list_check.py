@@ -19,8 +19,12 @@ def problems():
     declared = set()
     for tag in DEPENDENCY_TAGS:
         for element in ET.parse(os.path.join(ROOT, "package.xml")).getroot().iter(tag):
-            declared.add(element.text.strip())
+            key = element.text.strip()
+            if key in declared:
+                yield "package.xml declares '%s' twice" % key
+            declared.add(key)
     listed = set()
+    packages = set()
     with open(os.path.join(ROOT, "scripts", "debian-packages.txt")) as handle:
         for number, line in enumerate(handle, 1):
             if line.startswith("#") or not line.strip():
@@ -29,6 +33,9 @@ def problems():
             if len(columns) < 3:
                 yield "debian-packages.txt:%d: needs package, rosdep key and purposes" % number
                 continue
+            if columns[0] in packages:
+                yield "debian-packages.txt:%d: '%s' is listed twice" % (number, columns[0])
+            packages.add(columns[0])
             if columns[1] != "-":
                 listed.add(columns[1])
     for key in sorted(declared - listed):
