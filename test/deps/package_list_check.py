@@ -18,10 +18,12 @@ DEPENDENCY_TAGS = ("depend", "build_depend", "build_export_depend", "exec_depend
 def problems():
     declared = set()
     for tag in DEPENDENCY_TAGS:
+        in_tag = set()
         for element in ET.parse(os.path.join(ROOT, "package.xml")).getroot().iter(tag):
             key = element.text.strip()
-            if key in declared:
-                yield "package.xml declares '%s' twice" % key
+            if key in in_tag:
+                yield "package.xml has <%s>%s</%s> twice" % (tag, key, tag)
+            in_tag.add(key)
             declared.add(key)
     listed = set()
     packages = set()
