@@ -41,16 +41,4 @@ PoseJumpGuard::Verdict PoseJumpGuard::check(const RobotPose& pose) {
   return Verdict::kRelocalised;
 }
 
-const char* toString(PoseJumpGuard::Verdict verdict) {
-  switch (verdict) {
-    case PoseJumpGuard::Verdict::kAccepted:
-      return "accepted";
-    case PoseJumpGuard::Verdict::kJumpRefused:
-      return "pose jump refused";
-    case PoseJumpGuard::Verdict::kRelocalised:
-      return "re-localised";
-  }
-  return "?";
-}
-
 }  // namespace lidar_active_slam::mapping

@@ -97,10 +97,11 @@ class SimPublisher {
       collision_.publish(msg);
     }
     if (tick.scan) {
-      common::LidarScan scan = *tick.scan;
-      scan.stamp += time_offset_;
-      scan.frame_id = config_.lidar_frame;
-      cloud_.publish(ros_conversions::toPointCloud2(scan));
+      // Stamp and frame go straight into the message: no copy of the scan's points.
+      sensor_msgs::PointCloud2 cloud = ros_conversions::toPointCloud2(*tick.scan);
+      cloud.header.stamp.fromSec(tick.scan->stamp + time_offset_);
+      cloud.header.frame_id = config_.lidar_frame;
+      cloud_.publish(cloud);
     }
   }
 

@@ -6,6 +6,8 @@
 #include <optional>
 #include <sstream>
 
+#include "lidar_active_slam/common/fast_math.hpp"
+
 namespace lidar_active_slam::ros_conversions {
 namespace {
 
@@ -109,20 +111,6 @@ CloudConversionResult refuse(const std::string& why) {
 }
 
 }  // namespace
-
-const char* toString(TimeSource source) {
-  switch (source) {
-    case TimeSource::kRelativeSeconds:
-      return "time (s, relative)";
-    case TimeSource::kAbsoluteSeconds:
-      return "timestamp (s, absolute)";
-    case TimeSource::kRelativeNanoseconds:
-      return "t (ns, relative)";
-    case TimeSource::kAzimuth:
-      return "azimuth";
-  }
-  return "unknown";
-}
 
 CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
                                       const CloudConversionConfig& config,
@@ -280,10 +268,10 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
     // The sensor sweeps azimuth at a constant rate, so the angle turned since the first point
     // gives the time within the revolution.
     const common::LidarPoint& first = scan->points.front();
-    const double start = std::atan2(first.y, first.x);
+    const double start = common::fastAtan2(first.y, first.x);
     const double direction = config.clockwise ? -1.0 : 1.0;
     for (common::LidarPoint& p : scan->points) {
-      double turned = direction * (std::atan2(p.y, p.x) - start);
+      double turned = direction * (common::fastAtan2(p.y, p.x) - start);
       turned = std::fmod(turned, 2.0 * M_PI);
       if (turned < 0.0) turned += 2.0 * M_PI;
       p.time = static_cast<float>(turned / (2.0 * M_PI) * config.scan_period);

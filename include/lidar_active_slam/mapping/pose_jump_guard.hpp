@@ -35,6 +35,4 @@ class PoseJumpGuard {
   int candidates_ = 0;
 };
 
-const char* toString(PoseJumpGuard::Verdict verdict);
-
 }  // namespace lidar_active_slam::mapping

@@ -39,6 +39,4 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
 /// The velodyne_pointcloud layout: x y z intensity (float32), ring (uint16), time (float32 s).
 sensor_msgs::PointCloud2 toPointCloud2(const common::LidarScan& scan);
 
-const char* toString(TimeSource source);
-
 }  // namespace lidar_active_slam::ros_conversions
