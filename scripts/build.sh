@@ -16,9 +16,16 @@ for entry in "${LAS_ROOT}"/*; do
   [ "${name}" = build ] || ln -s "../../../../${name}" "${package}/${name}"
 done
 cd "${LAS_WS}"
+# ccache, when installed, shares compiled objects between clones and worktrees (paths are taken
+# relative to the repository root); the build does not need it.
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  export CCACHE_BASEDIR="${LAS_ROOT}"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 log="${LAS_ROOT}/build/build.log"
 if ! catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-    -DCATKIN_ENABLE_TESTING=ON -j"${LAS_JOBS}" "$@" >"${log}" 2>&1; then
+    -DCATKIN_ENABLE_TESTING=ON "${launcher[@]}" -j"${LAS_JOBS}" "$@" >"${log}" 2>&1; then
   tail -n 60 "${log}"
   echo "build: FAILED (full log in ${log})"
   exit 1
