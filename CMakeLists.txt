@@ -18,6 +18,7 @@ find_package(catkin REQUIRED COMPONENTS
   std_msgs
   std_srvs
   tf2_ros
+  visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common)
@@ -37,9 +38,9 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES las_common las_encoding las_ros las_sim las_ros_sim las_exploration las_mapping las_nn
-            las_policy las_ros_policy las_ros_mapping las_ros_exploration
+            las_policy las_ros_policy las_ros_mapping las_ros_exploration las_lio
   CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp rosgraph_msgs sensor_msgs std_msgs
-                 std_srvs tf2_ros
+                 std_srvs tf2_ros visualization_msgs
   DEPENDS EIGEN3
 )
 
@@ -56,6 +57,10 @@ include(cmake/sim.cmake)
 include(cmake/exploration.cmake)
 include(cmake/mapping.cmake)
 include(cmake/policy.cmake)
+include(cmake/learning.cmake)
+include(cmake/fuzz.cmake)
+include(cmake/lio.cmake)
+include(cmake/system.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

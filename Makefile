@@ -1,6 +1,6 @@
 # The two quick-start commands are `make demo` and `make test`; each installs what is missing.
 SHELL := /bin/bash
-.PHONY: build test bench demo clean
+.PHONY: build test bench fuzz soak demo clean
 
 build:
 	@bash scripts/build.sh
@@ -11,8 +11,15 @@ test:
 bench:
 	@bash scripts/bench.sh
 
+fuzz:
+	@bash scripts/fuzz.sh
+
+soak:
+	@bash scripts/soak.sh
+
+# make demo PLANNER=frontier|policy (frontier by default until a trained policy explores).
 demo:
-	@bash scripts/demo.sh
+	@PLANNER=$(PLANNER) bash scripts/demo.sh
 
 clean:
 	rm -rf build

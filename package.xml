@@ -24,21 +24,29 @@
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>
+  <depend>visualization_msgs</depend>
   <depend>octomap</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>bullet</depend>
   <depend>libembree-dev</depend>
   <depend>sdformat</depend>
+  <depend>console_bridge</depend>
   <depend>assimp</depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
 
   <build_depend>libpcl-all-dev</build_depend>
   <build_depend>libopencv-dev</build_depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <build_depend>benchmark</build_depend>
+  <build_depend>libceres-dev</build_depend>
+  <depend>rosbag</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- make bench only: the PyTorch reference of the nn engine's training update -->
+  <test_depend>python3-torch</test_depend>
+  <test_depend>libopenblas0-pthread</test_depend>
 </package>

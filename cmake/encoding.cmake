@@ -1,4 +1,5 @@
-add_library(las_encoding src/encoding/depth_image.cpp src/encoding/depth_image_encoder.cpp)
+add_library(las_encoding src/encoding/depth_image.cpp src/encoding/depth_image_encoder.cpp
+                         src/encoding/depth_image_view.cpp)
 las_module(las_encoding DEPENDS las_common)
 # sqrt without errno and selects of float arithmetic let GCC vectorise the projection loops; the
 # results are the same IEEE values (no -ffast-math reassociation).
@@ -21,3 +22,6 @@ target_include_directories(depth_image_demo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS
 target_link_libraries(depth_image_demo las_encoding ${OpenCV_LIBS})
 las_strict_warnings(depth_image_demo)
 install(TARGETS depth_image_demo RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+las_add_gtest(encoding_depth_image_view_test SOURCES test/encoding/depth_image_view_test.cpp
+              DEPENDS las_encoding)

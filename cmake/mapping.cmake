@@ -66,6 +66,12 @@ if(CATKIN_ENABLE_TESTING)
   las_strict_warnings(occupancy_node_rostest)
   add_dependencies(occupancy_node_rostest occupancy_node)
 
+  add_rostest_gtest(occupancy_node_respawn_rostest test/mapping/occupancy_node_respawn.test
+                    test/mapping/occupancy_node_respawn_rostest.cpp)
+  target_link_libraries(occupancy_node_respawn_rostest las_ros_mapping ${GTEST_LIBRARIES})
+  las_strict_warnings(occupancy_node_respawn_rostest)
+  add_dependencies(occupancy_node_respawn_rostest occupancy_node)
+
   add_rostest_gtest(occupancy_node_tf_rostest test/mapping/occupancy_node_tf.test
                     test/mapping/occupancy_node_tf_rostest.cpp)
   target_link_libraries(occupancy_node_tf_rostest las_ros_mapping ${GTEST_LIBRARIES})

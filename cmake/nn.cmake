@@ -1,8 +1,12 @@
 # The hand-written CNN / NoisyNet engine: tensors, layers with plain reference twins, weight files.
 
 add_library(las_nn src/nn/tensor.cpp src/nn/kernels.cpp src/nn/kernels_x86.cpp src/nn/layers.cpp src/nn/reference.cpp
-                   src/nn/model_card.cpp src/nn/safetensors.cpp src/nn/dual_branch_network.cpp)
+                   src/nn/model_card.cpp src/nn/safetensors.cpp src/nn/dual_branch_network.cpp
+                   src/nn/worker_pool.cpp src/nn/feature_network.cpp src/nn/adam.cpp src/nn/checkpoint.cpp)
 las_module(las_nn DEPENDS las_common yaml-cpp)
+# WorkerPool's threads; Threads::Threads comes from find_package(Threads) in cmake/mapping.cmake
+# (one find_package per package, as catkin_lint wants; targets resolve when the build is generated).
+target_link_libraries(las_nn PUBLIC Threads::Threads)
 target_link_libraries(las_nn PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(init_model src/tools/init_model.cpp)
@@ -16,6 +20,9 @@ install(TARGETS las_nn init_model
 las_add_gtest(nn_layers_test SOURCES test/nn/layers_test.cpp DEPENDS las_nn)
 las_add_gtest(nn_weights_test SOURCES test/nn/weights_test.cpp DEPENDS las_nn)
 las_add_gtest(nn_network_test SOURCES test/nn/network_test.cpp DEPENDS las_nn)
+las_add_gtest(nn_backward_test SOURCES test/nn/backward_test.cpp DEPENDS las_nn)
+las_add_gtest(nn_training_test SOURCES test/nn/training_test.cpp DEPENDS las_nn)
+las_add_gtest(nn_allocation_test SOURCES test/nn/allocation_test.cpp DEPENDS las_nn)
 las_add_gtest(nn_opencv_crosscheck_test SOURCES test/nn/opencv_crosscheck_test.cpp
               test/nn/opencv_network.cpp DEPENDS las_nn ${OpenCV_LIBS})
 if(TARGET nn_opencv_crosscheck_test)

@@ -2,7 +2,8 @@
 find_package(yaml-cpp REQUIRED)
 
 add_library(las_ros src/ros/point_cloud_conversion.cpp src/ros/image_conversion.cpp
-                    src/ros/param_reader.cpp src/ros/encoding_params.cpp)
+                    src/ros/param_reader.cpp src/ros/encoding_params.cpp
+                    src/ros/cloud_conversion_params.cpp)
 las_module(las_ros DEPENDS las_encoding ${catkin_LIBRARIES} yaml-cpp)
 add_dependencies(las_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -21,8 +22,11 @@ if(CATKIN_ENABLE_TESTING)
 
   las_add_gtest(ros_point_cloud_conversion_test
     SOURCES test/ros/point_cloud_conversion_test.cpp DEPENDS las_ros)
+  las_add_gtest(ros_yaw_quaternion_test SOURCES test/ros/yaw_quaternion_test.cpp DEPENDS las_ros)
   las_add_gtest(ros_shipped_config_test
     SOURCES test/ros/shipped_config_test.cpp DEPENDS las_ros)
+  las_add_gtest(ros_image_conversion_test
+    SOURCES test/ros/image_conversion_test.cpp DEPENDS las_ros)
 
   add_rostest_gtest(depth_image_node_rostest test/encoding/depth_image_node.test
                     test/encoding/depth_image_node_rostest.cpp)

@@ -19,19 +19,30 @@ add_library(las_sim
   src/sim/ray_scene.cpp
   src/sim/scout_mini_drive.cpp
   src/sim/sdf_world_loader.cpp
+  src/sim/sdf_world_writer.cpp
   src/sim/sim_config.cpp
+  src/sim/training_world.cpp
   src/sim/world.cpp
   src/sim/world_source.cpp)
 las_module(las_sim DEPENDS las_common)
 target_include_directories(las_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(las_sim PRIVATE ${BULLET_DEFINITIONS})
-target_link_libraries(las_sim PRIVATE ${BULLET_LIBRARIES} embree sdformat12::sdformat12
+target_link_libraries(las_sim PRIVATE ${BULLET_LIBRARIES} embree sdformat12::sdformat12 console_bridge
                                       ${ASSIMP_LIBRARIES} yaml-cpp ${OpenCV_LIBS})
+# GCC 12 with -fsanitize=address reports maybe-uninitialized inside libstdc++'s <regex>, which
+# libsdformat's headers include (a false positive of GCC, not our code): this one file, that build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+  set_source_files_properties(src/sim/sdf_world_loader.cpp PROPERTIES
+                              COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 
 foreach(name collision_world drive environment ground_truth imu lidar map_image pedestrians
-             procedural sdf_world world_source)
+             procedural sdf_world sdf_world_writer training_world eval_worlds world_source)
   las_add_gtest(sim_${name}_test SOURCES test/sim/${name}_test.cpp DEPENDS las_sim)
 endforeach()
+if(TARGET sim_eval_worlds_test)
+  target_link_libraries(sim_eval_worlds_test yaml-cpp)
+endif()
 
 if(benchmark_FOUND)
   add_executable(sim_bench bench/sim_bench.cpp)
@@ -72,3 +83,8 @@ add_executable(sim_world_tool src/tools/sim_world_tool.cpp)
 target_link_libraries(sim_world_tool las_sim)
 las_strict_warnings(sim_world_tool)
 install(TARGETS sim_world_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+add_executable(eval_worlds_tool src/tools/eval_worlds_tool.cpp)
+target_link_libraries(eval_worlds_tool las_sim)
+las_strict_warnings(eval_worlds_tool)
+install(TARGETS eval_worlds_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,6 +1,11 @@
 # depth_image_node: cylindrical projection of the LiDAR scan (paper eq. 1). Angles in radians.
 input_topic: /velodyne_points
 output_topic: /active_slam/depth_image
+view_topic: /active_slam/depth_image_view   # mono8 picture for rviz (near bright, no return black); "" = off
+view_near_range: 0.4    # m drawn white
+view_far_range: 20.0    # m and beyond drawn dark grey
+view_row_scale: 4       # rows repeated so the 16-row image is not a thin line
+input_silence_warning: 3.0  # s without a cloud before the node warns (naming the topic)
 height: 16              # rows; one per VLP-16 beam
 width: 256              # columns over 360 deg
 fov_up: 0.261799387799  # elevation of the highest beam (+15 deg)

@@ -20,7 +20,10 @@ sensor_offset_z: 0.3
 map_save_path: occupancy_map.yaml  # map_server YAML (+ .pgm beside it); relative: ~/.ros
 octomap_save_path: occupancy_map.bt
 save_on_shutdown: true
+autosave_period: 10.0          # s (wall) between saves of the 2D map while mapping; 0 = none
+resume_after_respawn: true     # restarted by roslaunch (respawn): reload the last saved 2D map
 explorable_area_param: /sim/explorable_area  # ground truth from the simulator, if it sets it
+episode_reset_topic: /sim/episode_reset  # the simulator's reset (std_msgs/Header): maps restart
 explorable_map: ""             # or a ground-truth map_server YAML: its free area is explorable
 explorable_area: 40000.0       # m^2 otherwise (200 m x 200 m); <= 0: unknown (rho stays 0)
 
@@ -36,8 +39,10 @@ free_threshold: 0.45           # p <= this: free; in between: unknown
 # 3D -> 2D projection
 min_range: 0.5                 # closer returns are the robot itself
 max_range: 80.0                # farther returns are dropped (VLP-16 range in the paper)
-ground_tolerance: 0.15         # up to this above the local ground: ground (marks free)
-obstacle_max_height: 2.0       # up to this above the local ground: obstacle (marks occupied)
+ground_tolerance: 0.10         # up to this above the local ground: ground (marks free); the
+                               # obstacle band of common/height_band.hpp (robot clearance)
+obstacle_max_height: 0.40      # up to this: obstacle (marks occupied); higher: overhead, and a
+                               # beam clears cells only below it (the robot with its LiDAR)
 ground_cell_size: 1.0          # cells of the local-ground (lowest return) estimate
 max_ground_slope: 0.015        # local ground within +-slope * distance of the robot's ground
 ray_merge_angle: 0.001         # returns of one firing share a free ray; 0: a ray per return
@@ -62,4 +67,7 @@ octomap_background: true       # insert in a worker thread (latest scan wins) so
 max_pose_jump: 2.0             # m between consecutive scans
 max_pose_rotation_jump: 1.0    # rad between consecutive scans
 pose_jump_confirm_scans: 3     # consistent scans after a jump that make it a re-localisation
-scan_period: 0.1
+
+# Cloud conversion (shared with depth_image_node), for clouds without per-point times
+scan_period: 0.1               # s per revolution, for azimuth-derived point times
+clockwise: true                # spin direction seen from above, for azimuth-derived point times

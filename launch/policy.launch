@@ -2,7 +2,7 @@
   <!-- The D3QN policy: depth images + local maps in, /cmd_vel and decisions out. -->
   <arg name="model" default="compact"/>  <!-- a card in models/: compact or paper -->
   <arg name="model_card" default="$(find lidar_active_slam)/models/$(arg model).yaml"/>
-  <!-- The paper weights are generated, not shipped: init_model writes them (see docs/issue5.md). -->
+  <!-- The paper weights are generated, not shipped: init_model writes them (README, "Model cards": rosrun lidar_active_slam init_model). -->
   <arg name="weights" default=""/>
   <arg name="config" default="$(find lidar_active_slam)/config/policy.yaml"/>
   <node pkg="lidar_active_slam" type="policy_node" name="policy_node" output="screen"

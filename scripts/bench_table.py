@@ -18,6 +18,8 @@ TARGETS = {
     "BM_LocalMapExtraction": 0.5,
     "BM_PaperForwardInt8": 5.0,
     "BM_CompactForwardFp32": 0.5,
+    "BM_DdqnUpdateCompactBatch64": 40.0,
+    "BM_ExplorationEnvStepCompact": 2.0,  # >= 500 steps/s
 }
 RATIOS = [
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderRing", 10.0),
@@ -28,12 +30,20 @@ RATIOS = [
     ("BM_LocalMapExtractionReference", "BM_LocalMapExtraction", 1.0),
     # ours / OpenCV dnn <= 0.5, i.e. OpenCV / ours >= 2.
     ("BM_OpenCvPaperForward", "BM_PaperForwardInt8", 2.0),
+    # the training update no slower than PyTorch's (bench/torch_ddqn_update.py, same run)
+    ("BM_TorchDdqnUpdateCompactBatch64", "BM_DdqnUpdateCompactBatch64", 1.0),
+    # compact batch-1 forward at most 0.7 x OpenCV dnn
+    ("BM_OpenCvCompactForward", "BM_CompactForwardFp32", 1.0 / 0.7),
+    # batch-64 throughput at least 2 x the batch-1 loop's, per sample (both run 64 samples)
+    ("BM_CompactForwardBatch1Loop64", "BM_CompactForwardBatch64", 2.0),
+    ("BM_PaperForwardBatch1Loop64/iterations:1", "BM_PaperForwardBatch64/iterations:1", 2.0),
 ]
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
 def main(folder):
     medians = {}
+    cpu = {}
     for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
         with open(path) as handle:
             report = json.load(handle)
@@ -41,7 +51,8 @@ def main(folder):
             if row.get("aggregate_name") != "median":
                 continue
             medians[row["run_name"]] = row["real_time"] * TO_MS[row["time_unit"]]
-    print("%-44s %12s %10s %s" % ("benchmark", "median ms", "target", ""))
+            cpu[row["run_name"]] = row["cpu_time"] * TO_MS[row["time_unit"]]
+    print("%-44s %12s %12s %10s %s" % ("benchmark", "median ms", "median CPU", "target", ""))
     missed = 0
     for name, ms in medians.items():
         target = TARGETS.get(name)
@@ -49,15 +60,17 @@ def main(folder):
         if target is not None:
             verdict = "ok" if ms <= target else "MISSED"
             missed += verdict == "MISSED"
-        print("%-44s %12.4f %10s %s" % (name, ms, "" if target is None else "<= %g" % target,
-                                         verdict))
+        print("%-44s %12.4f %12.4f %10s %s" % (name, ms, cpu[name],
+                                                "" if target is None else "<= %g" % target,
+                                                verdict))
     for reference, ours, factor in RATIOS:
         if reference in medians and ours in medians:
             ratio = medians[reference] / medians[ours]
             verdict = "ok" if ratio >= factor else "MISSED"
             missed += verdict == "MISSED"
-            print("%-44s %12.1f %10s %s" % ("%s / %s" % (reference[3:], ours[3:]), ratio,
-                                             ">= %g" % factor, verdict))
+            print("%-44s %12.2f %12.2f %10s %s" % ("%s / %s" % (reference[3:], ours[3:]), ratio,
+                                                    cpu[reference] / cpu[ours], ">= %g" % factor,
+                                                    verdict))
     print("bench: %d targets missed" % missed)
     return 0
 

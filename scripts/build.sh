@@ -23,8 +23,19 @@ if command -v ccache >/dev/null 2>&1; then
   export CCACHE_BASEDIR="${LAS_ROOT}"
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
+build_type=(-DCMAKE_BUILD_TYPE=Release)
 log="${LAS_ROOT}/build/build.log"
-if ! catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+if [ "${LAS_SANITIZE}" = 1 ]; then
+  # -O1 keeps the sanitized build and its tests quick; -g1 gives reports file:line; a first report
+  # ends the program (-fno-sanitize-recover), so that no report can pass unnoticed.
+  sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+  build_type=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+              "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_CXX_FLAGS=${sanitize}"
+              "-DCMAKE_C_FLAGS=${sanitize}" "-DCMAKE_EXE_LINKER_FLAGS=${sanitize}"
+              "-DCMAKE_SHARED_LINKER_FLAGS=${sanitize}")
+  log="${LAS_ROOT}/build/build-asan.log"
+fi
+if ! catkin_make "${build_type[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
     -DCATKIN_ENABLE_TESTING=ON "${launcher[@]}" -j"${LAS_JOBS}" "$@" >"${log}" 2>&1; then
   tail -n 60 "${log}"
   echo "build: FAILED (full log in ${log})"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds, runs every gtest and rostest, the format check, catkin_lint and the package-list check,
-# and ends with one line "N passed, N failed" counting test cases.
+# and ends with one line "N passed, N failed" counting test cases. SANITIZE=1 runs every gtest and
+# rostest in the ASan + UBSan workspace (build/ws-asan) instead, and fails on any sanitizer report.
 set -uo pipefail
 source "$(dirname "$0")/env.sh"
 bash "${LAS_ROOT}/scripts/install-deps.sh" build test || exit 1
@@ -10,14 +11,50 @@ set +u; source "${LAS_WS}/devel/setup.bash"; set -u
 results="${LAS_WS}/build/test_results"
 rm -rf "${results}"
 mkdir -p "${results}/lidar_active_slam"
+test_log="${LAS_ROOT}/build/test.log"
+if [ "${LAS_SANITIZE}" = 1 ]; then
+  test_log="${LAS_ROOT}/build/test-asan.log"
+  # Every process (gtests, nodes under rostest) writes its reports to files here; one file is a
+  # failed run even where the process's exit status is lost (a node killed by roslaunch).
+  reports="${LAS_WS}/sanitizer-reports"
+  rm -rf "${reports}"
+  mkdir -p "${reports}"
+  suppressions="${LAS_ROOT}/test/sanitizers"
+  export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=${reports}/asan:suppressions=${suppressions}/asan.supp"
+  export LSAN_OPTIONS="suppressions=${suppressions}/lsan.supp:print_suppressions=0"
+  export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=${reports}/ubsan:suppressions=${suppressions}/ubsan.supp"
+  # Left out under the sanitizers for time only: it alone took 24 min there (1428 s on the shared
+  # 2-core machine, int8 GEMMs over the paper card's 60 M weights); it runs in the normal suite.
+  export GTEST_FILTER="-DualBranchQNetwork.Int8LinearLayersChooseTheFp32Actions"
+fi
 cd "${LAS_WS}"
 # run_tests exits 0 when tests fail (their results say so) but not when a test fails to build.
-if catkin_make -k run_tests -j"${LAS_JOBS}" >"${LAS_ROOT}/build/test.log" 2>&1; then
+if catkin_make -k run_tests -j"${LAS_JOBS}" >"${test_log}" 2>&1; then
   run_ok=1
 else
   run_ok=0
 fi
-echo "tests: log in build/test.log"
+echo "tests: log in ${test_log#"${LAS_ROOT}/"}"
+if [ "${LAS_SANITIZE}" = 1 ]; then
+  unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS GTEST_FILTER
+  checks="${results}/lidar_active_slam"
+  report_log="${LAS_ROOT}/build/sanitizer-reports.log"
+  : >"${report_log}"
+  for report in "${reports}"/*; do
+    [ -f "${report}" ] && { echo "== ${report}"; cat "${report}"; } >>"${report_log}"
+  done
+  sanitizer_ok=1
+  if [ -s "${report_log}" ]; then
+    sanitizer_ok=0
+    echo "sanitizers: reports in ${report_log#"${LAS_ROOT}/"}"
+  fi
+  /usr/bin/python3 "${LAS_ROOT}/scripts/junit.py" check "${checks}/check-run-tests.xml" \
+    build_and_run_tests_sanitized "${run_ok}" "${test_log}"
+  /usr/bin/python3 "${LAS_ROOT}/scripts/junit.py" check "${checks}/check-sanitizers.xml" \
+    sanitizer_reports "${sanitizer_ok}" "${report_log}"
+  /usr/bin/python3 "${LAS_ROOT}/scripts/junit.py" count "${results}"
+  exit $?
+fi
 
 # The checks that are not gtests write JUnit results beside them, so one count covers all.
 checks="${results}/lidar_active_slam"
@@ -37,5 +74,6 @@ fi
 /usr/bin/python3 scripts/junit.py check "${checks}/check-clang-format.xml" clang_format "${format_ok}" build/format.log
 /usr/bin/python3 scripts/junit.py check "${checks}/check-catkin-lint.xml" catkin_lint "${lint_ok}" build/catkin_lint.log
 /usr/bin/python3 test/deps/package_list_check.py --junit "${checks}/check-package-list.xml"
+/usr/bin/python3 test/system/multi_host_check.py --junit "${checks}/check-multi-host.xml"
 
 /usr/bin/python3 scripts/junit.py count "${results}"

@@ -104,7 +104,7 @@ int DepthImageEncoder::columnOfAzimuth(double azimuth) const {
   return ((column % config_.width) + config_.width) % config_.width;
 }
 
-void DepthImageEncoder::encode(const common::LidarScan& scan, DepthImage* image) {
+std::size_t DepthImageEncoder::encode(const common::LidarScan& scan, DepthImage* image) {
   const std::size_t n = scan.points.size();
   x_.resize(n);
   y_.resize(n);
@@ -169,9 +169,13 @@ void DepthImageEncoder::encode(const common::LidarScan& scan, DepthImage* image)
   image->width = config_.width;
   image->range.resize(static_cast<std::size_t>(pixels));
   const auto empty = static_cast<float>(config_.no_return_value);
+  std::size_t returns = 0;
   for (std::int32_t i = 0; i < pixels; ++i) {
-    image->range[i] = nearest[i] == kNone ? empty : nearest[i];
+    const bool hit = nearest[i] != kNone;
+    image->range[i] = hit ? nearest[i] : empty;
+    returns += hit ? 1U : 0U;
   }
+  return returns;
 }
 
 DepthImage encodeDepthImageReference(const DepthImageConfig& config,

@@ -1,5 +1,7 @@
 #include "lidar_active_slam/exploration/map_picture.hpp"
 
+#include "lidar_active_slam/common/atomic_file.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -51,13 +53,15 @@ cv::Mat drawExplorationMap(const GridPicture& grid, const std::vector<PathPoint>
 }
 
 void writePng(const cv::Mat& picture, const std::string& path) {
-  bool written = false;
-  try {
-    written = cv::imwrite(path, picture);
-  } catch (const cv::Exception&) {
-    written = false;
-  }
-  if (!written) throw std::runtime_error("cannot write " + path);
+  common::writeAtomically(path, [&picture, &path](const std::string& temporary) {
+    bool written = false;
+    try {
+      written = cv::imwrite(temporary, picture);
+    } catch (const cv::Exception&) {
+      written = false;
+    }
+    if (!written) throw std::runtime_error("cannot write " + path);
+  });
 }
 
 }  // namespace lidar_active_slam::exploration

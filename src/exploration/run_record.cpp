@@ -1,5 +1,7 @@
 #include "lidar_active_slam/exploration/run_record.hpp"
 
+#include "lidar_active_slam/common/atomic_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -97,16 +99,19 @@ RunSummary RunRecord::summary() const {
 }
 
 void RunRecord::writeCsv(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out << "time_s,explored_area_m2,explorable_area_m2,explored_ratio,map_entropy,"
-         "trajectory_length_m\n";
-  out << std::setprecision(10);
-  for (const ExplorationSample& s : samples_) {
-    out << s.time << ',' << s.explored_area << ',' << s.explorable_area << ',' << s.explored_ratio
-        << ',' << s.map_entropy << ',' << lengthAt(s.time) << '\n';
-  }
-  if (!out) throw std::runtime_error("cannot write " + path);
+  // Through a temporary file and a rename: a kill during a save leaves the last record whole.
+  common::writeAtomically(path, [this, &path](const std::string& temporary) {
+    std::ofstream out(temporary);
+    if (!out) throw std::runtime_error("cannot write " + path);
+    out << "time_s,explored_area_m2,explorable_area_m2,explored_ratio,map_entropy,"
+           "trajectory_length_m\n";
+    out << std::setprecision(10);
+    for (const ExplorationSample& s : samples_) {
+      out << s.time << ',' << s.explored_area << ',' << s.explorable_area << ',' << s.explored_ratio
+          << ',' << s.map_entropy << ',' << lengthAt(s.time) << '\n';
+    }
+    if (!out) throw std::runtime_error("cannot write " + path);
+  });
 }
 
 void RunRecord::writeJson(const std::string& path) const {
@@ -126,10 +131,12 @@ void RunRecord::writeJson(const std::string& path) const {
   nlohmann::json hits = nlohmann::json::array();
   for (const Collision& c : collisions_) hits.push_back({{"time_s", c.time}, {"what", c.what}});
   json["collision_events"] = hits;
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out << json.dump(2) << '\n';
-  if (!out) throw std::runtime_error("cannot write " + path);
+  common::writeAtomically(path, [&json, &path](const std::string& temporary) {
+    std::ofstream out(temporary);
+    if (!out) throw std::runtime_error("cannot write " + path);
+    out << json.dump(2) << '\n';
+    if (!out) throw std::runtime_error("cannot write " + path);
+  });
 }
 
 }  // namespace lidar_active_slam::exploration

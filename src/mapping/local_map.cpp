@@ -29,6 +29,45 @@ struct PixelGeometry {
   double y(int row, int col) const { return y0 + row * row_dy + col * col_dy; }
 };
 
+/// The pixel a world point falls in (false outside the map): the inverse of PixelGeometry.
+struct PixelLocator {
+  double px, py, c, s, inverse_resolution, half;
+  int size;
+  PixelLocator(const RobotPose& pose, const LocalMapConfig& config)
+      : px(pose.x),
+        py(pose.y),
+        c(std::cos(pose.yaw)),
+        s(std::sin(pose.yaw)),
+        inverse_resolution(1.0 / config.resolution),
+        half(config.size / 2.0),
+        size(config.size) {}
+  bool locate(double x, double y, int* row, int* col) const {
+    const double dx = x - px;
+    const double dy = y - py;
+    const double forward = c * dx + s * dy;
+    const double left = -s * dx + c * dy;
+    const double r = std::floor(half - forward * inverse_resolution);
+    const double k = std::floor(half - left * inverse_resolution);
+    if (!(r >= 0.0 && k >= 0.0 && r < size && k < size)) return false;
+    *row = static_cast<int>(r);
+    *col = static_cast<int>(k);
+    return true;
+  }
+};
+
+/// Range of block indices (pooled level) that can fall inside the map.
+struct BlockRange {
+  std::int32_t x0, y0, x1, y1;
+};
+
+BlockRange blockRange(const RobotPose& pose, const LocalMapConfig& config, double block) {
+  const double reach = 0.5 * config.size * config.resolution * std::sqrt(2.0) + block;
+  return {static_cast<std::int32_t>(std::floor((pose.x - reach) / block)),
+          static_cast<std::int32_t>(std::floor((pose.y - reach) / block)),
+          static_cast<std::int32_t>(std::floor((pose.x + reach) / block)),
+          static_cast<std::int32_t>(std::floor((pose.y + reach) / block))};
+}
+
 double blockSize(const OccupancyGrid2D& grid) { return grid.resolution() * grid.config().pooling; }
 
 }  // namespace
@@ -81,6 +120,31 @@ void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
                     tile->pooled[static_cast<std::size_t>(((by & mask) << shift) | (bx & mask))])];
     }
   }
+  // Area sampling of what matters most: every occupied block inside the map marks the pixel under
+  // its centre, so a single-block obstacle between pixel centres (an oblique heading leaves up to
+  // 17 % of the blocks unsampled) never vanishes. One pass over the pooled bytes of each tile.
+  const double block = blockSize(grid);
+  const PixelLocator locator(pose, config);
+  const BlockRange range = blockRange(pose, config, block);
+  for (std::int32_t ty = range.y0 >> shift; ty <= range.y1 >> shift; ++ty) {
+    for (std::int32_t tx = range.x0 >> shift; tx <= range.x1 >> shift; ++tx) {
+      const OccupancyGrid2D::Tile* t = grid.findTile(tx, ty);
+      if (t == nullptr) continue;
+      const CellState* pooled = t->pooled.data();
+      for (int j = 0; j < blocks_per_tile; ++j) {
+        for (int i = 0; i < blocks_per_tile; ++i) {
+          if (pooled[(j << shift) | i] != CellState::kOccupied) continue;
+          int row = 0;
+          int col = 0;
+          const double x = ((tx << shift) + i + 0.5) * block;
+          const double y = ((ty << shift) + j + 0.5) * block;
+          if (locator.locate(x, y, &row, &col)) {
+            out->cells[static_cast<std::size_t>(row * config.size + col)] = kLocalMapOccupied;
+          }
+        }
+      }
+    }
+  }
 }
 
 void extractLocalMapReference(const OccupancyGrid2D& grid, const RobotPose& pose,
@@ -96,6 +160,19 @@ void extractLocalMapReference(const OccupancyGrid2D& grid, const RobotPose& pose
       const auto by = static_cast<std::int32_t>(std::floor(geometry.y(row, col) * inverse_block));
       out->cells[static_cast<std::size_t>(row * config.size + col)] =
           localMapValue(grid.pooledState(bx, by));
+    }
+  }
+  const double block = blockSize(grid);
+  const PixelLocator locator(pose, config);
+  const BlockRange range = blockRange(pose, config, block);
+  for (std::int32_t by = range.y0; by <= range.y1; ++by) {
+    for (std::int32_t bx = range.x0; bx <= range.x1; ++bx) {
+      if (grid.pooledState(bx, by) != CellState::kOccupied) continue;
+      int row = 0;
+      int col = 0;
+      if (locator.locate((bx + 0.5) * block, (by + 0.5) * block, &row, &col)) {
+        out->cells[static_cast<std::size_t>(row * config.size + col)] = kLocalMapOccupied;
+      }
     }
   }
 }

@@ -1,5 +1,8 @@
 #include "lidar_active_slam/mapping/map_server_io.hpp"
 
+#include "lidar_active_slam/common/atomic_file.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -79,30 +82,34 @@ void saveMapServer(const MapServerMap& map, const std::string& yaml_path) {
   const std::filesystem::path yaml(yaml_path);
   std::filesystem::path pgm = yaml;
   pgm.replace_extension(".pgm");
-  {
-    std::ofstream out(pgm, std::ios::binary);
-    if (!out) fail(pgm.string(), "cannot open for writing");
-    out << "P5\n# lidar_active_slam occupancy map, " << map.resolution << " m/pix\n"
-        << map.width << " " << map.height << "\n255\n";
-    std::vector<char> row(static_cast<std::size_t>(map.width));
-    for (int y = map.height - 1; y >= 0; --y) {  // PGM rows run top (max y) to bottom
-      for (int x = 0; x < map.width; ++x) {
-        const CellState s = map.at(x, y);
-        row[static_cast<std::size_t>(x)] = static_cast<char>(
-            s == CellState::kOccupied ? kOccupiedPixel
-                                      : (s == CellState::kFree ? kFreePixel : kUnknownPixel));
+  // Both files are written in full before either replaces its previous version, the image first:
+  // a kill during a save leaves the last saved map whole.
+  common::writeAtomically({pgm.string(), yaml.string()}, [&](const std::vector<std::string>& temp) {
+    {
+      std::ofstream out(temp[0], std::ios::binary);
+      if (!out) fail(pgm.string(), "cannot open for writing");
+      out << "P5\n# lidar_active_slam occupancy map, " << map.resolution << " m/pix\n"
+          << map.width << " " << map.height << "\n255\n";
+      std::vector<char> row(static_cast<std::size_t>(map.width));
+      for (int y = map.height - 1; y >= 0; --y) {  // PGM rows run top (max y) to bottom
+        for (int x = 0; x < map.width; ++x) {
+          const CellState s = map.at(x, y);
+          row[static_cast<std::size_t>(x)] = static_cast<char>(
+              s == CellState::kOccupied ? kOccupiedPixel
+                                        : (s == CellState::kFree ? kFreePixel : kUnknownPixel));
+        }
+        out.write(row.data(), static_cast<std::streamsize>(row.size()));
       }
-      out.write(row.data(), static_cast<std::streamsize>(row.size()));
+      if (!out) fail(pgm.string(), "write failed");
     }
-    if (!out) fail(pgm.string(), "write failed");
-  }
-  std::ofstream out(yaml);
-  if (!out) fail(yaml.string(), "cannot open for writing");
-  out.precision(17);
-  out << "image: " << pgm.filename().string() << "\nresolution: " << map.resolution << "\norigin: ["
-      << map.origin_x << ", " << map.origin_y << ", " << map.origin_yaw
-      << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
-  if (!out) fail(yaml.string(), "write failed");
+    std::ofstream out(temp[1]);
+    if (!out) fail(yaml.string(), "cannot open for writing");
+    out.precision(17);
+    out << "image: " << pgm.filename().string() << "\nresolution: " << map.resolution
+        << "\norigin: [" << map.origin_x << ", " << map.origin_y << ", " << map.origin_yaw
+        << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
+    if (!out) fail(yaml.string(), "write failed");
+  });
 }
 
 MapServerMap loadMapServer(const std::string& yaml_path) {
@@ -204,6 +211,41 @@ double freeArea(const MapServerMap& map) {
   std::size_t free = 0;
   for (const CellState s : map.cells) free += s == CellState::kFree;
   return static_cast<double>(free) * map.resolution * map.resolution;
+}
+
+std::shared_ptr<const ExplorableRegion> explorableRegionOf(const MapServerMap& map,
+                                                           double grid_resolution) {
+  if (!(grid_resolution > 0.0) || !std::isfinite(grid_resolution)) {
+    throw std::invalid_argument("explorable region: grid resolution " +
+                                std::to_string(grid_resolution) + " must be > 0");
+  }
+  if (map.origin_yaw != 0.0) {
+    throw std::invalid_argument("explorable region: the map is rotated (origin yaw " +
+                                std::to_string(map.origin_yaw) + ")");
+  }
+  auto region = std::make_shared<ExplorableRegion>();
+  region->min_x = static_cast<std::int32_t>(std::floor(map.origin_x / grid_resolution));
+  region->min_y = static_cast<std::int32_t>(std::floor(map.origin_y / grid_resolution));
+  const auto max_x = static_cast<std::int32_t>(
+      std::floor((map.origin_x + map.width * map.resolution) / grid_resolution));
+  const auto max_y = static_cast<std::int32_t>(
+      std::floor((map.origin_y + map.height * map.resolution) / grid_resolution));
+  region->width = std::max(0, max_x - region->min_x + 1);
+  region->height = std::max(0, max_y - region->min_y + 1);
+  region->cells.assign(static_cast<std::size_t>(region->width) * region->height, 0);
+  for (int j = 0; j < region->height; ++j) {
+    for (int i = 0; i < region->width; ++i) {
+      const double x = (region->min_x + i + 0.5) * grid_resolution;
+      const double y = (region->min_y + j + 0.5) * grid_resolution;
+      const auto c = static_cast<int>(std::floor((x - map.origin_x) / map.resolution));
+      const auto r = static_cast<int>(std::floor((y - map.origin_y) / map.resolution));
+      if (c < 0 || r < 0 || c >= map.width || r >= map.height) continue;
+      if (map.at(c, r) != CellState::kFree) continue;
+      region->cells[static_cast<std::size_t>(j) * region->width + i] = 1;
+      ++region->count;
+    }
+  }
+  return region;
 }
 
 }  // namespace lidar_active_slam::mapping

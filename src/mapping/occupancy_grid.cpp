@@ -116,19 +116,46 @@ void OccupancyGrid2D::setLogOdds(const CellIndex& cell, float log_odds) {
 }
 
 void OccupancyGrid2D::onStateChange(Tile* t, int index, float old, float updated) {
-  known_cells_ += (stateOf(updated) != CellState::kUnknown);
-  known_cells_ -= (stateOf(old) != CellState::kUnknown);
+  const bool was_known = stateOf(old) != CellState::kUnknown;
+  const bool is_known = stateOf(updated) != CellState::kUnknown;
+  known_cells_ += is_known;
+  known_cells_ -= was_known;
+  if (region_ && was_known != is_known &&
+      region_->contains({t->tile_x * kTileSize + (index & (kTileSize - 1)),
+                         t->tile_y * kTileSize + (index >> kTileBits)})) {
+    known_explorable_cells_ += is_known;
+    known_explorable_cells_ -= was_known;
+  }
   refreshPooled(t, index);
+}
+
+void OccupancyGrid2D::setExplorableRegion(std::shared_ptr<const ExplorableRegion> region) {
+  region_ = std::move(region);
+  known_explorable_cells_ = recomputeKnownExplorableCells();
+}
+
+std::size_t OccupancyGrid2D::recomputeKnownExplorableCells() const {
+  if (!region_) return 0;
+  std::size_t known = 0;
+  for (const auto& entry : tiles_) {
+    const Tile& t = *entry.second;
+    for (int index = 0; index < kTileCells; ++index) {
+      if (stateOf(t.log_odds[static_cast<std::size_t>(index)]) == CellState::kUnknown) continue;
+      known += region_->contains({t.tile_x * kTileSize + (index & (kTileSize - 1)),
+                                  t.tile_y * kTileSize + (index >> kTileBits)});
+    }
+  }
+  return known;
 }
 
 void OccupancyGrid2D::refreshPooled(Tile* t, int index) {
   const int p = config_.pooling;
   const int bx = (index & (kTileSize - 1)) / p;
   const int by = (index >> kTileBits) / p;
-  CellState pooled = CellState::kFree;
+  CellState pooled = CellState::kUnknown;
   for (int y = by * p; y < (by + 1) * p; ++y) {
     for (int x = bx * p; x < (bx + 1) * p; ++x) {
-      pooled = std::max(pooled, stateOf(t->log_odds[static_cast<std::size_t>(y * kTileSize + x)]));
+      pooled = pooledOf(pooled, stateOf(t->log_odds[static_cast<std::size_t>(y * kTileSize + x)]));
     }
   }
   t->pooled[static_cast<std::size_t>(by * pooled_side_ + bx)] = pooled;
@@ -187,6 +214,7 @@ void OccupancyGrid2D::clear() {
   tiles_.clear();
   information_ = 0;
   known_cells_ = 0;
+  known_explorable_cells_ = 0;
 }
 
 }  // namespace lidar_active_slam::mapping

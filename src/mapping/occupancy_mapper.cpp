@@ -84,6 +84,19 @@ ScanUpdate OccupancyMapper::insertScan(const std::vector<common::LidarPoint>& po
   return update;
 }
 
+void OccupancyMapper::reset() {
+  grid_.clear();
+  guard_.reset();
+  if (octomap_) {
+    octomap_->waitIdle();
+    octomap_ = std::make_unique<OctoMapWorker>(config_.octomap, config_.octomap_background);
+  }
+  has_pose_ = false;
+  last_pose_ = RobotPose{};
+  trajectory_length_ = 0.0;
+  scans_ = 0;
+}
+
 void OccupancyMapper::localMap(const RobotPose& robot, LocalMap* out) const {
   extractLocalMap(grid_, robot, config_.local_map, out);
 }

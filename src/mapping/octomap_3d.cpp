@@ -1,5 +1,7 @@
 #include "lidar_active_slam/mapping/octomap_3d.hpp"
 
+#include "lidar_active_slam/common/atomic_file.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -80,9 +82,16 @@ std::size_t OctoMap3D::leafCount() const { return tree_->getNumLeafNodes(); }
 std::size_t OctoMap3D::memoryBytes() const { return tree_->memoryUsage(); }
 
 bool OctoMap3D::save(const std::string& path, std::string* error) const {
-  std::ofstream out(path, std::ios::binary);
-  if (!out || !tree_->writeBinaryConst(out) || !out) {
-    *error = "cannot write the OctoMap to " + path;
+  // Through a temporary file and a rename: a kill during a save leaves the last saved map whole.
+  try {
+    common::writeAtomically(path, [this, &path](const std::string& temporary) {
+      std::ofstream out(temporary, std::ios::binary);
+      if (!out || !tree_->writeBinaryConst(out) || !out.flush()) {
+        throw std::runtime_error("cannot write the OctoMap to " + path);
+      }
+    });
+  } catch (const std::runtime_error& failure) {
+    *error = failure.what();
     return false;
   }
   return true;

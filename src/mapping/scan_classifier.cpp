@@ -130,10 +130,15 @@ void ScanClassifier::classify(const std::vector<common::LidarPoint>& points,
       c.kind = PointKind::kObstacle;
       ++stats->obstacle;
     } else {
-      // The beam passed over the band from where it left it: only the part inside is known free.
       c.kind = PointKind::kOverhead;
       ++stats->overhead;
-      const double top = ground + config_.obstacle_max_height;
+    }
+    // A beam proves a cell free only where it runs inside the band: what it passes over is
+    // unknown (a 0.6 m box under the +1 deg beam at 30 m). The top is taken over the lower of the
+    // two grounds the ray joins, so that a ground estimate raised by the slope allowance far out
+    // never lifts the band under the whole ray.
+    const double top = std::min(origin.ground_z, ground) + config_.obstacle_max_height;
+    if (p.z > top) {
       const double fraction = origin.z >= top ? 0.0 : (top - origin.z) / (p.z - origin.z);
       c.free_dx = c.dx * fraction;
       c.free_dy = c.dy * fraction;

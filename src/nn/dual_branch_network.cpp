@@ -8,12 +8,10 @@
 
 namespace lidar_active_slam::nn {
 
-namespace {
-
 // Builds one layer stack from the card; `shape` enters as the stack's input and leaves as its
 // output, so a layer whose input does not fit throws with the stack's name.
-Sequential buildStack(const std::string& name, const std::vector<LayerSpec>& specs,
-                      std::vector<int>* shape) {
+Sequential buildLayerStack(const std::string& name, const std::vector<LayerSpec>& specs,
+                           std::vector<int>* shape) {
   Sequential stack;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const LayerSpec& s = specs[i];
@@ -54,6 +52,13 @@ Sequential buildStack(const std::string& name, const std::vector<LayerSpec>& spe
   return stack;
 }
 
+namespace {
+
+Sequential buildStack(const std::string& name, const std::vector<LayerSpec>& specs,
+                      std::vector<int>* shape) {
+  return buildLayerStack(name, specs, shape);
+}
+
 void uniformFill(Tensor* t, float bound, std::mt19937_64& rng) {
   std::uniform_real_distribution<float> u(-bound, bound);
   for (std::size_t i = 0; i < t->size(); ++i) (*t)[i] = u(rng);
@@ -67,6 +72,17 @@ void duelingAggregate(float value, const float* advantage, int n, float* q) {
   mean /= static_cast<float>(n);
   for (int i = 0; i < n; ++i) q[i] = value + advantage[i] - mean;
 }
+
+void duelingBackward(const float* grad_q, int n, float* grad_value, float* grad_advantage) {
+  float sum = 0.0F;
+  for (int i = 0; i < n; ++i) sum += grad_q[i];
+  *grad_value += sum;
+  const float mean = sum / static_cast<float>(n);
+  for (int i = 0; i < n; ++i) grad_advantage[i] = grad_q[i] - mean;
+}
+
+DualBranchQNetwork::DualBranchQNetwork(const DualBranchQNetwork& other) = default;
+DualBranchQNetwork& DualBranchQNetwork::operator=(const DualBranchQNetwork& other) = default;
 
 DualBranchQNetwork::DualBranchQNetwork(const ModelCard& card) : card_(card) {
   const std::string why = card.validate();
@@ -212,6 +228,125 @@ void DualBranchQNetwork::saveWeights(const std::string& path) const {
     tensors.push_back({name, tensor->shape(), tensor->data()});
   }
   writeSafetensors(path, tensors, {{"model_card", card_.name}, {"format", "lidar_active_slam"}});
+}
+
+void DualBranchQNetwork::copyWeightsFrom(const DualBranchQNetwork& other) {
+  auto mine = namedParameters();
+  const auto theirs = other.namedParameters();
+  if (mine.size() != theirs.size()) {
+    throw std::invalid_argument("copyWeightsFrom: model card '" + other.card_.name + "' has " +
+                                std::to_string(theirs.size()) + " tensors, '" + card_.name +
+                                "' has " + std::to_string(mine.size()));
+  }
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    if (mine[i].first != theirs[i].first || mine[i].second->shape() != theirs[i].second->shape()) {
+      throw std::invalid_argument("copyWeightsFrom: tensor '" + theirs[i].first + "' " +
+                                  shapeToString(theirs[i].second->shape()) + " does not fit '" +
+                                  mine[i].first + "' " + shapeToString(mine[i].second->shape()));
+    }
+  }
+  for (std::size_t i = 0; i < mine.size(); ++i) *mine[i].second = *theirs[i].second;
+  setLinearPrecision(linear_precision_);
+}
+
+std::vector<Parameter> DualBranchQNetwork::parameters() {
+  std::vector<Parameter> out;
+  for (auto& [prefix, stack] : parts()) {
+    for (std::size_t i = 0; i < stack->layers().size(); ++i) {
+      for (const Parameter& p : stack->layers()[i]->parameters()) {
+        out.push_back({prefix + "." + std::to_string(i) + "." + p.name, p.value, p.grad});
+      }
+    }
+  }
+  return out;
+}
+
+void DualBranchQNetwork::zeroGradients() {
+  for (auto& [prefix, stack] : parts()) {
+    for (auto& layer : stack->layers()) {
+      for (const Parameter& p : layer->parameters()) p.grad->fill(0.0F);
+    }
+  }
+}
+
+void DualBranchQNetwork::setWorkers(WorkerPool* pool) {
+  for (auto& [prefix, stack] : parts()) stack->setWorkers(pool);
+}
+
+const BatchQValues& DualBranchQNetwork::forwardBatch(const Tensor& depth, const Tensor& map) {
+  if (depth.shape().size() != 4 || map.shape().size() != 4 || depth.dim(0) != map.dim(0) ||
+      depth.dim(0) <= 0) {
+    throw std::invalid_argument("forwardBatch: depth " + shapeToString(depth.shape()) +
+                                " and map " + shapeToString(map.shape()) +
+                                " must be (N, C, H, W) with the same N > 0");
+  }
+  const int batch = depth.dim(0);
+  const Tensor& depth_features = depth_.forwardBatch(depth);
+  const Tensor& map_features = map_.forwardBatch(map);
+  concatenateBatch({&depth_features, &map_features}, batch, &batch_features_);
+  const Tensor& value = value_.forwardBatch(batch_features_);
+  const Tensor& a1 = linear_advantage_.forwardBatch(batch_features_);
+  const Tensor& a2 = angular_advantage_.forwardBatch(batch_features_);
+  const int n1 = static_cast<int>(card_.linear_actions.size());
+  const int n2 = static_cast<int>(card_.angular_actions.size());
+  batch_q_.batch = batch;
+  if (batch_q_.linear.size() != static_cast<std::size_t>(batch) * n1) {
+    batch_q_.linear.reshape({batch, n1});
+  }
+  if (batch_q_.angular.size() != static_cast<std::size_t>(batch) * n2) {
+    batch_q_.angular.reshape({batch, n2});
+  }
+  for (int n = 0; n < batch; ++n) {
+    duelingAggregate(value[n], a1.data() + static_cast<std::size_t>(n) * n1, n1,
+                     batch_q_.linear.data() + static_cast<std::size_t>(n) * n1);
+    duelingAggregate(value[n], a2.data() + static_cast<std::size_t>(n) * n2, n2,
+                     batch_q_.angular.data() + static_cast<std::size_t>(n) * n2);
+  }
+  return batch_q_;
+}
+
+void DualBranchQNetwork::backward(const Tensor& grad_linear_q, const Tensor& grad_angular_q) {
+  const int batch = batch_q_.batch;
+  const int n1 = static_cast<int>(card_.linear_actions.size());
+  const int n2 = static_cast<int>(card_.angular_actions.size());
+  if (batch == 0 || grad_linear_q.size() != static_cast<std::size_t>(batch) * n1 ||
+      grad_angular_q.size() != static_cast<std::size_t>(batch) * n2) {
+    throw std::invalid_argument("backward: gradients " + shapeToString(grad_linear_q.shape()) +
+                                " and " + shapeToString(grad_angular_q.shape()) +
+                                " do not match the last forwardBatch");
+  }
+  if (grad_value_.size() != static_cast<std::size_t>(batch)) grad_value_.reshape({batch, 1});
+  if (grad_linear_advantage_.size() != batch_q_.linear.size()) {
+    grad_linear_advantage_.reshape({batch, n1});
+  }
+  if (grad_angular_advantage_.size() != batch_q_.angular.size()) {
+    grad_angular_advantage_.reshape({batch, n2});
+  }
+  for (int n = 0; n < batch; ++n) {
+    grad_value_[n] = 0.0F;
+    // Eq. 3 is applied to both branches with the one value V: its gradient is both sums.
+    duelingBackward(grad_linear_q.data() + static_cast<std::size_t>(n) * n1, n1, &grad_value_[n],
+                    grad_linear_advantage_.data() + static_cast<std::size_t>(n) * n1);
+    duelingBackward(grad_angular_q.data() + static_cast<std::size_t>(n) * n2, n2, &grad_value_[n],
+                    grad_angular_advantage_.data() + static_cast<std::size_t>(n) * n2);
+  }
+  const Tensor& from_value = value_.backward(grad_value_);
+  if (grad_features_.size() != from_value.size()) grad_features_.reshape(from_value.shape());
+  std::copy(from_value.data(), from_value.data() + from_value.size(), grad_features_.data());
+  for (Sequential* stream : {&linear_advantage_, &angular_advantage_}) {
+    const Tensor& g = stream == &linear_advantage_ ? stream->backward(grad_linear_advantage_)
+                                                   : stream->backward(grad_angular_advantage_);
+    for (std::size_t i = 0; i < g.size(); ++i) grad_features_[i] += g[i];
+  }
+  const Tensor& depth_out = depth_.activations().back();
+  const Tensor& map_out = map_.activations().back();
+  if (grad_depth_features_.size() != depth_out.size()) {
+    grad_depth_features_.reshape(depth_out.shape());
+  }
+  if (grad_map_features_.size() != map_out.size()) grad_map_features_.reshape(map_out.shape());
+  splitBatch(grad_features_, batch, {&grad_depth_features_, &grad_map_features_});
+  depth_.backward(grad_depth_features_, false);
+  map_.backward(grad_map_features_, false);
 }
 
 void DualBranchQNetwork::setNoisy(bool noisy) {

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
 #include "kernels_x86.hpp"
+#include "lidar_active_slam/nn/worker_pool.hpp"
 
 namespace lidar_active_slam::nn {
 
@@ -66,23 +68,21 @@ PatchSource preparePatches(const float* input, const ConvGeometry& g, std::vecto
   source.phase_len = (g.in_width + sw - 1) / sw;
   source.row_len = static_cast<std::size_t>(sw) * source.phase_len;
   scratch->resize(static_cast<std::size_t>(g.in_channels) * g.in_height * source.row_len);
+  const x86::SplitPhases split = x86::kernels().split_phases;
   for (int r = 0; r < g.in_channels * g.in_height; ++r) {
-    const float* src = input + static_cast<std::size_t>(r) * g.in_width;
-    float* dst = scratch->data() + static_cast<std::size_t>(r) * source.row_len;
-    for (int p = 0; p < sw; ++p) {
-      float* phase = dst + static_cast<std::size_t>(p) * source.phase_len;
-      int j = 0;
-      for (int x = p; x < g.in_width; x += sw) phase[j++] = src[x];
-    }
+    split(sw, g.in_width, input + static_cast<std::size_t>(r) * g.in_width,
+          scratch->data() + static_cast<std::size_t>(r) * source.row_len, source.phase_len);
   }
   source.data = scratch->data();
   return source;
 }
 
-void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n1, float* columns) {
+void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n1, float* columns,
+                 std::size_t ld) {
   const int ow = g.outWidth();
   const int sw = g.stride_w;
-  const std::size_t width = static_cast<std::size_t>(n1 - n0);
+  const std::size_t width = ld != 0 ? ld : static_cast<std::size_t>(n1 - n0);
+  const x86::CopyRow copy_row = x86::kernels().copy_row;
   float* row = columns;
   for (int c = 0; c < g.in_channels; ++c) {
     const float* plane = source.data + static_cast<std::size_t>(c) * g.in_height * source.row_len;
@@ -96,6 +96,30 @@ void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n
         while (ox_begin < ow && ox_begin * sw + shift < 0) ++ox_begin;
         int ox_end = ow;
         while (ox_end > ox_begin && (ox_end - 1) * sw + shift >= g.in_width) --ox_end;
+        const float* base =
+            plane +
+            (sw > 1 ? static_cast<std::ptrdiff_t>(phase) * source.phase_len + offset : shift);
+        if (n0 == 0 && n1 == g.outHeight() * ow) {
+          // The whole matrix (the layers' case): output rows in turn, short runs copied inline
+          // (a call per run would cost more than the copy for the 4- to 15-wide maps).
+          float* dst = row;
+          for (int oy = 0; oy < g.outHeight(); ++oy, dst += ow) {
+            const int iy = oy * g.stride_h - g.pad_h + ki;
+            if (iy < 0 || iy >= g.in_height) {
+              for (int x = 0; x < ow; ++x) dst[x] = 0.0F;
+              continue;
+            }
+            const float* src = base + static_cast<std::size_t>(iy) * source.row_len;
+            for (int x = 0; x < ox_begin; ++x) dst[x] = 0.0F;
+            if (ox_end - ox_begin >= 8) {
+              copy_row(ox_end - ox_begin, src + ox_begin, dst + ox_begin);
+            } else {
+              for (int x = ox_begin; x < ox_end; ++x) dst[x] = src[x];
+            }
+            for (int x = ox_end; x < ow; ++x) dst[x] = 0.0F;
+          }
+          continue;
+        }
         // One output row at a time, clipped to [n0, n1).
         for (int p = n0; p < n1;) {
           const int oy = p / ow;
@@ -113,42 +137,126 @@ void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n
               (sw > 1 ? static_cast<std::ptrdiff_t>(phase) * source.phase_len + offset : shift);
           const int copy_begin = std::clamp(ox_begin, x0, x1);
           const int copy_end = std::clamp(ox_end, copy_begin, x1);
-          std::fill(dst + x0, dst + copy_begin, 0.0F);
-          std::memcpy(dst + copy_begin, src + copy_begin, (copy_end - copy_begin) * sizeof(float));
-          std::fill(dst + copy_end, dst + x1, 0.0F);
+          for (int x = x0; x < copy_begin; ++x) dst[x] = 0.0F;
+          copy_row(copy_end - copy_begin, src + copy_begin, dst + copy_begin);
+          for (int x = copy_end; x < x1; ++x) dst[x] = 0.0F;
         }
       }
     }
   }
 }
 
-void im2col(const float* input, const ConvGeometry& g, float* columns,
-            std::vector<float>* scratch) {
+void im2col(const float* input, const ConvGeometry& g, float* columns, std::vector<float>* scratch,
+            std::size_t ld) {
   std::vector<float> local;
   const PatchSource source = preparePatches(input, g, scratch != nullptr ? scratch : &local);
-  im2colRange(source, g, 0, g.outHeight() * g.outWidth(), columns);
+  im2colRange(source, g, 0, g.outHeight() * g.outWidth(), columns, ld);
+}
+
+void col2im(const float* columns, const ConvGeometry& g, float* grad_input,
+            std::vector<float>* scratch, std::size_t ld) {
+  const x86::Kernels& kern = x86::kernels();
+  const int oh = g.outHeight();
+  const int ow = g.outWidth();
+  const int sw = g.stride_w;
+  if (ld == 0) ld = static_cast<std::size_t>(oh) * ow;
+  // The same layout im2col reads: for a strided convolution each input row split into phases.
+  const int phase_len = sw > 1 ? (g.in_width + sw - 1) / sw : g.in_width;
+  const std::size_t row_len = static_cast<std::size_t>(sw > 1 ? sw * phase_len : g.in_width);
+  const std::size_t plane_rows = static_cast<std::size_t>(g.in_channels) * g.in_height;
+  float* target = grad_input;
+  if (sw > 1) {
+    scratch->resize(plane_rows * row_len);
+    target = scratch->data();
+  }
+  std::fill(target, target + plane_rows * row_len, 0.0F);
+  const float* row = columns;
+  for (int c = 0; c < g.in_channels; ++c) {
+    float* plane = target + static_cast<std::size_t>(c) * g.in_height * row_len;
+    for (int ki = 0; ki < g.kernel_h; ++ki) {
+      for (int kj = 0; kj < g.kernel_w; ++kj, row += ld) {
+        const int shift = kj - g.pad_w;
+        const int phase = ((shift % sw) + sw) % sw;
+        const int offset = (shift - phase) / sw;
+        int ox_begin = 0;
+        while (ox_begin < ow && ox_begin * sw + shift < 0) ++ox_begin;
+        int ox_end = ow;
+        while (ox_end > ox_begin && (ox_end - 1) * sw + shift >= g.in_width) --ox_end;
+        if (ox_end <= ox_begin) continue;
+        for (int oy = 0; oy < oh; ++oy) {
+          const int iy = oy * g.stride_h - g.pad_h + ki;
+          if (iy < 0 || iy >= g.in_height) continue;  // a padding tap: no input to reach
+          float* dst = plane + static_cast<std::size_t>(iy) * row_len +
+                       (sw > 1 ? static_cast<std::ptrdiff_t>(phase) * phase_len + offset : shift);
+          kern.add_row(ox_end - ox_begin, row + static_cast<std::size_t>(oy) * ow + ox_begin,
+                       dst + ox_begin);
+        }
+      }
+    }
+  }
+  if (sw == 1) return;
+  for (std::size_t r = 0; r < plane_rows; ++r) {
+    const float* src = target + r * row_len;
+    float* dst = grad_input + r * g.in_width;
+    for (int p = 0; p < sw; ++p) {
+      const float* phase = src + static_cast<std::size_t>(p) * phase_len;
+      int j = 0;
+      for (int x = p; x < g.in_width; x += sw) dst[x] = phase[j++];
+    }
+  }
+}
+
+void packRows(int m, int k, const float* a, int lda, PackedRows* packed) {
+  // k-major panels of the tile height (zero rows past m), so the tile reads A linearly.
+  packed->rows = m;
+  packed->depth = k;
+  packed->tile_rows = x86::kernels().tile_rows;
+  const int tile_rows = packed->tile_rows;
+  const int row_blocks = (m + tile_rows - 1) / tile_rows;
+  packed->panels.resize(static_cast<std::size_t>(row_blocks) * k * tile_rows);
+  for (int blk = 0; blk < row_blocks; ++blk) {
+    float* panel = packed->panels.data() + static_cast<std::size_t>(blk) * k * tile_rows;
+    for (int r = 0; r < tile_rows; ++r) {
+      const int row = blk * tile_rows + r;
+      if (row >= m) {
+        for (int p = 0; p < k; ++p) panel[p * tile_rows + r] = 0.0F;
+        continue;
+      }
+      const float* src = a + static_cast<std::size_t>(row) * lda;
+      for (int p = 0; p < k; ++p) panel[p * tile_rows + r] = src[p];
+    }
+  }
+}
+
+void packRowsTransposed(int m, int k, const float* t, int ldt, PackedRows* packed) {
+  packed->rows = m;
+  packed->depth = k;
+  packed->tile_rows = x86::kernels().tile_rows;
+  const int tile_rows = packed->tile_rows;
+  const int row_blocks = (m + tile_rows - 1) / tile_rows;
+  packed->panels.resize(static_cast<std::size_t>(row_blocks) * k * tile_rows);
+  for (int blk = 0; blk < row_blocks; ++blk) {
+    float* panel = packed->panels.data() + static_cast<std::size_t>(blk) * k * tile_rows;
+    const int rows = std::min(tile_rows, m - blk * tile_rows);
+    for (int p = 0; p < k; ++p) {
+      // A[row][p] = T[p][row]: one contiguous run of T per depth step.
+      const float* src = t + static_cast<std::size_t>(p) * ldt + blk * tile_rows;
+      float* dst = panel + static_cast<std::size_t>(p) * tile_rows;
+      int r = 0;
+      for (; r < rows; ++r) dst[r] = src[r];
+      for (; r < tile_rows; ++r) dst[r] = 0.0F;
+    }
+  }
 }
 
 PackedRows packRows(int m, int k, const float* a) {
-  // k-major panels of the tile height (zero rows past m), so the tile reads A linearly.
   PackedRows packed;
-  packed.rows = m;
-  packed.depth = k;
-  packed.tile_rows = x86::kernels().tile_rows;
-  const int tile_rows = packed.tile_rows;
-  const int row_blocks = (m + tile_rows - 1) / tile_rows;
-  packed.panels.assign(static_cast<std::size_t>(row_blocks) * k * tile_rows, 0.0F);
-  for (int r = 0; r < m; ++r) {
-    float* panel = packed.panels.data() + static_cast<std::size_t>(r / tile_rows) * k * tile_rows;
-    for (int p = 0; p < k; ++p) {
-      panel[p * tile_rows + r % tile_rows] = a[static_cast<std::size_t>(r) * k + p];
-    }
-  }
+  packRows(m, k, a, k, &packed);
   return packed;
 }
 
 void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float* bias, float* c,
-                int ldc) {
+                int ldc, bool accumulate, GemmWorkspace* workspace, WorkerPool* pool) {
   const x86::Kernels& kern = x86::kernels();
   const int tile_cols = kern.tile_cols;
   const int m = a.rows;
@@ -156,38 +264,98 @@ void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float
   const int tile_rows = kern.tile_rows;
   if (a.tile_rows != tile_rows) throw std::logic_error("gemmPacked: A packed for another tile");
   const int row_blocks = (m + tile_rows - 1) / tile_rows;
-  std::vector<float> edge;  // the last, partial column block, zero-padded to a whole tile
-  std::vector<float> tile(static_cast<std::size_t>(tile_rows) * tile_cols);
-  for (int j0 = 0; j0 < n; j0 += tile_cols) {
-    const int cols = std::min(tile_cols, n - j0);
-    const float* bp = b + j0;
-    int ld = ldb;
-    if (cols < tile_cols) {
-      edge.assign(static_cast<std::size_t>(k) * tile_cols, 0.0F);
-      for (int p = 0; p < k; ++p) {
-        std::memcpy(edge.data() + static_cast<std::size_t>(p) * tile_cols,
-                    b + static_cast<std::size_t>(p) * ldb + j0, cols * sizeof(float));
-      }
-      bp = edge.data();
-      ld = tile_cols;
-    }
-    for (int blk = 0; blk < row_blocks; ++blk) {
-      kern.gemm_tile(k, a.panels.data() + static_cast<std::size_t>(blk) * k * tile_rows, bp, ld,
-                     tile.data());
-      const int rows = std::min(tile_rows, m - blk * tile_rows);
-      for (int r = 0; r < rows; ++r) {
-        const int row = blk * tile_rows + r;
-        const float add = bias != nullptr ? bias[row] : 0.0F;
-        float* dst = c + static_cast<std::size_t>(row) * ldc + j0;
-        const float* src = tile.data() + r * tile_cols;
-        for (int j = 0; j < cols; ++j) dst[j] = src[j] + add;
-      }
+  const int col_blocks = (n + tile_cols - 1) / tile_cols;
+  GemmWorkspace local;
+  GemmWorkspace& ws = workspace != nullptr ? *workspace : local;
+  // The last, partial column block, zero-padded to a whole tile (copied once, before the parts).
+  const int edge_cols = n % tile_cols;
+  if (edge_cols != 0) {
+    ws.edge.resize(static_cast<std::size_t>(k) * tile_cols);
+    const int j0 = n - edge_cols;
+    for (int p = 0; p < k; ++p) {
+      float* dst = ws.edge.data() + static_cast<std::size_t>(p) * tile_cols;
+      std::memcpy(dst, b + static_cast<std::size_t>(p) * ldb + j0, edge_cols * sizeof(float));
+      std::fill(dst + edge_cols, dst + tile_cols, 0.0F);
     }
   }
+  const float* edge = ws.edge.data();
+  const auto columns = [&](int cb0, int cb1) {
+    alignas(64) float tile[x86::kMaxTileFloats];
+    for (int cb = cb0; cb < cb1; ++cb) {
+      const int j0 = cb * tile_cols;
+      const int cols = std::min(tile_cols, n - j0);
+      const float* bp = cols < tile_cols ? edge : b + j0;
+      const int ld = cols < tile_cols ? tile_cols : ldb;
+      for (int blk = 0; blk < row_blocks; ++blk) {
+        kern.gemm_tile(k, a.panels.data() + static_cast<std::size_t>(blk) * k * tile_rows, bp, ld,
+                       tile);
+        const int rows = std::min(tile_rows, m - blk * tile_rows);
+        for (int r = 0; r < rows; ++r) {
+          const int row = blk * tile_rows + r;
+          const float add = bias != nullptr ? bias[row] : 0.0F;
+          float* dst = c + static_cast<std::size_t>(row) * ldc + j0;
+          const float* src = tile + r * tile_cols;
+          if (accumulate) {
+            for (int j = 0; j < cols; ++j) dst[j] += src[j] + add;
+          } else {
+            for (int j = 0; j < cols; ++j) dst[j] = src[j] + add;
+          }
+        }
+      }
+    }
+  };
+  const int parts = pool != nullptr ? std::min(pool->threads(), col_blocks) : 1;
+  runParts(pool, parts,
+           [&](int part) { columns(col_blocks * part / parts, col_blocks * (part + 1) / parts); });
 }
 
 void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c) {
   gemmPacked(packRows(m, k, a), n, b, n, bias, c, n);
+}
+
+void gemmNT(int m, int n, int k, const float* a, int lda, const float* b, int ldb, float* c,
+            int ldc, bool accumulate, WorkerPool* pool) {
+  const x86::Kernels& kern = x86::kernels();
+  const int tr = kern.nt_rows;
+  const int tc = kern.nt_cols;
+  // A block of kBlockK columns of every row of A stays in L2 while the rows of B stream past.
+  constexpr int kBlockK = 1024;
+  const int col_groups = (n + tc - 1) / tc;
+  const auto rowsOfB = [&](int g0, int g1) {
+    alignas(64) float tile[x86::kMaxNtTileFloats];
+    const float* ap[4];
+    const float* bp[4];
+    if (!accumulate) {
+      for (int i = 0; i < m; ++i) {
+        float* row = c + static_cast<std::size_t>(i) * ldc;
+        std::fill(row + g0 * tc, row + std::min(n, g1 * tc), 0.0F);
+      }
+    }
+    for (int k0 = 0; k0 < k; k0 += kBlockK) {
+      const int kk = std::min(kBlockK, k - k0);
+      for (int g = g0; g < g1; ++g) {
+        const int j0 = g * tc;
+        const int cols = std::min(tc, n - j0);
+        for (int j = 0; j < tc; ++j) {
+          bp[j] = b + static_cast<std::size_t>(std::min(j0 + j, n - 1)) * ldb + k0;
+        }
+        for (int i0 = 0; i0 < m; i0 += tr) {
+          const int rows = std::min(tr, m - i0);
+          for (int i = 0; i < tr; ++i) {
+            ap[i] = a + static_cast<std::size_t>(std::min(i0 + i, m - 1)) * lda + k0;
+          }
+          kern.gemm_nt_tile(kk, ap, bp, tile);
+          for (int i = 0; i < rows; ++i) {
+            float* dst = c + static_cast<std::size_t>(i0 + i) * ldc + j0;
+            for (int j = 0; j < cols; ++j) dst[j] += tile[i * tc + j];
+          }
+        }
+      }
+    }
+  };
+  const int parts = pool != nullptr ? std::min(pool->threads(), col_groups) : 1;
+  runParts(pool, parts,
+           [&](int part) { rowsOfB(col_groups * part / parts, col_groups * (part + 1) / parts); });
 }
 
 void gemv(int rows, int cols, const float* w, const float* x, const float* bias, float* y) {
@@ -243,14 +411,24 @@ void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float
   const std::size_t padded_cols =
       static_cast<std::size_t>(w.blocks()) * QuantizedMatrix::kBlockCols;
   float largest = 0.0F;
-  for (int c = 0; c < w.cols; ++c) largest = std::max(largest, std::fabs(x[c]));
-  // Few rows do not repay quantising x; too many columns could overflow the int32 lanes.
-  if (w.rows < 32 || w.cols > x86::kMaxInt16Cols || !std::isfinite(largest)) {
+  float poison = 0.0F;  // 0 * x is NaN exactly when x is NaN or infinite; std::max would drop NaN
+  for (int c = 0; c < w.cols; ++c) {
+    largest = std::max(largest, std::fabs(x[c]));
+    poison += 0.0F * x[c];
+  }
+  if (!std::isfinite(poison)) {
+    // A non-finite input has no integer image (its conversion is undefined): the output says so,
+    // so that the policy's stop-on-NaN fires as it does in fp32.
+    std::fill(y, y + w.rows, std::numeric_limits<float>::quiet_NaN());
+    return;
+  }
+  // Few rows do not repay quantising x.
+  if (w.rows < 32) {
     gemvInt8FloatInput(w, x, bias, y);
     return;
   }
   // x as 12-bit integers (error at most max|x| / 4094 per input, 16 times below the weights'
-  // rounding), then exact int32 dot products.
+  // rounding), then exact integer dot products.
   const float input_scale = largest > 0.0F ? largest / x86::kInt16InputLimit : 1.0F;
   const float inverse = 1.0F / input_scale;
   std::vector<std::int16_t> xq(padded_cols, 0);
@@ -260,9 +438,9 @@ void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float
     const float v = x[c] * inverse;
     xq[c] = static_cast<std::int16_t>(static_cast<int>(v + std::copysign(0.5F, v)));
   }
-  overGroups<std::int16_t, std::int32_t>(
-      w, xq.data(), kern.dot_int16, [&](int r, std::int32_t raw) {
-        y[r] = static_cast<float>(raw) * (w.scales[r] * input_scale) +
+  overGroups<std::int16_t, std::int64_t>(
+      w, xq.data(), kern.dot_int16, [&](int r, std::int64_t raw) {
+        y[r] = static_cast<float>(static_cast<double>(raw) * (w.scales[r] * input_scale)) +
                (bias != nullptr ? bias[r] : 0.0F);
       });
 }

@@ -1,5 +1,7 @@
 #include "kernels_x86.hpp"
 
+#include <algorithm>
+
 // GCC 12's AVX-512 headers start results from _mm512_undefined_*(), which its own
 // -Wuninitialized flags when inlined into our code (a false positive in the headers).
 #pragma GCC diagnostic push
@@ -50,13 +52,42 @@ void dotInt8Generic(int blocks, const std::int8_t* group, const float* x, float*
 }
 
 void dotInt16Generic(int blocks, const std::int8_t* group, const std::int16_t* x,
-                     std::int32_t* out) {
+                     std::int64_t* out) {
+  // int64 throughout: exact at any width and no signed overflow (undefined behaviour).
   for (int i = 0; i < kDotRows; ++i) out[i] = 0;
   for (int b = 0; b < blocks; ++b) {
     for (int i = 0; i < kDotRows; ++i) {
       const std::int8_t* w = group + (static_cast<std::size_t>(b) * kDotRows + i) * kBlockCols;
-      for (int c = 0; c < kBlockCols; ++c) out[i] += w[c] * x[b * kBlockCols + c];
+      std::int64_t s = 0;
+      for (int c = 0; c < kBlockCols; ++c) s += w[c] * x[b * kBlockCols + c];
+      out[i] += s;
     }
+  }
+}
+
+void ntTileGeneric(int k, const float* const* a, const float* const* b, float* out) {
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      float s = 0.0F;
+      for (int p = 0; p < k; ++p) s += a[i][p] * b[j][p];
+      out[i * 4 + j] = s;
+    }
+  }
+}
+
+void addRowGeneric(int n, const float* src, float* dst) {
+  for (int i = 0; i < n; ++i) dst[i] += src[i];
+}
+
+void copyRowGeneric(int n, const float* src, float* dst) {
+  for (int i = 0; i < n; ++i) dst[i] = src[i];
+}
+
+void splitPhasesGeneric(int stride, int width, const float* src, float* dst, int phase_len) {
+  for (int p = 0; p < stride; ++p) {
+    float* phase = dst + static_cast<std::size_t>(p) * phase_len;
+    int j = 0;
+    for (int x = p; x < width; x += stride) phase[j++] = src[x];
   }
 }
 
@@ -125,28 +156,75 @@ __attribute__((target("avx2,fma"))) void dotInt8Avx2(int blocks, const std::int8
   for (int i = 0; i < kDotRows; ++i) out[i] = sum8(s[i]);
 }
 
-__attribute__((target("avx2"))) std::int32_t sum8i(__m256i v) {
-  __m128i s = _mm_add_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
-  s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0x4e));
-  s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 0xb1));
-  return _mm_cvtsi128_si32(s);
+__attribute__((target("avx2"))) std::int64_t sum8i(__m256i v) {
+  // Widened before adding: eight lanes near 2^31 would overflow an int32 sum.
+  const __m256i lo = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(v));
+  const __m256i hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(v, 1));
+  const __m256i s = _mm256_add_epi64(lo, hi);
+  const __m128i t = _mm_add_epi64(_mm256_castsi256_si128(s), _mm256_extracti128_si256(s, 1));
+  return _mm_cvtsi128_si64(t) + _mm_extract_epi64(t, 1);
 }
 
 __attribute__((target("avx2"))) void dotInt16Avx2(int blocks, const std::int8_t* group,
-                                                  const std::int16_t* x, std::int32_t* out) {
-  __m256i s[kDotRows];
-  for (auto& v : s) v = _mm256_setzero_si256();
+                                                  const std::int16_t* x, std::int64_t* out) {
+  for (int i = 0; i < kDotRows; ++i) out[i] = 0;
   const std::int8_t* w = group;
-  for (int b = 0; b < blocks; ++b, x += kBlockCols, w += kDotRows * kBlockCols) {
-    for (int j = 0; j < kBlockCols; j += 16) {
-      const __m256i xv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + j));
-      for (int i = 0; i < kDotRows; ++i) {
-        const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + i * kBlockCols + j));
-        s[i] = _mm256_add_epi32(s[i], _mm256_madd_epi16(_mm256_cvtepi8_epi16(q), xv));
+  for (int b0 = 0; b0 < blocks; b0 += kFlushBlocks) {
+    const int b1 = std::min(blocks, b0 + kFlushBlocks);
+    __m256i s[kDotRows];
+    for (auto& v : s) v = _mm256_setzero_si256();
+    for (int b = b0; b < b1; ++b, x += kBlockCols, w += kDotRows * kBlockCols) {
+      for (int j = 0; j < kBlockCols; j += 16) {
+        const __m256i xv = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + j));
+        for (int i = 0; i < kDotRows; ++i) {
+          const __m128i q =
+              _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + i * kBlockCols + j));
+          s[i] = _mm256_add_epi32(s[i], _mm256_madd_epi16(_mm256_cvtepi8_epi16(q), xv));
+        }
       }
     }
+    for (int i = 0; i < kDotRows; ++i) out[i] += sum8i(s[i]);
   }
-  for (int i = 0; i < kDotRows; ++i) out[i] = sum8i(s[i]);
+}
+
+// 4 x 3: twelve accumulators, three B vectors and one A vector fill the 16 ymm registers.
+__attribute__((target("avx2,fma"))) void ntTileAvx2(int k, const float* const* a,
+                                                    const float* const* b, float* out) {
+  __m256 c[4][3];
+  for (auto& row : c) row[0] = row[1] = row[2] = _mm256_setzero_ps();
+  int p = 0;
+  for (; p + 8 <= k; p += 8) {
+    const __m256 b0 = _mm256_loadu_ps(b[0] + p);
+    const __m256 b1 = _mm256_loadu_ps(b[1] + p);
+    const __m256 b2 = _mm256_loadu_ps(b[2] + p);
+    for (int i = 0; i < 4; ++i) {
+      const __m256 ai = _mm256_loadu_ps(a[i] + p);
+      c[i][0] = _mm256_fmadd_ps(ai, b0, c[i][0]);
+      c[i][1] = _mm256_fmadd_ps(ai, b1, c[i][1]);
+      c[i][2] = _mm256_fmadd_ps(ai, b2, c[i][2]);
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      float s = sum8(c[i][j]);
+      for (int q = p; q < k; ++q) s += a[i][q] * b[j][q];
+      out[i * 3 + j] = s;
+    }
+  }
+}
+
+__attribute__((target("avx2,fma"))) void copyRowAvx2(int n, const float* src, float* dst) {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) _mm256_storeu_ps(dst + i, _mm256_loadu_ps(src + i));
+  for (; i < n; ++i) dst[i] = src[i];
+}
+
+__attribute__((target("avx2,fma"))) void addRowAvx2(int n, const float* src, float* dst) {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    _mm256_storeu_ps(dst + i, _mm256_add_ps(_mm256_loadu_ps(dst + i), _mm256_loadu_ps(src + i)));
+  }
+  for (; i < n; ++i) dst[i] += src[i];
 }
 
 // ---- AVX-512 -----------------------------------------------------------------------------------
@@ -210,27 +288,143 @@ __attribute__((target("avx512f"))) void dotInt8Avx512(int blocks, const std::int
   for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_ps(s[i]);
 }
 
+__attribute__((target("avx512f,avx512bw"))) std::int64_t sum16i(__m512i v) {
+  const __m512i lo = _mm512_cvtepi32_epi64(_mm512_castsi512_si256(v));
+  const __m512i hi = _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(v, 1));
+  return _mm512_reduce_add_epi64(_mm512_add_epi64(lo, hi));
+}
+
 __attribute__((target("avx512f,avx512bw"))) void dotInt16Avx512(int blocks,
                                                                 const std::int8_t* group,
                                                                 const std::int16_t* x,
-                                                                std::int32_t* out) {
-  __m512i s[kDotRows];
-  for (auto& v : s) v = _mm512_setzero_si512();
+                                                                std::int64_t* out) {
+  for (int i = 0; i < kDotRows; ++i) out[i] = 0;
   const std::int8_t* w = group;
-  for (int b = 0; b < blocks; ++b, x += kBlockCols, w += kDotRows * kBlockCols) {
-    const __m512i x0 = _mm512_loadu_si512(x);
-    const __m512i x1 = _mm512_loadu_si512(x + 32);
-    for (int i = 0; i < kDotRows; ++i) {
-      const std::int8_t* wi = w + i * kBlockCols;
-      const __m512i w0 =
-          _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(wi)));
-      const __m512i w1 =
-          _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(wi + 32)));
-      s[i] = _mm512_add_epi32(
-          s[i], _mm512_add_epi32(_mm512_madd_epi16(w0, x0), _mm512_madd_epi16(w1, x1)));
+  for (int b0 = 0; b0 < blocks; b0 += kFlushBlocks) {
+    const int b1 = std::min(blocks, b0 + kFlushBlocks);
+    __m512i s[kDotRows];
+    for (auto& v : s) v = _mm512_setzero_si512();
+    for (int b = b0; b < b1; ++b, x += kBlockCols, w += kDotRows * kBlockCols) {
+      const __m512i x0 = _mm512_loadu_si512(x);
+      const __m512i x1 = _mm512_loadu_si512(x + 32);
+      for (int i = 0; i < kDotRows; ++i) {
+        const std::int8_t* wi = w + i * kBlockCols;
+        const __m512i w0 =
+            _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(wi)));
+        const __m512i w1 =
+            _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(wi + 32)));
+        s[i] = _mm512_add_epi32(
+            s[i], _mm512_add_epi32(_mm512_madd_epi16(w0, x0), _mm512_madd_epi16(w1, x1)));
+      }
+    }
+    for (int i = 0; i < kDotRows; ++i) out[i] += sum16i(s[i]);
+  }
+}
+
+// 4 x 4: sixteen accumulators; the tail of k is a masked load, so no scalar loop remains.
+__attribute__((target("avx512f"))) void ntTileAvx512(int k, const float* const* a,
+                                                     const float* const* b, float* out) {
+  __m512 c[4][4];
+  for (auto& row : c) row[0] = row[1] = row[2] = row[3] = _mm512_setzero_ps();
+  int p = 0;
+  for (; p + 16 <= k; p += 16) {
+    const __m512 b0 = _mm512_loadu_ps(b[0] + p);
+    const __m512 b1 = _mm512_loadu_ps(b[1] + p);
+    const __m512 b2 = _mm512_loadu_ps(b[2] + p);
+    const __m512 b3 = _mm512_loadu_ps(b[3] + p);
+    for (int i = 0; i < 4; ++i) {
+      const __m512 ai = _mm512_loadu_ps(a[i] + p);
+      c[i][0] = _mm512_fmadd_ps(ai, b0, c[i][0]);
+      c[i][1] = _mm512_fmadd_ps(ai, b1, c[i][1]);
+      c[i][2] = _mm512_fmadd_ps(ai, b2, c[i][2]);
+      c[i][3] = _mm512_fmadd_ps(ai, b3, c[i][3]);
     }
   }
-  for (int i = 0; i < kDotRows; ++i) out[i] = _mm512_reduce_add_epi32(s[i]);
+  if (p < k) {  // the tail: masked loads, zeros past k
+    const __mmask16 m = static_cast<__mmask16>((1U << (k - p)) - 1);
+    const __m512 b0 = _mm512_maskz_loadu_ps(m, b[0] + p);
+    const __m512 b1 = _mm512_maskz_loadu_ps(m, b[1] + p);
+    const __m512 b2 = _mm512_maskz_loadu_ps(m, b[2] + p);
+    const __m512 b3 = _mm512_maskz_loadu_ps(m, b[3] + p);
+    for (int i = 0; i < 4; ++i) {
+      const __m512 ai = _mm512_maskz_loadu_ps(m, a[i] + p);
+      c[i][0] = _mm512_fmadd_ps(ai, b0, c[i][0]);
+      c[i][1] = _mm512_fmadd_ps(ai, b1, c[i][1]);
+      c[i][2] = _mm512_fmadd_ps(ai, b2, c[i][2]);
+      c[i][3] = _mm512_fmadd_ps(ai, b3, c[i][3]);
+    }
+  }
+  // Four accumulators to four sums at once (a transpose-add tree), not sixteen reductions.
+  for (int i = 0; i < 4; ++i) {
+    const __m512 s01 =
+        _mm512_add_ps(_mm512_unpacklo_ps(c[i][0], c[i][1]), _mm512_unpackhi_ps(c[i][0], c[i][1]));
+    const __m512 s23 =
+        _mm512_add_ps(_mm512_unpacklo_ps(c[i][2], c[i][3]), _mm512_unpackhi_ps(c[i][2], c[i][3]));
+    const __m512 d =
+        _mm512_add_ps(_mm512_shuffle_ps(s01, s23, 0x44), _mm512_shuffle_ps(s01, s23, 0xEE));
+    const __m512 e = _mm512_add_ps(d, _mm512_shuffle_f32x4(d, d, 0x4E));
+    const __m512 f = _mm512_add_ps(e, _mm512_shuffle_f32x4(e, e, 0xB1));
+    _mm_storeu_ps(out + i * 4, _mm512_castps512_ps128(f));
+  }
+}
+
+__attribute__((target("avx512f"))) void addRowAvx512(int n, const float* src, float* dst) {
+  for (int i = 0; i < n; i += 16) {
+    const __mmask16 m =
+        n - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1U << (n - i)) - 1);
+    _mm512_mask_storeu_ps(
+        dst + i, m,
+        _mm512_add_ps(_mm512_maskz_loadu_ps(m, dst + i), _mm512_maskz_loadu_ps(m, src + i)));
+  }
+}
+
+__attribute__((target("avx512f"))) void copyRowAvx512(int n, const float* src, float* dst) {
+  int i = 0;
+  for (; i + 16 <= n; i += 16) _mm512_storeu_ps(dst + i, _mm512_loadu_ps(src + i));
+  if (i < n) {
+    const __mmask16 m = static_cast<__mmask16>((1U << (n - i)) - 1);
+    _mm512_mask_storeu_ps(dst + i, m, _mm512_maskz_loadu_ps(m, src + i));
+  }
+}
+
+// Strides 2 and 4 (every strided layer of both cards) with two-source permutes, 16 outputs of
+// each phase per step; other strides and the tail of the row take the portable loop.
+__attribute__((target("avx512f"))) void splitPhasesAvx512(int stride, int width, const float* src,
+                                                          float* dst, int phase_len) {
+  int done = 0;  // input columns handled by the vector loop (a multiple of 16 * stride)
+  if (stride == 2) {
+    const __m512i even =
+        _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+    const __m512i odd =
+        _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+    for (; done + 32 <= width; done += 32) {
+      const __m512 v0 = _mm512_loadu_ps(src + done);
+      const __m512 v1 = _mm512_loadu_ps(src + done + 16);
+      _mm512_storeu_ps(dst + done / 2, _mm512_permutex2var_ps(v0, even, v1));
+      _mm512_storeu_ps(dst + phase_len + done / 2, _mm512_permutex2var_ps(v0, odd, v1));
+    }
+  } else if (stride == 4) {
+    for (; done + 64 <= width; done += 64) {
+      const __m512 v0 = _mm512_loadu_ps(src + done);
+      const __m512 v1 = _mm512_loadu_ps(src + done + 16);
+      const __m512 v2 = _mm512_loadu_ps(src + done + 32);
+      const __m512 v3 = _mm512_loadu_ps(src + done + 48);
+      for (int p = 0; p < 4; ++p) {
+        // lanes 0-7: columns p, p + 4, ..., p + 28 of the pair (lanes 8-15 unused)
+        const __m512i idx = _mm512_add_epi32(
+            _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 0, 4, 8, 12, 16, 20, 24, 28),
+            _mm512_set1_epi32(p));
+        const __m512 lo = _mm512_permutex2var_ps(v0, idx, v1);
+        const __m512 hi = _mm512_permutex2var_ps(v2, idx, v3);
+        _mm512_storeu_ps(dst + static_cast<std::size_t>(p) * phase_len + done / 4,
+                         _mm512_shuffle_f32x4(lo, hi, 0x44));
+      }
+    }
+  }
+  for (int p = 0; p < stride; ++p) {
+    float* phase = dst + static_cast<std::size_t>(p) * phase_len;
+    for (int x = done + p; x < width; x += stride) phase[x / stride] = src[x];
+  }
 }
 
 bool cpuHasAvx512() {
@@ -243,15 +437,30 @@ bool cpuHasAvx2() {
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
 
-const Kernels kAvx512{"avx512",      kTileRowsAvx512, 32, tileAvx512, dotAvx512,
-                      dotInt8Avx512, dotInt16Avx512};
-const Kernels kAvx2{"avx2", kTileRows, 16, tileAvx2, dotAvx2, dotInt8Avx2, dotInt16Avx2};
+const Kernels kAvx512{"avx512",
+                      kTileRowsAvx512,
+                      32,
+                      tileAvx512,
+                      dotAvx512,
+                      dotInt8Avx512,
+                      dotInt16Avx512,
+                      4,
+                      4,
+                      ntTileAvx512,
+                      addRowAvx512,
+                      copyRowAvx512,
+                      splitPhasesAvx512};
+const Kernels kAvx2{
+    "avx2", kTileRows, 16,         tileAvx2,   dotAvx2,     dotInt8Avx2,       dotInt16Avx2,
+    4,      3,         ntTileAvx2, addRowAvx2, copyRowAvx2, splitPhasesGeneric};
 
 }  // namespace
 
 const Kernels& genericKernels() {
-  static const Kernels generic{"generic",      kTileRows,      16, tileGeneric, dotGeneric,
-                               dotInt8Generic, dotInt16Generic};
+  static const Kernels generic{
+      "generic",         kTileRows, 16, tileGeneric,   dotGeneric,    dotInt8Generic,
+      dotInt16Generic,   4,         4,  ntTileGeneric, addRowGeneric, copyRowGeneric,
+      splitPhasesGeneric};
   return generic;
 }
 

@@ -22,14 +22,28 @@ using Dot = void (*)(int cols, const float* const* w, const float* x, float* out
 /// out[i] = q_i . x for the kDotRows rows of one blocked int8 group (QuantizedMatrix layout:
 /// `blocks` blocks of kDotRows x 64 values), x fp32 zero-padded to blocks * 64.
 using DotInt8 = void (*)(int blocks, const std::int8_t* group, const float* x, float* out);
-/// The same in exact int32 arithmetic with x quantised to int16 (|x| <= kInt16InputLimit, so that
-/// no int32 lane overflows for up to kMaxInt16Cols columns): int8 -> int16 widening and a pairwise
-/// multiply-add cost half the instructions of the int8 -> fp32 conversion.
+/// The same in exact integer arithmetic with x quantised to int16 (|x| <= kInt16InputLimit):
+/// int8 -> int16 widening and a pairwise multiply-add cost half the instructions of the int8 ->
+/// fp32 conversion. The int32 vector lanes are flushed into int64 sums every kFlushBlocks blocks,
+/// so the result is exact at any width (a 50176-wide row of same-sign products reaches 1.3e10,
+/// six times past int32).
 using DotInt16 = void (*)(int blocks, const std::int8_t* group, const std::int16_t* x,
-                          std::int32_t* out);
+                          std::int64_t* out);
 constexpr int kInt16InputLimit = 2047;
-/// Each int32 lane adds cols / 16 pairs of products of at most 127 * 2047.
-constexpr int kMaxInt16Cols = 131072;
+/// An int32 lane adds at most kFlushBlocks * 64 / 8 products of at most 127 * 2047 between
+/// flushes (8 lanes in AVX2, the narrowest vector set): 256 * 8 * 259969 < 2^31.
+constexpr int kFlushBlocks = 256;
+
+/// out[i * nt_cols + j] = a_i . b_j over k floats, for nt_rows rows of A and nt_cols rows of B
+/// (the "A B^T" products: batch Linear forward, convolution weight gradients).
+using GemmNtTile = void (*)(int k, const float* const* a, const float* const* b, float* out);
+/// dst[i] += src[i] for i < n (col2im's scatter of one kernel tap's row).
+using AddRow = void (*)(int n, const float* src, float* dst);
+/// dst[i] = src[i] for i < n (im2col's short runs: a call of memcpy costs more than the copy).
+using CopyRow = void (*)(int n, const float* src, float* dst);
+/// Splits one input row of `width` floats into its `stride` phases (phase p: columns p, p + stride,
+/// ...) at dst + p * phase_len: the layout that makes every strided kernel tap a contiguous copy.
+using SplitPhases = void (*)(int stride, int width, const float* src, float* dst, int phase_len);
 
 struct Kernels {
   const char* isa;
@@ -39,9 +53,19 @@ struct Kernels {
   Dot dot;
   DotInt8 dot_int8;
   DotInt16 dot_int16;
+  int nt_rows;
+  int nt_cols;
+  GemmNtTile gemm_nt_tile;
+  AddRow add_row;
+  CopyRow copy_row;
+  SplitPhases split_phases;
 };
 
-/// The widest set this CPU runs: AVX-512 (6 x 32 tiles), AVX2 + FMA (6 x 16) or portable code.
+/// The largest register tiles of any set (stack buffers are sized by them).
+constexpr int kMaxTileFloats = 8 * 32;
+constexpr int kMaxNtTileFloats = 4 * 4;
+
+/// The widest set this CPU runs: AVX-512 (8 x 32 tiles), AVX2 + FMA (6 x 16) or portable code.
 const Kernels& kernels();
 /// The portable kernels, whatever the CPU (for tests of the dispatch itself).
 const Kernels& genericKernels();

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
+
+#include "lidar_active_slam/nn/worker_pool.hpp"
 
 namespace lidar_active_slam::nn {
 
@@ -14,7 +17,39 @@ std::invalid_argument misfit(const std::string& layer, const std::vector<int>& i
                                ": it wants " + wanted);
 }
 
+// Gives t the shape (N, shape...); compares before it builds a shape, so that a steady-state pass
+// (same batch size) allocates nothing.
+void reshapeBatch(Tensor* t, int batch, std::initializer_list<int> shape) {
+  const std::vector<int>& now = t->shape();
+  if (now.size() == shape.size() + 1 && now[0] == batch &&
+      std::equal(shape.begin(), shape.end(), now.begin() + 1)) {
+    return;
+  }
+  std::vector<int> full = {batch};
+  full.insert(full.end(), shape.begin(), shape.end());
+  t->reshape(std::move(full));
+}
+
+bool sameShape(const Tensor& a, const Tensor& b) { return a.shape() == b.shape(); }
+
+// Sums the rows of a (batch x n) matrix into out[n].
+void addColumnSums(const float* m, int batch, int n, float* out) {
+  for (int b = 0; b < batch; ++b) {
+    const float* row = m + static_cast<std::size_t>(b) * n;
+    for (int j = 0; j < n; ++j) out[j] += row[j];
+  }
+}
+
 }  // namespace
+
+int batchOf(const Tensor& input, std::size_t per_sample, const char* layer) {
+  if (input.shape().size() < 2 || input.dim(0) <= 0 ||
+      input.size() != static_cast<std::size_t>(input.dim(0)) * per_sample) {
+    throw misfit(std::string(layer) + " (batch)", input.shape(),
+                 "(N, ...) with " + std::to_string(per_sample) + " values per sample");
+  }
+  return input.dim(0);
+}
 
 void concatenate(const std::vector<const Tensor*>& parts, Tensor* out) {
   std::size_t total = 0;
@@ -27,14 +62,55 @@ void concatenate(const std::vector<const Tensor*>& parts, Tensor* out) {
   }
 }
 
+void concatenateBatch(std::initializer_list<const Tensor*> parts, int batch, Tensor* out) {
+  std::size_t total = 0;
+  for (const Tensor* part : parts) total += part->size() / batch;
+  reshapeBatch(out, batch, {static_cast<int>(total)});
+  for (int n = 0; n < batch; ++n) {
+    float* at = out->data() + static_cast<std::size_t>(n) * total;
+    for (const Tensor* part : parts) {
+      const std::size_t each = part->size() / batch;
+      const float* src = part->data() + static_cast<std::size_t>(n) * each;
+      at = std::copy(src, src + each, at);
+    }
+  }
+}
+
+void splitBatch(const Tensor& grad_out, int batch, std::initializer_list<Tensor*> grad_parts) {
+  const std::size_t total = grad_out.size() / batch;
+  std::size_t offset = 0;
+  for (Tensor* part : grad_parts) {
+    const std::size_t each = part->size() / batch;
+    for (int n = 0; n < batch; ++n) {
+      const float* src = grad_out.data() + static_cast<std::size_t>(n) * total + offset;
+      std::copy(src, src + each, part->data() + static_cast<std::size_t>(n) * each);
+    }
+    offset += each;
+  }
+  if (offset != total) throw std::invalid_argument("splitBatch: the parts do not add up");
+}
+
 float noiseShape(float x) { return std::copysign(std::sqrt(std::fabs(x)), x); }
+
+// ---- Conv2d ----------------------------------------------------------------------------------
 
 Conv2d::Conv2d(const ConvGeometry& geometry)
     : weight({geometry.out_channels, geometry.in_channels, geometry.kernel_h, geometry.kernel_w}),
       bias({geometry.out_channels}),
+      weight_grad(weight.shape()),
+      bias_grad(bias.shape()),
       geometry_(geometry) {
   const std::string why = geometry.validate();
   if (!why.empty()) throw std::invalid_argument("conv2d: " + why);
+}
+
+std::unique_ptr<Layer> Conv2d::clone() const {
+  auto copy = std::make_unique<Conv2d>(geometry_);
+  copy->weight = weight;
+  copy->bias = bias;
+  copy->weight_grad = weight_grad;
+  copy->bias_grad = bias_grad;
+  return copy;
 }
 
 std::vector<int> Conv2d::outputShape(const std::vector<int>& input) const {
@@ -45,15 +121,123 @@ std::vector<int> Conv2d::outputShape(const std::vector<int>& input) const {
   return {g.out_channels, g.outHeight(), g.outWidth()};
 }
 
-void Conv2d::forward(const Tensor& input, Tensor* output) {
-  output->reshape(outputShape(input.shape()));
+void Conv2d::run(const float* input, int batch, float* output) {
   const ConvGeometry& g = geometry_;
-  const int n = g.outHeight() * g.outWidth();
-  columns_.reshape({g.patchSize(), n});
-  im2col(input.data(), g, columns_.data(), &phases_);
-  gemm(g.out_channels, n, g.patchSize(), weight.data(), columns_.data(), bias.data(),
-       output->data());
+  const int pixels = g.outHeight() * g.outWidth();
+  const std::size_t patch = static_cast<std::size_t>(g.patchSize()) * pixels;
+  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
+  const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+  if (columns_.size() != patch * batch) {
+    columns_.reshape({batch, g.patchSize(), pixels});
+  }
+  packRows(g.out_channels, g.patchSize(), weight.data(), g.patchSize(), &packed_weight_);
+  if (batch == 1) {
+    const PatchSource source = preparePatches(input, g, &phases_);
+    im2colRange(source, g, 0, pixels, columns_.data());
+    gemmPacked(packed_weight_, pixels, columns_.data(), pixels, bias.data(), output, pixels, false,
+               &gemm_, workers_);
+    return;
+  }
+  // One sample at a time: its patch matrix is still in L2 when the product reads it, and the
+  // product lands in the output's (N, C, H, W) layout directly. The weights (a few kB) stay in
+  // cache across the batch; the matrices that batching reads once are the Linear layers'. Chunks
+  // of samples go to the worker threads (each with its own scratch).
+  const int chunks = (batch + kChunkSamples - 1) / kChunkSamples;
+  if (chunks_.size() < static_cast<std::size_t>(chunks)) chunks_.resize(chunks);
+  runParts(workers_, chunks, [&](int chunk) {
+    ChunkScratch& scratch = chunks_[chunk];
+    for (int n = chunk * kChunkSamples; n < std::min(batch, (chunk + 1) * kChunkSamples); ++n) {
+      float* columns = columns_.data() + n * patch;
+      const PatchSource source = preparePatches(input + n * in_size, g, &scratch.phases);
+      im2colRange(source, g, 0, pixels, columns);
+      gemmPacked(packed_weight_, pixels, columns, pixels, bias.data(), output + n * out_size,
+                 pixels, false, &scratch.gemm, nullptr);
+    }
+  });
 }
+
+void Conv2d::forward(const Tensor& input, Tensor* output) {
+  const std::vector<int> shape = outputShape(input.shape());
+  if (output->shape() != shape) output->reshape(shape);
+  run(input.data(), 1, output->data());
+}
+
+void Conv2d::forwardBatch(const Tensor& input, Tensor* output) {
+  const ConvGeometry& g = geometry_;
+  if (input.shape().size() != 4 || input.dim(0) <= 0 || input.dim(1) != g.in_channels ||
+      input.dim(2) != g.in_height || input.dim(3) != g.in_width) {
+    throw misfit("conv2d (batch)", input.shape(),
+                 "(N, " + std::to_string(g.in_channels) + ", " + std::to_string(g.in_height) +
+                     ", " + std::to_string(g.in_width) + ")");
+  }
+  const int batch = input.dim(0);
+  reshapeBatch(output, batch, {g.out_channels, g.outHeight(), g.outWidth()});
+  run(input.data(), batch, output->data());
+}
+
+void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& grad_output,
+                      Tensor* grad_input) {
+  (void)output;
+  const ConvGeometry& g = geometry_;
+  const int pixels = g.outHeight() * g.outWidth();
+  const std::size_t patch = static_cast<std::size_t>(g.patchSize()) * pixels;
+  const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+  const int batch = static_cast<int>(grad_output.size() / out_size);
+  if (batch == 0 || grad_output.size() != out_size * batch || columns_.size() != patch * batch) {
+    throw std::invalid_argument("conv2d backward: grad_output " +
+                                shapeToString(grad_output.shape()) +
+                                " does not match the last forward pass");
+  }
+  if (grad_input != nullptr) {
+    if (!sameShape(*grad_input, input)) grad_input->reshape(input.shape());
+    packRowsTransposed(g.patchSize(), g.out_channels, weight.data(), g.patchSize(),
+                       &packed_weight_t_);
+  }
+  const int chunks = (batch + kChunkSamples - 1) / kChunkSamples;
+  if (chunks_.size() < static_cast<std::size_t>(chunks)) chunks_.resize(chunks);
+  for (int c = 0; c < chunks; ++c) {  // sized here, on the calling thread
+    ChunkScratch& scratch = chunks_[c];
+    if (!sameShape(scratch.weight_grad, weight)) scratch.weight_grad.reshape(weight.shape());
+    if (!sameShape(scratch.bias_grad, bias)) scratch.bias_grad.reshape(bias.shape());
+    if (grad_input != nullptr && scratch.grad_columns.size() != patch) {
+      scratch.grad_columns.reshape({g.patchSize(), pixels});
+    }
+  }
+  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
+  runParts(workers_, chunks, [&](int chunk) {
+    ChunkScratch& scratch = chunks_[chunk];
+    scratch.weight_grad.fill(0.0F);
+    scratch.bias_grad.fill(0.0F);
+    for (int n = chunk * kChunkSamples; n < std::min(batch, (chunk + 1) * kChunkSamples); ++n) {
+      // dY of sample n is (out_channels, pixels), the GEMM's own layout.
+      const float* dy = grad_output.data() + n * out_size;
+      const float* columns = columns_.data() + n * patch;
+      for (int o = 0; o < g.out_channels; ++o) {
+        const float* row = dy + static_cast<std::size_t>(o) * pixels;
+        float sum = 0.0F;
+        for (int j = 0; j < pixels; ++j) sum += row[j];
+        scratch.bias_grad[o] += sum;
+      }
+      // dW += dY cols^T
+      gemmNT(g.out_channels, g.patchSize(), pixels, dy, pixels, columns, pixels,
+             scratch.weight_grad.data(), g.patchSize(), true, nullptr);
+      if (grad_input == nullptr) continue;
+      // dcols = W^T dY, then col2im back onto the input (the columns are still in cache).
+      gemmPacked(packed_weight_t_, pixels, dy, pixels, nullptr, scratch.grad_columns.data(), pixels,
+                 false, &scratch.gemm, nullptr);
+      col2im(scratch.grad_columns.data(), g, grad_input->data() + n * in_size, &scratch.phases);
+    }
+  });
+  // The partial sums in chunk order: the same bits for any number of threads.
+  for (int c = 0; c < chunks; ++c) {
+    const Tensor& dw = chunks_[c].weight_grad;
+    for (std::size_t i = 0; i < dw.size(); ++i) weight_grad[i] += dw[i];
+    const Tensor& db = chunks_[c].bias_grad;
+    for (std::size_t i = 0; i < db.size(); ++i) bias_grad[i] += db[i];
+  }
+}
+
+// ---- Linear ----------------------------------------------------------------------------------
 
 Linear::Linear(int in_features, int out_features)
     : weight({out_features, in_features}),
@@ -64,6 +248,18 @@ Linear::Linear(int in_features, int out_features)
     throw std::invalid_argument("linear: features must be > 0, got " + std::to_string(in_features) +
                                 " -> " + std::to_string(out_features));
   }
+  weight_grad = Tensor(weight.shape());
+  bias_grad = Tensor(bias.shape());
+}
+
+std::unique_ptr<Layer> Linear::clone() const {
+  auto copy = std::make_unique<Linear>(in_, out_);
+  copy->weight = weight;
+  copy->bias = bias;
+  copy->weight_grad = weight_grad;
+  copy->bias_grad = bias_grad;
+  copy->setPrecision(precision_);
+  return copy;
 }
 
 std::vector<int> Linear::outputShape(const std::vector<int>& input) const {
@@ -83,13 +279,62 @@ void Linear::setPrecision(WeightPrecision precision) {
 }
 
 void Linear::forward(const Tensor& input, Tensor* output) {
-  output->reshape(outputShape(input.shape()));
+  const std::vector<int> shape = outputShape(input.shape());
+  if (output->shape() != shape) output->reshape(shape);
   if (precision_ == WeightPrecision::kInt8) {
     gemvInt8(quantized_, input.data(), bias.data(), output->data());
   } else {
     gemv(out_, in_, weight.data(), input.data(), bias.data(), output->data());
   }
 }
+
+void Linear::forwardBatch(const Tensor& input, Tensor* output) {
+  const int batch = batchOf(input, static_cast<std::size_t>(in_), "linear");
+  reshapeBatch(output, batch, {out_});
+  if (batch == 1 || precision_ == WeightPrecision::kInt8) {
+    for (int n = 0; n < batch; ++n) {
+      const float* x = input.data() + static_cast<std::size_t>(n) * in_;
+      float* y = output->data() + static_cast<std::size_t>(n) * out_;
+      if (precision_ == WeightPrecision::kInt8) {
+        gemvInt8(quantized_, x, bias.data(), y);
+      } else {
+        gemv(out_, in_, weight.data(), x, bias.data(), y);
+      }
+    }
+    return;
+  }
+  // Y = X W^T: every row of W read once for the whole batch.
+  gemmNT(batch, out_, in_, input.data(), in_, weight.data(), in_, output->data(), out_, false,
+         workers_);
+  for (int n = 0; n < batch; ++n) {
+    float* y = output->data() + static_cast<std::size_t>(n) * out_;
+    for (int j = 0; j < out_; ++j) y[j] += bias[j];
+  }
+}
+
+void Linear::backward(const Tensor& input, const Tensor& output, const Tensor& grad_output,
+                      Tensor* grad_input) {
+  (void)output;
+  const int batch = batchOf(input, static_cast<std::size_t>(in_), "linear backward");
+  if (grad_output.size() != static_cast<std::size_t>(batch) * out_) {
+    throw std::invalid_argument("linear backward: grad_output " +
+                                shapeToString(grad_output.shape()) + " does not fit");
+  }
+  addColumnSums(grad_output.data(), batch, out_, bias_grad.data());
+  // dW += dY^T X: A = dY^T packed from dY without a transposed copy.
+  PackedRows& packed = packed_;
+  packRowsTransposed(out_, batch, grad_output.data(), out_, &packed);
+  gemmPacked(packed, in_, input.data(), in_, nullptr, weight_grad.data(), in_, true, &gemm_,
+             workers_);
+  if (grad_input == nullptr) return;
+  if (!sameShape(*grad_input, input)) grad_input->reshape(input.shape());
+  // dX = dY W
+  packRows(batch, out_, grad_output.data(), out_, &packed);
+  gemmPacked(packed, in_, weight.data(), in_, nullptr, grad_input->data(), in_, false, &gemm_,
+             workers_);
+}
+
+// ---- NoisyLinear -----------------------------------------------------------------------------
 
 NoisyLinear::NoisyLinear(int in_features, int out_features)
     : weight_mu({out_features, in_features}),
@@ -105,6 +350,27 @@ NoisyLinear::NoisyLinear(int in_features, int out_features)
                                 std::to_string(in_features) + " -> " +
                                 std::to_string(out_features));
   }
+  weight_mu_grad = Tensor(weight_mu.shape());
+  weight_sigma_grad = Tensor(weight_sigma.shape());
+  bias_mu_grad = Tensor(bias_mu.shape());
+  bias_sigma_grad = Tensor(bias_sigma.shape());
+}
+
+std::unique_ptr<Layer> NoisyLinear::clone() const {
+  auto copy = std::make_unique<NoisyLinear>(in_, out_);
+  copy->weight_mu = weight_mu;
+  copy->weight_sigma = weight_sigma;
+  copy->bias_mu = bias_mu;
+  copy->bias_sigma = bias_sigma;
+  copy->weight_mu_grad = weight_mu_grad;
+  copy->weight_sigma_grad = weight_sigma_grad;
+  copy->bias_mu_grad = bias_mu_grad;
+  copy->bias_sigma_grad = bias_sigma_grad;
+  copy->noise_in = noise_in;
+  copy->noise_out = noise_out;
+  copy->noisy_ = noisy_;
+  copy->setPrecision(precision_);
+  return copy;
 }
 
 std::vector<int> NoisyLinear::outputShape(const std::vector<int>& input) const {
@@ -130,7 +396,8 @@ void NoisyLinear::setPrecision(WeightPrecision precision) {
 }
 
 void NoisyLinear::forward(const Tensor& input, Tensor* output) {
-  output->reshape(outputShape(input.shape()));
+  const std::vector<int> shape = outputShape(input.shape());
+  if (output->shape() != shape) output->reshape(shape);
   if (precision_ == WeightPrecision::kInt8) {
     gemvInt8(quantized_mu_, input.data(), bias_mu.data(), output->data());
   } else {
@@ -138,18 +405,154 @@ void NoisyLinear::forward(const Tensor& input, Tensor* output) {
   }
   if (!noisy_) return;
   // Factorised noise never forms the noisy matrix: sigma_W (f(e_in) * x), scaled by f(e_out).
-  scaled_input_.reshape({in_});
+  if (scaled_input_.size() != static_cast<std::size_t>(in_)) scaled_input_.reshape({in_});
   for (int i = 0; i < in_; ++i) scaled_input_[i] = input[i] * noise_in[i];
-  sigma_term_.reshape({out_});
+  if (sigma_term_.size() != static_cast<std::size_t>(out_)) sigma_term_.reshape({out_});
   gemv(out_, in_, weight_sigma.data(), scaled_input_.data(), bias_sigma.data(), sigma_term_.data());
   for (int j = 0; j < out_; ++j) (*output)[j] += noise_out[j] * sigma_term_[j];
 }
 
+void NoisyLinear::forwardBatch(const Tensor& input, Tensor* output) {
+  const int batch = batchOf(input, static_cast<std::size_t>(in_), "noisy_linear");
+  reshapeBatch(output, batch, {out_});
+  if (batch == 1 || precision_ == WeightPrecision::kInt8) {
+    Tensor* keep_in = &scaled_input_;
+    for (int n = 0; n < batch; ++n) {
+      const float* x = input.data() + static_cast<std::size_t>(n) * in_;
+      float* y = output->data() + static_cast<std::size_t>(n) * out_;
+      if (precision_ == WeightPrecision::kInt8) {
+        gemvInt8(quantized_mu_, x, bias_mu.data(), y);
+      } else {
+        gemv(out_, in_, weight_mu.data(), x, bias_mu.data(), y);
+      }
+      if (!noisy_) continue;
+      if (keep_in->size() != static_cast<std::size_t>(batch) * in_) keep_in->reshape({batch, in_});
+      if (sigma_term_.size() != static_cast<std::size_t>(batch) * out_) {
+        sigma_term_.reshape({batch, out_});
+      }
+      float* s = keep_in->data() + static_cast<std::size_t>(n) * in_;
+      for (int i = 0; i < in_; ++i) s[i] = x[i] * noise_in[i];
+      float* t = sigma_term_.data() + static_cast<std::size_t>(n) * out_;
+      gemv(out_, in_, weight_sigma.data(), s, bias_sigma.data(), t);
+      for (int j = 0; j < out_; ++j) y[j] += noise_out[j] * t[j];
+    }
+    return;
+  }
+  gemmNT(batch, out_, in_, input.data(), in_, weight_mu.data(), in_, output->data(), out_, false,
+         workers_);
+  for (int n = 0; n < batch; ++n) {
+    float* y = output->data() + static_cast<std::size_t>(n) * out_;
+    for (int j = 0; j < out_; ++j) y[j] += bias_mu[j];
+  }
+  if (!noisy_) return;
+  if (scaled_input_.size() != static_cast<std::size_t>(batch) * in_) {
+    scaled_input_.reshape({batch, in_});
+  }
+  for (int n = 0; n < batch; ++n) {
+    const float* x = input.data() + static_cast<std::size_t>(n) * in_;
+    float* s = scaled_input_.data() + static_cast<std::size_t>(n) * in_;
+    for (int i = 0; i < in_; ++i) s[i] = x[i] * noise_in[i];
+  }
+  if (sigma_term_.size() != static_cast<std::size_t>(batch) * out_) {
+    sigma_term_.reshape({batch, out_});
+  }
+  gemmNT(batch, out_, in_, scaled_input_.data(), in_, weight_sigma.data(), in_, sigma_term_.data(),
+         out_, false, workers_);
+  for (int n = 0; n < batch; ++n) {
+    float* y = output->data() + static_cast<std::size_t>(n) * out_;
+    const float* t = sigma_term_.data() + static_cast<std::size_t>(n) * out_;
+    for (int j = 0; j < out_; ++j) y[j] += noise_out[j] * (t[j] + bias_sigma[j]);
+  }
+}
+
+void NoisyLinear::backward(const Tensor& input, const Tensor& output, const Tensor& grad_output,
+                           Tensor* grad_input) {
+  (void)output;
+  const int batch = batchOf(input, static_cast<std::size_t>(in_), "noisy_linear backward");
+  if (grad_output.size() != static_cast<std::size_t>(batch) * out_) {
+    throw std::invalid_argument("noisy_linear backward: grad_output " +
+                                shapeToString(grad_output.shape()) + " does not fit");
+  }
+  const float* dy = grad_output.data();
+  addColumnSums(dy, batch, out_, bias_mu_grad.data());
+  PackedRows& packed = packed_;
+  packRowsTransposed(out_, batch, dy, out_, &packed);
+  gemmPacked(packed, in_, input.data(), in_, nullptr, weight_mu_grad.data(), in_, true, &gemm_,
+             workers_);
+  if (noisy_) {
+    // G = dY * f(e_out); dsigma_W += G^T (X * f(e_in)), dsigma_b += sum G.
+    if (scaled_grad_.size() != static_cast<std::size_t>(batch) * out_) {
+      scaled_grad_.reshape({batch, out_});
+    }
+    for (int n = 0; n < batch; ++n) {
+      const float* src = dy + static_cast<std::size_t>(n) * out_;
+      float* dst = scaled_grad_.data() + static_cast<std::size_t>(n) * out_;
+      for (int j = 0; j < out_; ++j) dst[j] = src[j] * noise_out[j];
+    }
+    addColumnSums(scaled_grad_.data(), batch, out_, bias_sigma_grad.data());
+    packRowsTransposed(out_, batch, scaled_grad_.data(), out_, &packed);
+    gemmPacked(packed, in_, scaled_input_.data(), in_, nullptr, weight_sigma_grad.data(), in_, true,
+               &gemm_, workers_);
+  }
+  if (grad_input == nullptr) return;
+  if (!sameShape(*grad_input, input)) grad_input->reshape(input.shape());
+  // dX = dY mu_W + (G sigma_W) * f(e_in)
+  packRows(batch, out_, dy, out_, &packed);
+  gemmPacked(packed, in_, weight_mu.data(), in_, nullptr, grad_input->data(), in_, false, &gemm_,
+             workers_);
+  if (!noisy_) return;
+  if (sigma_input_grad_.size() != static_cast<std::size_t>(batch) * in_) {
+    sigma_input_grad_.reshape({batch, in_});
+  }
+  packRows(batch, out_, scaled_grad_.data(), out_, &packed);
+  gemmPacked(packed, in_, weight_sigma.data(), in_, nullptr, sigma_input_grad_.data(), in_, false,
+             &gemm_, workers_);
+  for (int n = 0; n < batch; ++n) {
+    float* dx = grad_input->data() + static_cast<std::size_t>(n) * in_;
+    const float* ds = sigma_input_grad_.data() + static_cast<std::size_t>(n) * in_;
+    for (int i = 0; i < in_; ++i) dx[i] += ds[i] * noise_in[i];
+  }
+}
+
+// ---- Relu ------------------------------------------------------------------------------------
+
 void Relu::forward(const Tensor& input, Tensor* output) {
-  output->reshape(input.shape());
+  if (output->shape() != input.shape()) output->reshape(input.shape());
   const float* in = input.data();
   float* out = output->data();
-  for (std::size_t i = 0; i < input.size(); ++i) out[i] = std::max(in[i], 0.0F);
+  // (x < 0) ? 0 : x keeps NaN, unlike a comparison the other way round.
+  for (std::size_t i = 0; i < input.size(); ++i) out[i] = in[i] < 0.0F ? 0.0F : in[i];
+}
+
+void Relu::forwardBatch(const Tensor& input, Tensor* output) { forward(input, output); }
+
+void Relu::backward(const Tensor& input, const Tensor& output, const Tensor& grad_output,
+                    Tensor* grad_input) {
+  (void)input;
+  if (grad_input == nullptr) return;
+  if (!sameShape(*grad_input, output)) grad_input->reshape(output.shape());
+  const float* y = output.data();
+  const float* dy = grad_output.data();
+  float* dx = grad_input->data();
+  for (std::size_t i = 0; i < output.size(); ++i) dx[i] = y[i] > 0.0F ? dy[i] : 0.0F;
+}
+
+// ---- Sequential ------------------------------------------------------------------------------
+
+Sequential::Sequential(const Sequential& other) { *this = other; }
+
+Sequential& Sequential::operator=(const Sequential& other) {
+  if (this == &other) return *this;
+  layers_.clear();
+  for (const auto& layer : other.layers_) layers_.push_back(layer->clone());
+  activations_.clear();
+  gradients_.clear();
+  batch_input_ = nullptr;
+  return *this;
+}
+
+void Sequential::setWorkers(WorkerPool* pool) {
+  for (auto& layer : layers_) layer->setWorkers(pool);
 }
 
 const Tensor& Sequential::forward(const Tensor& input) {
@@ -160,7 +563,34 @@ const Tensor& Sequential::forward(const Tensor& input) {
     layers_[i]->forward(*current, &activations_[i]);
     current = &activations_[i];
   }
+  batch_input_ = nullptr;  // a single forward is not differentiated
   return *current;
+}
+
+const Tensor& Sequential::forwardBatch(const Tensor& input) {
+  if (layers_.empty()) throw std::logic_error("Sequential::forwardBatch on an empty layer stack");
+  activations_.resize(layers_.size());
+  const Tensor* current = &input;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    layers_[i]->forwardBatch(*current, &activations_[i]);
+    current = &activations_[i];
+  }
+  batch_input_ = &input;
+  return *current;
+}
+
+const Tensor& Sequential::backward(const Tensor& grad_output, bool need_input_grad) {
+  if (batch_input_ == nullptr) {
+    throw std::logic_error("Sequential::backward without a preceding forwardBatch");
+  }
+  gradients_.resize(layers_.size());
+  for (std::size_t k = layers_.size(); k-- > 0;) {
+    const Tensor& input = k == 0 ? *batch_input_ : activations_[k - 1];
+    const Tensor& dy = k + 1 == layers_.size() ? grad_output : gradients_[k + 1];
+    Tensor* dx = (k == 0 && !need_input_grad) ? nullptr : &gradients_[k];
+    layers_[k]->backward(input, activations_[k], dy, dx);
+  }
+  return need_input_grad ? gradients_[0] : no_gradient_;
 }
 
 std::vector<int> Sequential::outputShape(std::vector<int> input) const {

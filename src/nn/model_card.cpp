@@ -19,6 +19,9 @@ class CardReader {
   }
 
   YAML::Node child(const YAML::Node& node, const std::string& key, const std::string& path) const {
+    // operator[] on a scalar or a list throws YAML::BadSubscript, which would escape the card's
+    // std::invalid_argument contract (found by fuzzing: "actions: 5").
+    if (!node.IsMap()) throw error(path + key, "missing: its parent entry is not a map");
     const YAML::Node value = node[key];
     if (!value) throw error(path + key, "missing");
     return value;
@@ -133,13 +136,21 @@ ModelCard ModelCard::fromYaml(const std::string& text, const std::string& source
   card.architecture =
       r.scalar<std::string>(r.child(root, "architecture", ""), "architecture", "text");
   if (root["weights"]) card.weights = r.scalar<std::string>(root["weights"], "weights", "text");
-  card.noisy_sigma0 =
-      r.scalar<double>(r.child(root, "noisy_sigma0", ""), "noisy_sigma0", "a number");
+  if (card.architecture != "rnd_feature_net" || root["noisy_sigma0"]) {
+    card.noisy_sigma0 =
+        r.scalar<double>(r.child(root, "noisy_sigma0", ""), "noisy_sigma0", "a number");
+  }
   const YAML::Node inputs = r.child(root, "inputs", "");
   card.depth_input = r.input(r.child(inputs, "depth", "inputs."), "inputs.depth.");
-  card.map_input = r.input(r.child(inputs, "map", "inputs."), "inputs.map.");
   const YAML::Node branches = r.child(root, "branches", "");
   card.depth_branch = r.layers(r.child(branches, "depth", "branches."), "branches.depth");
+  if (card.isFeatureNet()) {
+    // The RND feature net (eq. 6): the depth input and its layer list, nothing else.
+    const std::string why = card.validate();
+    if (!why.empty()) throw std::invalid_argument(source + ": " + why);
+    return card;
+  }
+  card.map_input = r.input(r.child(inputs, "map", "inputs."), "inputs.map.");
   card.map_branch = r.layers(r.child(branches, "map", "branches."), "branches.map");
   const YAML::Node streams = r.child(root, "streams", "");
   card.value_stream = r.layers(r.child(streams, "value", "streams."), "streams.value");
@@ -157,14 +168,16 @@ ModelCard ModelCard::fromYaml(const std::string& text, const std::string& source
 
 std::string ModelCard::validate() const {
   if (name.empty()) return "name is empty";
-  if (architecture != "dual_branch_d3qn") {
-    return "architecture = '" + architecture + "': only dual_branch_d3qn is known";
+  if (architecture != "dual_branch_d3qn" && architecture != "rnd_feature_net") {
+    return "architecture = '" + architecture +
+           "': only dual_branch_d3qn and rnd_feature_net are known";
   }
   if (!std::isfinite(noisy_sigma0) || noisy_sigma0 < 0.0) {
     return "noisy_sigma0 = " + std::to_string(noisy_sigma0) + ": must be >= 0";
   }
-  for (const auto& [label, in] :
-       {std::pair<const char*, const InputSpec*>{"depth", &depth_input}, {"map", &map_input}}) {
+  std::vector<std::pair<const char*, const InputSpec*>> inputs = {{"depth", &depth_input}};
+  if (!isFeatureNet()) inputs.emplace_back("map", &map_input);
+  for (const auto& [label, in] : inputs) {
     if (in->channels <= 0 || in->height <= 0 || in->width <= 0) {
       return std::string("inputs.") + label + ".shape must be positive";
     }
@@ -177,6 +190,7 @@ std::string ModelCard::validate() const {
       return std::string("inputs.") + label + ".normalisation: clamp_min must be < clamp_max";
     }
   }
+  if (isFeatureNet()) return "";
   if (linear_actions.size() > 255 || angular_actions.size() > 255) {
     return "an action table has more than 255 entries";
   }

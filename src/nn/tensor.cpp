@@ -41,8 +41,36 @@ Tensor::Tensor(const Tensor& other) : Tensor() { *this = other; }
 
 Tensor& Tensor::operator=(const Tensor& other) {
   if (this == &other) return *this;
+  if (other.size_ == 0) {
+    // Keeps the storage; an empty source (default-constructed or moved-from) has no data to copy.
+    shape_ = other.shape_;
+    size_ = 0;
+    return *this;
+  }
   reshape(other.shape_);
-  if (size_ > 0) std::memcpy(data_.get(), other.data_.get(), size_ * sizeof(float));
+  std::memcpy(data_.get(), other.data_.get(), size_ * sizeof(float));
+  return *this;
+}
+
+Tensor::Tensor(Tensor&& other) noexcept
+    : shape_(std::move(other.shape_)),
+      size_(other.size_),
+      capacity_(other.capacity_),
+      data_(std::move(other.data_)) {
+  other.shape_.clear();
+  other.size_ = 0;
+  other.capacity_ = 0;
+}
+
+Tensor& Tensor::operator=(Tensor&& other) noexcept {
+  if (this == &other) return *this;
+  shape_ = std::move(other.shape_);
+  size_ = other.size_;
+  capacity_ = other.capacity_;
+  data_ = std::move(other.data_);
+  other.shape_.clear();
+  other.size_ = 0;
+  other.capacity_ = 0;
   return *this;
 }
 
@@ -60,6 +88,8 @@ void Tensor::reshape(std::vector<int> shape) {
   size_ = n;
 }
 
-void Tensor::fill(float value) { std::fill(data_.get(), data_.get() + size_, value); }
+void Tensor::fill(float value) {
+  if (size_ > 0) std::fill(data_.get(), data_.get() + size_, value);
+}
 
 }  // namespace lidar_active_slam::nn

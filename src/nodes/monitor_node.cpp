@@ -2,8 +2,11 @@
 // collisions, success) and writes run.csv, run.json and map.png into output_dir.
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
@@ -12,8 +15,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "lidar_active_slam/ExplorationStatus.h"
+#include "lidar_active_slam/common/input_watch.hpp"
 #include "lidar_active_slam/exploration/map_picture.hpp"
+#include "lidar_active_slam/exploration/run_plot.hpp"
 #include "lidar_active_slam/exploration/run_record.hpp"
+#include "lidar_active_slam/exploration/tum_trajectory.hpp"
+#include "lidar_active_slam/mapping/map_server_io.hpp"
 #include "lidar_active_slam/ros/monitor_params.hpp"
 
 namespace lidar_active_slam {
@@ -22,8 +29,30 @@ namespace lidar_active_slam {
 class RunMonitor {
  public:
   RunMonitor(ros::NodeHandle& nh, const ros_conversions::MonitorNodeConfig& config)
-      : config_(config), record_(config.record) {
+      : config_(config),
+        record_(config.record),
+        watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
     std::filesystem::create_directories(config_.output_dir);
+    const double start = ros::WallTime::now().toSec();
+    watch_.watch(config_.exploration_topic, "lidar_active_slam/ExplorationStatus (occupancy_node)",
+                 start);
+    watch_.watch(config_.odometry_topic, "nav_msgs/Odometry of the robot", start);
+    watch_.watch(config_.map_topic, "nav_msgs/OccupancyGrid (occupancy_node)", start);
+    if (!config_.ground_truth_topic.empty()) {
+      watch_.watch(config_.ground_truth_topic, "nav_msgs/Odometry ground truth (sim_node)", start);
+      subscribers_.push_back(nh.subscribe<nav_msgs::Odometry>(
+          config_.ground_truth_topic, 50, [this](const nav_msgs::Odometry::ConstPtr& msg) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            watch_.arrived(config_.ground_truth_topic, ros::WallTime::now().toSec());
+            addTum(*msg, &ground_truth_);
+          }));
+    }
+    watch_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const std::string& line : watch_.due(ros::WallTime::now().toSec())) {
+        ROS_WARN("monitor_node: %s", line.c_str());
+      }
+    });
     subscribers_.push_back(
         nh.subscribe(config_.exploration_topic, 10, &RunMonitor::onExploration, this));
     subscribers_.push_back(nh.subscribe(config_.odometry_topic, 50, &RunMonitor::onOdometry, this));
@@ -42,7 +71,14 @@ class RunMonitor {
     try {
       std::filesystem::create_directories(config_.output_dir);
       record_.writeCsv(dir + "run.csv");
-      record_.writeJson(dir + "run.json");
+      trajectory_.write(dir + "trajectory.tum");
+      if (!config_.ground_truth_topic.empty()) ground_truth_.write(dir + "ground_truth.tum");
+      // Fig. 6: explored area against trajectory length, the same picture as the evaluate tool's.
+      const exploration::RunSummary run = record_.summary();
+      exploration::writePng(exploration::drawExplorationCurves(
+                                {exploration::curveOf(record_, "this run")}, run.explorable_area,
+                                "explored area against trajectory length"),
+                            dir + "explored_vs_length.png");
       if (have_map_) {
         std::vector<exploration::PathPoint> hits;
         for (const auto& c : record_.collisions()) hits.push_back(placeAt(c.time));
@@ -51,7 +87,21 @@ class RunMonitor {
         const int scale = std::max(1, 800 / std::max(picture.cols, picture.rows));
         cv::resize(picture, picture, cv::Size(), scale, scale, cv::INTER_NEAREST);
         exploration::writePng(picture, dir + "map.png");
+        saveMapPgm(dir + "map.yaml");
       }
+      // The same files as the evaluate tool: the Table III summary of this one run.
+      nlohmann::json summary;
+      summary["runs"] = 1;
+      summary["success_rate"] = run.success ? 1.0 : 0.0;
+      summary["time_mean"] = run.success ? run.time_to_success : 0.0;
+      summary["time_std"] = 0.0;
+      summary["trajectory_length_mean"] = run.success ? run.trajectory_length : 0.0;
+      summary["trajectory_length_std"] = 0.0;
+      summary["explored_area"] = run.explored_area;
+      summary["rho"] = run.explored_ratio;
+      summary["collisions"] = run.collisions;
+      std::ofstream(dir + "summary.json") << summary.dump(2) << "\n";
+      record_.writeJson(dir + "run.json");  // last: its presence says every file is written
     } catch (const std::exception& error) {
       ROS_ERROR("monitor_node: %s", error.what());
       return;
@@ -65,6 +115,23 @@ class RunMonitor {
   }
 
  private:
+  // The last map as a map_server PGM + YAML (occupied >= 60 %, as occupancy_node thresholds it).
+  void saveMapPgm(const std::string& yaml_path) const {
+    mapping::MapServerMap m;
+    m.width = map_.width;
+    m.height = map_.height;
+    m.resolution = map_.resolution;
+    m.origin_x = map_.origin_x;
+    m.origin_y = map_.origin_y;
+    m.cells.reserve(map_.cells.size());
+    for (const std::int8_t v : map_.cells) {
+      m.cells.push_back(
+          v < 0 ? mapping::CellState::kUnknown
+                : (v >= 60 ? mapping::CellState::kOccupied : mapping::CellState::kFree));
+    }
+    mapping::saveMapServer(m, yaml_path);
+  }
+
   double sinceStart(const ros::Time& stamp) {
     if (start_.isZero()) start_ = stamp;
     return (stamp - start_).toSec();
@@ -81,6 +148,7 @@ class RunMonitor {
 
   void onExploration(const ExplorationStatus::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    watch_.arrived(config_.exploration_topic, ros::WallTime::now().toSec());
     exploration::ExplorationSample sample;
     sample.time = sinceStart(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp);
     sample.explored_area = msg->explored_area;
@@ -94,8 +162,23 @@ class RunMonitor {
     }
   }
 
+  static void addTum(const nav_msgs::Odometry& msg, exploration::TumTrajectory* trajectory) {
+    exploration::TumPose pose;
+    pose.time = msg.header.stamp.toSec();
+    pose.x = msg.pose.pose.position.x;
+    pose.y = msg.pose.pose.position.y;
+    pose.z = msg.pose.pose.position.z;
+    pose.qx = msg.pose.pose.orientation.x;
+    pose.qy = msg.pose.pose.orientation.y;
+    pose.qz = msg.pose.pose.orientation.z;
+    pose.qw = msg.pose.pose.orientation.w;
+    trajectory->add(pose);  // a refused pose (NaN, repeated stamp) is left out of the file
+  }
+
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    watch_.arrived(config_.odometry_topic, ros::WallTime::now().toSec());
+    addTum(*msg, &trajectory_);
     const double time =
         sinceStart(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp);
     if (!record_.addPose(time, msg->pose.pose.position.x, msg->pose.pose.position.y)) {
@@ -116,6 +199,7 @@ class RunMonitor {
 
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    watch_.arrived(config_.map_topic, ros::WallTime::now().toSec());
     if (msg->data.size() != static_cast<std::size_t>(msg->info.width) * msg->info.height) {
       ROS_WARN_THROTTLE(5.0, "monitor_node: ignoring a map whose data does not fill its size");
       return;
@@ -133,6 +217,15 @@ class RunMonitor {
     bool done = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      const ros::WallTime wall = ros::WallTime::now();
+      if (!record_.samples().empty() && (wall - last_progress_).toSec() >= 10.0) {
+        last_progress_ = wall;
+        const exploration::RunSummary p = record_.summary();
+        ROS_INFO(
+            "monitor_node: progress %.0f s: explored %.0f m^2 (rho %.3f), path %.1f m, %d "
+            "collisions",
+            p.duration, p.explored_area, p.explored_ratio, p.trajectory_length, p.collisions);
+      }
       const bool timed_out = config_.duration > 0.0 && !start_.isZero() &&
                              (ros::Time::now() - start_).toSec() >= config_.duration;
       done = finished_ || timed_out;
@@ -146,12 +239,17 @@ class RunMonitor {
   ros_conversions::MonitorNodeConfig config_;
   std::mutex mutex_;
   exploration::RunRecord record_;
+  exploration::TumTrajectory trajectory_;
+  exploration::TumTrajectory ground_truth_;
+  common::InputWatch watch_;
+  ros::WallTimer watch_timer_;
   exploration::GridPicture map_;
   bool have_map_ = false;
   bool finished_ = false;
   bool have_contact_ = false;
   double last_contact_report_ = 0.0;
   ros::Time start_;
+  ros::WallTime last_progress_;
   std::vector<ros::Subscriber> subscribers_;
   ros::Timer timer_;
 };

@@ -12,10 +12,14 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
+#include <std_srvs/Empty.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <unistd.h>
 
+#include "lidar_active_slam/common/input_watch.hpp"
 #include "lidar_active_slam/mapping/map_server_io.hpp"
 #include "lidar_active_slam/mapping/occupancy_mapper.hpp"
 #include "lidar_active_slam/ros/occupancy_conversion.hpp"
@@ -30,10 +34,16 @@ class OccupancyNode {
  public:
   OccupancyNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
                 const ros_conversions::OccupancyNodeConfig& config)
-      : config_(config), mapper_(config.mapper) {
+      : config_(config),
+        mapper_(config.mapper),
+        watch_(private_nh.param("input_silence_warning", 3.0),
+               10.0 * private_nh.param("input_silence_warning", 3.0)) {
     if (!config_.explorable_map.empty()) {
       const mapping::MapServerMap truth = mapping::loadMapServer(config_.explorable_map);
       mapper_.setExplorableArea(mapping::freeArea(truth));
+      // rho and H(m) then count known cells inside the explorable area only (eq. 12-13).
+      mapper_.grid().setExplorableRegion(
+          mapping::explorableRegionOf(truth, config_.mapper.grid.resolution));
       ground_truth_area_ = true;
       ROS_INFO("occupancy_node: explorable area %.1f m^2 from %s", mapping::freeArea(truth),
                config_.explorable_map.c_str());
@@ -49,14 +59,43 @@ class OccupancyNode {
       odometry_sub_ = nh.subscribe(config_.odometry_topic, 50, &OccupancyNode::onOdometry, this);
     }
     cloud_sub_ = nh.subscribe(config_.cloud_topic, 5, &OccupancyNode::onCloud, this);
+    const double start = ros::WallTime::now().toSec();
+    if (config_.pose_source == "tf") {
+      watch_.watch(config_.cloud_topic,
+                   "sensor_msgs/PointCloud2 in any frame that tf links to '" + config_.map_frame +
+                       "' and '" + config_.base_frame + "'",
+                   start);
+    } else {
+      watch_.watch(config_.cloud_topic,
+                   "sensor_msgs/PointCloud2 in frame '" + config_.map_frame + "'", start);
+      watch_.watch(
+          config_.odometry_topic,
+          "nav_msgs/Odometry of '" + config_.base_frame + "' in frame '" + config_.map_frame + "'",
+          start);
+    }
+    watch_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+      for (const std::string& line : watch_.due(ros::WallTime::now().toSec())) {
+        ROS_WARN("occupancy_node: %s", line.c_str());
+      }
+    });
     save_map_srv_ = private_nh.advertiseService("save_map", &OccupancyNode::onSaveMap, this);
+    reset_srv_ = private_nh.advertiseService("reset", &OccupancyNode::onReset, this);
+    if (!config_.episode_reset_topic.empty()) {
+      episode_reset_sub_ =
+          nh.subscribe(config_.episode_reset_topic, 5, &OccupancyNode::onEpisodeReset, this);
+    }
     save_octomap_srv_ =
         private_nh.advertiseService("save_octomap", &OccupancyNode::onSaveOctomap, this);
+    resumeAfterRespawn(private_nh);
+    if (config_.autosave_period > 0.0) {
+      autosave_ = nh.createWallTimer(ros::WallDuration(config_.autosave_period),
+                                     &OccupancyNode::onAutosave, this);
+    }
   }
 
   /// Writes both maps if configured to; called once spinning has stopped.
   void saveOnShutdown() {
-    if (!config_.save_on_shutdown || scans_ == 0) return;
+    if (!config_.save_on_shutdown || (scans_ == 0 && !resumed_)) return;
     std::string message;
     saveMap(&message);
     ROS_INFO("occupancy_node: %s", message.c_str());
@@ -73,6 +112,7 @@ class OccupancyNode {
   };
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    watch_.arrived(config_.odometry_topic, ros::WallTime::now().toSec());
     mapping::RobotPose robot;
     if (!ros_conversions::toRobotPose(msg->pose.pose, &robot)) {
       ROS_WARN_THROTTLE(5.0,
@@ -157,7 +197,29 @@ class OccupancyNode {
     }
   }
 
+  /// A new episode: the old map, poses and counters go; clouds stamped before `stamp` (still on
+  /// their way) are dropped.
+  void resetMaps(double stamp, const std::string& why) {
+    mapper_.reset();
+    poses_.clear();
+    scans_ = 0;
+    reset_stamp_ = stamp;
+    ROS_INFO("occupancy_node: maps reset (%s)", why.c_str());
+  }
+
+  bool onReset(std_srvs::Empty::Request& /*request*/, std_srvs::Empty::Response& /*response*/) {
+    resetMaps(-1.0, "~reset");
+    return true;
+  }
+
+  void onEpisodeReset(const std_msgs::Header::ConstPtr& msg) {
+    resetMaps(msg->stamp.toSec(), "episode " + std::to_string(msg->seq) + " at " +
+                                      std::to_string(msg->stamp.toSec()) + " s");
+  }
+
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    watch_.arrived(config_.cloud_topic, ros::WallTime::now().toSec());
+    if (msg->header.stamp.toSec() < reset_stamp_) return;  // from the episode before the reset
     const ros_conversions::CloudConversionResult converted =
         ros_conversions::fromPointCloud2(*msg, config_.cloud, &scan_);
     if (!converted.ok) {
@@ -237,6 +299,44 @@ class OccupancyNode {
     }
   }
 
+  // The parameter `~launched_by` holds the pid of the roslaunch that started the first instance of
+  // this node. Finding our own parent's pid there means roslaunch restarted us (respawn): the map
+  // saved last (autosave) is reloaded, so a crash costs at most autosave_period of mapping. A new
+  // roslaunch on the same master finds another pid and starts empty.
+  void resumeAfterRespawn(ros::NodeHandle& private_nh) {
+    const int parent = static_cast<int>(::getppid());
+    int launched_by = 0;
+    const bool respawned = private_nh.getParam("launched_by", launched_by) && launched_by == parent;
+    private_nh.setParam("launched_by", parent);
+    if (!respawned || !config_.resume_after_respawn) return;
+    try {
+      const mapping::MapServerMap saved = mapping::loadMapServer(config_.map_save_path);
+      mapping::loadIntoGrid(saved, &mapper_.grid());
+      resumed_ = true;
+      ROS_WARN("occupancy_node: restarted by roslaunch: resumed the map saved in %s (%d x %d)",
+               config_.map_save_path.c_str(), saved.width, saved.height);
+      std_msgs::Header header;
+      header.stamp = ros::Time::now();
+      header.frame_id = config_.map_frame;
+      map_pub_.publish(ros_conversions::toOccupancyGridMsg(mapper_.grid(), header));
+    } catch (const std::exception& error) {
+      ROS_WARN(
+          "occupancy_node: restarted by roslaunch, but the saved map is unusable (%s): "
+          "starting empty",
+          error.what());
+    }
+  }
+
+  void onAutosave(const ros::WallTimerEvent&) {
+    if (scans_ == saved_scans_) return;  // nothing new
+    std::string message;
+    if (!saveMap(&message)) {
+      ROS_WARN_THROTTLE(60.0, "occupancy_node: autosave: %s", message.c_str());
+      return;
+    }
+    saved_scans_ = scans_;
+  }
+
   bool saveMap(std::string* message) {
     try {
       mapping::saveMapServer(mapping::toMapServerMap(mapper_.grid()), config_.map_save_path);
@@ -277,13 +377,19 @@ class OccupancyNode {
   ros_conversions::OccupancyNodeConfig config_;
   mapping::OccupancyMapper mapper_;
   bool ground_truth_area_ = false;
+  common::InputWatch watch_;
+  ros::WallTimer watch_timer_;
   common::LidarScan scan_;
   mapping::LocalMap local_map_;
   std::deque<StampedPose> poses_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   long scans_ = 0;
+  long saved_scans_ = 0;
+  bool resumed_ = false;
+  ros::WallTimer autosave_;
   double first_stamp_ = 0.0;
+  double reset_stamp_ = -1.0;
   ros::WallTime last_map_;
   ros::WallTime last_octomap_;
   ros::Publisher map_pub_;
@@ -294,6 +400,8 @@ class OccupancyNode {
   ros::Subscriber cloud_sub_;
   ros::Subscriber odometry_sub_;
   ros::ServiceServer save_map_srv_;
+  ros::ServiceServer reset_srv_;
+  ros::Subscriber episode_reset_sub_;
   ros::ServiceServer save_octomap_srv_;
 };
 

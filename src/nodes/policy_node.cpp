@@ -9,8 +9,11 @@
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
 
 #include "lidar_active_slam/PolicyDecision.h"
+#include "lidar_active_slam/common/input_watch.hpp"
+#include "lidar_active_slam/exploration/safety_filter.hpp"
 #include "lidar_active_slam/policy/policy_controller.hpp"
 #include "lidar_active_slam/ros/policy_params.hpp"
 
@@ -21,57 +24,106 @@ namespace lidar_active_slam {
 class PolicyNode {
  public:
   PolicyNode(ros::NodeHandle& nh, const ros_conversions::PolicyNodeConfig& config)
-      : config_(config), policy_(config.policy), controller_(&policy_, config.max_input_age) {
+      : config_(config),
+        policy_(config.policy),
+        controller_(&policy_, config.max_input_age),
+        safety_(config.safety),
+        watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
     decision_ = nh.advertise<lidar_active_slam::PolicyDecision>(config_.decision_topic, 5);
     map_sub_ = nh.subscribe(config_.map_topic, 2, &PolicyNode::onMap, this);
     depth_sub_ = nh.subscribe(config_.depth_topic, 2, &PolicyNode::onDepth, this);
+    if (config_.safety.enabled) {
+      cloud_sub_ = nh.subscribe(config_.cloud_topic, 2, &PolicyNode::onCloud, this);
+    }
+    const double start = ros::WallTime::now().toSec();
+    watch_.watch(config_.depth_topic, "sensor_msgs/Image 32FC1 depth images (depth_image_node)",
+                 start);
+    watch_.watch(config_.map_topic, "sensor_msgs/Image 32FC1 local maps (occupancy_node)", start);
+    if (config_.safety.enabled) {
+      watch_.watch(config_.cloud_topic, "sensor_msgs/PointCloud2 scans for the safety filter",
+                   start);
+    }
+    watch_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+      for (const std::string& line : watch_.due(ros::WallTime::now().toSec())) {
+        ROS_WARN("policy_node: %s", line.c_str());
+      }
+    });
     watchdog_ =
         nh.createTimer(ros::Duration(1.0 / config_.watchdog_rate), &PolicyNode::onTimer, this);
     ROS_INFO("policy_node: model '%s' (%zu weights, %s linear layers), beta %.3f, %s acting",
              policy_.card().name.c_str(), policy_.network().parameterCount(),
              config_.policy.linear_precision.c_str(), config_.policy.beta,
              config_.policy.noisy ? "noisy" : "mean-weight");
+    ROS_INFO("policy_node: safety filter %s",
+             config_.safety.enabled ? ("on, scans from " + config_.cloud_topic).c_str() : "off");
   }
 
  private:
   void onMap(const sensor_msgs::Image::ConstPtr& msg) {
+    watch_.arrived(config_.map_topic, ros::WallTime::now().toSec());
     std::string why;
     try {
       why = controller_.onLocalMap(ros_conversions::frameFromImageMsg(*msg), now());
     } catch (const std::invalid_argument& error) {
       why = error.what();
     }
-    if (!why.empty()) warn("local map refused: " + why);
+    if (!why.empty()) {
+      ++refused_maps_;
+      warn("local map refused (" + std::to_string(refused_maps_) + " so far): " + why);
+    }
+  }
+
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    watch_.arrived(config_.cloud_topic, ros::WallTime::now().toSec());
+    const ros_conversions::CloudConversionResult result =
+        ros_conversions::fromPointCloud2(*msg, config_.cloud, &scan_);
+    if (!result.ok) {
+      ++refused_scans_;
+      warn("scan refused (" + std::to_string(refused_scans_) + " so far): " + result.error);
+      return;
+    }
+    safety_.setScan(scan_);
+    last_scan_ = ros::Time::now();
   }
 
   void onDepth(const sensor_msgs::Image::ConstPtr& msg) {
+    const ros::WallTime received = ros::WallTime::now();
+    watch_.arrived(config_.depth_topic, received.toSec());
     policy::DriveCommand command;
     try {
       command = controller_.onDepthImage(ros_conversions::frameFromImageMsg(*msg), now());
     } catch (const std::invalid_argument& error) {
+      ++refused_depth_;
       command.publish = true;
-      command.stop_reason = std::string("depth image refused: ") + error.what();
+      command.stop_reason =
+          "depth image refused (" + std::to_string(refused_depth_) + " so far): " + error.what();
     }
-    send(command, msg->header);
+    send(command, msg->header, received);
   }
 
   void onTimer(const ros::TimerEvent&) {
     std_msgs::Header header;
     header.stamp = ros::Time::now();
-    send(controller_.onTimer(now()), header);
+    send(controller_.onTimer(now()), header, ros::WallTime::now());
   }
 
-  void send(const policy::DriveCommand& command, const std_msgs::Header& header) {
+  // header: the depth image's (its stamp is the scan's, carried through for latency);
+  // received: wall time the input that caused this command arrived.
+  void send(const policy::DriveCommand& command, const std_msgs::Header& header,
+            const ros::WallTime& received) {
     if (!command.publish) return;
     geometry_msgs::Twist twist;  // zero unless the policy decided
     if (!command.stop) {
-      twist.linear.x = command.linear;
-      twist.angular.z = command.angular;
+      const exploration::SafeCommand safe = limit(command.linear, command.angular);
+      twist.linear.x = safe.linear;
+      twist.angular.z = safe.angular;
+      if (safe.limited) warn("safety filter: " + safe.reason);
     } else {
       warn("zero velocity: " + command.stop_reason);
     }
     cmd_vel_.publish(twist);
+    const ros::WallTime published = ros::WallTime::now();
     const policy::Decision& d = command.decision;
     if (!d.ok) return;
     lidar_active_slam::PolicyDecision out;
@@ -84,11 +136,34 @@ class PolicyNode {
     }
     out.linear_index = static_cast<std::uint8_t>(d.linear_index);
     out.angular_index = static_cast<std::uint8_t>(d.angular_index);
+    out.chosen_linear_velocity = d.chosen_linear_velocity;
+    out.chosen_angular_velocity = d.angular_velocity;
+    out.speed_capped = d.speed_capped;
     out.linear_velocity = twist.linear.x;
     out.angular_velocity = twist.angular.z;
     out.kept_previous_turn = d.kept_previous_turn;
     out.inference_time_ms = d.inference_ms;
+    out.input_received.sec = received.sec;
+    out.input_received.nsec = received.nsec;
+    out.cmd_vel_published.sec = published.sec;
+    out.cmd_vel_published.nsec = published.nsec;
     decision_.publish(out);
+  }
+
+  // The safety filter's verdict on a decision; without a recent scan the robot does not move.
+  exploration::SafeCommand limit(double linear, double angular) const {
+    if (!config_.safety.enabled) return safety_.limit(linear, angular);
+    const ros::Time time = ros::Time::now();
+    if (last_scan_.isZero() || time < last_scan_ ||
+        (time - last_scan_).toSec() > config_.max_scan_age) {
+      exploration::SafeCommand stop;
+      stop.linear = stop.angular = stop.scale = 0.0;
+      stop.limited = stop.stopped = true;
+      stop.reason = last_scan_.isZero() ? "stopped: no scan received yet on " + config_.cloud_topic
+                                        : "stopped: the scan is stale or from before a time jump";
+      return stop;
+    }
+    return safety_.limit(linear, angular);
   }
 
   static double now() { return ros::Time::now().toSec(); }
@@ -114,8 +189,17 @@ class PolicyNode {
   ros::Publisher decision_;
   ros::Subscriber map_sub_;
   ros::Subscriber depth_sub_;
+  ros::Subscriber cloud_sub_;
   ros::Timer watchdog_;
+  exploration::SafetyFilter safety_;
+  common::LidarScan scan_;
+  ros::Time last_scan_;
+  std::size_t refused_depth_ = 0;
+  std::size_t refused_maps_ = 0;
+  std::size_t refused_scans_ = 0;
   std::map<std::string, ros::WallTime> last_warning_;
+  common::InputWatch watch_;
+  ros::WallTimer watch_timer_;
 };
 
 }  // namespace lidar_active_slam

@@ -9,6 +9,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -35,6 +36,9 @@ class SimPublisher {
     odom_ = nh.advertise<nav_msgs::Odometry>("/ground_truth/odom", 10);
     // The name of what was hit, once per collision step; nothing while the robot is free.
     collision_ = nh.advertise<std_msgs::String>("/sim/collision", 10);
+    // After every successful reset: stamp = sim time at which the episode starts, seq = episode
+    // number, frame_id "world". lio_node and occupancy_node restart on it.
+    episode_reset_ = nh.advertise<std_msgs::Header>("/sim/episode_reset", 5);
     command_ = nh.subscribe("/cmd_vel", 5, &SimPublisher::onCommand, this);
     if (config_.publish_tf) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
     reset_ = private_nh.advertiseService("reset", &SimPublisher::onReset, this);
@@ -136,6 +140,11 @@ class SimPublisher {
         }
       }
       if (!config_.ground_truth_stem.empty()) writeGroundTruth(pose);
+      std_msgs::Header announcement;
+      announcement.seq = episode_++;
+      announcement.stamp = ros::Time(time_offset_ + env_.time());
+      announcement.frame_id = "world";
+      episode_reset_.publish(announcement);
       ROS_INFO("sim_node: episode in %s (%zu shapes, %zu people) from (%.2f, %.2f, %.2f), seed %lu",
                world_->name.c_str(), world_->shapes.size(), world_->pedestrians.size(), pose.x,
                pose.y, pose.yaw, static_cast<unsigned long>(seed));
@@ -196,7 +205,8 @@ class SimPublisher {
   bool episode_restarted_ = false;
   int ticks_per_odom_ = 1;
   int ticks_since_odom_ = 0;
-  ros::Publisher clock_, cloud_, imu_, odom_, collision_;
+  ros::Publisher clock_, cloud_, imu_, odom_, collision_, episode_reset_;
+  std::uint32_t episode_ = 0;
   ros::Subscriber command_;
   ros::ServiceServer reset_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;  ///< only with publish_tf

@@ -8,19 +8,24 @@
 namespace lidar_active_slam::policy {
 
 FrameStack::FrameStack(const nn::InputSpec& spec, std::string name)
-    : spec_(spec), name_(std::move(name)) {}
+    : spec_(spec),
+      name_(std::move(name)),
+      slots_(static_cast<std::size_t>(std::max(spec.channels, 1))) {}
 
 void FrameStack::push(const Frame& frame) {
   const int h = spec_.height;
   const int w = spec_.width;
-  const std::string size = std::to_string(frame.height) + " x " + std::to_string(frame.width);
+  // The size string is built only on the error paths: a good frame allocates nothing.
+  const auto size = [&frame] {
+    return std::to_string(frame.height) + " x " + std::to_string(frame.width);
+  };
   if (frame.height <= 0 || frame.width <= 0 ||
       frame.values.size() != static_cast<std::size_t>(frame.height) * frame.width) {
-    throw std::invalid_argument(name_ + " of " + size + " holds " +
+    throw std::invalid_argument(name_ + " of " + size() + " holds " +
                                 std::to_string(frame.values.size()) + " values");
   }
   if (frame.height % h != 0 || frame.width % w != 0 || frame.height / h != frame.width / w) {
-    throw std::invalid_argument(name_ + " is " + size + " but the model card wants " +
+    throw std::invalid_argument(name_ + " is " + size() + " but the model card wants " +
                                 std::to_string(h) + " x " + std::to_string(w) +
                                 " (or a whole multiple of it)");
   }
@@ -30,7 +35,10 @@ void FrameStack::push(const Frame& frame) {
     if (!std::isfinite(x)) return static_cast<float>(n.non_finite);
     return static_cast<float>(std::clamp(x / n.divide_by, n.clamp_min, n.clamp_max));
   };
-  std::vector<float> out(static_cast<std::size_t>(h) * w);
+  const int channels = static_cast<int>(slots_.size());
+  const int slot = count_ == 0 ? 0 : (newest_ + 1) % channels;
+  std::vector<float>& out = slots_[static_cast<std::size_t>(slot)];
+  out.resize(static_cast<std::size_t>(h) * w);
   const float inv_area = 1.0F / static_cast<float>(factor * factor);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
@@ -43,16 +51,24 @@ void FrameStack::push(const Frame& frame) {
       out[static_cast<std::size_t>(r) * w + c] = sum * inv_area;
     }
   }
-  frames_.push_front(std::move(out));
-  while (frames_.size() > static_cast<std::size_t>(spec_.channels)) frames_.pop_back();
+  newest_ = slot;
+  count_ = std::min(count_ + 1, channels);
 }
 
 const nn::Tensor& FrameStack::tensor() {
-  if (frames_.empty()) throw std::logic_error(name_ + " stack is empty");
-  tensor_.reshape({spec_.channels, spec_.height, spec_.width});
+  if (count_ == 0) throw std::logic_error(name_ + " stack is empty");
+  const std::vector<int>& shape = tensor_.shape();
+  if (shape.size() != 3 || shape[0] != spec_.channels || shape[1] != spec_.height ||
+      shape[2] != spec_.width) {
+    tensor_.reshape({spec_.channels, spec_.height, spec_.width});  // once: a shape allocates
+  }
   const std::size_t plane = static_cast<std::size_t>(spec_.height) * spec_.width;
+  const int channels = static_cast<int>(slots_.size());
   for (int c = 0; c < spec_.channels; ++c) {
-    const std::vector<float>& frame = frames_[std::min<std::size_t>(c, frames_.size() - 1)];
+    // Channel c holds the c-th newest frame; the oldest one fills in until the stack is full.
+    const int age = std::min(c, count_ - 1);
+    const std::vector<float>& frame =
+        slots_[static_cast<std::size_t>((newest_ - age + channels) % channels)];
     std::memcpy(tensor_.data() + c * plane, frame.data(), plane * sizeof(float));
   }
   return tensor_;

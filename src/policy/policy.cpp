@@ -28,8 +28,9 @@ std::string PolicyConfig::validate() const {
   if (!std::isfinite(beta) || beta < 0.0 || beta > 1.0) {
     return "beta = " + std::to_string(beta) + ": must be in [0, 1] (a softmax difference)";
   }
-  if (!std::isfinite(max_linear_speed) || max_linear_speed <= 0.0) {
-    return "max_linear_speed = " + std::to_string(max_linear_speed) + ": must be > 0 m/s";
+  if (!std::isfinite(max_linear_speed) || max_linear_speed < 0.0) {
+    return "max_linear_speed = " + std::to_string(max_linear_speed) +
+           ": must be >= 0 m/s (0: no cap)";
   }
   if (linear_precision != "fp32" && linear_precision != "int8") {
     return "linear_precision = '" + linear_precision + "': must be fp32 or int8";
@@ -90,7 +91,12 @@ Decision Policy::decide() {
   const AngularChoice turn = selectAngular(d.q.angular, previous_angular_, config_.beta);
   d.angular_index = turn.index;
   d.kept_previous_turn = turn.kept_previous;
-  d.linear_velocity = std::min(card.linear_actions[d.linear_index], config_.max_linear_speed);
+  d.chosen_linear_velocity = card.linear_actions[d.linear_index];
+  d.linear_velocity = d.chosen_linear_velocity;
+  if (config_.max_linear_speed > 0.0 && d.linear_velocity > config_.max_linear_speed) {
+    d.linear_velocity = config_.max_linear_speed;
+    d.speed_capped = true;
+  }
   d.angular_velocity = card.angular_actions[d.angular_index];
   previous_angular_ = d.angular_index;
   d.ok = true;

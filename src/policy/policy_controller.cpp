@@ -1,5 +1,6 @@
 #include "lidar_active_slam/policy/policy_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -42,7 +43,22 @@ void PolicyController::forgetAfterGap() {
   gap_ = true;
 }
 
+std::string PolicyController::resetIfTimeWentBack(double now) {
+  const double latest = std::max(last_depth_, last_map_);
+  if (latest < 0.0 || now >= latest) return "";
+  // A simulator reset or a bag loop: what came before belongs to another timeline.
+  const std::string why = "time went backwards by " + age(latest - now) +
+                          " (a simulator reset or a bag loop): the inputs were forgotten";
+  last_depth_ = -1.0;
+  last_map_ = -1.0;
+  map_error_.clear();
+  gap_ = false;
+  policy_->reset();
+  return why;
+}
+
 std::string PolicyController::onLocalMap(const Frame& map, double now) {
+  resetIfTimeWentBack(now);
   try {
     if (gap_) policy_->reset();
     policy_->observations().map.push(map);
@@ -56,7 +72,9 @@ std::string PolicyController::onLocalMap(const Frame& map, double now) {
 }
 
 DriveCommand PolicyController::onDepthImage(const Frame& depth, double now) {
+  const std::string went_back = resetIfTimeWentBack(now);
   last_depth_ = now;  // received: this callback answers it, the timer need not
+  if (!went_back.empty()) return stop(went_back);
   if (!map_error_.empty()) return stop("the last local map was refused: " + map_error_);
   if (last_map_ < 0.0) return stop("no local map received yet");
   if (now - last_map_ > max_input_age_) {
@@ -87,6 +105,8 @@ DriveCommand PolicyController::onDepthImage(const Frame& depth, double now) {
 }
 
 DriveCommand PolicyController::onTimer(double now) {
+  const std::string went_back = resetIfTimeWentBack(now);
+  if (!went_back.empty()) return stop(went_back);
   if (last_depth_ < 0.0) return stop("no depth image received yet");
   if (now - last_depth_ > max_input_age_) {
     forgetAfterGap();

@@ -1,5 +1,7 @@
 #include "lidar_active_slam/ros/encoding_params.hpp"
 
+#include "lidar_active_slam/ros/cloud_conversion_params.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -9,6 +11,11 @@ DepthImageNodeConfig loadDepthImageNodeConfig(const ParamReader& params) {
   DepthImageNodeConfig config;
   params.get("input_topic", &config.input_topic);
   params.get("output_topic", &config.output_topic);
+  params.get("view_topic", &config.view_topic);
+  params.get("view_near_range", &config.view.near_range);
+  params.get("view_far_range", &config.view.far_range);
+  params.get("view_row_scale", &config.view.row_scale);
+  params.get("input_silence_warning", &config.input_silence_warning);
   encoding::DepthImageConfig& encoder = config.encoder;
   params.get("height", &encoder.height);
   params.get("width", &encoder.width);
@@ -20,16 +27,17 @@ DepthImageNodeConfig loadDepthImageNodeConfig(const ParamReader& params) {
   std::string row_source = "auto";
   params.get("row_source", &row_source);
   encoder.row_source = encoding::parseRowSource(row_source);
-  params.get("scan_period", &config.cloud.scan_period);
-  params.get("clockwise", &config.cloud.clockwise);
+  config.cloud = loadCloudConversionConfig(params);
 
   if (config.input_topic.empty()) throw std::invalid_argument("input_topic is empty");
   if (config.output_topic.empty()) throw std::invalid_argument("output_topic is empty");
   const std::string why = encoder.validate();
   if (!why.empty()) throw std::invalid_argument(why);
-  if (!std::isfinite(config.cloud.scan_period) || config.cloud.scan_period <= 0.0) {
-    throw std::invalid_argument("scan_period = " + std::to_string(config.cloud.scan_period) +
-                                ": must be > 0 seconds");
+  const std::string view_why = config.view.validate();
+  if (!view_why.empty()) throw std::invalid_argument(view_why);
+  if (!std::isfinite(config.input_silence_warning) || config.input_silence_warning <= 0.0) {
+    throw std::invalid_argument("input_silence_warning = " +
+                                std::to_string(config.input_silence_warning) + ": must be > 0 s");
   }
   return config;
 }

@@ -17,7 +17,8 @@ sensor_msgs::Image toImageMsg(const encoding::DepthImage& image, const std_msgs:
   msg.is_bigendian = 0;
   msg.step = msg.width * sizeof(float);
   msg.data.resize(image.range.size() * sizeof(float));
-  std::memcpy(msg.data.data(), image.range.data(), msg.data.size());
+  // memcpy from an empty vector's null data() is undefined even for 0 bytes (found by fuzzing).
+  if (!msg.data.empty()) std::memcpy(msg.data.data(), image.range.data(), msg.data.size());
   return msg;
 }
 
@@ -36,6 +37,8 @@ encoding::DepthImage fromImageMsg(const sensor_msgs::Image& msg) {
   image.height = static_cast<int>(msg.height);
   image.width = static_cast<int>(msg.width);
   image.range.resize(static_cast<std::size_t>(msg.height) * msg.width);
+  // No pixels: nothing to copy (and no memcpy to a null data(), no loop over 4e9 empty rows).
+  if (image.range.empty()) return image;
   for (std::uint32_t row = 0; row < msg.height; ++row) {
     std::memcpy(image.range.data() + static_cast<std::size_t>(row) * msg.width,
                 msg.data.data() + static_cast<std::size_t>(row) * msg.step,

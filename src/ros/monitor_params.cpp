@@ -11,6 +11,8 @@ MonitorNodeConfig loadMonitorNodeConfig(const ParamReader& params) {
   params.get("odometry_topic", &config.odometry_topic);
   params.get("collision_topic", &config.collision_topic);
   params.get("map_topic", &config.map_topic);
+  params.get("ground_truth_topic", &config.ground_truth_topic);
+  params.get("input_silence_warning", &config.input_silence_warning);
   params.get("output_dir", &config.output_dir);
   params.get("duration", &config.duration);
   params.get("stop_on_success", &config.stop_on_success);
@@ -22,6 +24,10 @@ MonitorNodeConfig loadMonitorNodeConfig(const ParamReader& params) {
         {"map_topic", config.map_topic},
         {"output_dir", config.output_dir}}) {
     if (value.empty()) throw std::invalid_argument(std::string(name) + " is empty");
+  }
+  if (!std::isfinite(config.input_silence_warning) || config.input_silence_warning <= 0.0) {
+    throw std::invalid_argument("input_silence_warning = " +
+                                std::to_string(config.input_silence_warning) + ": must be > 0 s");
   }
   if (!std::isfinite(config.duration) || config.duration < 0.0) {
     throw std::invalid_argument("duration = " + std::to_string(config.duration) +

@@ -5,19 +5,9 @@
 #include <stdexcept>
 
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
+#include "lidar_active_slam/ros/yaw_quaternion.hpp"
 
 namespace lidar_active_slam::ros_conversions {
-
-namespace {
-
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(0.5 * yaw);
-  q.w = std::cos(0.5 * yaw);
-  return q;
-}
-
-}  // namespace
 
 nav_msgs::OccupancyGrid toOccupancyGridMsg(const mapping::OccupancyGrid2D& grid,
                                            const std_msgs::Header& header) {
@@ -98,7 +88,7 @@ nav_msgs::OccupancyGrid localMapToOccupancyGridMsg(const mapping::LocalMap& map,
   const double s = std::sin(robot.yaw);
   msg.info.origin.position.x = robot.x - c * half + s * half;
   msg.info.origin.position.y = robot.y - s * half - c * half;
-  msg.info.origin.orientation = yawQuaternion(robot.yaw);
+  msg.info.origin.orientation = yawToQuaternion(robot.yaw);
   msg.data.resize(static_cast<std::size_t>(map.size) * map.size);
   for (int gy = 0; gy < map.size; ++gy) {
     for (int gx = 0; gx < map.size; ++gx) {
@@ -149,7 +139,7 @@ bool toRobotPose(const geometry_msgs::Pose& pose, mapping::RobotPose* out) {
   out->x = pose.position.x;
   out->y = pose.position.y;
   out->z = pose.position.z;
-  out->yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  out->yaw = yawOf(q);
   return true;
 }
 

@@ -1,5 +1,7 @@
 #include "lidar_active_slam/ros/occupancy_params.hpp"
 
+#include "lidar_active_slam/ros/cloud_conversion_params.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -24,6 +26,7 @@ OccupancyNodeConfig loadOccupancyNodeConfig(const ParamReader& params) {
   OccupancyNodeConfig config;
   params.get("cloud_topic", &config.cloud_topic);
   params.get("odometry_topic", &config.odometry_topic);
+  params.get("episode_reset_topic", &config.episode_reset_topic);
   params.get("pose_source", &config.pose_source);
   params.get("map_frame", &config.map_frame);
   params.get("base_frame", &config.base_frame);
@@ -42,6 +45,12 @@ OccupancyNodeConfig loadOccupancyNodeConfig(const ParamReader& params) {
   params.get("map_save_path", &config.map_save_path);
   params.get("octomap_save_path", &config.octomap_save_path);
   params.get("save_on_shutdown", &config.save_on_shutdown);
+  params.get("autosave_period", &config.autosave_period);
+  params.get("resume_after_respawn", &config.resume_after_respawn);
+  if (!std::isfinite(config.autosave_period) || config.autosave_period < 0.0) {
+    throw std::invalid_argument("autosave_period = " + std::to_string(config.autosave_period) +
+                                ": must be >= 0 s (0 = no autosave)");
+  }
   params.get("explorable_area_param", &config.explorable_area_param);
   params.get("explorable_map", &config.explorable_map);
 
@@ -75,7 +84,7 @@ OccupancyNodeConfig loadOccupancyNodeConfig(const ParamReader& params) {
   params.get("pose_jump_confirm_scans", &m.pose_jump.confirm_scans);
   params.get("base_link_height", &m.base_link_height);
   params.get("explorable_area", &m.explorable_area);
-  params.get("scan_period", &config.cloud.scan_period);
+  config.cloud = loadCloudConversionConfig(params);
 
   requireNonEmpty("cloud_topic", config.cloud_topic);
   requireNonEmpty("map_frame", config.map_frame);
@@ -94,7 +103,6 @@ OccupancyNodeConfig loadOccupancyNodeConfig(const ParamReader& params) {
   requirePositive("octomap_publish_period", config.octomap_publish_period);
   requirePositive("max_odometry_age", config.max_odometry_age);
   requirePositive("tf_timeout", config.tf_timeout);
-  requirePositive("scan_period", config.cloud.scan_period);
   for (const auto& [name, value] :
        {std::pair<const char*, double>{"sensor_offset_x", config.sensor_offset_x},
         {"sensor_offset_y", config.sensor_offset_y},

@@ -220,7 +220,10 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
   }
 
   scan->points.reserve(width * height);
-  for (std::uint64_t row = 0; row < height; ++row) {
+  // A cloud with no columns has no points, however many rows it claims (fuzzing found 4e9 empty
+  // rows taking minutes).
+  const std::uint64_t rows = width == 0 ? 0 : height;
+  for (std::uint64_t row = 0; row < rows; ++row) {
     const std::uint8_t* row_start = msg.data.data() + row * row_step;
     for (std::uint64_t column = 0; column < width; ++column) {
       const std::uint8_t* point = row_start + column * point_step;

@@ -5,6 +5,7 @@
 
 #include "lidar_active_slam/policy/policy_controller.hpp"
 #include "lidar_active_slam/ros/image_conversion.hpp"
+#include "lidar_active_slam/ros/safety_params.hpp"
 
 namespace lidar_active_slam::ros_conversions {
 
@@ -25,12 +26,17 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   params.get("max_input_age", &config.max_input_age);
   params.get("watchdog_rate", &config.watchdog_rate);
   params.get("warn_period", &config.warn_period);
+  params.get("input_silence_warning", &config.input_silence_warning);
+  params.get("cloud_topic", &config.cloud_topic);
+  params.get("max_scan_age", &config.max_scan_age);
+  loadSafetyFilterConfig(params, "safety_", &config.safety);
 
   for (const auto& [name, topic] :
        {std::pair<const char*, const std::string*>{"depth_topic", &config.depth_topic},
         {"map_topic", &config.map_topic},
         {"cmd_vel_topic", &config.cmd_vel_topic},
-        {"decision_topic", &config.decision_topic}}) {
+        {"decision_topic", &config.decision_topic},
+        {"cloud_topic", &config.cloud_topic}}) {
     if (topic->empty()) throw std::invalid_argument(std::string(name) + " is empty");
   }
   std::string why = p.validate();
@@ -43,6 +49,14 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   if (!std::isfinite(config.warn_period) || config.warn_period < 0.0) {
     throw std::invalid_argument("warn_period = " + std::to_string(config.warn_period) +
                                 ": must be >= 0 s");
+  }
+  if (!std::isfinite(config.input_silence_warning) || config.input_silence_warning <= 0.0) {
+    throw std::invalid_argument("input_silence_warning = " +
+                                std::to_string(config.input_silence_warning) + ": must be > 0 s");
+  }
+  if (!std::isfinite(config.max_scan_age) || config.max_scan_age <= 0.0) {
+    throw std::invalid_argument("max_scan_age = " + std::to_string(config.max_scan_age) +
+                                ": must be > 0 s");
   }
   return config;
 }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "lidar_active_slam/ros/yaw_quaternion.hpp"
+
 namespace lidar_active_slam::ros_conversions {
 
 sensor_msgs::Imu toImuMsg(const sim::ImuSample& sample, double stamp, const sim::ImuConfig& config,
@@ -34,8 +36,7 @@ nav_msgs::Odometry toOdometryMsg(const sim::Pose2& pose, const sim::Twist2& twis
   msg.child_frame_id = base_frame;
   msg.pose.pose.position.x = pose.x;
   msg.pose.pose.position.y = pose.y;
-  msg.pose.pose.orientation.z = std::sin(0.5 * pose.yaw);
-  msg.pose.pose.orientation.w = std::cos(0.5 * pose.yaw);
+  msg.pose.pose.orientation = yawToQuaternion(pose.yaw);
   msg.twist.twist.linear.x = twist.linear;
   msg.twist.twist.angular.z = twist.angular;
   return msg;

@@ -140,6 +140,13 @@ std::int8_t GroundTruthMap::explorableAt(double x, double y) const {
   return explorable[static_cast<std::size_t>(r) * width + c];
 }
 
+bool GroundTruthMap::reachableAt(double x, double y) const {
+  const int c = static_cast<int>(std::floor((x - origin_x) / resolution));
+  const int r = static_cast<int>(std::floor((y - origin_y) / resolution));
+  if (c < 0 || r < 0 || c >= width || r >= height) return false;
+  return reachable[static_cast<std::size_t>(r) * width + c] != 0;
+}
+
 GroundTruthMap computeGroundTruthMap(const World& world, const Pose2& start,
                                      const GroundTruthMapConfig& config) {
   const std::string why = config.validate();
@@ -270,6 +277,7 @@ GroundTruthMap computeGroundTruthMap(const World& world, const Pose2& start,
       }
     });
   }
+  map.reachable = std::move(reached);
   map.explorable.assign(cells, -1);
   for (std::size_t i = 0; i < cells; ++i) {
     if (map.occupancy[i] != 0) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
@@ -137,6 +138,7 @@ void writeMapImage(const std::string& yaml_path, const std::vector<std::int8_t>&
   if (!cv::imwrite(image_path, image)) throw std::runtime_error("cannot write " + image_path);
   std::ofstream yaml(yaml_path);
   if (!yaml) throw std::runtime_error("cannot write " + yaml_path);
+  yaml << std::setprecision(17);  // the default 6 digits moved a 1 km origin by up to 0.5 m
   const std::size_t slash = image_path.find_last_of('/');
   yaml << "image: " << (slash == std::string::npos ? image_path : image_path.substr(slash + 1))
        << "\nresolution: " << resolution << "\norigin: [" << origin_x << ", " << origin_y

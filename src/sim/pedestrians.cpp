@@ -14,6 +14,8 @@ std::vector<PedestrianRoute> loadPedestrianRoutes(const std::string& path) {
   } catch (const YAML::Exception& error) {
     throw std::invalid_argument(path + ": " + error.what());
   }
+  // operator[] on a scalar or list throws YAML::BadSubscript (found by fuzzing: a file "5").
+  if (!root.IsMap()) throw std::invalid_argument(path + ": needs a list under 'pedestrians'");
   const YAML::Node list = root["pedestrians"];
   if (!list || !list.IsSequence()) {
     throw std::invalid_argument(path + ": needs a list under 'pedestrians'");

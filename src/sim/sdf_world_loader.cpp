@@ -1,8 +1,11 @@
 #include "lidar_active_slam/sim/sdf_world_loader.hpp"
 
+#include <console_bridge/console.h>
 #include <sdf/sdf.hh>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "lidar_active_slam/sim/mesh_loader.hpp"
@@ -177,6 +180,53 @@ void addActor(const sdf::Actor& actor, World* world) {
 
 }  // namespace
 
+std::string withoutStateBlocks(const std::string& xml) {
+  std::string out;
+  out.reserve(xml.size());
+  std::size_t from = 0;
+  while (true) {
+    std::size_t open = xml.find("<state", from);
+    // "<state" must be the whole element name (not <statement>, say).
+    while (open != std::string::npos && open + 6 < xml.size() && xml[open + 6] != '>' &&
+           xml[open + 6] != ' ' && xml[open + 6] != '\t' && xml[open + 6] != '\n' &&
+           xml[open + 6] != '/') {
+      open = xml.find("<state", open + 6);
+    }
+    if (open == std::string::npos) break;
+    const std::size_t tag_end = xml.find('>', open);
+    if (tag_end == std::string::npos) break;
+    std::size_t end = tag_end + 1;
+    if (xml[tag_end - 1] != '/') {  // not <state/>
+      const std::size_t close = xml.find("</state>", tag_end);
+      if (close == std::string::npos) break;
+      end = close + 8;
+    }
+    out.append(xml, from, open - from);
+    from = end;
+  }
+  out.append(xml, from, std::string::npos);
+  return out;
+}
+
+namespace {
+
+/// Silences console_bridge (urdfdom's logger: sdformat falls back to the URDF parser on a file it
+/// cannot read, which prints a stray "Could not find the 'robot' element" line) while it lives.
+class QuietConsoleBridge {
+ public:
+  QuietConsoleBridge() : level_(console_bridge::getLogLevel()) {
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  }
+  ~QuietConsoleBridge() { console_bridge::setLogLevel(level_); }
+  QuietConsoleBridge(const QuietConsoleBridge&) = delete;
+  QuietConsoleBridge& operator=(const QuietConsoleBridge&) = delete;
+
+ private:
+  console_bridge::LogLevel level_;
+};
+
+}  // namespace
+
 World loadSdfWorld(const std::string& path, const std::vector<std::string>& model_path) {
   if (!fs::is_regular_file(path)) throw std::invalid_argument(path + ": no such file");
   std::vector<std::string> search = model_path;
@@ -186,8 +236,21 @@ World loadSdfWorld(const std::string& path, const std::vector<std::string>& mode
   for (const std::string& folder : search) config.AddURIPath("model://", folder);
   // Unresolved URIs come back as errors we report; without a callback sdformat prints its own.
   config.SetFindCallback([](const std::string&) { return std::string(); });
+  // A world saved by Gazebo carries a <state> snapshot (poses, velocities, wrenches of every
+  // link) that adds nothing static: its models already hold the poses. sdformat refuses some of
+  // them (a "-nan" wrench of a nested model's link), so the block is dropped before parsing.
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  const std::string xml = text.str();
+  const bool has_state = xml.find("<state") != std::string::npos;
   sdf::Root root;
-  const sdf::Errors errors = root.Load(path, config);
+  sdf::Errors errors;
+  {
+    const QuietConsoleBridge quiet;
+    errors =
+        has_state ? root.LoadSdfString(withoutStateBlocks(xml), config) : root.Load(path, config);
+  }
   World world;
   world.name = path;
   for (const sdf::Error& error : errors) {

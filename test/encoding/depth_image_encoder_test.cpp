@@ -51,6 +51,37 @@ TEST(DepthImageEncoder, PointsLandInTheirPixels) {
   EXPECT_EQ(filled, 3);
 }
 
+TEST(DepthImageEncoder, CountsThePixelsAReturnFellInto) {
+  DepthImageConfig config;
+  config.row_source = RowSource::kElevation;
+  DepthImageEncoder encoder(config);
+  DepthImage image;
+  common::LidarScan scan;
+  EXPECT_EQ(encoder.encode(scan, &image), 0U) << "an empty scan is blind";
+  EXPECT_EQ(image.range.size(), 16U * 256U);
+  // Every return too near, too far or not a number: still blind.
+  scan.points.push_back(pointAt(0.1, 0.0, 0.0));
+  scan.points.push_back(pointAt(120.0, 1.0, 0.0));
+  common::LidarPoint nan;
+  nan.x = nan.y = nan.z = std::numeric_limits<float>::quiet_NaN();
+  scan.points.push_back(nan);
+  EXPECT_EQ(encoder.encode(scan, &image), 0U);
+  // Two returns in one pixel and one in another: two pixels.
+  scan.points.push_back(pointAt(5.0, 0.01, 0.0));
+  scan.points.push_back(pointAt(6.0, 0.01, 0.0));
+  scan.points.push_back(pointAt(7.0, 2.0, 0.0));
+  EXPECT_EQ(encoder.encode(scan, &image), 2U);
+  // The count is the number of pixels the reference fills.
+  const common::LidarScan room =
+      common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);
+  const std::size_t returns = encoder.encode(room, &image);
+  const DepthImage reference = encodeDepthImageReference(config, room);
+  std::size_t filled = 0;
+  for (const float value : reference.range) filled += value != 80.0F ? 1U : 0U;
+  EXPECT_EQ(returns, filled);
+  EXPECT_GT(returns, 0U);
+}
+
 TEST(DepthImageEncoder, AzimuthAndElevationConventions) {
   DepthImageEncoder encoder{DepthImageConfig{}};
   EXPECT_EQ(encoder.columnOfAzimuth(-0.001), 128);

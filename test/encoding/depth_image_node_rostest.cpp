@@ -1,5 +1,6 @@
 // Publishes clouds to a running depth_image_node and checks the images it sends back.
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -80,6 +81,43 @@ TEST_F(DepthImageNodeTest, SurvivesMalformedClouds) {
   ASSERT_TRUE(publishAndWait(ros_conversions::toPointCloud2(scan), before + 1))
       << "no image after a malformed cloud: the node died or stalled";
   EXPECT_EQ(images_.size(), before + 1) << "the malformed cloud produced an image";
+}
+
+// A blind sensor is not a clear road: an empty cloud, an all-NaN one and one whose returns are all
+// beyond max_range give no image (an image of 80 m everywhere would read "nothing in sight").
+TEST_F(DepthImageNodeTest, RefusesCloudsWithNoValidReturn) {
+  common::LidarScan empty;
+  empty.frame_id = "velodyne";
+  common::LidarScan nan_scan = empty;
+  common::LidarScan far_scan = empty;
+  for (int i = 0; i < 1000; ++i) {
+    common::LidarPoint p;
+    p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+    nan_scan.points.push_back(p);
+    const double azimuth = 2.0 * M_PI * i / 1000.0;
+    p.x = static_cast<float>(200.0 * std::cos(azimuth));
+    p.y = static_cast<float>(200.0 * std::sin(azimuth));
+    p.z = 0.0F;
+    far_scan.points.push_back(p);
+  }
+  const std::size_t before = images_.size();
+  publisher_.publish(ros_conversions::toPointCloud2(empty));
+  publisher_.publish(ros_conversions::toPointCloud2(nan_scan));
+  publisher_.publish(ros_conversions::toPointCloud2(far_scan));
+  common::LidarScan scan =
+      common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);
+  scan.frame_id = "velodyne";
+  scan.stamp = 77.0;
+  ASSERT_TRUE(publishAndWait(ros_conversions::toPointCloud2(scan), before + 1))
+      << "no image after the blind clouds: the node died or stalled";
+  // Let anything late arrive before counting.
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(0.3);
+  while (ros::WallTime::now() < until) {
+    ros::spinOnce();
+    ros::WallDuration(0.01).sleep();
+  }
+  ASSERT_EQ(images_.size(), before + 1) << "a blind cloud produced an image";
+  EXPECT_DOUBLE_EQ(images_.back().header.stamp.toSec(), 77.0);
 }
 
 }  // namespace

@@ -66,6 +66,34 @@ TEST(LocalMap, FastExtractionEqualsTheReference) {
   }
 }
 
+TEST(LocalMap, EverySingleBlockObstacleShowsAtObliqueHeadings) {
+  // One occupied 0.2 m cell (one 0.4 m block) at a time, on free ground, at 20-45 deg: sampling
+  // pixel centres alone lost 8-17 % of them.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> offset(-50.0, 50.0);
+  for (const double degrees : {20.0, 30.0, 37.0, 45.0}) {
+    const RobotPose robot{0.37, -0.21, 0.0, degrees * M_PI / 180.0};
+    int missing = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      OccupancyGrid2D grid(OccupancyGridConfig{});
+      // Anywhere inside the map (robot frame), placed in the world.
+      const double forward = offset(rng);
+      const double left = offset(rng);
+      const double x = robot.x + forward * std::cos(robot.yaw) - left * std::sin(robot.yaw);
+      const double y = robot.y + forward * std::sin(robot.yaw) + left * std::cos(robot.yaw);
+      markDisc(&grid, x, y, 1.0, false);
+      grid.setLogOdds(grid.cellOf(x, y), 4.0F);
+      LocalMap map;
+      extractLocalMap(grid, robot, LocalMapConfig{}, &map);
+      int occupied = 0;
+      for (const float v : map.cells) occupied += v == kLocalMapOccupied;
+      missing += occupied == 0;
+      ASSERT_LE(occupied, 2) << "the pixel sampling the block and the one under its centre";
+    }
+    EXPECT_EQ(missing, 0) << degrees << " deg";
+  }
+}
+
 TEST(LocalMap, CellEncodingIsFreeZeroUnknownHalfOccupiedOne) {
   EXPECT_EQ(localMapValue(CellState::kFree), 0.0F);
   EXPECT_EQ(localMapValue(CellState::kUnknown), 0.5F);

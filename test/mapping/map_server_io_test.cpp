@@ -1,5 +1,9 @@
 #include "lidar_active_slam/mapping/map_server_io.hpp"
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -128,6 +132,44 @@ TEST(MapServerIo, NegatedAndScaleImagesFollowMapServer) {
   EXPECT_DOUBLE_EQ(freeArea(map), 0.25);
   OccupancyGrid2D grid(OccupancyGridConfig{});
   EXPECT_THROW(loadIntoGrid(map, &grid), std::invalid_argument);  // 0.5 m map, 0.2 m grid
+  std::filesystem::remove_all(dir);
+}
+
+// Saves are atomic: a process killed at random moments while it saves map after map always
+// leaves a map that loads whole (one of the two it was saving, never a torn file).
+TEST(MapServerIo, AKillDuringASaveLeavesAWholeMap) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("map_kill_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string yaml = (dir / "map.yaml").string();
+  auto map = [](int width, int height) {
+    MapServerMap m;
+    m.width = width;
+    m.height = height;
+    m.resolution = 0.2;
+    m.cells.assign(static_cast<std::size_t>(width) * height, CellState::kFree);
+    return m;
+  };
+  const MapServerMap a = map(1600, 1200);
+  const MapServerMap b = map(1200, 1700);
+  saveMapServer(a, yaml);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> delay_us(0, 40000);
+  for (int round = 0; round < 15; ++round) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      for (int i = 0;; ++i) saveMapServer(i % 2 == 0 ? b : a, yaml);
+    }
+    ::usleep(static_cast<useconds_t>(delay_us(rng)));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    MapServerMap loaded;
+    ASSERT_NO_THROW(loaded = loadMapServer(yaml)) << "round " << round << ": a torn map";
+    EXPECT_TRUE((loaded.width == a.width && loaded.height == a.height) ||
+                (loaded.width == b.width && loaded.height == b.height));
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -85,7 +85,7 @@ TEST(OccupancyGrid, IncrementalEntropyEqualsFullRecomputation) {
   EXPECT_NEAR(grid.informationBits(), exact, 1e-6 * exact);
 }
 
-TEST(OccupancyGrid, PooledLevelIsTheMaxOfItsBlock) {
+TEST(OccupancyGrid, PooledLevelIsOccupiedThenFreeThenUnknown) {
   OccupancyGridConfig config;
   config.pooling = 4;
   OccupancyGrid2D grid(config);
@@ -95,12 +95,17 @@ TEST(OccupancyGrid, PooledLevelIsTheMaxOfItsBlock) {
   for (int i = 0; i < 50000; ++i) grid.update({coordinate(rng), coordinate(rng)}, hit(rng));
   for (int by = -26; by <= 26; ++by) {
     for (int bx = -26; bx <= 26; ++bx) {
-      CellState expected = CellState::kFree;
+      int occupied = 0;
+      int free = 0;
       for (int y = by * 4; y < by * 4 + 4; ++y) {
         for (int x = bx * 4; x < bx * 4 + 4; ++x) {
-          expected = std::max(expected, grid.state({x, y}));
+          occupied += grid.state({x, y}) == CellState::kOccupied;
+          free += grid.state({x, y}) == CellState::kFree;
         }
       }
+      const CellState expected = occupied > 0 ? CellState::kOccupied
+                                 : free > 0   ? CellState::kFree
+                                              : CellState::kUnknown;
       ASSERT_EQ(grid.pooledState(bx, by), expected) << bx << ", " << by;
     }
   }

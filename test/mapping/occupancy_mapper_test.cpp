@@ -87,5 +87,28 @@ TEST(OccupancyMapper, NonFinitePosesAreRefused) {
   EXPECT_EQ(mapper.grid().tileCount(), 0U);
 }
 
+TEST(OccupancyMapper, ResetForgetsTheEpisode) {
+  const common::BoxRoom room;
+  OccupancyMapper mapper(smallConfig());
+  for (int i = 0; i < 3; ++i) {
+    const RobotPose robot{-6.0 + 0.6 * i, 0.0, 0.2, 0.0};
+    mapper.insertScan(testing::roomScanInMap(room, robot.x, 0.0, 0.5), robot.x, 0.0, 0.5, robot);
+  }
+  ASSERT_GT(mapper.exploration().explored_area, 10.0);
+  ASSERT_GT(mapper.trajectoryLength(), 1.0);
+  mapper.reset();
+  EXPECT_EQ(mapper.grid().knownCells(), 0U);
+  EXPECT_EQ(mapper.grid().tileCount(), 0U);
+  EXPECT_DOUBLE_EQ(mapper.exploration().explored_area, 0.0);
+  EXPECT_DOUBLE_EQ(mapper.trajectoryLength(), 0.0);
+  EXPECT_EQ(mapper.octomap()->occupiedVoxels().size(), 0U);
+  // The next episode may start anywhere: no pose jump from the old one.
+  const RobotPose elsewhere{300.0, -40.0, 0.2, 1.0};
+  const ScanUpdate update = mapper.insertScan(testing::roomScanInMap(room, 0.0, 0.0, 0.5),
+                                              elsewhere.x, elsewhere.y, 0.5, elsewhere);
+  EXPECT_EQ(update.pose, PoseJumpGuard::Verdict::kAccepted);
+  EXPECT_TRUE(update.grid.accepted);
+}
+
 }  // namespace
 }  // namespace lidar_active_slam::mapping

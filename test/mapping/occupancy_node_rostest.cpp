@@ -1,5 +1,6 @@
 // Feeds a running occupancy_node registered scans of a box room with their odometry, and checks
 // /map, the local map, the exploration status, the save services and the bad-input handling.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -11,6 +12,8 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
+#include <std_srvs/Empty.h>
 #include <std_srvs/Trigger.h>
 
 #include "lidar_active_slam/common/box_room_scan.hpp"
@@ -161,7 +164,8 @@ TEST_F(OccupancyNodeTest, MapsTheRoomAndSurvivesBadInput) {
   EXPECT_EQ(local.at(127 - 40, 127), mapping::kLocalMapUnknown);  // 16 m ahead: beyond the wall
   EXPECT_GT(status_.explored_ratio, 0.5);
   EXPECT_DOUBLE_EQ(status_.explorable_area, 240.0);
-  EXPECT_GT(status_.map_entropy, 0.0);
+  // Three-state H(m) (eq. 12): the explorable cells not yet known, clamped at 0.
+  EXPECT_NEAR(status_.map_entropy, std::max(0.0, (240.0 - status_.explored_area) / 0.04), 1e-6);
 
   // 2. Turned to face +y: the north wall (6 m) is now ahead, at the top centre.
   ASSERT_TRUE(send(roomScan(0.0, 0.0), 0.0, 0.0, M_PI / 2.0, 2));
@@ -198,6 +202,43 @@ TEST_F(OccupancyNodeTest, MapsTheRoomAndSurvivesBadInput) {
   EXPECT_TRUE(occupiedNear(10.0, 0.0)) << "the map was corrupted";
   EXPECT_LE(mapValue(3.0, 1.0), 45);
   EXPECT_GE(mapValue(3.0, 1.0), 0);
+}
+
+TEST_F(OccupancyNodeTest, EpisodeResetAndTheServiceStartTheMapsAfresh) {
+  ASSERT_TRUE(send(roomScan(0.0, 0.0), 0.0, 0.0, 0.0, images_.size() + 1));
+  settle(0.3);
+  ASSERT_GE(mapValue(3.0, 1.0), 0);
+  // The same room seen from 50 m further east: a pose jump within an episode.
+  std::vector<common::LidarPoint> east = roomScan(0.0, 0.0);
+  for (common::LidarPoint& p : east) p.x += 50.0F;
+  const std::size_t before = images_.size();
+  EXPECT_FALSE(send(east, 50.0, 0.0, 0.0, before + 1, 1.5)) << "a 50 m jump was mapped";
+
+  // The simulator announces a new episode starting just after the last cloud.
+  ros::Publisher reset = nh_.advertise<std_msgs::Header>("/sim/episode_reset", 1);
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (reset.getNumSubscribers() == 0 && ros::WallTime::now() < deadline) settle(0.05);
+  ASSERT_GT(reset.getNumSubscribers(), 0U) << "occupancy_node does not listen to the reset";
+  std_msgs::Header episode;
+  episode.seq = 1;
+  episode.frame_id = "world";
+  episode.stamp.fromSec(stamp_ + 0.05);
+  reset.publish(episode);
+  settle(0.5);
+  ASSERT_TRUE(send(east, 50.0, 0.0, 0.0, before + 1)) << "the new episode's start was refused";
+  settle(0.3);
+  EXPECT_GE(mapValue(53.0, 1.0), 0);
+  EXPECT_EQ(mapValue(3.0, 1.0), -1) << "the old episode's map survived the reset";
+  EXPECT_LT(status_.trajectory_length, 1e-9);
+
+  // ~reset does the same.
+  std_srvs::Empty empty;
+  ASSERT_TRUE(ros::service::waitForService("/occupancy_node/reset", 5000));
+  ASSERT_TRUE(ros::service::call("/occupancy_node/reset", empty));
+  ASSERT_TRUE(send(roomScan(0.0, 0.0), 0.0, 0.0, 0.0, before + 2));
+  settle(0.3);
+  EXPECT_GE(mapValue(3.0, 1.0), 0);
+  EXPECT_EQ(mapValue(53.0, 1.0), -1);
 }
 
 TEST_F(OccupancyNodeTest, SaveServicesWriteMapServerAndOctomapFiles) {

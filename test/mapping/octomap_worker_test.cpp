@@ -1,6 +1,11 @@
 #include "lidar_active_slam/mapping/octomap_worker.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <future>
+#include <memory>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -44,12 +49,22 @@ TEST(OctoMapWorker, BackgroundInsertsTheLatestScanAndCountsTheRest) {
 
 TEST(OctoMapWorker, StopsWithWorkPending) {
   const auto points = testing::roomScanInMap(common::BoxRoom{}, 3.0, 0.5, 0.5);
-  {
-    OctoMapWorker worker(smallConfig(), true);
-    worker.submit(points, 3.0, 0.5, 0.5, 0.5);
-    worker.submit(points, 3.0, 0.5, 0.5, 0.5);
-  }  // the destructor must not hang
-  SUCCEED();
+  auto worker = std::make_unique<OctoMapWorker>(smallConfig(), true);
+  worker->submit(points, 3.0, 0.5, 0.5, 0.5);
+  worker->submit(points, 3.0, 0.5, 0.5, 0.5);
+  // The destructor runs on its own thread: it must finish the insertion in progress, drop the
+  // waiting scan and join within seconds (one insertion of this room takes milliseconds).
+  std::promise<void> stopped;
+  std::future<void> done = stopped.get_future();
+  std::thread([&worker, &stopped] {
+    worker.reset();
+    stopped.set_value();
+  }).detach();
+  if (done.wait_for(std::chrono::seconds(20)) != std::future_status::ready) {
+    ADD_FAILURE() << "~OctoMapWorker hung with a scan pending";
+    std::_Exit(1);  // the hung thread would keep the test binary alive
+  }
+  EXPECT_EQ(worker, nullptr);
 }
 
 }  // namespace

@@ -133,11 +133,11 @@ TEST(ScanInserter, SharedAzimuthRaysAgreeWithPerPointRays) {
 TEST(ScanInserter, ClassifiesGroundObstacleAndOverhead) {
   OccupancyGrid2D grid(OccupancyGridConfig{});
   ScanInserter inserter(ProjectionConfig{}, grid.resolution());
-  // A floor return at 4 m, a 1 m high return at (0, 6) and a ceiling return 20 m out at 10 m
-  // height.
-  const std::vector<common::LidarPoint> points = {point(4.1, 0.1, 0.02), point(0.1, 6.1, 1.0),
-                                                  point(-20.1, 0.1, 10.0)};
-  const InsertStats stats = inserter.insert(points, {0.0, 0.0, 0.5, 0.0}, &grid);
+  // The VLP-16 at 0.32 m: a floor return at 4 m, a 0.3 m box at (0, 6) (in the robot's band) and
+  // a table top at 0.72 m, 6 m behind (above it: the robot passes under).
+  const std::vector<common::LidarPoint> points = {point(4.1, 0.1, 0.02), point(0.1, 6.1, 0.3),
+                                                  point(-6.1, 0.1, 0.72)};
+  const InsertStats stats = inserter.insert(points, {0.0, 0.0, 0.32, 0.0}, &grid);
   EXPECT_EQ(stats.ground, 1U);
   EXPECT_EQ(stats.obstacle, 1U);
   EXPECT_EQ(stats.overhead, 1U);
@@ -145,21 +145,37 @@ TEST(ScanInserter, ClassifiesGroundObstacleAndOverhead) {
   EXPECT_EQ(stateAt(grid, 2.0, 0.1), CellState::kFree);
   EXPECT_EQ(stateAt(grid, 0.1, 6.1), CellState::kOccupied);
   EXPECT_EQ(stateAt(grid, 0.1, 3.0), CellState::kFree);
-  // The ceiling beam leaves the band (local ground 0.3 m, the clamp at 20 m; top 2.3 m) after
-  // (2.3 - 0.5) / 9.5 of its 20 m: free to 3.8 m, unknown beyond.
-  EXPECT_EQ(stateAt(grid, -3.5, 0.1), CellState::kFree);
-  EXPECT_EQ(stateAt(grid, -4.3, 0.1), CellState::kUnknown);
-  EXPECT_EQ(stateAt(grid, -20.1, 0.1), CellState::kUnknown);
+  // The table-top beam leaves the band (top 0.40 m over the robot's ground) after
+  // (0.40 - 0.32) / 0.40 of its 6.1 m: free to 1.2 m, unknown beyond, the top itself not occupied.
+  EXPECT_EQ(stateAt(grid, -1.0, 0.1), CellState::kFree);
+  EXPECT_EQ(stateAt(grid, -2.0, 0.1), CellState::kUnknown);
+  EXPECT_EQ(stateAt(grid, -6.1, 0.1), CellState::kUnknown);
 }
 
-TEST(ScanInserter, DistantWallSeenAboveItsFootIsAnObstacle) {
+TEST(ScanInserter, ABeamPassingOverAnObstacleDoesNotClearIt) {
   OccupancyGrid2D grid(OccupancyGridConfig{});
   ScanInserter inserter(ProjectionConfig{}, grid.resolution());
-  // The +1 deg beam meets a wall 50 m away at 1.37 m; no floor return lies near it.
-  const InsertStats stats = inserter.insert({point(50.1, 0.1, 0.5 + 50.0 * std::tan(M_PI / 180.0))},
-                                            {0.0, 0.0, 0.5, 0.0}, &grid);
-  EXPECT_EQ(stats.obstacle, 1U);
-  EXPECT_EQ(stateAt(grid, 50.1, 0.1), CellState::kOccupied);
+  // The +1 deg beam passes over a 0.6 m box 30 m out (at 0.84 m) and meets a wall 50 m away at
+  // 1.19 m; the -1 deg beam of the same firing meets the floor at 18.3 m. Only the floor beam's
+  // 18 m and the +1 deg beam's first 4.6 m (below the band's top) are proven free: the box's cell
+  // stays unknown (it was cleared as free when the 2D projection of the whole ray was).
+  const double up = std::tan(M_PI / 180.0);
+  // One azimuth (y = 0.002 x), as the 16 beams of a firing.
+  const std::vector<common::LidarPoint> points = {point(18.3, 0.0366, 0.32 - 18.3 * up),
+                                                  point(50.1, 0.1002, 0.32 + 50.0 * up)};
+  const InsertStats stats = inserter.insert(points, {0.0, 0.0, 0.32, 0.0}, &grid);
+  EXPECT_EQ(stats.overhead, 1U);
+  EXPECT_EQ(stateAt(grid, 10.0, 0.02), CellState::kFree);
+  EXPECT_EQ(stateAt(grid, 18.0, 0.036), CellState::kFree);
+  EXPECT_EQ(stateAt(grid, 30.1, 0.06), CellState::kUnknown);
+  EXPECT_EQ(stateAt(grid, 50.1, 0.1), CellState::kUnknown);
+  // The same with per-return rays (no shared azimuth ray).
+  OccupancyGrid2D plain(OccupancyGridConfig{});
+  ProjectionConfig per_return;
+  per_return.ray_merge_angle = 0.0;
+  insertScanReference(per_return, points, {0.0, 0.0, 0.32, 0.0}, &plain);
+  EXPECT_EQ(stateAt(plain, 30.1, 0.06), CellState::kUnknown);
+  EXPECT_EQ(stateAt(plain, 10.0, 0.02), CellState::kFree);
 }
 
 TEST(ScanInserter, BadPointsAreCountedAndLeaveTheMapAlone) {

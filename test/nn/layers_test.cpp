@@ -1,7 +1,9 @@
 // Every fast layer and kernel against its plain reference twin on seeded random tensors.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -114,9 +116,10 @@ TEST(Gemm, PackedProductWritesIntoStridedOutput) {
   gemmPacked(packRows(m, k, a.data()), n, b.data(), ldb, nullptr, c.data(), ldc);
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j < ldc; ++j) {
-      double s = 0.0;
-      for (int p = 0; p < k; ++p) s += double(a[i * k + p]) * b[p * ldb + j];
       if (j < n) {
+        // Only columns below n exist in b's rows of ldb (ASan found the test reading past them).
+        double s = 0.0;
+        for (int p = 0; p < k; ++p) s += double(a[i * k + p]) * b[p * ldb + j];
         ASSERT_NEAR(c[i * ldc + j], s, 1e-4);
       } else {
         ASSERT_EQ(c[i * ldc + j], -9.0F);  // past n: untouched
@@ -232,6 +235,53 @@ void checkKernels(const x86::Kernels& fast) {
   SCOPED_TRACE(fast.isa);
   const x86::Kernels& plain = x86::genericKernels();
   std::mt19937_64 rng(20);
+  // The backward kernels: the A B^T tile (dot products of rows) and col2im's row accumulation,
+  // against double sums and against the portable twins.
+  for (int k : {1, 5, 16, 33, 63, 64, 130, 256, 1000}) {
+    std::vector<std::vector<float>> rows_a(fast.nt_rows, std::vector<float>(k)),
+        rows_b(fast.nt_cols, std::vector<float>(k));
+    const float* pa[4];
+    const float* pb[4];
+    for (int i = 0; i < fast.nt_rows; ++i) {
+      for (float& v : rows_a[i]) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      pa[i] = rows_a[i].data();
+    }
+    for (int j = 0; j < fast.nt_cols; ++j) {
+      for (float& v : rows_b[j]) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      pb[j] = rows_b[j].data();
+    }
+    float got[x86::kMaxNtTileFloats];
+    fast.gemm_nt_tile(k, pa, pb, got);
+    for (int i = 0; i < fast.nt_rows; ++i) {
+      for (int j = 0; j < fast.nt_cols; ++j) {
+        double sum = 0.0;
+        for (int p = 0; p < k; ++p) sum += double(rows_a[i][p]) * rows_b[j][p];
+        ASSERT_NEAR(got[i * fast.nt_cols + j], sum, 1e-4 * std::max(1.0, std::fabs(sum))) << k;
+      }
+    }
+    std::vector<float> dst(k), twin(k), src(k);
+    for (int i = 0; i < k; ++i) {
+      src[i] = static_cast<float>(rng() % 1000) / 100.0F;
+      dst[i] = twin[i] = static_cast<float>(rng() % 1000) / 10.0F;
+    }
+    fast.add_row(k, src.data(), dst.data());
+    plain.add_row(k, src.data(), twin.data());
+    for (int i = 0; i < k; ++i) ASSERT_EQ(dst[i], twin[i]) << k;
+    std::vector<float> copy(k + 1, -3.0F);
+    fast.copy_row(k, src.data(), copy.data());
+    for (int i = 0; i < k; ++i) ASSERT_EQ(copy[i], src[i]) << k;
+    ASSERT_EQ(copy[k], -3.0F) << "wrote past the row";
+    for (const int stride : {1, 2, 3, 4, 5}) {
+      const int phase_len = (k + stride - 1) / stride;
+      std::vector<float> a(static_cast<std::size_t>(stride) * phase_len + 1, -5.0F), b = a;
+      fast.split_phases(stride, k, src.data(), a.data(), phase_len);
+      plain.split_phases(stride, k, src.data(), b.data(), phase_len);
+      for (int x = 0; x < k; ++x) {
+        ASSERT_EQ(a[static_cast<std::size_t>(x % stride) * phase_len + x / stride], src[x]) << k;
+      }
+      ASSERT_EQ(a, b) << "stride " << stride << " width " << k;
+    }
+  }
   for (int k : {1, 7, 64, 577}) {
     const int rows = fast.tile_rows;
     Tensor a({k * rows}), b({k * fast.tile_cols});
@@ -282,7 +332,7 @@ void checkKernels(const x86::Kernels& fast) {
       xi[c] = static_cast<std::int16_t>(static_cast<int>(rng() % (2 * x86::kInt16InputLimit + 1)) -
                                         x86::kInt16InputLimit);
     }
-    std::int32_t ia[x86::kDotRows], ib[x86::kDotRows];
+    std::int64_t ia[x86::kDotRows], ib[x86::kDotRows];
     fast.dot_int16(q.blocks(), q.values.data(), xi.data(), ia);
     plain.dot_int16(q.blocks(), q.values.data(), xi.data(), ib);
     for (int i = 0; i < x86::kDotRows; ++i) {
@@ -294,10 +344,162 @@ void checkKernels(const x86::Kernels& fast) {
   }
 }
 
+TEST(Gemm, TransposedProductAndAccumulationMatchNaiveSums) {
+  std::mt19937_64 rng(41);
+  for (const auto& [m, n, k] : std::vector<std::tuple<int, int, int>>{
+           {1, 1, 1}, {3, 5, 7}, {64, 33, 129}, {5, 70, 2500}, {16, 96, 1100}}) {
+    Tensor a({m, k}), b({n, k}), c({m, n});
+    randomFill(&a, rng);
+    randomFill(&b, rng);
+    randomFill(&c, rng);
+    const Tensor before = c;
+    gemmNT(m, n, k, a.data(), k, b.data(), k, c.data(), n, true);
+    Tensor fresh({m, n});
+    gemmNT(m, n, k, a.data(), k, b.data(), k, fresh.data(), n, false);
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < n; ++j) {
+        double sum = 0.0;
+        for (int p = 0; p < k; ++p) sum += double(a[i * k + p]) * b[j * k + p];
+        ASSERT_NEAR(fresh[i * n + j], sum, 1e-4 * std::max(1.0, std::fabs(sum)));
+        ASSERT_NEAR(c[i * n + j], before[i * n + j] + sum, 1e-4 * std::max(1.0, std::fabs(sum)));
+      }
+    }
+    // gemmPacked: A packed from its transpose, accumulating into C (the dW += dY^T X of Linear).
+    Tensor t({k, m}), bb({k, n}), acc({m, n});
+    randomFill(&t, rng);
+    randomFill(&bb, rng);
+    randomFill(&acc, rng);
+    const Tensor acc0 = acc;
+    PackedRows packed;
+    packRowsTransposed(m, k, t.data(), m, &packed);
+    gemmPacked(packed, n, bb.data(), n, nullptr, acc.data(), n, true);
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < n; ++j) {
+        double sum = acc0[i * n + j];
+        for (int p = 0; p < k; ++p) sum += double(t[p * m + i]) * bb[p * n + j];
+        ASSERT_NEAR(acc[i * n + j], sum, 1e-4 * std::max(1.0, std::fabs(sum)));
+      }
+    }
+  }
+}
+
+// col2im is the adjoint of im2col: <im2col(x), c> = <x, col2im(c)>, and equals a naive scatter.
+TEST(Im2col, Col2imIsTheAdjointAndMatchesANaiveScatter) {
+  std::mt19937_64 rng(43);
+  std::uniform_int_distribution<int> pick(0, 1 << 20);
+  int checked = 0;
+  for (int trial = 0; trial < 300 && checked < 80; ++trial) {
+    ConvGeometry g;
+    g.in_channels = 1 + pick(rng) % 4;
+    g.in_height = 1 + pick(rng) % 12;
+    g.in_width = 1 + pick(rng) % 30;
+    g.out_channels = 1;
+    g.kernel_h = 1 + pick(rng) % 4;
+    g.kernel_w = 1 + pick(rng) % 8;
+    g.stride_h = 1 + pick(rng) % 3;
+    g.stride_w = 1 + pick(rng) % 4;
+    g.pad_h = pick(rng) % 3;
+    g.pad_w = pick(rng) % 3;
+    if (!g.validate().empty()) continue;
+    const int pixels = g.outHeight() * g.outWidth();
+    Tensor cols({g.patchSize(), pixels}), grad({g.in_channels, g.in_height, g.in_width});
+    randomFill(&cols, rng);
+    grad.fill(7.0F);  // overwritten, not accumulated
+    std::vector<float> scratch;
+    col2im(cols.data(), g, grad.data(), &scratch);
+    std::vector<double> naive(grad.size(), 0.0);
+    for (int c = 0; c < g.in_channels; ++c) {
+      for (int i = 0; i < g.kernel_h; ++i) {
+        for (int j = 0; j < g.kernel_w; ++j) {
+          const int row = (c * g.kernel_h + i) * g.kernel_w + j;
+          for (int oy = 0; oy < g.outHeight(); ++oy) {
+            for (int ox = 0; ox < g.outWidth(); ++ox) {
+              const int iy = oy * g.stride_h - g.pad_h + i;
+              const int ix = ox * g.stride_w - g.pad_w + j;
+              if (iy < 0 || iy >= g.in_height || ix < 0 || ix >= g.in_width) continue;
+              naive[(c * g.in_height + iy) * g.in_width + ix] +=
+                  cols[static_cast<std::size_t>(row) * pixels + oy * g.outWidth() + ox];
+            }
+          }
+        }
+      }
+    }
+    for (std::size_t i = 0; i < grad.size(); ++i) ASSERT_NEAR(grad[i], naive[i], 1e-5) << trial;
+    Tensor x(grad.shape()), patches({g.patchSize(), pixels});
+    randomFill(&x, rng);
+    im2col(x.data(), g, patches.data());
+    double lhs = 0.0, rhs = 0.0;
+    for (std::size_t i = 0; i < cols.size(); ++i) lhs += double(patches[i]) * cols[i];
+    for (std::size_t i = 0; i < x.size(); ++i) rhs += double(x[i]) * grad[i];
+    ASSERT_NEAR(lhs, rhs, 1e-4 * std::max(1.0, std::fabs(lhs)));
+    ++checked;
+  }
+  EXPECT_GE(checked, 60);
+}
+
 TEST(Kernels, VectorKernelsMatchThePortableOnes) {
   const auto sets = x86::runnableKernels();
   for (const x86::Kernels* set : sets) checkKernels(*set);
   EXPECT_EQ(std::string(sets.back()->isa), kernelIsa());  // the widest one is dispatched
+}
+
+// Review defect: the int32 results overflowed past about 8,000 columns of same-sign products
+// (74.9 against 322.0 at the map branch's 50,176 columns). Every kernel set, and the layer.
+TEST(Int8, SameSignRowsStayExactAtTheMapBranchWidth) {
+  constexpr int kCols = 50176;
+  constexpr int kRows = 32;  // the int16-input path (fewer rows take the fp32-input one)
+  std::mt19937_64 rng(29);
+  Linear layer(kCols, kRows);
+  randomFill(&layer.weight, rng, 0.0F, 0.0001F);
+  layer.weight[3] = 0.00012F;  // every row shares one sign; the scale is set by its largest
+  layer.bias.fill(0.0F);
+  Tensor input({kCols});
+  randomFill(&input, rng, 0.0F, 1.0F);
+  const Tensor ref = reference::linear(input, layer.weight, layer.bias);
+  layer.setPrecision(WeightPrecision::kInt8);
+  Tensor out;
+  layer.forward(input, &out);
+  for (int r = 0; r < kRows; ++r) {
+    ASSERT_GT(ref[r], 1.0F);
+    EXPECT_LE(std::fabs(out[r] - ref[r]), int8Bound(layer.weight, r, input)) << "row " << r;
+  }
+  // The raw integer products of every kernel set at the largest inputs against int64 sums.
+  const QuantizedMatrix q = quantizeRows(x86::kDotRows, kCols, layer.weight.data());
+  std::vector<std::int16_t> xi(static_cast<std::size_t>(q.blocks()) * 64, 0);
+  for (int c = 0; c < kCols; ++c) xi[c] = x86::kInt16InputLimit;
+  for (const x86::Kernels* set : x86::runnableKernels()) {
+    std::int64_t got[x86::kDotRows];
+    set->dot_int16(q.blocks(), q.values.data(), xi.data(), got);
+    for (int i = 0; i < x86::kDotRows; ++i) {
+      std::int64_t sum = 0;
+      for (int c = 0; c < kCols; ++c) sum += std::int64_t(q.at(i, c)) * xi[c];
+      ASSERT_GT(sum, std::int64_t(1) << 31);  // past int32 indeed
+      EXPECT_EQ(got[i], sum) << set->isa << " row " << i;
+    }
+  }
+}
+
+// Review defect: std::max dropped a NaN input and its integer conversion was undefined.
+TEST(Int8, NaNAndInfiniteInputsReachTheOutput) {
+  std::mt19937_64 rng(31);
+  for (const int rows : {8, 64}) {  // the fp32-input and the int16-input paths
+    Linear layer(300, rows);
+    randomFill(&layer.weight, rng);
+    layer.setPrecision(WeightPrecision::kInt8);
+    for (const float bad :
+         {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+      for (const int at : {0, 150, 299}) {
+        Tensor input({300});
+        randomFill(&input, rng);
+        input[at] = bad;
+        Tensor out;
+        layer.forward(input, &out);
+        for (int r = 0; r < rows; ++r) {
+          EXPECT_FALSE(std::isfinite(out[r])) << rows << " rows, bad input at " << at;
+        }
+      }
+    }
+  }
 }
 
 TEST(QuantizeRows, RoundsEachRowWithItsOwnScale) {
@@ -398,6 +600,37 @@ TEST(Tensor, StorageIsAlignedAndCopiesAreDeep) {
   EXPECT_EQ(a[4], 2.0F);
   EXPECT_EQ(b.shape(), (std::vector<int>{3, 5}));
   EXPECT_THROW(Tensor({-1}), std::invalid_argument);
+}
+
+// Review defects: copying an empty tensor read from null; a moved-from one kept its size.
+TEST(Tensor, EmptyAndMovedFromTensorsAreConsistent) {
+  Tensor a;
+  EXPECT_EQ(a.size(), 0U);
+  Tensor b(a);
+  EXPECT_EQ(b.size(), 0U);
+  EXPECT_TRUE(b.empty());
+  Tensor c({2, 3});
+  c = a;
+  EXPECT_EQ(c.size(), 0U);
+  b.fill(1.0F);  // no elements, nothing written
+  Tensor full({4, 5});
+  full.fill(2.0F);
+  Tensor moved(std::move(full));
+  EXPECT_EQ(moved.size(), 20U);
+  EXPECT_EQ(moved[19], 2.0F);
+  EXPECT_EQ(full.size(), 0U);  // NOLINT(bugprone-use-after-move): the state is the point
+  EXPECT_TRUE(full.shape().empty());
+  EXPECT_EQ(full.data(), nullptr);
+  Tensor copy_of_moved(full);
+  EXPECT_EQ(copy_of_moved.size(), 0U);
+  Tensor assigned({3});
+  assigned = std::move(moved);
+  EXPECT_EQ(assigned.size(), 20U);
+  EXPECT_EQ(moved.size(), 0U);  // NOLINT(bugprone-use-after-move)
+  EXPECT_EQ(moved.data(), nullptr);
+  full.reshape({2});  // a moved-from tensor is usable again
+  full.fill(1.0F);
+  EXPECT_EQ(full[1], 1.0F);
 }
 
 TEST(Tensor, KernelsReportTheirInstructionSet) {

@@ -114,6 +114,17 @@ TEST(ModelCard, BadCardsNameTheKey) {
   EXPECT_NE(error("{type: noisy_linear, out: 1}", "{type: noisy_linear, out: 2}")
                 .find("streams.value ends in [2]"),
             std::string::npos);
+  // Regression (fuzzing, test/fuzz/regressions/model_card/): a scalar where a map belongs threw
+  // YAML::BadSubscript past the card's std::invalid_argument.
+  const std::string head = good.substr(0, good.find("actions:"));
+  EXPECT_NE(errorOf([&] {
+              ModelCard::fromYaml(head + "actions: 5\n", "card.yaml");
+            }).find("card.yaml: actions.linear: missing"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              ModelCard::fromYaml(head + "actions: [1, 2]\n", "card.yaml");
+            }).find("actions.linear: missing"),
+            std::string::npos);
   EXPECT_NE(errorOf([] {
               ModelCard::fromFile("/nonexistent/card.yaml");
             }).find("cannot read model card /nonexistent/card.yaml"),

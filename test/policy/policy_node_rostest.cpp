@@ -84,7 +84,9 @@ TEST_F(PolicyNodeTest, DrivesOnInputsAndStopsWhenTheyStop) {
   EXPECT_LT(d.linear_index, 9);
   EXPECT_LT(d.angular_index, 9);
   EXPECT_GT(d.linear_velocity, 0.0);  // every linear action is forward
-  EXPECT_LE(d.linear_velocity, 0.8);  // the speed cap
+  EXPECT_LE(d.linear_velocity, 1.8);  // no cap by default: the card's whole table
+  EXPECT_DOUBLE_EQ(d.chosen_linear_velocity, d.linear_velocity);
+  EXPECT_FALSE(d.speed_capped);
   EXPECT_GT(d.inference_time_ms, 0.0);
   EXPECT_FALSE(isZero(commands_.back()));
   EXPECT_DOUBLE_EQ(commands_.back().linear.x, d.linear_velocity);

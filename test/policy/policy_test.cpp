@@ -101,7 +101,9 @@ TEST(Policy, DecidesWithCappedSpeedFromTheActionTables) {
   ASSERT_TRUE(d.ok) << d.reason;
   const nn::ModelCard& card = policy.card();
   EXPECT_EQ(d.linear_index, argmax(d.q.linear));
+  EXPECT_DOUBLE_EQ(d.chosen_linear_velocity, card.linear_actions[d.linear_index]);
   EXPECT_DOUBLE_EQ(d.linear_velocity, std::min(card.linear_actions[d.linear_index], 0.3));
+  EXPECT_EQ(d.speed_capped, card.linear_actions[d.linear_index] > 0.3);
   EXPECT_DOUBLE_EQ(d.angular_velocity, card.angular_actions[d.angular_index]);
   EXPECT_GT(d.inference_ms, 0.0);
 }
@@ -125,9 +127,36 @@ TEST(Policy, DuelingAndSelectionOnHandMadeValues) {
   EXPECT_FLOAT_EQ(d.q.linear[4], 2.0F + 9.0F - 21.0F / 9.0F);  // eq. 3
   EXPECT_FLOAT_EQ(d.q.angular[0], 2.0F - 0.5F);
   EXPECT_EQ(d.linear_index, 4);
-  EXPECT_DOUBLE_EQ(d.linear_velocity, 0.8);  // 0.8 m/s action, at the default cap
+  EXPECT_DOUBLE_EQ(d.linear_velocity, 0.8);  // the 0.8 m/s action
   EXPECT_EQ(d.angular_index, 8);
   EXPECT_NEAR(d.angular_velocity, M_PI / 3.0, 1e-12);
+}
+
+// Review defect: the default cap of 0.8 m/s folded five of the nine linear actions into one, and
+// the published decision differed from what was executed. By default every action of the card's
+// table is executed as chosen.
+TEST(Policy, TheDefaultExecutesTheWholeActionTable) {
+  EXPECT_DOUBLE_EQ(PolicyConfig{}.max_linear_speed, 0.0);
+  Policy policy(compactConfig());
+  auto& last =
+      dynamic_cast<nn::NoisyLinear&>(*policy.network().linearAdvantageStream().layers().back());
+  last.weight_mu.fill(0.0F);
+  policy.observations().depth.push(constantFrame(16, 256, 10.0F));
+  policy.observations().map.push(constantFrame(64, 64, 0.0F));
+  const nn::ModelCard& card = policy.card();
+  for (int i = 0; i < static_cast<int>(card.linear_actions.size()); ++i) {
+    last.bias_mu.fill(0.0F);
+    last.bias_mu[i] = 5.0F;
+    const Decision d = policy.decide();
+    ASSERT_TRUE(d.ok) << d.reason;
+    EXPECT_EQ(d.linear_index, i);
+    EXPECT_DOUBLE_EQ(d.linear_velocity, card.linear_actions[i]);
+    EXPECT_DOUBLE_EQ(d.chosen_linear_velocity, card.linear_actions[i]);
+    EXPECT_FALSE(d.speed_capped);
+  }
+  PolicyConfig capped = compactConfig();
+  capped.max_linear_speed = -1.0;
+  EXPECT_NE(capped.validate().find("max_linear_speed"), std::string::npos);
 }
 
 TEST(Policy, NaNOutputsAreNoDecision) {
@@ -254,6 +283,27 @@ TEST_F(Controller, AFailedForwardPassStopsTheRobot) {
   EXPECT_EQ(c.stop_reason, "the network returned NaN or infinite Q values");
   EXPECT_EQ(c.linear, 0.0);
   EXPECT_EQ(c.angular, 0.0);
+}
+
+TEST_F(Controller, TimeGoingBackwardsForgetsTheInputsAndStops) {
+  controller_.onLocalMap(map_, 100.0);
+  ASSERT_FALSE(controller_.onDepthImage(depth_, 100.1).stop);
+  // A simulator reset: the clock restarts at 2 s. Without the reset the old map (stamped 100 s on
+  // the old timeline) would look fresh for 98 s.
+  const DriveCommand reset = controller_.onDepthImage(depth_, 2.0);
+  EXPECT_TRUE(reset.publish && reset.stop);
+  EXPECT_NE(reset.stop_reason.find("time went backwards by 98.10 s"), std::string::npos)
+      << reset.stop_reason;
+  const DriveCommand no_map = controller_.onDepthImage(depth_, 2.1);
+  EXPECT_TRUE(no_map.stop);
+  EXPECT_EQ(no_map.stop_reason, "no local map received yet");
+  controller_.onLocalMap(map_, 2.15);
+  EXPECT_FALSE(controller_.onDepthImage(depth_, 2.2).stop) << "does not resume after the reset";
+  // The timer notices a jump back too, when no input arrives after it.
+  const DriveCommand timer = controller_.onTimer(1.0);
+  EXPECT_TRUE(timer.publish && timer.stop);
+  EXPECT_NE(timer.stop_reason.find("time went backwards"), std::string::npos);
+  EXPECT_TRUE(controller_.onTimer(1.1).stop);  // and keeps stopping: no depth image since
 }
 
 TEST(ControllerConfig, RefusesABadInputAge) {

@@ -25,6 +25,26 @@ TEST(OccupancyConfig, ShippedFileIsThePaperDefault) {
   EXPECT_EQ(config.mapper.octomap_every_n_scans, 5);
   EXPECT_TRUE(config.mapper.octomap_background);
   EXPECT_TRUE(config.save_on_shutdown);
+  EXPECT_EQ(config.episode_reset_topic, "/sim/episode_reset");
+  EXPECT_TRUE(config.cloud.clockwise);
+  EXPECT_DOUBLE_EQ(config.cloud.scan_period, 0.1);
+}
+
+TEST(OccupancyConfig, CloudSettingsAreReadAsDepthImageNodeReadsThem) {
+  // occupancy_node ignored `clockwise`; both nodes now read the cloud settings through one loader.
+  YAML::Node file = YAML::LoadFile(kConfig);
+  file["clockwise"] = false;
+  file["scan_period"] = 0.05;
+  const OccupancyNodeConfig config = loadOccupancyNodeConfig(YamlParamReader(file));
+  EXPECT_FALSE(config.cloud.clockwise);
+  EXPECT_DOUBLE_EQ(config.cloud.scan_period, 0.05);
+  file["scan_period"] = -1.0;
+  try {
+    loadOccupancyNodeConfig(YamlParamReader(file));
+    ADD_FAILURE() << "a negative scan_period was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("scan_period = -1"), std::string::npos);
+  }
 }
 
 TEST(OccupancyConfig, EveryKeyOfTheFileIsRead) {

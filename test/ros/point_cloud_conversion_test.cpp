@@ -1,6 +1,7 @@
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -279,6 +280,20 @@ TEST(PointCloudConversion, EmptyCloudIsValid) {
   const sensor_msgs::PointCloud2 msg = velodyneLayout().build();
   common::LidarScan scan;
   const CloudConversionResult result = fromPointCloud2(msg, CloudConversionConfig{}, &scan);
+  EXPECT_TRUE(result.ok) << result.error;
+  EXPECT_TRUE(scan.points.empty());
+}
+
+// Regression (fuzzing, test/fuzz/regressions/point_cloud/timeout-empty-rows): no columns but 4e9
+// rows looped over every empty row for minutes.
+TEST(PointCloudConversion, NoColumnsAndBillionsOfRowsIsEmptyAtOnce) {
+  sensor_msgs::PointCloud2 msg = velodyneLayout().build();
+  msg.width = 0;
+  msg.height = 4000000000U;
+  common::LidarScan scan;
+  const auto start = std::chrono::steady_clock::now();
+  const CloudConversionResult result = fromPointCloud2(msg, CloudConversionConfig{}, &scan);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
   EXPECT_TRUE(result.ok) << result.error;
   EXPECT_TRUE(scan.points.empty());
 }

@@ -34,10 +34,20 @@ TEST(PolicyConfig, ShippedFileHoldsThePaperDefaults) {
   EXPECT_EQ(config.cmd_vel_topic, "/cmd_vel");
   EXPECT_EQ(config.decision_topic, "/active_slam/decision");
   EXPECT_DOUBLE_EQ(config.policy.beta, 0.05);
-  EXPECT_DOUBLE_EQ(config.policy.max_linear_speed, 0.8);
+  EXPECT_DOUBLE_EQ(config.policy.max_linear_speed, 0.0);  // no cap: the card's full table
   EXPECT_FALSE(config.policy.noisy);
   EXPECT_EQ(config.policy.linear_precision, "fp32");
-  EXPECT_DOUBLE_EQ(config.max_input_age, 0.5);
+  EXPECT_DOUBLE_EQ(config.max_input_age, 0.15);
+  EXPECT_DOUBLE_EQ(config.watchdog_rate, 50.0);
+  // The safety filter is on for the robot, with the struct's defaults written out in the file.
+  const exploration::SafetyFilterConfig defaults;
+  EXPECT_TRUE(config.safety.enabled);
+  EXPECT_EQ(config.cloud_topic, "/velodyne_points");
+  EXPECT_DOUBLE_EQ(config.safety.footprint_front, defaults.footprint_front);
+  EXPECT_DOUBLE_EQ(config.safety.stop_margin, defaults.stop_margin);
+  EXPECT_DOUBLE_EQ(config.safety.linear_deceleration, defaults.linear_deceleration);
+  EXPECT_DOUBLE_EQ(config.safety.obstacle_speed, defaults.obstacle_speed);
+  EXPECT_DOUBLE_EQ(config.safety.sensor_offset_z, defaults.sensor_offset_z);
 }
 
 TEST(PolicyConfig, TheFileAloneLacksTheModelCard) {
@@ -48,12 +58,19 @@ TEST(PolicyConfig, BadValuesAreNamed) {
   EXPECT_EQ(message(""), "no error");
   EXPECT_NE(message("beta: -0.1").find("beta = -0.1"), std::string::npos);
   EXPECT_NE(message("beta: high").find("beta"), std::string::npos);
-  EXPECT_NE(message("max_linear_speed: 0").find("max_linear_speed"), std::string::npos);
+  EXPECT_NE(message("max_linear_speed: -0.5").find("max_linear_speed"), std::string::npos);
   EXPECT_NE(message("max_input_age: -1").find("max_input_age = -1"), std::string::npos);
   EXPECT_NE(message("watchdog_rate: 0").find("watchdog_rate"), std::string::npos);
   EXPECT_NE(message("linear_precision: fp16").find("linear_precision = 'fp16'"), std::string::npos);
   EXPECT_NE(message("map_topic: ''").find("map_topic is empty"), std::string::npos);
   EXPECT_NE(message("noisy: 3").find("noisy"), std::string::npos);
+  EXPECT_NE(message("safety_stop_margin: -0.1").find("safety_stop_margin = -0.1"),
+            std::string::npos);
+  EXPECT_NE(message("safety_linear_deceleration: 0").find("safety_linear_deceleration"),
+            std::string::npos);
+  EXPECT_NE(message("safety_enabled: maybe").find("safety_enabled"), std::string::npos);
+  EXPECT_NE(message("max_scan_age: 0").find("max_scan_age"), std::string::npos);
+  EXPECT_NE(message("cloud_topic: ''").find("cloud_topic is empty"), std::string::npos);
 }
 
 TEST(PolicyConfig, ImagesBecomeFrames) {

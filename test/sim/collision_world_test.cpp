@@ -34,11 +34,17 @@ TEST(CollisionWorld, BodyTouchesOnlyWhatItOverlaps) {
   EXPECT_EQ(world.robotContact(Pose2{2.9 - 0.28, 0.0, M_PI / 2}), "wall");
 }
 
-TEST(CollisionWorld, LowObstaclesUnderTheBodyStillCount) {
+TEST(CollisionWorld, TheObstacleBandDecidesWhatBlocks) {
+  // The body spans the obstacle band (common/height_band.hpp, 0.10-0.40 m): a 5 cm strip passes
+  // under it (the wheels climb it), a 15 cm kerb blocks, a table top at 0.7 m is overhead.
   auto world = std::make_shared<World>();
-  world->addBox("kerb", 1.0, 0.0, 0.0, 0.2, 2.0, 0.05);
+  world->addBox("strip", 1.0, 0.0, 0.0, 0.2, 2.0, 0.05);
+  world->addBox("kerb", 3.0, 0.0, 0.0, 0.2, 2.0, 0.15);
+  world->addBox("table_top", 5.0, 0.0, 0.0, 1.5, 1.5, 0.04, 0.7);
   CollisionWorld collision(*world, DriveConfig{});
-  EXPECT_EQ(collision.robotContact(Pose2{1.0, 0.0, 0.0}), "kerb");
+  EXPECT_EQ(collision.robotContact(Pose2{1.0, 0.0, 0.0}), "");
+  EXPECT_EQ(collision.robotContact(Pose2{3.0, 0.0, 0.0}), "kerb");
+  EXPECT_EQ(collision.robotContact(Pose2{5.0, 0.0, 0.0}), "");
 }
 
 TEST(CollisionWorld, DrivingIntoAWallGivesACollisionAndStops) {

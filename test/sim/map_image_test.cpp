@@ -132,6 +132,12 @@ TEST(MapImageWorld, WrittenMapsReadBackCellForCell) {
   EXPECT_TRUE(map.occupied(0, height - 1));  // image rows run top-down
   EXPECT_FALSE(map.occupied(width - 1, 0));
   EXPECT_EQ(map.pixels[width - 1], 205);
+  // The origin keeps its digits (6 significant digits turned -1234.56789 into -1234.57).
+  writeMapImage(path, cells, width, height, 0.05, -1234.56789, 9876.54321);
+  const MapImage far = loadMapImage(path);
+  EXPECT_DOUBLE_EQ(far.origin_x, -1234.56789);
+  EXPECT_DOUBLE_EQ(far.origin_y, 9876.54321);
+  EXPECT_DOUBLE_EQ(far.resolution, 0.05);
 }
 
 }  // namespace

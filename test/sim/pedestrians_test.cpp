@@ -77,6 +77,8 @@ TEST(Pedestrians, BadYamlIsRefusedWithItsReason) {
     }
   };
   refuses("people: []", "pedestrians");
+  refuses("5", "pedestrians");  // regression (fuzzing): a scalar threw YAML::BadSubscript
+  refuses("[1, 2]", "pedestrians");
   refuses("pedestrians:\n  - {waypoints: [[0, 0]]}", ">= 2 waypoints");
   refuses("pedestrians:\n  - {waypoints: [[0, 0, 1], [1, 1]]}", "[x, y]");
   refuses("pedestrians:\n  - {speed: -1, waypoints: [[0, 0], [1, 1]]}", "speed");

@@ -181,6 +181,53 @@ TEST_F(SyntheticSdf, RefusesFilesWithoutAWorld) {
   }
 }
 
+TEST_F(SyntheticSdf, LoadsAGazeboSavedWorldWithAStateBlockQuietly) {
+  // As Gazebo 11 saves a world (SDF 1.7): nested models, and a <state> whose links carry
+  // velocities and wrenches, "-nan" for the nested model's massless link. sdformat refused it
+  // ("Error reading element <wrench>") after urdfdom printed a stray line.
+  std::ofstream(root_ / "saved.world") << R"(<?xml version='1.0'?>
+<sdf version='1.7'><world name='saved'>
+  <model name='outer'><static>1</static><pose>1 0 0 0 0 0</pose>
+    <link name='base'><collision name='c'><geometry><box><size>1 1 1</size></box></geometry>
+    </collision></link>
+    <model name='inner'><pose>0 2 0 0 0 0</pose>
+      <link name='l'><collision name='c'><geometry><cylinder><radius>0.2</radius>
+      <length>1</length></cylinder></geometry></collision></link>
+    </model>
+  </model>
+  <state world_name='saved'>
+    <sim_time>10 0</sim_time><real_time>10 0</real_time><wall_time>1600000000 0</wall_time>
+    <iterations>10000</iterations>
+    <model name='outer'><pose>1 0 0 0 -0 0</pose><scale>1 1 1</scale>
+      <model name='inner'><pose>1 2 0 0 -0 0</pose><scale>1 1 1</scale>
+        <link name='l'><pose>1 2 0 0 -0 0</pose><velocity>0 0 0 0 -0 0</velocity>
+        <acceleration>0 0 0 0 -0 0</acceleration><wrench>-nan -nan -nan 0 -0 0</wrench></link>
+      </model>
+      <link name='base'><pose>1 0 0 0 -0 0</pose><velocity>0 0 0 0 -0 0</velocity>
+      <acceleration>0 0 0 0 -0 0</acceleration><wrench>0 0 0 0 -0 0</wrench></link>
+    </model>
+  </state>
+</world></sdf>)";
+  testing::internal::CaptureStderr();
+  testing::internal::CaptureStdout();
+  const World world = loadSdfWorld((root_ / "saved.world").string(), {});
+  const std::string noise =
+      testing::internal::GetCapturedStderr() + testing::internal::GetCapturedStdout();
+  EXPECT_EQ(noise, "");
+  EXPECT_EQ(world.name, "saved");
+  EXPECT_TRUE(world.skipped.empty());
+  ASSERT_NE(find(world, "outer::base::c"), nullptr);
+  const WorldShape* inner = find(world, "outer::inner::l::c");
+  ASSERT_NE(inner, nullptr);
+  EXPECT_TRUE(inner->pose.translation().isApprox(Eigen::Vector3d(1, 2, 0), 1e-9));
+}
+
+TEST(SdfWorldLoader, DropsStateElementsOnly) {
+  EXPECT_EQ(withoutStateBlocks("<a><state x='1'><b/></state><statement/><state/></a>"),
+            "<a><statement/></a>");
+  EXPECT_EQ(withoutStateBlocks("<a>no state here</a>"), "<a>no state here</a>");
+}
+
 TEST(SdfWorldLoader, SplitsModelPaths) {
   EXPECT_EQ(splitModelPath("/a:/b::/c:"), (std::vector<std::string>{"/a", "/b", "/c"}));
   EXPECT_TRUE(splitModelPath("").empty());

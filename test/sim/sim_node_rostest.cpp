@@ -15,6 +15,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -157,10 +158,20 @@ TEST_F(SimNodeTest, DrivesOnCmdVelAndResetsTheEpisode) {
   reset.request.use_world_start = true;
   reset.request.seed = 3;
   ASSERT_TRUE(ros::service::waitForService("/sim_node/reset", ros::Duration(10.0)));
+  std::vector<std_msgs::Header> announcements;
+  ros::Subscriber announced = nh_.subscribe<std_msgs::Header>(
+      "/sim/episode_reset", 5,
+      [&announcements](const std_msgs::Header::ConstPtr& msg) { announcements.push_back(*msg); });
+  ASSERT_TRUE(waitFor([&announced] { return announced.getNumPublishers() > 0; }, 10.0));
   const double before = clocks_.back();
   ASSERT_TRUE(ros::service::call("/sim_node/reset", reset));
   EXPECT_TRUE(reset.response.success) << reset.response.message;
   EXPECT_GT(reset.response.obstacles, 10U);
+  // The reset is announced: the new episode's number and the sim time it starts at.
+  ASSERT_TRUE(waitFor([&announcements] { return !announcements.empty(); }, 10.0));
+  EXPECT_EQ(announcements.back().frame_id, "world");
+  EXPECT_GE(announcements.back().seq, 1U);
+  EXPECT_GE(announcements.back().stamp.toSec(), before);
   clear();
   ASSERT_TRUE(waitFor([this] { return odoms_.size() >= 3; }, 10.0));
   EXPECT_NEAR(odoms_.back().pose.pose.position.x, start.pose.pose.position.x, 1e-9);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -14,8 +15,9 @@ class DepthImageEncoder {
   /// Throws std::invalid_argument when config.validate() fails.
   explicit DepthImageEncoder(const DepthImageConfig& config);
 
-  /// Writes the image of scan into image (resized as needed).
-  void encode(const common::LidarScan& scan, DepthImage* image);
+  /// Writes the image of scan into image (resized as needed) and returns how many pixels a return
+  /// fell into; 0 means the sensor saw nothing usable (blind), not a clear road.
+  std::size_t encode(const common::LidarScan& scan, DepthImage* image);
 
   /// The row of a point at this elevation (rad), clamped into the image.
   int rowOfElevation(double elevation) const;

@@ -37,13 +37,15 @@ struct LocalMap {
   float at(int row, int col) const { return cells[static_cast<std::size_t>(row * size + col)]; }
 };
 
-/// Samples the grid's pooled level (a block is occupied if any of its cells is, else unknown if any
-/// is, else free) at the centre of every local-map pixel. One hash lookup per tile crossed: the
-/// last tile is cached, which is what keeps the 65,536 samples under half a millisecond.
+/// Samples the grid's pooled level (a block is occupied if any of its cells is, else free if any
+/// is, else unknown) at the centre of every local-map pixel, then marks the pixel under the centre
+/// of every occupied block inside the map occupied, so that an obstacle shows whatever the heading
+/// (centre sampling alone misses up to 17 % of the blocks at 20-45 deg). One hash lookup per tile
+/// crossed: the last tile is cached.
 void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
                      const LocalMapConfig& config, LocalMap* out);
 
-/// The plain twin: one OccupancyGrid2D::pooledState() lookup per pixel.
+/// The plain twin: one OccupancyGrid2D::pooledState() lookup per pixel and per block.
 void extractLocalMapReference(const OccupancyGrid2D& grid, const RobotPose& pose,
                               const LocalMapConfig& config, LocalMap* out);
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,5 +40,11 @@ void loadIntoGrid(const MapServerMap& map, OccupancyGrid2D* grid);
 
 /// m^2 of free cells: the explorable area of a ground-truth map.
 double freeArea(const MapServerMap& map);
+
+/// A ground-truth map's free cells as the explorable region of a grid of `grid_resolution`: a grid
+/// cell belongs when the map cell under its centre is free. std::invalid_argument for a rotated
+/// map or a bad resolution.
+std::shared_ptr<const ExplorableRegion> explorableRegionOf(const MapServerMap& map,
+                                                           double grid_resolution);
 
 }  // namespace lidar_active_slam::mapping

@@ -12,9 +12,16 @@
 
 namespace lidar_active_slam::mapping {
 
-/// What a cell is, in the order of precedence used when cells are pooled (occupied beats unknown
-/// beats free, so that a wall never vanishes from a coarser view).
+/// What a cell is.
 enum class CellState : std::uint8_t { kFree = 0, kUnknown = 1, kOccupied = 2 };
+
+/// The state of a pooled block from two of its cells: occupied beats free beats unknown, so that a
+/// wall never vanishes from a coarser view and a block partly seen free counts as seen.
+inline CellState pooledOf(CellState a, CellState b) {
+  if (a == CellState::kOccupied || b == CellState::kOccupied) return CellState::kOccupied;
+  if (a == CellState::kFree || b == CellState::kFree) return CellState::kFree;
+  return CellState::kUnknown;
+}
 
 /// Parameters of the global log-odds grid.
 struct OccupancyGridConfig {
@@ -37,6 +44,23 @@ struct CellIndex {
   bool operator==(const CellIndex& other) const { return x == other.x && y == other.y; }
 };
 
+/// The cells that count for the explored ratio and H(m) (eq. 12-13): the ground truth's explorable
+/// area on the grid's lattice. Cell (min_x + i, min_y + j) is cells[j * width + i].
+struct ExplorableRegion {
+  std::int32_t min_x = 0;
+  std::int32_t min_y = 0;
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> cells;  ///< 1 = explorable
+  std::size_t count = 0;            ///< cells set to 1
+  bool contains(const CellIndex& cell) const {
+    const std::int64_t i = static_cast<std::int64_t>(cell.x) - min_x;
+    const std::int64_t j = static_cast<std::int64_t>(cell.y) - min_y;
+    return i >= 0 && j >= 0 && i < width && j < height &&
+           cells[static_cast<std::size_t>(j * width + i)] != 0;
+  }
+};
+
 /// A global 2D occupancy grid in log-odds that grows with the explored area: 64 x 64-cell tiles in
 /// a hash map, so a 1 km site costs memory only where the robot has been. It maintains the map's
 /// information sum (for H(m) of eq. 12) and the count of known cells incrementally, from each cell
@@ -51,7 +75,7 @@ class OccupancyGrid2D {
     std::int32_t tile_x = 0;
     std::int32_t tile_y = 0;
     std::array<float, kTileCells> log_odds{};  ///< row-major: index = local_y * 64 + local_x
-    std::vector<CellState> pooled;             ///< max state of each pooling x pooling block
+    std::vector<CellState> pooled;             ///< pooledOf() over each pooling x pooling block
   };
 
   explicit OccupancyGrid2D(const OccupancyGridConfig& config);
@@ -126,6 +150,12 @@ class OccupancyGrid2D {
   std::int64_t informationFixed() const { return information_; }
   std::size_t knownCells() const { return known_cells_; }
   double knownArea() const;
+  /// Restricts the exploration counts to a region (nullptr: none); recounts the known cells in it.
+  void setExplorableRegion(std::shared_ptr<const ExplorableRegion> region);
+  const ExplorableRegion* explorableRegion() const { return region_.get(); }
+  /// Known (free or occupied) cells inside the explorable region; 0 without one.
+  std::size_t knownExplorableCells() const { return known_explorable_cells_; }
+  std::size_t recomputeKnownExplorableCells() const;
   /// Full rescans, for tests: they must equal the incremental values exactly.
   std::int64_t recomputeInformationFixed() const;
   std::size_t recomputeKnownCells() const;
@@ -162,6 +192,8 @@ class OccupancyGrid2D {
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
   std::int64_t information_ = 0;
   std::size_t known_cells_ = 0;
+  std::shared_ptr<const ExplorableRegion> region_;
+  std::size_t known_explorable_cells_ = 0;
 };
 
 /// log(p / (1 - p)).

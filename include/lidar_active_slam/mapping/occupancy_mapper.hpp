@@ -48,6 +48,10 @@ class OccupancyMapper {
   ScanUpdate insertScan(const std::vector<common::LidarPoint>& points, double sensor_x,
                         double sensor_y, double sensor_z, const RobotPose& robot);
 
+  /// Forgets everything mapped (a new episode): grid, OctoMap, pose history, trajectory length.
+  /// The grid's explorable region stays.
+  void reset();
+
   void localMap(const RobotPose& robot, LocalMap* out) const;
   ExplorationStats exploration() const { return computeExploration(grid_, explorable_area_); }
   void setExplorableArea(double area) { explorable_area_ = area; }

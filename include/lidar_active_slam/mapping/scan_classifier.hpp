@@ -5,17 +5,21 @@
 #include <string>
 #include <vector>
 
+#include "lidar_active_slam/common/height_band.hpp"
 #include "lidar_active_slam/common/lidar_scan.hpp"
 
 namespace lidar_active_slam::mapping {
 
 /// How a registered 3D scan is projected onto the 2D grid.
 struct ProjectionConfig {
-  double min_range = 0.5;            ///< m (3D); closer returns are the robot itself
-  double max_range = 80.0;           ///< m (3D); farther returns are dropped, not clipped
-  double ground_tolerance = 0.15;    ///< m above the local ground that still count as ground
-  double obstacle_max_height = 2.0;  ///< m above the local ground; higher returns are overhead
-  double ground_cell_size = 1.0;     ///< m, cells of the local-ground estimate
+  double min_range = 0.5;   ///< m (3D); closer returns are the robot itself
+  double max_range = 80.0;  ///< m (3D); farther returns are dropped, not clipped
+  /// m above the local ground that still count as ground: the obstacle band's bottom
+  double ground_tolerance = common::kObstacleBandLow;
+  /// m above the local ground; higher returns are overhead, and a beam clears cells only while it
+  /// is below this (what passes over an obstacle proves nothing about it): the band's top
+  double obstacle_max_height = common::kObstacleBandHigh;
+  double ground_cell_size = 1.0;    ///< m, cells of the local-ground estimate
   double max_ground_slope = 0.015;  ///< local ground stays within +-slope * distance of the robot's
   /// Consecutive returns within this azimuth (rad) of the first of their run share one free-space
   /// ray, the longest: the 16 beams of a firing. 0: a ray per return.

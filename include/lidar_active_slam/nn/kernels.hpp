@@ -41,13 +41,22 @@ struct PatchSource {
 PatchSource preparePatches(const float* input, const ConvGeometry& g, std::vector<float>* scratch);
 
 /// Columns [n0, n1) (output pixels, row-major) of the (C*kh*kw) x (OH*OW) patch matrix, zeros
-/// where the kernel hangs over the padding; row stride n1 - n0.
-void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n1, float* columns);
+/// where the kernel hangs over the padding; row stride `ld` (0: n1 - n0). A batch writes each
+/// sample's columns side by side into one wide matrix (ld = N * OH * OW).
+void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n1, float* columns,
+                 std::size_t ld = 0);
 
 /// The whole patch matrix, so that the convolution becomes one matrix product. `scratch` (may be
 /// null) keeps the phase-split input of a strided convolution between calls.
 void im2col(const float* input, const ConvGeometry& g, float* columns,
-            std::vector<float>* scratch = nullptr);
+            std::vector<float>* scratch = nullptr, std::size_t ld = 0);
+
+/// The adjoint of im2col (its backward pass): grad_input (C, H, W) = im2col^T(columns), columns of
+/// row stride ld (0: OH * OW). Each kernel tap's row is added back as one contiguous run into the
+/// stride-phase-split layout that im2col reads (`scratch`), which is then merged back into
+/// (C, H, W); padding taps are dropped.
+void col2im(const float* columns, const ConvGeometry& g, float* grad_input,
+            std::vector<float>* scratch, std::size_t ld = 0);
 
 /// The left operand of gemmPacked: A (rows x depth) in k-major panels of the tile height.
 struct PackedRows {
@@ -57,14 +66,37 @@ struct PackedRows {
   std::vector<float> panels;
 };
 PackedRows packRows(int m, int k, const float* a);
+/// The same into `out`, reusing its storage; A has row stride lda.
+void packRows(int m, int k, const float* a, int lda, PackedRows* out);
+/// Packs A = T^T where T is (k x m, row stride ldt): W^T for a backward pass without a transposed
+/// copy.
+void packRowsTransposed(int m, int k, const float* t, int ldt, PackedRows* out);
 
-/// C (m x n, row stride ldc) = A B (k x n, row stride ldb) + bias (one per row, may be null).
-/// Blocked 8 x 32 (AVX-512) or 6 x 16 (AVX2 + FMA) register tiles with a portable fallback.
+/// Scratch of the GEMMs, kept by the caller so that a steady-state pass allocates nothing.
+struct GemmWorkspace {
+  std::vector<float> edge;  // the last, partial column block of B, zero-padded
+  std::vector<float> tile;
+};
+
+class WorkerPool;
+
+/// C (m x n, row stride ldc) = A B (k x n, row stride ldb) + bias (one per row, may be null);
+/// accumulate: C += A B + bias. Blocked 8 x 32 (AVX-512) or 6 x 16 (AVX2 + FMA) register tiles
+/// with a portable fallback. `pool` (may be null) splits the column blocks over its threads.
 void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float* bias, float* c,
-                int ldc);
+                int ldc, bool accumulate = false, GemmWorkspace* workspace = nullptr,
+                WorkerPool* pool = nullptr);
 
 /// C (m x n) = A (m x k) B (k x n) + bias (one per row of C, may be null). Row-major throughout.
 void gemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* c);
+
+/// C (m x n, row stride ldc) = A B^T (+ C when accumulate): A (m x k, row stride lda), B (n x k,
+/// row stride ldb): dot products of rows, vectorised along k, in register tiles of rows of A x
+/// rows of B, k blocked so that the block of A stays in cache. Every row of B is read once from
+/// memory whatever m is: the batch forward Y = X W^T of a Linear layer, and dW += dY cols^T of
+/// a convolution. `pool` (may be null) splits the rows of B over its threads.
+void gemmNT(int m, int n, int k, const float* a, int lda, const float* b, int ldb, float* c,
+            int ldc, bool accumulate = false, WorkerPool* pool = nullptr);
 
 /// y (rows) = W (rows x cols, row-major) x + bias (may be null); eight rows per pass over x.
 void gemv(int rows, int cols, const float* w, const float* x, const float* bias, float* y);
@@ -97,12 +129,13 @@ struct QuantizedMatrix {
 QuantizedMatrix quantizeRows(int rows, int cols, const float* w);
 
 /// y = dequantised(W) x + bias (may be null). x is quantised to 12-bit integers for the product
-/// (scale max|x| / 2047) and the dot products run exactly in int32: widening int8 to int16 costs
-/// half the instructions of converting it to fp32, which keeps the product at memory speed.
+/// (scale max|x| / 2047) and the dot products run exactly in integers (int32 vector lanes flushed
+/// into int64 sums, exact at any width): widening int8 to int16 costs half the instructions of
+/// converting it to fp32, which keeps the product at memory speed. A NaN or infinite input makes
+/// every output NaN (it has no integer image).
 /// (8-bit x for AVX-512 VNNI was tried: no faster and it lost agreement with the fp32 decisions.)
 void gemvInt8(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
-/// The same with fp32 x (used below 32 rows, and beyond 131072 columns where int32 lanes could
-/// overflow).
+/// The same with fp32 x (used below 32 rows).
 void gemvInt8FloatInput(const QuantizedMatrix& w, const float* x, const float* bias, float* y);
 
 /// Which instruction set the dispatched kernels run with on this CPU ("avx512", "avx2", "generic").

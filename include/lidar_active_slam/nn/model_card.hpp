@@ -35,10 +35,13 @@ struct InputSpec {
 };
 
 /// The YAML model card: architecture, input sizes and normalisation, action tables. The weights
-/// file must match it tensor for tensor.
+/// file must match it tensor for tensor. Two architectures: `dual_branch_d3qn` (the Q network:
+/// both inputs, both branches, three streams, both action tables) and `rnd_feature_net` (the
+/// RND feature net of eq. 6: the depth input and one layer list, `branches.depth`).
 struct ModelCard {
   std::string name;
   std::string architecture = "dual_branch_d3qn";
+  bool isFeatureNet() const { return architecture == "rnd_feature_net"; }
   std::string weights;  ///< weights file name, relative to the card's folder
   double noisy_sigma0 = 0.5;
   InputSpec depth_input;

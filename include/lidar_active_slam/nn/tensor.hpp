@@ -11,13 +11,16 @@ namespace lidar_active_slam::nn {
 /// so that vector kernels can use aligned loads and rows never straddle a cache line at the start.
 class Tensor {
  public:
+  /// No shape, no elements (size() == 0, data() == nullptr).
   Tensor() = default;
   /// Zero-filled tensor of the given shape.
   explicit Tensor(std::vector<int> shape);
+  /// Deep copies; an empty tensor copies to an empty tensor.
   Tensor(const Tensor& other);
   Tensor& operator=(const Tensor& other);
-  Tensor(Tensor&& other) noexcept = default;
-  Tensor& operator=(Tensor&& other) noexcept = default;
+  /// The moved-from tensor is left empty (no shape, size 0, no data), never half-valid.
+  Tensor(Tensor&& other) noexcept;
+  Tensor& operator=(Tensor&& other) noexcept;
 
   /// Changes the shape; keeps the storage when it is large enough (values are then unspecified).
   void reshape(std::vector<int> shape);
@@ -26,6 +29,9 @@ class Tensor {
   const std::vector<int>& shape() const { return shape_; }
   int dim(std::size_t axis) const { return shape_.at(axis); }
   std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  /// Floats allocated (reshape within this keeps the storage and the data pointer).
+  std::size_t capacity() const { return capacity_; }
   float* data() { return data_.get(); }
   const float* data() const { return data_.get(); }
   float& operator[](std::size_t i) { return data_.get()[i]; }

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -26,16 +25,19 @@ class FrameStack {
   FrameStack(const nn::InputSpec& spec, std::string name);
 
   /// Throws std::invalid_argument naming the sizes when the frame cannot become an input.
+  /// Allocates nothing once the stack has been filled: the oldest frame's buffer is reused.
   void push(const Frame& frame);
-  void clear() { frames_.clear(); }
-  bool empty() const { return frames_.empty(); }
+  void clear() { count_ = 0; }
+  bool empty() const { return count_ == 0; }
   /// (channels, height, width) as the network wants it; empty() must be false.
   const nn::Tensor& tensor();
 
  private:
   nn::InputSpec spec_;
   std::string name_;
-  std::deque<std::vector<float>> frames_;  // normalised, at the card's size, newest first
+  std::vector<std::vector<float>> slots_;  // normalised, at the card's size; a ring of channels
+  int newest_ = 0;                         // slot of the newest frame
+  int count_ = 0;                          // frames held, <= channels
   nn::Tensor tensor_;
 };
 

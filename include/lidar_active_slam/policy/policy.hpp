@@ -15,8 +15,10 @@ struct PolicyConfig {
   double beta = 0.05;      ///< eq. 7 threshold, the end of the training schedule
   bool noisy = false;      ///< act with fresh NoisyNet noise each decision
   int noise_seed = 1;      ///< seed of that noise
-  double max_linear_speed =
-      0.8;  ///< m/s cap on the chosen linear action (the paper's, among people)
+  /// m/s; 0 (the default): no cap, the card's full action table is executed. A positive value is
+  /// an explicit safety cap (e.g. 0.8 among people): actions above it are executed at the cap,
+  /// and the decision reports both the chosen and the executed velocity.
+  double max_linear_speed = 0.0;
   std::string linear_precision = "fp32";  ///< fp32 | int8 storage of the branches' Linear layers
 
   /// Empty, or a sentence naming the bad field and its value.
@@ -30,8 +32,10 @@ struct Decision {
   nn::QValues q;
   int linear_index = 0;
   int angular_index = 0;
-  double linear_velocity = 0.0;   ///< m/s, after the speed cap
-  double angular_velocity = 0.0;  ///< rad/s
+  double chosen_linear_velocity = 0.0;  ///< m/s, the action table's value at linear_index
+  double linear_velocity = 0.0;         ///< m/s executed: the chosen one, capped when a cap is set
+  double angular_velocity = 0.0;        ///< rad/s (chosen and executed)
+  bool speed_capped = false;            ///< the cap lowered the chosen linear velocity
   bool kept_previous_turn = false;
   double inference_ms = 0.0;
 };

@@ -18,7 +18,8 @@ struct DriveCommand {
 
 /// The policy behind the "never drive blind" rule: one decision per depth image (10 Hz, the LiDAR
 /// rate) when the local map is fresh; zero velocity with the reason for missing, stale or
-/// malformed inputs and for a failed decision. Times are seconds on one clock (the node's).
+/// malformed inputs, for a failed decision and when time goes backwards. Times are seconds on one
+/// clock (the node's).
 class PolicyController {
  public:
   PolicyController(Policy* policy, double max_input_age);
@@ -32,6 +33,9 @@ class PolicyController {
 
  private:
   DriveCommand stop(const std::string& reason);
+  /// When `now` is before the latest input (time went backwards), forgets every input and returns
+  /// why; "" otherwise.
+  std::string resetIfTimeWentBack(double now);
   /// Clears the stacks after a gap, so old frames never mix with new ones.
   void forgetAfterGap();
 

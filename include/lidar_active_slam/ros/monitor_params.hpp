@@ -13,6 +13,9 @@ struct MonitorNodeConfig {
   std::string odometry_topic = "/lio/odometry";
   std::string collision_topic = "/sim/collision";
   std::string map_topic = "/map";
+  /// nav_msgs/Odometry of the true pose (simulator), written to ground_truth.tum; "" = none.
+  std::string ground_truth_topic = "";
+  double input_silence_warning = 3.0;  ///< s without an input before the node names it (> 0)
   std::string output_dir = "active_slam_run";  ///< relative to the node's cwd (~/.ros)
   double duration = 0.0;         ///< s of (sim) time after the first reading; 0 = until shutdown
   bool stop_on_success = false;  ///< end the run when rho reaches success_ratio

@@ -33,11 +33,19 @@ struct OccupancyNodeConfig {
   std::string map_save_path = "occupancy_map.yaml";  ///< relative paths: the node's cwd (~/.ros)
   std::string octomap_save_path = "occupancy_map.bt";
   bool save_on_shutdown = true;
+  /// s of wall time between saves of the 2D map to map_save_path while scans arrive; 0: none. A
+  /// node killed and restarted by roslaunch (respawn) reloads the last one.
+  double autosave_period = 10.0;
+  /// On a restart by the same roslaunch (respawn), reload map_save_path instead of starting empty.
+  bool resume_after_respawn = true;
   /// A global parameter where the simulator puts the world's explorable area (m^2); it overrides
   /// explorable_area when set. Empty: never looked up.
   std::string explorable_area_param = "/sim/explorable_area";
   /// A ground-truth map_server YAML; its free area is the explorable area. Empty: none.
   std::string explorable_map = "";
+  /// The simulator's episode reset (std_msgs/Header): the maps restart on it, as on ~reset.
+  /// Empty: not subscribed.
+  std::string episode_reset_topic = "/sim/episode_reset";
   mapping::OccupancyMapperConfig mapper;
   CloudConversionConfig cloud;
 };

@@ -4,9 +4,11 @@
 
 #include <sensor_msgs/Image.h>
 
+#include "lidar_active_slam/exploration/safety_filter.hpp"
 #include "lidar_active_slam/policy/observation_stack.hpp"
 #include "lidar_active_slam/policy/policy.hpp"
 #include "lidar_active_slam/ros/param_reader.hpp"
+#include "lidar_active_slam/ros/point_cloud_conversion.hpp"
 
 namespace lidar_active_slam::ros_conversions {
 
@@ -17,9 +19,18 @@ struct PolicyNodeConfig {
   std::string cmd_vel_topic = "/cmd_vel";
   std::string decision_topic = "/active_slam/decision";
   policy::PolicyConfig policy;
-  double max_input_age = 0.5;   ///< s; older depth images or maps stop the robot
-  double watchdog_rate = 10.0;  ///< Hz of the check that publishes zero while inputs are missing
+  /// s; older depth images or maps stop the robot. Inputs come at 10 Hz, so a stop comes within
+  /// 0.2 s of the last one.
+  double max_input_age = 0.15;
+  double watchdog_rate = 50.0;  ///< Hz of the check that publishes zero while inputs are missing
   double warn_period = 2.0;     ///< s between repeated warnings of the same kind
+  double input_silence_warning = 3.0;  ///< s without an input before the node names it (> 0)
+  /// The safety filter (on by default on the robot): limits every command to what the latest scan
+  /// on cloud_topic allows; a scan older than max_scan_age stops the robot.
+  exploration::SafetyFilterConfig safety;
+  std::string cloud_topic = "/velodyne_points";
+  double max_scan_age = 0.3;
+  CloudConversionConfig cloud;
 };
 
 /// Reads and validates the node's parameters; throws std::invalid_argument naming the bad one.

@@ -4,16 +4,17 @@
 #include <string>
 #include <vector>
 
+#include "lidar_active_slam/common/height_band.hpp"
 #include "lidar_active_slam/sim/types.hpp"
 #include "lidar_active_slam/sim/world.hpp"
 
 namespace lidar_active_slam::sim {
 
 struct GroundTruthMapConfig {
-  double resolution = 0.1;         ///< m per cell
-  double band_low = 0.05;          ///< m, bottom of the height band that blocks the robot
-  double band_high = 0.5;          ///< m, top of the band (the LiDAR's height plus a margin)
-  double margin = 1.0;             ///< m of free border around the world's obstacles
+  double resolution = 0.1;                       ///< m per cell
+  double band_low = common::kObstacleBandLow;    ///< m, bottom of the band that blocks the robot
+  double band_high = common::kObstacleBandHigh;  ///< m, top of the band
+  double margin = 1.0;                           ///< m of free border around the world's obstacles
   double robot_radius = 0.3;       ///< m, obstacles are grown by this for reachability
   double sensor_range = 80.0;      ///< m, how far a viewpoint sees
   double viewpoint_spacing = 2.0;  ///< m between the reachable cells that look around
@@ -32,6 +33,7 @@ struct GroundTruthMap {
   double origin_y = 0.0;
   std::vector<std::int8_t> occupancy;   ///< 100 where anything is in the band, else 0
   std::vector<std::int8_t> explorable;  ///< 0 explorable, 100 occupied, -1 neither
+  std::vector<std::uint8_t> reachable;  ///< 1 where the robot's centre can get from the start
   std::size_t explorable_cells = 0;
 
   /// The explored ratio's denominator (m^2).
@@ -40,6 +42,7 @@ struct GroundTruthMap {
   }
   std::int8_t occupancyAt(double x, double y) const;
   std::int8_t explorableAt(double x, double y) const;
+  bool reachableAt(double x, double y) const;
 };
 
 /// Rasterises the world's shapes within the height band (convex shapes by the hull of their

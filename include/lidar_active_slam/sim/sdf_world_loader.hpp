@@ -20,4 +20,7 @@ std::vector<std::string> splitModelPath(const std::string& model_path);
 /// file has no world and no model at all.
 World loadSdfWorld(const std::string& path, const std::vector<std::string>& model_path);
 
+/// The XML without its <state> elements (Gazebo's saved snapshot of a running world).
+std::string withoutStateBlocks(const std::string& xml);
+
 }  // namespace lidar_active_slam::sim

@@ -5,14 +5,18 @@
 
 #include <Eigen/Core>
 
+#include "lidar_active_slam/common/height_band.hpp"
+
 namespace lidar_active_slam::sim {
 
 /// The Scout-mini's body and drive. Defaults from AgileX's data sheet (0.612 x 0.580 x 0.245 m).
 struct DriveConfig {
-  double body_length = 0.612;             ///< m, along x, centred on base_link
-  double body_width = 0.580;              ///< m, along y
-  double body_height = 0.245;             ///< m, top of the body above the ground
-  double body_clearance = 0.02;           ///< m, bottom of the collision box (wheels touch z = 0)
+  double body_length = 0.612;  ///< m, along x, centred on base_link
+  double body_width = 0.580;   ///< m, along y
+  /// m, top of the collision box: the robot with its LiDAR (the obstacle band's top)
+  double body_height = common::kObstacleBandHigh;
+  /// m, bottom of the collision box (wheels touch z = 0): the ground clearance, the band's bottom
+  double body_clearance = common::kObstacleBandLow;
   double track_width = 0.49;              ///< m, between the left and right wheel pairs
   double skid_factor = 1.5;               ///< ICR expansion of skid steering (>= 1)
   double max_wheel_speed = 3.0;           ///< m/s, track speed limit

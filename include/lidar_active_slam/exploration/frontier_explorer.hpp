@@ -1,0 +1,106 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "lidar_active_slam/common/lidar_scan.hpp"
+#include "lidar_active_slam/exploration/frontier_planner.hpp"
+#include "lidar_active_slam/exploration/path_follower.hpp"
+#include "lidar_active_slam/exploration/planning_grid.hpp"
+
+namespace lidar_active_slam::exploration {
+
+/// Everything the nearest-frontier explorer needs (explore_lite's names where they mean the same).
+struct FrontierExplorerConfig {
+  CostmapConfig costmap;
+  FrontierPlannerConfig planner;
+  FollowerConfig follower;
+  double planner_frequency = 2.0;       ///< Hz of replanning (and whenever the goal disappears)
+  double progress_timeout = 20.0;       ///< s without getting progress_distance nearer: blacklist
+  double progress_distance = 0.5;       ///< m
+  double stuck_timeout = 5.0;           ///< s without moving stuck_distance: recover
+  double stuck_distance = 0.25;         ///< m
+  double blocked_timeout = 6.0;         ///< s blocked on the same goal: blacklist it
+  double recovery_rotate_time = 3.0;    ///< s turning on the spot (pi/3 rad/s: about a half turn)
+  double recovery_backoff_time = 1.5;   ///< s backing off after the turn
+  double recovery_backoff_speed = 0.2;  ///< m/s
+  double obstacle_min_height = 0.05;    ///< m above the ground: lower returns are the ground
+  double obstacle_max_height = 0.6;     ///< m above the ground: higher returns clear the body
+  double obstacle_range = 4.0;          ///< m around the robot that the checks look at
+  /// Empty when usable, else "field = value: rule" for the first bad field.
+  std::string validate() const;
+};
+
+enum class ExplorerState { kIdle, kFollowing, kBlocked, kRecovering, kDone };
+const char* toString(ExplorerState state);
+
+struct ExplorerDecision {
+  double linear = 0.0;
+  double angular = 0.0;
+  ExplorerState state = ExplorerState::kIdle;
+  bool replanned = false;
+  double plan_ms = 0.0;  ///< of the planning, when replanned
+  std::string note;      ///< what changed (new goal, blacklisted, recovering, done ...)
+};
+
+/// Nearest-frontier exploration as a state machine around the pure planner: replans at
+/// planner_frequency and when the goal stops being a frontier, follows the path, blacklists goals
+/// it makes no progress towards, recovers when stuck (turn on the spot, back off) and stops when
+/// no frontier is left. The same object drives frontier_node and the evaluate tool.
+class FrontierExplorer {
+ public:
+  /// Throws std::invalid_argument when config.validate() complains.
+  explicit FrontierExplorer(const FrontierExplorerConfig& config);
+
+  /// True when the next decide() will plan: a caller that refreshes its PlanningGrid lazily does
+  /// it now.
+  bool planDue(double now) const;
+  /// One decision per scan. `scan_obstacles` are the scan's returns in the robot frame (from
+  /// scanObstacles()); the grid gives the mapped obstacles and the frontiers.
+  ExplorerDecision decide(double now, const Pose2D& pose, const PlanningGrid& grid,
+                          const std::vector<Point2>& scan_obstacles);
+  void reset();
+
+  const PlannedPath& plan() const { return plan_; }
+  const std::vector<Point2>& blacklist() const { return blacklist_; }
+  bool done() const { return state_ == ExplorerState::kDone; }
+  const FrontierExplorerConfig& config() const { return config_; }
+  /// The obstacles of the last decision (robot frame).
+  const Obstacles& obstacles() const { return obstacles_; }
+
+ private:
+  void replan(double now, const Pose2D& pose, const PlanningGrid& grid, ExplorerDecision* out);
+  void blacklistGoal(const std::string& why, ExplorerDecision* out);
+  void startRecovery(double now, ExplorerDecision* out);
+  void recover(double now, ExplorerDecision* out);
+  bool goalStillFrontier(const PlanningGrid& grid) const;
+  void collectMapObstacles(const Pose2D& pose, const PlanningGrid& grid);
+
+  FrontierExplorerConfig config_;
+  PathFollower follower_;
+  SearchWorkspace workspace_;
+  PlannedPath plan_;
+  std::vector<Point2> blacklist_;
+  Obstacles obstacles_;
+  ExplorerState state_ = ExplorerState::kIdle;
+  double last_plan_ = -1e18;
+  bool force_plan_ = true;
+  double progress_best_ = 0.0;
+  double progress_time_ = 0.0;
+  Pose2D anchor_;
+  double anchor_time_ = 0.0;
+  double blocked_since_ = -1.0;
+  double recovery_start_ = 0.0;
+  double recovery_turn_ = 1.0;
+  int failed_plans_ = 0;
+  bool started_ = false;
+};
+
+/// The returns of a scan that the body could touch, in the robot frame: the sensor-frame points
+/// (sensor mounted at `mount` in base_link, axes aligned) between obstacle_min_height and
+/// obstacle_max_height above the ground and within obstacle_range, the nearest per half degree.
+std::vector<Point2> scanObstacles(const std::vector<common::LidarPoint>& points, double mount_x,
+                                  double mount_y, double mount_z,
+                                  const FrontierExplorerConfig& config);
+
+}  // namespace lidar_active_slam::exploration

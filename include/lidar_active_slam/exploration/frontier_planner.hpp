@@ -1,0 +1,80 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lidar_active_slam/exploration/planning_grid.hpp"
+
+namespace lidar_active_slam::exploration {
+
+/// The nearest-frontier choice (Yamauchi 1997, with explore_lite's names and cost:
+/// potential_scale * path length - gain_scale * frontier size).
+struct FrontierPlannerConfig {
+  double min_frontier_size = 0.6;  ///< m (cells x resolution); smaller clusters are ignored
+  double potential_scale = 1.0;    ///< weight of the path cost (m)
+  double gain_scale = 0.0;         ///< weight of the cluster size (m); 0: plain nearest frontier
+  double unknown_cost = 2.0;       ///< a step into unknown space costs this many free steps;
+                                   ///< 0: unknown space is never entered
+  double min_goal_distance = 0.6;  ///< m of path; nearer frontier cells are not goals
+  double blacklist_radius = 1.0;   ///< m around a blacklisted goal where frontiers are ignored
+  /// Empty when usable, else "field = value: rule".
+  std::string validate() const;
+};
+
+/// A connected group (8-neighbour) of frontier cells.
+struct FrontierCluster {
+  int cells = 0;
+  Point2 centroid;
+  bool blacklisted = false;
+};
+
+/// Scratch memory of the searches, kept between calls so that planning allocates nothing; it holds
+/// no state that changes a result.
+class SearchWorkspace {
+ public:
+  void prepare(std::size_t cells);
+  std::vector<std::uint32_t> cost;
+  std::vector<std::uint32_t> visit;  ///< == generation: cost and parent are valid
+  std::vector<std::uint8_t> parent;  ///< neighbour direction we came from; bit 7: escaping
+  std::vector<std::int32_t> label;   ///< cluster of a frontier cell (valid when label_visit ==
+  std::vector<std::uint32_t> label_visit;  ///< generation)
+  std::vector<std::vector<int>> buckets;
+  std::vector<int> queue;
+  std::uint32_t generation = 0;
+};
+
+/// The clusters of frontier cells of at least min_cells; with a workspace, its labels give each
+/// frontier cell's cluster index (or -1 for a cluster too small).
+std::vector<FrontierCluster> findFrontierClusters(const PlanningGrid& grid, int min_cells,
+                                                  const std::vector<Point2>& blacklist,
+                                                  double blacklist_radius,
+                                                  SearchWorkspace* workspace);
+
+/// A path on the planning grid, cell centres from the robot's cell to the goal's.
+struct PlannedPath {
+  bool found = false;
+  std::string reason;  ///< why not, when !found
+  std::vector<Point2> points;
+  Point2 goal;
+  double length = 0.0;       ///< m along the points
+  double cost = 0.0;         ///< the objective (potential_scale * path cost - gain_scale * size)
+  int goal_cells = 0;        ///< cells of the goal's cluster
+  int clusters = 0;          ///< clusters large enough and not blacklisted
+  std::size_t expanded = 0;  ///< cells the search settled
+};
+
+/// Dijkstra from the robot over the inflated grid to the best frontier cell; a pure function of
+/// the grid, the pose, the config and the blacklist (the workspace is scratch memory). A robot
+/// inside the inflated zone may leave it (through non-occupied cells); no path crosses an
+/// occupied cell or cuts the corner of a lethal one.
+PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
+                           const FrontierPlannerConfig& config,
+                           const std::vector<Point2>& blacklist, SearchWorkspace* workspace);
+
+/// A* between two points on the same grid and costs (octile heuristic).
+PlannedPath planPath(const PlanningGrid& grid, const Point2& start, const Point2& goal,
+                     const FrontierPlannerConfig& config, SearchWorkspace* workspace);
+
+}  // namespace lidar_active_slam::exploration

@@ -1,0 +1,89 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "lidar_active_slam/exploration/planning_grid.hpp"
+
+namespace lidar_active_slam::exploration {
+
+/// Pure pursuit within the policy's velocity limits, with a swept-footprint check of every
+/// command against the latest scan and the mapped obstacles near the robot.
+struct FollowerConfig {
+  double max_linear_speed = 1.8;            ///< m/s, the policy's largest linear action
+  double max_angular_speed = 1.0471975512;  ///< rad/s, pi/3, the policy's largest turn
+  double lookahead_distance = 1.0;          ///< m along the path
+  double rotate_in_place_angle = 0.9;       ///< rad; larger heading errors turn on the spot
+  double heading_gain = 1.5;                ///< rad/s per rad of heading error on the spot
+  double goal_tolerance = 0.4;              ///< m from the path's end: arrived
+  double slow_distance = 1.5;               ///< m of clearance below which the speed falls
+  double min_speed = 0.25;                  ///< m/s floor of that slow-down
+  double body_length = 0.612;               ///< m (Scout-mini)
+  double body_width = 0.580;                ///< m
+  double safety_margin = 0.04;              ///< m around the body in the swept check
+  double deceleration = 1.5;                ///< m/s^2 assumed when braking (the drive does 2)
+  double reaction_time = 0.3;               ///< s added to the braking time
+  double path_check_distance = 3.0;         ///< m of path ahead checked against the scan
+  double path_clearance = 0.25;             ///< m; a scan point this near the path blocks it
+  /// m/s; returns the map does not explain may be a person walking towards the robot: the swept
+  /// check keeps them this much further per second of its horizon.
+  double person_speed = 0.7;
+  /// Empty when usable, else "field = value: rule".
+  std::string validate() const;
+};
+
+enum class FollowStatus { kFollowing, kArrived, kBlocked, kNoPath };
+
+struct FollowCommand {
+  double linear = 0.0;   ///< m/s
+  double angular = 0.0;  ///< rad/s
+  FollowStatus status = FollowStatus::kNoPath;
+  std::string reason;  ///< for kBlocked
+};
+
+/// What the robot must not touch, in its own frame (x forward, y left): the latest scan's returns
+/// in the body's height band, and occupied map cells (their centres; the surface may be half a
+/// cell nearer, so they count half a cell nearer than they are).
+struct Obstacles {
+  std::vector<Point2> scan;
+  /// The scan returns the map does not explain yet (a person, a newly seen obstacle): only these
+  /// block the path ahead; the planner already keeps the path clear of what the map has.
+  std::vector<Point2> unmapped;
+  std::vector<Point2> map_cells;
+  double cell_size = 0.2;  ///< m, of map_cells
+};
+
+class PathFollower {
+ public:
+  /// Throws std::invalid_argument when config.validate() complains.
+  explicit PathFollower(const FollowerConfig& config);
+
+  void setPath(const std::vector<Point2>& path);
+  void clear();
+  bool hasPath() const { return !path_.empty(); }
+  const std::vector<Point2>& path() const { return path_; }
+
+  /// The command for this scan.
+  FollowCommand follow(const Pose2D& pose, const Obstacles& obstacles);
+
+  /// Whether driving (linear, angular) until the robot could stop keeps the body clear (or, where
+  /// it is already too near something, does not bring it nearer).
+  /// With floor >= 0 the test is only that the body stays floor (m) clear: the creeping way out
+  /// of a robot wedged within safety_margin of several things.
+  bool safe(double linear, double angular, const Obstacles& obstacles, double floor = -1.0) const;
+  /// The nearest obstacle's distance to the body outline now (m, 0 inside it).
+  double clearance(const Obstacles& obstacles) const;
+  /// The largest fraction of (linear, angular) in {1, 1/2, 1/4} that is safe; 0 when none is.
+  double safeFraction(double linear, double angular, const Obstacles& obstacles) const;
+
+  const FollowerConfig& config() const { return config_; }
+
+ private:
+  FollowerConfig config_;
+  std::vector<Point2> path_;
+  std::size_t progress_ = 0;  ///< segment the robot is on
+  double last_linear_ = 0.0;  ///< m/s of the last command (the lookahead grows with speed)
+};
+
+}  // namespace lidar_active_slam::exploration

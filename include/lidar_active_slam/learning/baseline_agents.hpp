@@ -1,0 +1,66 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lidar_active_slam/learning/trainer.hpp"
+#include "lidar_active_slam/nn/dual_branch_network.hpp"
+
+namespace lidar_active_slam::learning {
+
+/// Uniformly random actions on the 9 x 9 grid (the lower bound of Table III-style comparisons).
+class RandomAgent : public Teacher {
+ public:
+  explicit RandomAgent(std::uint64_t seed) : rng_(seed) {}
+  void reset(const ExplorationEnv&) override {}
+  std::pair<int, int> act(ExplorationEnv& env) override;
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+/// A reactive wall avoider on the depth image: for every angular action the clearance (nearest
+/// return of the beams at and above the horizon) around the heading it turns to in one second,
+/// the clearest one (the straightest on ties), as fast as a third of that clearance allows.
+class ReactiveAgent : public Teacher {
+ public:
+  void reset(const ExplorationEnv&) override {}
+  std::pair<int, int> act(ExplorationEnv& env) override;
+};
+
+/// The trained policy as it acts on the robot: mean weights (no noise), argmax linear action,
+/// beta-consistency on the angular one (policy_node's default beta 0.05).
+class GreedyPolicyAgent : public Teacher {
+ public:
+  /// Throws std::invalid_argument / nn::WeightFileError for a card or weights that do not load.
+  GreedyPolicyAgent(const std::string& model_card, double beta);
+  void reset(const ExplorationEnv&) override { previous_ = -1; }
+  std::pair<int, int> act(ExplorationEnv& env) override;
+  const nn::ModelCard& card() const { return network_->card(); }
+
+ private:
+  std::unique_ptr<nn::DualBranchQNetwork> network_;
+  double beta_;
+  int previous_ = -1;
+};
+
+/// One evaluation run (Table III's columns).
+struct AgentRun {
+  bool success = false;  ///< rho > 0.9 without a collision
+  bool collision = false;
+  double time = 0.0;         ///< s of sim time at the end (to rho > 0.9 on a success)
+  double path_length = 0.0;  ///< m
+  double explored_area = 0.0;
+  double explored_ratio = 0.0;
+  double extrinsic_return = 0.0;
+  int steps = 0;
+};
+
+/// Runs `agent` on `env` (already reset) until the episode ends.
+AgentRun runAgent(ExplorationEnv* env, Teacher* agent);
+
+}  // namespace lidar_active_slam::learning

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "lidar_active_slam/exploration/frontier_explorer.hpp"
+#include "lidar_active_slam/exploration/planning_grid.hpp"
+#include "lidar_active_slam/learning/trainer.hpp"
+
+namespace lidar_active_slam::learning {
+
+/// The index of the table value nearest to `value` (the first one on ties).
+int nearestAction(const std::vector<double>& table, double value);
+
+/// The nearest-frontier explorer (the same FrontierExplorer as frontier_node and evaluate) as a
+/// demonstrator on ExplorationEnv: its velocity command each step, converted to the nearest
+/// entries of the card's 9 x 9 action grid (linear actions start at 0.1 m/s, so its turns on the
+/// spot become slow forward turns).
+class FrontierTeacher : public Teacher {
+ public:
+  explicit FrontierTeacher(const exploration::FrontierExplorerConfig& config = {});
+  void reset(const ExplorationEnv& env) override;
+  std::pair<int, int> act(ExplorationEnv& env) override;
+  /// The velocities of the last decision before conversion.
+  double lastLinear() const { return linear_; }
+  double lastAngular() const { return angular_; }
+
+ private:
+  exploration::FrontierExplorerConfig config_;
+  exploration::FrontierExplorer explorer_;
+  std::unique_ptr<exploration::PlanningGrid> grid_;
+  std::vector<common::LidarPoint> sensor_points_;
+  double linear_ = 0.0;
+  double angular_ = 0.0;
+};
+
+}  // namespace lidar_active_slam::learning

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Soak run: the full simulated stack (launch/demo.launch) for LAS_SOAK_SECONDS of sim time
+# (default 3600) as fast as it runs (LAS_SOAK_RTF, default 0 = no pacing), sampling every node's
+# resident memory and the main topics' rates. Writes build/soak/soak.csv, soak.png and summary.txt:
+# memory growth after warm-up (flat means within 5 %) and each topic's rate per sim second.
+set -euo pipefail
+source "$(dirname "$0")/env.sh"
+bash "${LAS_ROOT}/scripts/install-deps.sh" build run soak
+bash "${LAS_ROOT}/scripts/build.sh"
+set +u; source "${LAS_WS}/devel/setup.bash"; set -u
+seconds="${LAS_SOAK_SECONDS:-3600}"
+out="${LAS_ROOT}/build/soak"
+rm -rf "${out}" && mkdir -p "${out}"
+export ROS_MASTER_URI="http://localhost:${LAS_SOAK_PORT:-11411}"
+echo "soak: ${seconds} s of sim time, real_time_factor ${LAS_SOAK_RTF:-0} (logs in ${out})"
+roslaunch -p "${ROS_MASTER_URI##*:}" lidar_active_slam demo.launch output_dir:="${out}/run" \
+  duration:="${seconds}" real_time_factor:="${LAS_SOAK_RTF:-0}" \
+  world_size:="${LAS_SOAK_WORLD_SIZE:-60.0}" >"${out}/roslaunch.log" 2>&1 &
+launch=$!
+trap 'kill ${launch} 2>/dev/null || true' EXIT
+/usr/bin/python3 "${LAS_ROOT}/scripts/soak_sampler.py" --out "${out}" --launch-pid "${launch}" \
+  --period "${LAS_SOAK_SAMPLE_PERIOD:-5}"
+wait "${launch}" || true
+trap - EXIT
+cat "${out}/summary.txt"

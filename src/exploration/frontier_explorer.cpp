@@ -1,0 +1,355 @@
+#include "lidar_active_slam/exploration/frontier_explorer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "lidar_active_slam/common/config_error.hpp"
+
+namespace lidar_active_slam::exploration {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double distance(const Point2& a, double x, double y) { return std::hypot(a.x - x, a.y - y); }
+
+}  // namespace
+
+const char* toString(ExplorerState state) {
+  switch (state) {
+    case ExplorerState::kIdle:
+      return "idle";
+    case ExplorerState::kFollowing:
+      return "following";
+    case ExplorerState::kBlocked:
+      return "blocked";
+    case ExplorerState::kRecovering:
+      return "recovering";
+    case ExplorerState::kDone:
+      return "done";
+  }
+  return "?";
+}
+
+std::string FrontierExplorerConfig::validate() const {
+  std::string why = costmap.validate();
+  if (why.empty()) why = planner.validate();
+  if (why.empty()) why = follower.validate();
+  if (!why.empty()) return why;
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(planner_frequency) || planner_frequency > 50.0) {
+    return common::badValue("planner_frequency", planner_frequency, "must be in (0, 50] Hz");
+  }
+  if (!positive(progress_timeout)) {
+    return common::badValue("progress_timeout", progress_timeout, "must be > 0 s");
+  }
+  if (!positive(progress_distance)) {
+    return common::badValue("progress_distance", progress_distance, "must be > 0 m");
+  }
+  if (!positive(stuck_timeout)) {
+    return common::badValue("stuck_timeout", stuck_timeout, "must be > 0 s");
+  }
+  if (!positive(stuck_distance)) {
+    return common::badValue("stuck_distance", stuck_distance, "must be > 0 m");
+  }
+  if (!positive(blocked_timeout)) {
+    return common::badValue("blocked_timeout", blocked_timeout, "must be > 0 s");
+  }
+  if (!std::isfinite(recovery_rotate_time) || recovery_rotate_time < 0.0) {
+    return common::badValue("recovery_rotate_time", recovery_rotate_time, "must be >= 0 s");
+  }
+  if (!std::isfinite(recovery_backoff_time) || recovery_backoff_time < 0.0) {
+    return common::badValue("recovery_backoff_time", recovery_backoff_time, "must be >= 0 s");
+  }
+  if (!std::isfinite(recovery_backoff_speed) || recovery_backoff_speed < 0.0 ||
+      recovery_backoff_speed > follower.max_linear_speed) {
+    return common::badValue("recovery_backoff_speed", recovery_backoff_speed,
+                            "must be in [0, max_linear_speed] m/s");
+  }
+  if (!std::isfinite(obstacle_min_height) || !std::isfinite(obstacle_max_height) ||
+      obstacle_max_height <= obstacle_min_height) {
+    return common::badValue("obstacle_max_height", obstacle_max_height,
+                            "must be above obstacle_min_height");
+  }
+  if (!positive(obstacle_range)) {
+    return common::badValue("obstacle_range", obstacle_range, "must be > 0 m");
+  }
+  return "";
+}
+
+std::vector<Point2> scanObstacles(const std::vector<common::LidarPoint>& points, double mount_x,
+                                  double mount_y, double mount_z,
+                                  const FrontierExplorerConfig& config) {
+  constexpr int kBins = 720;
+  std::vector<float> nearest(kBins, -1.0F);
+  std::vector<Point2> best(kBins);
+  const double range2 = config.obstacle_range * config.obstacle_range;
+  for (const common::LidarPoint& p : points) {
+    const double z = p.z + mount_z;
+    if (!(z >= config.obstacle_min_height && z <= config.obstacle_max_height)) continue;
+    const double x = p.x + mount_x;
+    const double y = p.y + mount_y;
+    const double r2 = x * x + y * y;
+    if (!(r2 <= range2)) continue;
+    int bin = static_cast<int>((std::atan2(y, x) + kPi) / (2.0 * kPi) * kBins);
+    bin = std::clamp(bin, 0, kBins - 1);
+    if (nearest[static_cast<std::size_t>(bin)] < 0.0F ||
+        r2 < nearest[static_cast<std::size_t>(bin)]) {
+      nearest[static_cast<std::size_t>(bin)] = static_cast<float>(r2);
+      best[static_cast<std::size_t>(bin)] = {x, y};
+    }
+  }
+  std::vector<Point2> out;
+  for (int i = 0; i < kBins; ++i) {
+    if (nearest[static_cast<std::size_t>(i)] >= 0.0F)
+      out.push_back(best[static_cast<std::size_t>(i)]);
+  }
+  return out;
+}
+
+FrontierExplorer::FrontierExplorer(const FrontierExplorerConfig& config)
+    : config_(config), follower_(config.follower) {
+  const std::string why = config.validate();
+  if (!why.empty()) throw std::invalid_argument(why);
+}
+
+void FrontierExplorer::reset() {
+  follower_.clear();
+  plan_ = PlannedPath{};
+  blacklist_.clear();
+  state_ = ExplorerState::kIdle;
+  last_plan_ = -1e18;
+  force_plan_ = true;
+  blocked_since_ = -1.0;
+  failed_plans_ = 0;
+  started_ = false;
+}
+
+bool FrontierExplorer::planDue(double now) const {
+  if (state_ == ExplorerState::kRecovering) return false;
+  return force_plan_ || now - last_plan_ >= 1.0 / config_.planner_frequency;
+}
+
+bool FrontierExplorer::goalStillFrontier(const PlanningGrid& grid) const {
+  if (!plan_.found) return false;
+  const mapping::CellIndex g = grid.cellOf(plan_.goal.x, plan_.goal.y);
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (grid.contains(g.x + dx, g.y + dy) && grid.frontier(grid.indexOf(g.x + dx, g.y + dy))) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+void FrontierExplorer::collectMapObstacles(const Pose2D& pose, const PlanningGrid& grid) {
+  obstacles_.map_cells.clear();
+  obstacles_.cell_size = grid.resolution();
+  const double r = config_.obstacle_range;
+  const mapping::CellIndex lo = grid.cellOf(pose.x - r, pose.y - r);
+  const mapping::CellIndex hi = grid.cellOf(pose.x + r, pose.y + r);
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  for (std::int32_t y = std::max(lo.y, grid.originY());
+       y <= std::min(hi.y, grid.originY() + grid.height() - 1); ++y) {
+    for (std::int32_t x = std::max(lo.x, grid.originX());
+         x <= std::min(hi.x, grid.originX() + grid.width() - 1); ++x) {
+      if (grid.state(grid.indexOf(x, y)) != PlanningGrid::kOccupied) continue;
+      const Point2 p = grid.centreOf(x, y);
+      const double dx = p.x - pose.x;
+      const double dy = p.y - pose.y;
+      obstacles_.map_cells.push_back({c * dx + s * dy, -s * dx + c * dy});
+    }
+  }
+}
+
+void FrontierExplorer::blacklistGoal(const std::string& why, ExplorerDecision* out) {
+  if (plan_.found) {
+    blacklist_.push_back(plan_.goal);
+    out->note = "blacklisted the goal (" + why + ")";
+  }
+  follower_.clear();
+  plan_ = PlannedPath{};
+  force_plan_ = true;
+  blocked_since_ = -1.0;
+}
+
+void FrontierExplorer::startRecovery(double now, ExplorerDecision* out) {
+  state_ = ExplorerState::kRecovering;
+  recovery_start_ = now;
+  recovery_turn_ = -recovery_turn_;  // alternate the direction between recoveries
+  out->note += out->note.empty() ? "recovering" : "; recovering";
+}
+
+void FrontierExplorer::recover(double now, ExplorerDecision* out) {
+  const double t = now - recovery_start_;
+  out->state = ExplorerState::kRecovering;
+  if (t < config_.recovery_rotate_time) {
+    const double w = recovery_turn_ * config_.follower.max_angular_speed;
+    if (follower_.safe(0.0, w, obstacles_)) {
+      out->angular = w;
+      return;
+    }
+    if (follower_.safe(0.0, -w, obstacles_)) {
+      recovery_turn_ = -recovery_turn_;
+      out->angular = -w;
+      return;
+    }
+    recovery_start_ = now - config_.recovery_rotate_time;  // cannot turn: back off at once
+  } else if (t < config_.recovery_rotate_time + config_.recovery_backoff_time) {
+    const double v = -config_.recovery_backoff_speed;
+    if (follower_.safe(v, 0.0, obstacles_)) {
+      out->linear = v;
+      return;
+    }
+  }
+  state_ = ExplorerState::kIdle;
+  force_plan_ = true;
+  anchor_time_ = now;
+}
+
+void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid& grid,
+                              ExplorerDecision* out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // A periodic replan keeps a goal that is still a frontier (no dithering between two frontiers
+  // at nearly the same distance) and only renews the path to it.
+  PlannedPath next;
+  if (!force_plan_ && plan_.found && goalStillFrontier(grid)) {
+    next = planPath(grid, Point2{pose.x, pose.y}, plan_.goal, config_.planner, &workspace_);
+    next.goal_cells = plan_.goal_cells;
+    next.clusters = plan_.clusters;
+  }
+  if (!next.found) next = planToFrontier(grid, pose, config_.planner, blacklist_, &workspace_);
+  out->plan_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out->replanned = true;
+  last_plan_ = now;
+  force_plan_ = false;
+  if (!next.found) {
+    follower_.clear();
+    const bool nothing_left = next.clusters == 0;
+    plan_ = next;
+    if (nothing_left || failed_plans_ >= 2) {
+      if (state_ != ExplorerState::kDone) out->note = "done: " + next.reason;
+      state_ = ExplorerState::kDone;
+      return;
+    }
+    ++failed_plans_;
+    out->note = next.reason;
+    startRecovery(now, out);
+    return;
+  }
+  failed_plans_ = 0;
+  const bool new_goal = !plan_.found || distance(plan_.goal, next.goal.x, next.goal.y) > 1.0;
+  if (new_goal) {
+    progress_best_ = distance(next.goal, pose.x, pose.y);
+    progress_time_ = now;
+    blocked_since_ = -1.0;
+    out->note = "goal (" + std::to_string(next.goal.x) + ", " + std::to_string(next.goal.y) +
+                "), " + std::to_string(next.length) + " m away";
+  }
+  plan_ = next;
+  follower_.setPath(plan_.points);
+  if (state_ == ExplorerState::kDone || state_ == ExplorerState::kIdle) {
+    state_ = ExplorerState::kFollowing;
+  }
+}
+
+ExplorerDecision FrontierExplorer::decide(double now, const Pose2D& pose, const PlanningGrid& grid,
+                                          const std::vector<Point2>& scan_obstacles) {
+  ExplorerDecision out;
+  obstacles_.scan = scan_obstacles;
+  collectMapObstacles(pose, grid);
+  // Returns with no occupied map cell within a cell of them are what the map does not know yet.
+  obstacles_.unmapped.clear();
+  {
+    const double c = std::cos(pose.yaw);
+    const double s = std::sin(pose.yaw);
+    for (const Point2& p : scan_obstacles) {
+      const mapping::CellIndex cell =
+          grid.cellOf(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
+      bool mapped = false;
+      for (int dy = -1; dy <= 1 && !mapped; ++dy) {
+        for (int dx = -1; dx <= 1 && !mapped; ++dx) {
+          mapped = grid.stateAt(cell.x + dx, cell.y + dy) == PlanningGrid::kOccupied;
+        }
+      }
+      if (!mapped) obstacles_.unmapped.push_back(p);
+    }
+  }
+  if (!started_) {
+    started_ = true;
+    anchor_ = pose;
+    anchor_time_ = now;
+  }
+  if (state_ == ExplorerState::kRecovering) {
+    recover(now, &out);
+    if (state_ == ExplorerState::kRecovering) return out;
+  }
+  if (plan_.found && !goalStillFrontier(grid)) force_plan_ = true;
+  if (planDue(now)) replan(now, pose, grid, &out);
+  if (state_ == ExplorerState::kRecovering) {
+    recover(now, &out);
+    return out;
+  }
+  if (state_ == ExplorerState::kDone || !follower_.hasPath()) {
+    out.state = state_;
+    return out;
+  }
+  // No progress towards the goal, or not moving at all: give it up / recover.
+  const double to_goal = distance(plan_.goal, pose.x, pose.y);
+  if (to_goal < progress_best_ - config_.progress_distance) {
+    progress_best_ = to_goal;
+    progress_time_ = now;
+  }
+  if (std::hypot(pose.x - anchor_.x, pose.y - anchor_.y) > config_.stuck_distance) {
+    anchor_ = pose;
+    anchor_time_ = now;
+  }
+  if (now - progress_time_ > config_.progress_timeout) {
+    blacklistGoal("no progress for " + std::to_string(config_.progress_timeout) + " s", &out);
+    replan(now, pose, grid, &out);
+  } else if (now - anchor_time_ > config_.stuck_timeout) {
+    anchor_time_ = now;
+    startRecovery(now, &out);
+    recover(now, &out);
+    return out;
+  }
+  if (!follower_.hasPath()) {
+    out.state = state_;
+    return out;
+  }
+  FollowCommand command = follower_.follow(pose, obstacles_);
+  if (command.status == FollowStatus::kArrived) {
+    // Standing on a goal that is still a frontier: it cannot be seen from here.
+    if (goalStillFrontier(grid)) blacklistGoal("reached, still unseen", &out);
+    replan(now, pose, grid, &out);
+    if (!follower_.hasPath()) {
+      out.state = state_;
+      return out;
+    }
+    command = follower_.follow(pose, obstacles_);
+  }
+  if (command.status == FollowStatus::kBlocked) {
+    state_ = ExplorerState::kBlocked;
+    if (blocked_since_ < 0.0) blocked_since_ = now;
+    force_plan_ = true;  // the next scan plans again with what this one added to the map
+    if (now - blocked_since_ > config_.blocked_timeout) {
+      blacklistGoal("blocked for " + std::to_string(config_.blocked_timeout) + " s", &out);
+    }
+    out.state = state_;
+    if (out.note.empty()) out.note = command.reason;
+    return out;
+  }
+  blocked_since_ = command.status == FollowStatus::kFollowing ? -1.0 : blocked_since_;
+  state_ = ExplorerState::kFollowing;
+  out.state = state_;
+  out.linear = command.linear;
+  out.angular = command.angular;
+  return out;
+}
+
+}  // namespace lidar_active_slam::exploration

@@ -1,0 +1,282 @@
+#include "lidar_active_slam/exploration/headless_exploration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <stdexcept>
+
+namespace lidar_active_slam::exploration {
+
+namespace {
+
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const std::size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(mid), values.end());
+  return values[mid];
+}
+
+}  // namespace
+
+HeadlessExploration::HeadlessExploration(const sim::SimConfig& sim,
+                                         const mapping::OccupancyMapperConfig& mapper)
+    : sim_config_(sim), mapper_config_(mapper), sim_(sim) {
+  const std::string why = mapper_config_.finalise();
+  if (!why.empty()) throw std::invalid_argument(why);
+}
+
+void HeadlessExploration::reset(std::shared_ptr<const sim::World> world, const sim::Pose2& start,
+                                std::uint64_t seed, double explorable_area) {
+  sim_.reset(world, start, seed);
+  sim::GroundTruthMapConfig truth_config;
+  truth_config.sensor_range = sim_config_.lidar.max_range;
+  truth_ = sim::computeGroundTruthMap(*world, start, truth_config);
+  mapper_ = std::make_unique<mapping::OccupancyMapper>(mapper_config_);
+  // Explorable m^2 of each mapper cell, from the finer truth cells inside it.
+  const double r = mapper_config_.grid.resolution;
+  weight_x0_ = static_cast<std::int32_t>(std::floor(truth_.origin_x / r));
+  weight_y0_ = static_cast<std::int32_t>(std::floor(truth_.origin_y / r));
+  weight_w_ =
+      static_cast<int>(std::ceil((truth_.origin_x + truth_.width * truth_.resolution) / r)) -
+      weight_x0_ + 1;
+  weight_h_ =
+      static_cast<int>(std::ceil((truth_.origin_y + truth_.height * truth_.resolution) / r)) -
+      weight_y0_ + 1;
+  weight_.assign(static_cast<std::size_t>(weight_w_) * weight_h_, 0.0F);
+  const bool given = explorable_area > 0.0;
+  const auto cell_area = static_cast<float>(truth_.resolution * truth_.resolution);
+  for (int y = 0; y < truth_.height; ++y) {
+    for (int x = 0; x < truth_.width; ++x) {
+      const std::int8_t e = truth_.explorable[static_cast<std::size_t>(y) * truth_.width + x];
+      if (!given && e != 0) continue;
+      const double wx = truth_.origin_x + (x + 0.5) * truth_.resolution;
+      const double wy = truth_.origin_y + (y + 0.5) * truth_.resolution;
+      const auto cx = static_cast<std::int32_t>(std::floor(wx / r)) - weight_x0_;
+      const auto cy = static_cast<std::int32_t>(std::floor(wy / r)) - weight_y0_;
+      if (cx < 0 || cy < 0 || cx >= weight_w_ || cy >= weight_h_) continue;
+      weight_[static_cast<std::size_t>(cy) * weight_w_ + cx] += cell_area;
+    }
+  }
+  explorable_area_ = given ? explorable_area : truth_.explorableArea();
+  mapper_->setExplorableArea(explorable_area_);
+  previous_pose_ = start;
+  last_ = ExplorationStep{};
+  last_.pose = start;
+}
+
+const ExplorationStep& HeadlessExploration::step(const sim::Twist2& command) {
+  sim::StepResult result = sim_.step(command);
+  const sim::LidarConfig& lidar = sim_config_.lidar;
+  const double period = 1.0 / lidar.rate;
+  // Each point in the world frame at the pose of its firing time (a straight interpolation of
+  // the revolution's start and end poses, in eight steps).
+  constexpr int kSlices = 8;
+  double cs[kSlices + 1];
+  double sn[kSlices + 1];
+  double tx[kSlices + 1];
+  double ty[kSlices + 1];
+  const double dyaw = wrap(result.pose.yaw - previous_pose_.yaw);
+  for (int i = 0; i <= kSlices; ++i) {
+    const double a = static_cast<double>(i) / kSlices;
+    const double yaw = previous_pose_.yaw + a * dyaw;
+    cs[i] = std::cos(yaw);
+    sn[i] = std::sin(yaw);
+    tx[i] = previous_pose_.x + a * (result.pose.x - previous_pose_.x);
+    ty[i] = previous_pose_.y + a * (result.pose.y - previous_pose_.y);
+  }
+  const auto& mount = lidar.mount_xyz;
+  world_points_.resize(result.scan.points.size());
+  const double r = mapper_config_.grid.resolution;
+  const double max_range2 =
+      mapper_config_.projection.max_range * mapper_config_.projection.max_range;
+  CellRect changed;
+  const int mid = kSlices / 2;
+  const double sx = tx[mid] + cs[mid] * mount.x() - sn[mid] * mount.y();
+  const double sy = ty[mid] + sn[mid] * mount.x() + cs[mid] * mount.y();
+  changed.include(static_cast<std::int32_t>(std::floor(sx / r)),
+                  static_cast<std::int32_t>(std::floor(sy / r)));
+  for (std::size_t i = 0; i < result.scan.points.size(); ++i) {
+    const common::LidarPoint& p = result.scan.points[i];
+    const int k = std::clamp(static_cast<int>(std::lround(p.time / period * kSlices)), 0, kSlices);
+    const double bx = p.x + mount.x();
+    const double by = p.y + mount.y();
+    common::LidarPoint& q = world_points_[i];
+    q = p;
+    q.x = static_cast<float>(tx[k] + cs[k] * bx - sn[k] * by);
+    q.y = static_cast<float>(ty[k] + sn[k] * bx + cs[k] * by);
+    q.z = static_cast<float>(p.z + mount.z());
+    if (static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y +
+            static_cast<double>(p.z) * p.z <=
+        max_range2) {
+      changed.include(static_cast<std::int32_t>(std::floor(q.x / r)),
+                      static_cast<std::int32_t>(std::floor(q.y / r)));
+    }
+  }
+  mapping::RobotPose robot;
+  robot.x = result.pose.x;
+  robot.y = result.pose.y;
+  robot.yaw = result.pose.yaw;
+  mapper_->insertScan(world_points_, sx, sy, mount.z(), robot);
+  previous_pose_ = result.pose;
+  last_.time = result.time;
+  last_.pose = result.pose;
+  last_.twist = result.twist;
+  scan_ = std::move(result.scan);
+  last_.scan = &scan_;
+  last_.changed = changed.grown(1);
+  last_.collision = result.collision;
+  last_.collided_with = result.collided_with;
+  return last_;
+}
+
+double HeadlessExploration::exploredArea() const {
+  if (!mapper_) return 0.0;
+  constexpr int kSize = mapping::OccupancyGrid2D::kTileSize;
+  const mapping::OccupancyGrid2D& grid = mapper_->grid();
+  double area = 0.0;
+  grid.forEachTile([&](const mapping::OccupancyGrid2D::Tile& tile) {
+    const std::int32_t x0 = tile.tile_x * kSize - weight_x0_;
+    const std::int32_t y0 = tile.tile_y * kSize - weight_y0_;
+    if (x0 + kSize <= 0 || y0 + kSize <= 0 || x0 >= weight_w_ || y0 >= weight_h_) return;
+    for (int y = std::max(0, -y0); y < kSize && y0 + y < weight_h_; ++y) {
+      const float* weights = weight_.data() + static_cast<std::size_t>(y0 + y) * weight_w_ + x0;
+      const float* cells = tile.log_odds.data() + static_cast<std::size_t>(y) * kSize;
+      for (int x = std::max(0, -x0); x < kSize && x0 + x < weight_w_; ++x) {
+        if (weights[x] > 0.0F && grid.stateOf(cells[x]) != mapping::CellState::kUnknown) {
+          area += weights[x];
+        }
+      }
+    }
+  });
+  return area;
+}
+
+FrontierAgent::FrontierAgent(const FrontierExplorerConfig& config)
+    : config_(config), explorer_(config), debug_(std::getenv("LAS_EXPLORER_DEBUG") != nullptr) {}
+
+void FrontierAgent::reset(const HeadlessExploration& env) {
+  explorer_.reset();
+  grid_ = std::make_unique<PlanningGrid>(env.mapper().grid().resolution(), config_.costmap);
+}
+
+sim::Twist2 FrontierAgent::decide(const HeadlessExploration& env, const ExplorationStep& step) {
+  grid_->refresh(env.mapper().grid(), step.changed);
+  const auto& mount = env.simConfig().lidar.mount_xyz;
+  const std::vector<Point2> obstacles =
+      scanObstacles(step.scan->points, mount.x(), mount.y(), mount.z(), config_);
+  const ExplorerDecision d = explorer_.decide(
+      step.time, Pose2D{step.pose.x, step.pose.y, step.pose.yaw}, *grid_, obstacles);
+  if ((debug_ || log_ != nullptr) && (!d.note.empty() || d.state != last_state_)) {
+    for (std::FILE* out : {debug_ ? stderr : nullptr, log_}) {
+      if (out == nullptr) continue;
+      std::fprintf(out, "[%7.1f] (%.1f, %.1f) %s %s plan %.2f ms\n", step.time, step.pose.x,
+                   step.pose.y, toString(d.state), d.note.c_str(), d.plan_ms);
+    }
+  }
+  last_state_ = d.state;
+  return sim::Twist2{d.linear, d.angular};
+}
+
+EpisodeResult runEpisode(HeadlessExploration* env, ExplorationAgent* agent,
+                         const EpisodeOptions& options, RunRecord* record) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  EpisodeResult out;
+  out.start = env->sim().pose();
+  out.explorable_area = env->explorableArea();
+  agent->reset(*env);
+  std::vector<double> decision_ms;
+  const ExplorationStep* step = &env->step(sim::Twist2{});
+  double next_sample = 0.0;
+  double next_progress = 0.0;
+  int steps = 0;
+  const auto sample = [&](double time) {
+    ExplorationSample s;
+    s.time = time;
+    s.explored_area = env->exploredArea();
+    s.explorable_area = out.explorable_area;
+    s.explored_ratio =
+        out.explorable_area > 0.0 ? std::min(1.0, s.explored_area / out.explorable_area) : 0.0;
+    s.map_entropy = env->mapper().exploration().entropy;
+    record->addSample(s);
+    out.explored_area = s.explored_area;
+    out.rho = s.explored_ratio;
+  };
+  while (true) {
+    record->addPose(step->time, step->pose.x, step->pose.y);
+    if (step->collision) {
+      record->addCollision(step->time, step->collided_with);
+      out.hit = step->collided_with;
+      out.ended = "collision";
+      break;
+    }
+    if (options.progress && step->time >= next_progress) {
+      options.progress(step->time, out.rho);
+      next_progress += options.progress_period;
+    }
+    if (++steps % 5 == 0 || step->time >= next_sample) {
+      sample(step->time);
+      if (step->time >= next_sample) next_sample += options.sample_period;
+      if (out.rho >= options.success_ratio) {
+        out.success = true;
+        out.ended = "success";
+        break;
+      }
+    }
+    if (step->time >= options.time_limit) {
+      out.ended = "time limit";
+      break;
+    }
+    if (options.stop_when_finished && agent->finished()) {
+      out.ended = "done";
+      break;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const sim::Twist2 command = agent->decide(*env, *step);
+    decision_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    step = &env->step(command);
+  }
+  sample(step->time);
+  if (out.ended == "collision") out.success = false;
+  const RunSummary summary = record->summary();
+  out.time = step->time;
+  out.trajectory_length = summary.trajectory_length;
+  out.collisions = summary.collisions;
+  out.decision_ms_median = median(decision_ms);
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+sim::Pose2 randomStart(const sim::GroundTruthMap& truth, double clearance, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const int reach = static_cast<int>(std::ceil(clearance / truth.resolution));
+  const int border = reach + static_cast<int>(std::ceil(1.5 / truth.resolution));
+  if (truth.width <= 2 * border || truth.height <= 2 * border) {
+    throw std::invalid_argument("the world is too small for a random start");
+  }
+  std::uniform_int_distribution<int> xs(border, truth.width - 1 - border);
+  std::uniform_int_distribution<int> ys(border, truth.height - 1 - border);
+  std::uniform_real_distribution<double> yaws(-3.14159265358979, 3.14159265358979);
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    const int x = xs(rng);
+    const int y = ys(rng);
+    bool clear = true;
+    for (int dy = -reach; dy <= reach && clear; ++dy) {
+      for (int dx = -reach; dx <= reach && clear; ++dx) {
+        if (dx * dx + dy * dy > reach * reach) continue;
+        clear = truth.occupancy[static_cast<std::size_t>(y + dy) * truth.width + x + dx] == 0;
+      }
+    }
+    if (!clear) continue;
+    return sim::Pose2{truth.origin_x + (x + 0.5) * truth.resolution,
+                      truth.origin_y + (y + 0.5) * truth.resolution, yaws(rng)};
+  }
+  throw std::invalid_argument("no collision-free start found");
+}
+
+}  // namespace lidar_active_slam::exploration

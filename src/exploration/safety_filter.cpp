@@ -1,0 +1,238 @@
+#include "lidar_active_slam/exploration/safety_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "lidar_active_slam/common/config_error.hpp"
+
+namespace lidar_active_slam::exploration {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+/// Below this a speed is no motion (m/s or rad/s).
+constexpr double kStill = 1e-3;
+
+bool positive(double value) { return std::isfinite(value) && value > 0.0; }
+bool nonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
+
+std::string format(const char* pattern, double a, double b, double c) {
+  char text[160];
+  std::snprintf(text, sizeof(text), pattern, a, b, c);
+  return text;
+}
+
+}  // namespace
+
+std::string SafetyFilterConfig::validate() const {
+  using common::badValue;
+  if (!positive(footprint_front))
+    return badValue("footprint_front", footprint_front, "must be > 0");
+  if (!positive(footprint_rear)) return badValue("footprint_rear", footprint_rear, "must be > 0");
+  if (!positive(footprint_left)) return badValue("footprint_left", footprint_left, "must be > 0");
+  if (!positive(footprint_right)) {
+    return badValue("footprint_right", footprint_right, "must be > 0");
+  }
+  if (!nonNegative(stop_margin)) return badValue("stop_margin", stop_margin, "must be >= 0");
+  if (!positive(linear_deceleration)) {
+    return badValue("linear_deceleration", linear_deceleration, "must be > 0 m/s^2");
+  }
+  if (!positive(angular_deceleration)) {
+    return badValue("angular_deceleration", angular_deceleration, "must be > 0 rad/s^2");
+  }
+  if (!nonNegative(reaction_time)) return badValue("reaction_time", reaction_time, "must be >= 0");
+  if (!nonNegative(obstacle_speed)) {
+    return badValue("obstacle_speed", obstacle_speed, "must be >= 0");
+  }
+  if (!std::isfinite(min_obstacle_height)) {
+    return badValue("min_obstacle_height", min_obstacle_height, "must be finite");
+  }
+  if (!std::isfinite(max_obstacle_height) || max_obstacle_height <= min_obstacle_height) {
+    return badValue("max_obstacle_height", max_obstacle_height,
+                    "must be finite and above min_obstacle_height");
+  }
+  if (!std::isfinite(base_link_height)) {
+    return badValue("base_link_height", base_link_height, "must be finite");
+  }
+  if (!std::isfinite(sensor_offset_x)) {
+    return badValue("sensor_offset_x", sensor_offset_x, "must be finite");
+  }
+  if (!std::isfinite(sensor_offset_y)) {
+    return badValue("sensor_offset_y", sensor_offset_y, "must be finite");
+  }
+  if (!std::isfinite(sensor_offset_z)) {
+    return badValue("sensor_offset_z", sensor_offset_z, "must be finite");
+  }
+  if (!positive(path_step) || path_step > 0.5) {
+    return badValue("path_step", path_step, "must be in (0, 0.5] m");
+  }
+  return "";
+}
+
+SafetyFilter::SafetyFilter(const SafetyFilterConfig& config) : config_(config) {
+  const std::string why = config_.validate();
+  if (!why.empty()) throw std::invalid_argument("safety filter: " + why);
+}
+
+double SafetyFilter::depthInside(double x, double y, double grow) const {
+  return std::min(std::min(config_.footprint_front + grow - x, x + config_.footprint_rear + grow),
+                  std::min(config_.footprint_left + grow - y, y + config_.footprint_right + grow));
+}
+
+void SafetyFilter::setScan(const common::LidarScan& scan) {
+  xy_.clear();
+  xy_.reserve(scan.points.size());
+  for (const common::LidarPoint& p : scan.points) {
+    const double x = double{p.x} + config_.sensor_offset_x;
+    const double y = double{p.y} + config_.sensor_offset_y;
+    const double height = double{p.z} + config_.sensor_offset_z + config_.base_link_height;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(height)) continue;
+    if (height < config_.min_obstacle_height || height > config_.max_obstacle_height) continue;
+    if (depthInside(x, y, 0.0) > 0.0) continue;  // the robot's own body
+    xy_.push_back(static_cast<float>(x));
+    xy_.push_back(static_cast<float>(y));
+  }
+}
+
+void SafetyFilter::setObstacles(std::vector<float> xy) {
+  if (xy.size() % 2 != 0) throw std::invalid_argument("safety filter: odd obstacle coordinates");
+  xy_.clear();
+  for (std::size_t i = 0; i < xy.size(); i += 2) {
+    if (!std::isfinite(xy[i]) || !std::isfinite(xy[i + 1])) continue;
+    if (depthInside(xy[i], xy[i + 1], 0.0) > 0.0) continue;
+    xy_.push_back(xy[i]);
+    xy_.push_back(xy[i + 1]);
+  }
+}
+
+double SafetyFilter::freeTravel(double linear, double angular, double horizon) const {
+  const bool turning_on_spot = std::abs(linear) < kStill;
+  if ((turning_on_spot && std::abs(angular) < kStill) || !(horizon > 0.0)) return kInfinity;
+  const double margin = config_.stop_margin;
+  // The farthest corner of the grown footprint from base_link.
+  const double corner =
+      std::hypot(std::max(config_.footprint_front, config_.footprint_rear) + margin,
+                 std::max(config_.footprint_left, config_.footprint_right) + margin);
+  // Steps along the path: path_step of arc, or the angle that moves the farthest corner that far.
+  const double step = turning_on_spot ? config_.path_step / corner : config_.path_step;
+  const auto steps = static_cast<int>(std::ceil(horizon / step));
+  const double curvature = turning_on_spot ? 0.0 : angular / linear;
+  const double direction = linear < 0.0 ? -1.0 : 1.0;
+  const double spin = angular < 0.0 ? -1.0 : 1.0;
+  // Nothing farther than this from base_link can meet the footprint within the horizon.
+  const double reach = (turning_on_spot ? 0.0 : horizon) + corner + config_.path_step;
+
+  // The poses along the path do not depend on the point: computed once, not once per point
+  // (the trigonometry dominated with a full 29k-point scan).
+  struct PathPose {
+    double x, y, c, sn;
+  };
+  std::vector<PathPose> poses(static_cast<std::size_t>(steps) + 1);
+  for (int k = 1; k <= steps; ++k) {
+    const double s = std::min(k * step, horizon);
+    double x = 0.0;
+    double y = 0.0;
+    double heading = 0.0;
+    if (turning_on_spot) {
+      heading = spin * s;
+    } else {
+      const double u = direction * s;  // signed distance along the heading
+      heading = curvature * u;
+      if (std::abs(curvature) < 1e-9) {
+        x = u;
+        y = 0.5 * curvature * u * u;
+      } else {
+        x = std::sin(heading) / curvature;
+        y = (1.0 - std::cos(heading)) / curvature;
+      }
+    }
+    poses[static_cast<std::size_t>(k)] = {x, y, std::cos(heading), std::sin(heading)};
+  }
+
+  int first_blocked = steps + 1;
+  for (std::size_t i = 0; i + 1 < xy_.size(); i += 2) {
+    const double px = xy_[i];
+    const double py = xy_[i + 1];
+    if (px * px + py * py > reach * reach) continue;
+    // A point counts only where the motion takes the grown footprint deeper onto it than it is
+    // now, so that something just behind does not hold the robot up when it drives away.
+    const double depth_now = depthInside(px, py, margin);
+    for (int k = 1; k < first_blocked; ++k) {
+      const PathPose& pose = poses[static_cast<std::size_t>(k)];
+      const double dx = px - pose.x;
+      const double dy = py - pose.y;
+      const double depth =
+          depthInside(pose.c * dx + pose.sn * dy, -pose.sn * dx + pose.c * dy, margin);
+      if (depth > 0.0 && depth > depth_now + 1e-9) {
+        first_blocked = k;
+        break;
+      }
+    }
+  }
+  if (first_blocked > steps) return kInfinity;
+  // The last pose checked free before the first blocked one.
+  return (first_blocked - 1) * step;
+}
+
+double SafetyFilter::maxSpeed(double free, double deceleration, double reaction, double closing) {
+  if (!(free < kInfinity)) return kInfinity;
+  // reaction v + v^2 / (2 a) + closing (reaction + v / a) = free, the positive root.
+  const double b = reaction + closing / deceleration;
+  const double c = closing * reaction - free;
+  if (c >= 0.0) return 0.0;
+  return deceleration * (-b + std::sqrt(b * b - 2.0 * c / deceleration));
+}
+
+SafeCommand SafetyFilter::limit(double linear, double angular) const {
+  SafeCommand out;
+  out.linear = linear;
+  out.angular = angular;
+  out.free_travel = kInfinity;
+  if (!config_.enabled) return out;
+  if (!std::isfinite(linear) || !std::isfinite(angular)) {
+    out.linear = out.angular = 0.0;
+    out.scale = 0.0;
+    out.limited = out.stopped = true;
+    out.reason = "the command is not a number";
+    return out;
+  }
+  const bool turning_on_spot = std::abs(linear) < kStill;
+  if (turning_on_spot && std::abs(angular) < kStill) return out;
+
+  const double speed = turning_on_spot ? std::abs(angular) : std::abs(linear);
+  const double deceleration =
+      turning_on_spot ? config_.angular_deceleration : config_.linear_deceleration;
+  const double closing = turning_on_spot ? 0.0 : config_.obstacle_speed;
+  const double reaction = config_.reaction_time;
+  const double stopping = reaction * speed + speed * speed / (2.0 * deceleration) +
+                          closing * (reaction + speed / deceleration);
+  out.free_travel = freeTravel(linear, angular, stopping + config_.path_step);
+  const double allowed = maxSpeed(out.free_travel, deceleration, reaction, closing);
+  if (speed <= allowed) return out;
+
+  const char* unit = turning_on_spot ? "rad" : "m";
+  out.limited = true;
+  out.scale = allowed < kStill ? 0.0 : allowed / speed;
+  out.linear = linear * out.scale;
+  out.angular = angular * out.scale;
+  if (out.scale == 0.0) {
+    out.stopped = true;
+    out.reason = format(turning_on_spot
+                            ? "stopped: an obstacle in the turn, %.2f rad free beyond the %.2f m "
+                              "margin (%.2f rad/s commanded)"
+                            : "stopped: an obstacle in the swept path, %.2f m free beyond the "
+                              "%.2f m margin (%.2f m/s commanded)",
+                        out.free_travel, config_.stop_margin, speed);
+  } else {
+    out.reason =
+        format("slowed from %.2f to %.2f: an obstacle %.2f ", speed, allowed, out.free_travel) +
+        unit + " along the path";
+  }
+  return out;
+}
+
+}  // namespace lidar_active_slam::exploration

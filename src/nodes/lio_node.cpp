@@ -1,0 +1,262 @@
+// lio_node: clouds and IMU readings in; odometry, tf, path, the de-skewed cloud and the map out.
+#include <deque>
+#include <exception>
+#include <memory>
+
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "lidar_active_slam/lio/lio_estimator.hpp"
+#include "lidar_active_slam/lio/trajectory.hpp"
+#include "lidar_active_slam/lio/voxel_map.hpp"
+#include "lidar_active_slam/ros/lio_params.hpp"
+#include "lidar_active_slam/ros/point_cloud_conversion.hpp"
+
+namespace lidar_active_slam {
+
+namespace {
+geometry_msgs::Pose toPoseMsg(const Eigen::Isometry3d& pose) {
+  geometry_msgs::Pose msg;
+  const Eigen::Quaterniond q(pose.linear());
+  msg.position.x = pose.translation().x();
+  msg.position.y = pose.translation().y();
+  msg.position.z = pose.translation().z();
+  msg.orientation.x = q.x();
+  msg.orientation.y = q.y();
+  msg.orientation.z = q.z();
+  msg.orientation.w = q.w();
+  return msg;
+}
+}  // namespace
+
+/// Buffers sweeps until the IMU has caught up with their end (or imu_wait passed), runs the
+/// estimator and publishes what it found. Bad input is counted and logged (throttled); only finite
+/// poses of tracked sweeps are ever published.
+class LioOdometryServer {
+ public:
+  LioOdometryServer(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
+                    const ros_conversions::LioNodeConfig& config)
+      : config_(config), estimator_(config.lio) {
+    odometry_pub_ = nh.advertise<nav_msgs::Odometry>("/lio/odometry", 20);
+    path_pub_ = nh.advertise<nav_msgs::Path>("/lio/path", 2);
+    cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/lio/cloud_registered", 5);
+    map_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/lio/map", 1);
+    cloud_sub_ = nh.subscribe(config_.cloud_topic, 10, &LioOdometryServer::onCloud, this);
+    if (config_.lio.use_imu) {
+      imu_sub_ = nh.subscribe(config_.imu_topic, 2000, &LioOdometryServer::onImu, this);
+    }
+    reset_sub_ = nh.subscribe(config_.reset_topic, 5, &LioOdometryServer::onReset, this);
+    save_srv_ = private_nh.advertiseService("save_map", &LioOdometryServer::onSaveMap, this);
+    path_.header.frame_id = config_.odom_frame;
+    ROS_INFO("lio_node: clouds on %s, IMU %s%s", config_.cloud_topic.c_str(),
+             config_.lio.use_imu ? "on " : "off (LiDAR-only)",
+             config_.lio.use_imu ? config_.imu_topic.c_str() : "");
+  }
+
+  ~LioOdometryServer() {
+    if (!config_.trajectory_path.empty()) {
+      if (lio::writeTum(config_.trajectory_path, trajectory_)) {
+        ROS_INFO("lio_node: wrote %zu poses to %s", trajectory_.size(),
+                 config_.trajectory_path.c_str());
+      } else {
+        ROS_ERROR("lio_node: cannot write %s", config_.trajectory_path.c_str());
+      }
+    }
+  }
+
+ private:
+  void onImu(const sensor_msgs::Imu::ConstPtr& msg) {
+    const lio::ImuInput input = estimator_.addImu(ros_conversions::fromImuMessage(*msg));
+    if (input == lio::ImuInput::kStampNotIncreasing) {
+      ROS_WARN_THROTTLE(5.0, "lio_node: IMU stamps repeat or go back (%zu dropped)",
+                        estimator_.counters().imu_not_increasing);
+      return;
+    }
+    if (input == lio::ImuInput::kNotFinite) {
+      ROS_WARN_THROTTLE(5.0, "lio_node: IMU reading not finite (%zu dropped)",
+                        estimator_.counters().imu_not_finite);
+      return;
+    }
+    latest_imu_ = msg->header.stamp.toSec();
+    processPending(false);
+  }
+
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    common::LidarScan scan;
+    const ros_conversions::CloudConversionResult converted =
+        ros_conversions::fromPointCloud2(*msg, config_.cloud, &scan);
+    if (!converted.ok) {
+      ++bad_clouds_;
+      ROS_WARN_THROTTLE(5.0, "lio_node: cloud refused (%zu so far): %s", bad_clouds_,
+                        converted.error.c_str());
+      return;
+    }
+    if (scan.points.empty()) {
+      ++bad_clouds_;
+      ROS_WARN_THROTTLE(5.0, "lio_node: empty cloud skipped (%zu so far)", bad_clouds_);
+      return;
+    }
+    if (!scan.has_time) {
+      ROS_WARN_ONCE("lio_node: clouds carry no point time: times from the azimuth");
+    }
+    pending_.push_back(std::move(scan));
+    processPending(false);
+    // A sweep that waited longer than imu_wait goes on without the missing readings.
+    processPending(true);
+  }
+
+  void processPending(bool timed_out) {
+    while (!pending_.empty()) {
+      const common::LidarScan& scan = pending_.front();
+      double end = scan.stamp;
+      for (const auto& p : scan.points) end = std::max(end, scan.stamp + double(p.time));
+      const bool imu_ready = !config_.lio.use_imu || latest_imu_ >= end;
+      const double newest_cloud = pending_.back().stamp;
+      const bool waited = timed_out && newest_cloud - scan.stamp >= config_.imu_wait - 1e-3;
+      if (!imu_ready && !waited) return;
+      process(scan);
+      pending_.pop_front();
+    }
+  }
+
+  void process(const common::LidarScan& scan) {
+    const lio::ScanResult result = estimator_.processScan(scan);
+    if (result.status == lio::ScanStatus::kInitialising) {
+      ROS_INFO_THROTTLE(2.0, "lio_node: %s", result.message.c_str());
+      return;
+    }
+    if (result.status == lio::ScanStatus::kRejected) {
+      ROS_WARN_THROTTLE(5.0, "lio_node: %s", result.message.c_str());
+      return;
+    }
+    if (result.status == lio::ScanStatus::kRecovered) {
+      ROS_WARN_THROTTLE(1.0, "lio_node: %s (%zu recoveries)", result.message.c_str(),
+                        estimator_.counters().recoveries);
+    }
+    if (result.degenerate) {
+      ROS_WARN_THROTTLE(5.0, "lio_node: degenerate scan (smallest eigenvalue %.1f; %zu so far)",
+                        result.eigenvalues(0), estimator_.counters().degenerate_scans);
+    }
+    if (!result.base_pose.matrix().allFinite() || !result.velocity.allFinite()) {
+      ROS_ERROR_THROTTLE(1.0, "lio_node: non-finite pose withheld");
+      return;
+    }
+    publish(result);
+  }
+
+  void publish(const lio::ScanResult& result) {
+    ros::Time stamp;
+    stamp.fromSec(result.stamp);
+    nav_msgs::Odometry odom;
+    odom.header.stamp = stamp;
+    odom.header.frame_id = config_.odom_frame;
+    odom.child_frame_id = config_.base_frame;
+    odom.pose.pose = toPoseMsg(result.base_pose);
+    const Eigen::Vector3d v_base = result.base_pose.linear().transpose() * result.velocity;
+    odom.twist.twist.linear.x = v_base.x();
+    odom.twist.twist.linear.y = v_base.y();
+    odom.twist.twist.linear.z = v_base.z();
+    odometry_pub_.publish(odom);
+    trajectory_.push_back({result.stamp, result.base_pose});
+
+    if (config_.publish_tf) {
+      geometry_msgs::TransformStamped tf;
+      tf.header = odom.header;
+      tf.child_frame_id = config_.base_frame;
+      tf.transform.translation.x = odom.pose.pose.position.x;
+      tf.transform.translation.y = odom.pose.pose.position.y;
+      tf.transform.translation.z = odom.pose.pose.position.z;
+      tf.transform.rotation = odom.pose.pose.orientation;
+      broadcaster_.sendTransform(tf);
+    }
+    geometry_msgs::PoseStamped pose;
+    pose.header = odom.header;
+    pose.pose = odom.pose.pose;
+    path_.header.stamp = stamp;
+    path_.poses.push_back(pose);
+    if (static_cast<int>(path_.poses.size()) > config_.path_max_poses) {
+      path_.poses.erase(path_.poses.begin());
+    }
+    path_pub_.publish(path_);
+
+    common::LidarScan registered;
+    registered.stamp = result.stamp;
+    registered.frame_id = config_.odom_frame;
+    registered.has_ring = true;
+    registered.has_time = true;
+    registered.points = result.registered;
+    cloud_pub_.publish(ros_conversions::toPointCloud2(registered));
+
+    if (map_pub_.getNumSubscribers() > 0 &&
+        result.stamp - last_map_publish_ > config_.map_publish_period) {
+      last_map_publish_ = result.stamp;
+      common::LidarScan map;
+      map.stamp = result.stamp;
+      map.frame_id = config_.odom_frame;
+      for (const Eigen::Vector3d& p : estimator_.localMaps().planes.points()) {
+        common::LidarPoint q;
+        q.x = static_cast<float>(p.x());
+        q.y = static_cast<float>(p.y());
+        q.z = static_cast<float>(p.z());
+        map.points.push_back(q);
+      }
+      map_pub_.publish(ros_conversions::toPointCloud2(map));
+    }
+  }
+
+  void onReset(const std_msgs::Header::ConstPtr& msg) {
+    ROS_INFO("lio_node: episode %u reset at %.3f s: restarting the estimator", msg->seq,
+             msg->stamp.toSec());
+    estimator_.reset();
+    pending_.clear();
+    path_.poses.clear();
+    latest_imu_ = -1.0;
+    last_map_publish_ = -1e9;
+  }
+
+  bool onSaveMap(std_srvs::Trigger::Request& /*request*/, std_srvs::Trigger::Response& response) {
+    const auto points = estimator_.globalMap();
+    response.success = lio::writePcd(config_.map_save_path, points);
+    response.message = (response.success ? "wrote " : "cannot write ") +
+                       std::to_string(points.size()) + " points to " + config_.map_save_path;
+    return true;
+  }
+
+  ros_conversions::LioNodeConfig config_;
+  lio::LioEstimator estimator_;
+  std::deque<common::LidarScan> pending_;
+  double latest_imu_ = -1.0;
+  double last_map_publish_ = -1e9;
+  std::size_t bad_clouds_ = 0;
+  nav_msgs::Path path_;
+  lio::Trajectory trajectory_;
+  ros::Publisher odometry_pub_, path_pub_, cloud_pub_, map_pub_;
+  ros::Subscriber cloud_sub_, imu_sub_, reset_sub_;
+  ros::ServiceServer save_srv_;
+  tf2_ros::TransformBroadcaster broadcaster_;
+};
+
+}  // namespace lidar_active_slam
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "lio_node");
+  ros::NodeHandle nh;
+  ros::NodeHandle private_nh("~");
+  std::unique_ptr<lidar_active_slam::LioOdometryServer> node;
+  try {
+    const auto config = lidar_active_slam::ros_conversions::loadLioNodeConfig(
+        lidar_active_slam::ros_conversions::RosParamReader(private_nh));
+    node = std::make_unique<lidar_active_slam::LioOdometryServer>(nh, private_nh, config);
+  } catch (const std::exception& error) {
+    ROS_FATAL("lio_node: %s", error.what());
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,382 @@
+// evaluate: runs a planner headless on a world, N times, and reports the paper's Table III columns
+// (success rate, exploration time and trajectory length of the successful runs) with per-run CSV,
+// maps and a Fig. 6-style plot of explored area against trajectory length.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "lidar_active_slam/exploration/headless_exploration.hpp"
+#include "lidar_active_slam/exploration/map_picture.hpp"
+#include "lidar_active_slam/exploration/policy_agent.hpp"
+#include "lidar_active_slam/exploration/run_plot.hpp"
+#include "lidar_active_slam/mapping/map_server_io.hpp"
+#include "lidar_active_slam/sim/world_source.hpp"
+
+namespace fs = std::filesystem;
+using namespace lidar_active_slam;
+
+namespace {
+
+const char* kUsage =
+    "usage: evaluate --world FILE --planner policy|frontier --runs N --seed S --time-limit "
+    "SECONDS\n"
+    "                --pose ground_truth|lio --output DIR [--model FILE] [--pedestrians FILE]\n"
+    "                [--start X,Y,YAW] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
+    "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
+    "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
+    "  procedural:SIZE_X,SIZE_Y,SEED.\n";
+
+struct Options {
+  std::string world;
+  std::string planner;
+  int runs = 1;
+  std::uint64_t seed = 1;
+  double time_limit = 600.0;
+  std::string pose = "ground_truth";
+  std::string output;
+  std::string model;
+  std::string pedestrians;
+  bool have_start = false;
+  sim::Pose2 start;
+  double explorable_area = 0.0;
+  std::string model_path;
+  std::string frontier_config;
+};
+
+[[noreturn]] void fail(const std::string& why, int code = 1) {
+  std::cerr << "evaluate: " << why << "\n";
+  std::exit(code);
+}
+
+double number(const std::string& flag, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
+    return v;
+  } catch (const std::exception&) {
+    fail(flag + " '" + text + "' is not a number");
+  }
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  std::map<std::string, bool> seen;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (i + 1 >= argc) fail(flag + " needs a value\n" + kUsage);
+    const std::string value = argv[++i];
+    seen[flag] = true;
+    if (flag == "--world") {
+      o.world = value;
+    } else if (flag == "--planner") {
+      o.planner = value;
+    } else if (flag == "--runs") {
+      const double n = number(flag, value);
+      if (n < 1 || n != std::floor(n)) fail("--runs must be a whole number >= 1");
+      o.runs = static_cast<int>(n);
+    } else if (flag == "--seed") {
+      const double n = number(flag, value);
+      if (n < 0 || n != std::floor(n)) fail("--seed must be a whole number >= 0");
+      o.seed = static_cast<std::uint64_t>(n);
+    } else if (flag == "--time-limit") {
+      o.time_limit = number(flag, value);
+      if (o.time_limit <= 0.0) fail("--time-limit must be > 0 s");
+    } else if (flag == "--pose") {
+      o.pose = value;
+    } else if (flag == "--output") {
+      o.output = value;
+    } else if (flag == "--model") {
+      o.model = value;
+    } else if (flag == "--pedestrians") {
+      o.pedestrians = value;
+    } else if (flag == "--start") {
+      std::stringstream in(value);
+      std::string part;
+      std::vector<double> v;
+      while (std::getline(in, part, ',')) v.push_back(number(flag, part));
+      if (v.size() != 3) fail("--start wants X,Y,YAW");
+      o.start = sim::Pose2{v[0], v[1], v[2]};
+      o.have_start = true;
+    } else if (flag == "--explorable-area") {
+      o.explorable_area = number(flag, value);
+      if (o.explorable_area <= 0.0) fail("--explorable-area must be > 0 m^2");
+    } else if (flag == "--model-path") {
+      o.model_path = value;
+    } else if (flag == "--frontier-config") {
+      o.frontier_config = value;
+    } else {
+      fail("unknown option " + flag + "\n" + kUsage);
+    }
+  }
+  for (const char* required :
+       {"--world", "--planner", "--runs", "--seed", "--time-limit", "--pose", "--output"}) {
+    if (!seen[required]) fail(std::string("missing ") + required + "\n" + kUsage);
+  }
+  if (o.planner != "policy" && o.planner != "frontier") {
+    fail("--planner '" + o.planner + "': must be policy or frontier");
+  }
+  if (o.pose == "lio") {
+    fail("--pose lio: the LiDAR-inertial odometry has not landed yet; use --pose ground_truth", 2);
+  }
+  if (o.pose != "ground_truth") fail("--pose '" + o.pose + "': must be ground_truth or lio");
+  if (o.planner == "policy" && o.model.empty()) fail("--planner policy needs --model CARD.yaml");
+  return o;
+}
+
+sim::WorldSource worldSource(const Options& o) {
+  sim::WorldSource source;
+  source.pedestrians_file = o.pedestrians;
+  const char* env = std::getenv("GAZEBO_MODEL_PATH");
+  source.model_path = o.model_path;
+  if (env != nullptr && *env != '\0') {
+    source.model_path += (source.model_path.empty() ? "" : ":") + std::string(env);
+  }
+  if (o.world.rfind("procedural:", 0) == 0) {
+    std::stringstream in(o.world.substr(11));
+    std::string part;
+    std::vector<double> v;
+    while (std::getline(in, part, ',')) v.push_back(number("--world", part));
+    if (v.size() != 3) fail("--world procedural:SIZE_X,SIZE_Y,SEED");
+    source.type = "procedural";
+    source.procedural.size_x = v[0];
+    source.procedural.size_y = v[1];
+    source.procedural.seed = static_cast<std::uint64_t>(v[2]);
+    return source;
+  }
+  if (!fs::is_regular_file(o.world)) fail("--world " + o.world + ": no such file");
+  const std::string ext = fs::path(o.world).extension().string();
+  source.file = o.world;
+  if (ext == ".world" || ext == ".sdf") {
+    source.type = "sdf";
+    return source;
+  }
+  if (ext != ".yaml" && ext != ".yml") fail("--world " + o.world + ": not .world, .sdf or .yaml");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(o.world);
+  } catch (const std::exception& error) {
+    fail("--world " + o.world + ": " + error.what());
+  }
+  if (root["image"]) {
+    source.type = "map";
+    return source;
+  }
+  YAML::Node spec = root["procedural"] ? root["procedural"] : root;
+  source.type = "procedural";
+  sim::ProceduralWorldConfig& p = source.procedural;
+  try {
+    const auto get = [&spec](const char* key, double* v) {
+      if (spec[key]) *v = spec[key].as<double>();
+    };
+    get("size_x", &p.size_x);
+    get("size_y", &p.size_y);
+    get("wall_height", &p.wall_height);
+    get("wall_thickness", &p.wall_thickness);
+    get("block_min", &p.block_min);
+    get("block_max", &p.block_max);
+    get("corridor_width", &p.corridor_width);
+    get("door_width", &p.door_width);
+    get("open_fraction", &p.open_fraction);
+    get("room_clutter", &p.room_clutter);
+    get("open_clutter", &p.open_clutter);
+    if (spec["seed"]) p.seed = spec["seed"].as<std::uint64_t>();
+    if (spec["pedestrians"]) p.pedestrians = spec["pedestrians"].as<int>();
+  } catch (const std::exception& error) {
+    fail("--world " + o.world + ": bad procedural spec: " + error.what());
+  }
+  source.file.clear();  // a procedural world has no file; people come from --pedestrians only
+  return source;
+}
+
+double stddev(const std::vector<double>& v, double mean) {
+  if (v.size() < 2) return 0.0;
+  double s = 0.0;
+  for (const double x : v) s += (x - mean) * (x - mean);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+double meanOf(const std::vector<double>& v) {
+  double s = 0.0;
+  for (const double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  std::shared_ptr<const sim::World> world;
+  try {
+    world = sim::loadWorld(worldSource(o));
+  } catch (const std::exception& error) {
+    fail(std::string("world not loaded: ") + error.what());
+  }
+  for (const std::string& item : world->skipped) std::cerr << "evaluate: skipped " << item << "\n";
+  try {
+    fs::create_directories(o.output);
+  } catch (const std::exception& error) {
+    fail("--output " + o.output + ": " + error.what());
+  }
+  sim::SimConfig sim_config;
+  mapping::OccupancyMapperConfig mapper_config;
+  mapper_config.octomap.enabled = false;
+  exploration::FrontierExplorerConfig frontier_config;
+  std::unique_ptr<exploration::HeadlessExploration> env;
+  std::unique_ptr<exploration::ExplorationAgent> agent;
+  try {
+    env = std::make_unique<exploration::HeadlessExploration>(sim_config, mapper_config);
+    if (o.planner == "frontier") {
+      agent = std::make_unique<exploration::FrontierAgent>(frontier_config);
+    } else {
+      agent = std::make_unique<exploration::PolicyAgent>(o.model);
+    }
+  } catch (const std::exception& error) {
+    fail(error.what());
+  }
+  // Starts: the given one, the world's, or a seeded random free pose per run.
+  sim::GroundTruthMap occupancy;
+  double free_area = 0.0;
+  if (!o.have_start && !world->start) {
+    sim::GroundTruthMapConfig c;
+    c.sensor_range = 1.0;
+    c.visibility_rays = 8;
+    occupancy = sim::computeGroundTruthMap(*world, sim::Pose2{}, c);
+    for (const std::int8_t v : occupancy.occupancy) free_area += v == 0 ? 1.0 : 0.0;
+    free_area *= occupancy.resolution * occupancy.resolution;
+  }
+  std::vector<exploration::ExplorationCurve> curves;
+  std::vector<double> times;
+  std::vector<double> lengths;
+  std::vector<double> decisions;
+  int successes = 0;
+  double explorable = 0.0;
+  for (int run = 0; run < o.runs; ++run) {
+    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(run);
+    sim::Pose2 start = o.have_start ? o.start : (world->start ? *world->start : sim::Pose2{});
+    bool started = false;
+    for (int attempt = 0; attempt < 50 && !started; ++attempt) {
+      try {
+        if (!o.have_start && !world->start) {
+          start = exploration::randomStart(occupancy, 0.6, seed * 1000 + attempt);
+        }
+        env->reset(world, start, seed, o.explorable_area);
+        // A random start in a closed-off corner would explore almost nothing: draw again.
+        started = o.have_start || world->start || env->explorableArea() > 0.3 * free_area ||
+                  o.explorable_area > 0.0;
+      } catch (const std::exception& error) {
+        if (o.have_start || world->start) fail(std::string("bad start: ") + error.what());
+      }
+    }
+    if (!started) fail("no usable start found");
+    explorable = env->explorableArea();
+    exploration::RunRecord record;
+    exploration::EpisodeOptions options;
+    options.time_limit = o.time_limit;
+    const int total = o.runs;
+    options.progress = [run, total](double time, double rho) {
+      std::fprintf(stderr, "\revaluate: run %d/%d  t %6.0f s  rho %.3f", run + 1, total, time, rho);
+      std::fflush(stderr);
+    };
+    const std::string stem = o.output + "/run_" + std::to_string(run);
+    std::FILE* log = std::fopen((stem + "_explorer.log").c_str(), "w");
+    auto* frontier = dynamic_cast<exploration::FrontierAgent*>(agent.get());
+    if (frontier != nullptr) frontier->setLog(log);
+    const std::clock_t cpu_start = std::clock();
+    const exploration::EpisodeResult r =
+        exploration::runEpisode(env.get(), agent.get(), options, &record);
+    const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    if (frontier != nullptr) frontier->setLog(nullptr);
+    if (log != nullptr) std::fclose(log);
+    std::fprintf(stderr, "\n");
+    record.writeCsv(stem + ".csv");
+    mapping::saveMapServer(mapping::toMapServerMap(env->mapper().grid()), stem + "_map.yaml");
+    {
+      const mapping::MapServerMap m = mapping::toMapServerMap(env->mapper().grid());
+      exploration::GridPicture picture;
+      picture.width = m.width;
+      picture.height = m.height;
+      picture.resolution = m.resolution;
+      picture.origin_x = m.origin_x;
+      picture.origin_y = m.origin_y;
+      picture.cells.reserve(m.cells.size());
+      for (const mapping::CellState c : m.cells) {
+        picture.cells.push_back(
+            c == mapping::CellState::kFree
+                ? std::int8_t{0}
+                : (c == mapping::CellState::kOccupied ? std::int8_t{100} : std::int8_t{-1}));
+      }
+      std::vector<exploration::PathPoint> hits;
+      if (r.ended == "collision" && !record.path().empty()) hits.push_back(record.path().back());
+      cv::Mat image = exploration::drawExplorationMap(picture, record.path(), hits);
+      const int scale = std::max(1, 800 / std::max(1, std::max(image.cols, image.rows)));
+      cv::resize(image, image, cv::Size(), scale, scale, cv::INTER_NEAREST);
+      exploration::writePng(image, stem + "_map.png");
+    }
+    curves.push_back(exploration::curveOf(record, "run " + std::to_string(run)));
+    nlohmann::json line;
+    line["run"] = run;
+    line["seed"] = seed;
+    line["start"] = {r.start.x, r.start.y, r.start.yaw};
+    line["success"] = r.success;
+    line["ended"] = r.ended;
+    line["time"] = r.time;
+    line["trajectory_length"] = r.trajectory_length;
+    line["explored_area"] = r.explored_area;
+    line["explorable_area"] = r.explorable_area;
+    line["rho"] = r.rho;
+    line["collisions"] = r.collisions;
+    line["hit"] = r.hit;
+    line["decision_ms_median"] = r.decision_ms_median;
+    line["wall_s"] = r.wall_s;
+    line["real_time_factor"] = r.wall_s > 0.0 ? r.time / r.wall_s : 0.0;
+    // CPU seconds of this process: what the run costs on one core, whatever else runs.
+    line["cpu_s"] = cpu_s;
+    line["sim_per_cpu_s"] = cpu_s > 0.0 ? r.time / cpu_s : 0.0;
+    std::cout << line.dump() << std::endl;
+    std::ofstream(stem + ".json") << line.dump(2) << "\n";
+    decisions.push_back(r.decision_ms_median);
+    if (r.success) {
+      ++successes;
+      times.push_back(r.time);
+      lengths.push_back(r.trajectory_length);
+    }
+  }
+  exploration::writePng(
+      exploration::drawExplorationCurves(curves, explorable,
+                                         fs::path(o.world).filename().string() + ", " + o.planner),
+      o.output + "/explored_vs_length.png");
+  nlohmann::json summary;
+  summary["world"] = o.world;
+  summary["planner"] = o.planner;
+  summary["runs"] = o.runs;
+  summary["success_rate"] = static_cast<double>(successes) / o.runs;
+  const double tm = meanOf(times);
+  const double lm = meanOf(lengths);
+  summary["time_mean"] = tm;
+  summary["time_std"] = stddev(times, tm);
+  summary["trajectory_length_mean"] = lm;
+  summary["trajectory_length_std"] = stddev(lengths, lm);
+  summary["decision_ms_mean"] = meanOf(decisions);
+  std::cout << summary.dump() << std::endl;
+  std::ofstream(o.output + "/summary.json") << summary.dump(2) << "\n";
+  return 0;
+}

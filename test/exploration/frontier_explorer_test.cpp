@@ -1,0 +1,130 @@
+#include "lidar_active_slam/exploration/frontier_explorer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace lidar_active_slam::exploration {
+namespace {
+
+// A known 8 x 3 m room (walls around), open to the unknown through a door at its far end.
+PlanningGrid room(bool door_open) {
+  PlanningGrid g(0.2, CostmapConfig{});
+  for (int x = -1; x <= 40; ++x) {
+    for (int y = -1; y <= 15; ++y) {
+      const bool wall = x == -1 || x == 40 || y == -1 || y == 15;
+      const bool door = door_open && x == 40 && y >= 5 && y <= 9;
+      g.setState(
+          x, y,
+          door ? PlanningGrid::kUnknown : (wall ? PlanningGrid::kOccupied : PlanningGrid::kFree));
+    }
+  }
+  g.settle();
+  return g;
+}
+
+TEST(FrontierExplorer, HeadsForTheDoorAndStopsWhenNothingIsLeft) {
+  FrontierExplorerConfig config;
+  FrontierExplorer explorer(config);
+  PlanningGrid g = room(true);
+  Pose2D pose{1.0, 1.5, 0.0};
+  const ExplorerDecision first = explorer.decide(0.0, pose, g, {});
+  EXPECT_TRUE(first.replanned);
+  ASSERT_TRUE(explorer.plan().found) << explorer.plan().reason;
+  EXPECT_NEAR(explorer.plan().goal.x, 7.9, 0.21);
+  EXPECT_EQ(first.state, ExplorerState::kFollowing);
+  EXPECT_GT(first.linear, 0.0);
+  // Drive it (a kinematic robot) until it gets there.
+  double t = 0.0;
+  ExplorerDecision d = first;
+  for (int i = 0; i < 200 && std::hypot(pose.x - 7.9, pose.y - 1.5) > 0.6; ++i) {
+    pose.x += d.linear * 0.1 * std::cos(pose.yaw);
+    pose.y += d.linear * 0.1 * std::sin(pose.yaw);
+    pose.yaw += d.angular * 0.1;
+    t += 0.1;
+    d = explorer.decide(t, pose, g, {});
+    EXPECT_LE(d.linear, 1.8);
+    EXPECT_LE(std::fabs(d.angular), 1.0471975512 + 1e-9);
+  }
+  EXPECT_LT(std::hypot(pose.x - 7.9, pose.y - 1.5), 0.6);
+  // The door turns out to be a wall: no frontier, the robot stops and says so.
+  g = room(false);
+  d = explorer.decide(t + 0.1, pose, g, {});
+  EXPECT_EQ(d.state, ExplorerState::kDone);
+  EXPECT_EQ(d.linear, 0.0);
+  EXPECT_EQ(d.angular, 0.0);
+  EXPECT_TRUE(explorer.done());
+}
+
+TEST(FrontierExplorer, ReplansAtItsRateAndWhenTheGoalVanishes) {
+  FrontierExplorerConfig config;
+  config.planner_frequency = 1.0;
+  FrontierExplorer explorer(config);
+  PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  EXPECT_TRUE(explorer.decide(0.0, pose, g, {}).replanned);
+  EXPECT_FALSE(explorer.planDue(0.5));
+  EXPECT_FALSE(explorer.decide(0.5, pose, g, {}).replanned);
+  EXPECT_TRUE(explorer.planDue(1.0));
+  EXPECT_TRUE(explorer.decide(1.0, pose, g, {}).replanned);
+  // Half the door is seen to be wall: the goal cell is no frontier any more.
+  const Point2 goal = explorer.plan().goal;
+  const mapping::CellIndex c = g.cellOf(goal.x, goal.y);
+  for (int dy = -2; dy <= 2; ++dy) g.setState(c.x + 1, c.y + dy, PlanningGrid::kOccupied);
+  g.settle();
+  EXPECT_TRUE(explorer.decide(1.1, pose, g, {}).replanned);
+}
+
+TEST(FrontierExplorer, BlacklistsAGoalItCannotGetNearerToAndRecovers) {
+  FrontierExplorerConfig config;
+  config.progress_timeout = 3.0;
+  config.stuck_timeout = 100.0;
+  FrontierExplorer explorer(config);
+  PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};  // the robot never moves (wheels spinning in sand)
+  ExplorerDecision d;
+  for (int i = 0; i <= 40; ++i) d = explorer.decide(0.1 * i, pose, g, {});
+  ASSERT_EQ(explorer.blacklist().size(), 1U);
+  EXPECT_NEAR(explorer.blacklist()[0].x, 7.9, 0.21);
+  config.stuck_timeout = 2.0;
+  config.progress_timeout = 100.0;
+  FrontierExplorer stuck(config);
+  bool recovered = false;
+  for (int i = 0; i <= 40; ++i) {
+    d = stuck.decide(0.1 * i, pose, g, {});
+    recovered = recovered || d.state == ExplorerState::kRecovering;
+  }
+  EXPECT_TRUE(recovered);
+}
+
+TEST(FrontierExplorer, ScanObstaclesKeepTheBodyBand) {
+  FrontierExplorerConfig config;
+  std::vector<common::LidarPoint> points(4);
+  points[0].x = 1.0F;  // z = 0.32 above the ground: kept
+  points[1].x = 2.0F;
+  points[1].z = -0.31F;  // 1 cm above the ground: the ground
+  points[2].x = 3.0F;
+  points[2].z = 1.0F;  // above the body
+  points[3].x = 9.0F;  // beyond obstacle_range
+  const std::vector<Point2> kept = scanObstacles(points, 0.0, 0.0, 0.32, config);
+  ASSERT_EQ(kept.size(), 1U);
+  EXPECT_NEAR(kept[0].x, 1.0, 1e-6);
+}
+
+TEST(FrontierExplorerConfig, BadValuesAreNamed) {
+  FrontierExplorerConfig c;
+  c.planner_frequency = 0.0;
+  EXPECT_NE(c.validate().find("planner_frequency"), std::string::npos);
+  EXPECT_THROW(FrontierExplorer{c}, std::invalid_argument);
+  c = FrontierExplorerConfig{};
+  c.planner.min_frontier_size = -1.0;
+  EXPECT_NE(c.validate().find("min_frontier_size"), std::string::npos);
+  c = FrontierExplorerConfig{};
+  c.obstacle_max_height = 0.0;
+  EXPECT_NE(c.validate().find("obstacle_max_height"), std::string::npos);
+  EXPECT_EQ(FrontierExplorerConfig{}.validate(), "");
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::exploration

@@ -1,0 +1,58 @@
+#include "lidar_active_slam/exploration/headless_exploration.hpp"
+
+#include <gtest/gtest.h>
+
+#include "lidar_active_slam/sim/procedural_world.hpp"
+
+namespace lidar_active_slam::exploration {
+namespace {
+
+TEST(HeadlessExploration, TheFrontierAgentExploresASmallWorldWithoutTouchingAnything) {
+  sim::ProceduralWorldConfig procedural;
+  procedural.size_x = 20.0;
+  procedural.size_y = 20.0;
+  procedural.seed = 5;
+  auto world = std::make_shared<sim::World>(sim::generateProceduralWorld(procedural));
+  mapping::OccupancyMapperConfig mapper;
+  mapper.octomap.enabled = false;
+  HeadlessExploration env(sim::SimConfig{}, mapper);
+  env.reset(world, *world->start, 1, 0.0);
+  EXPECT_GT(env.explorableArea(), 100.0);
+  FrontierAgent agent{FrontierExplorerConfig{}};
+  RunRecord record;
+  EpisodeOptions options;
+  options.time_limit = 60.0;
+  const EpisodeResult r = runEpisode(&env, &agent, options, &record);
+  EXPECT_EQ(r.collisions, 0) << r.hit;
+  EXPECT_NE(r.ended, "collision");
+  EXPECT_GT(r.trajectory_length, 5.0);
+  ASSERT_GE(record.samples().size(), 3U);
+  EXPECT_GT(record.samples().back().explored_area, record.samples().front().explored_area);
+  EXPECT_GT(r.rho, 0.3);
+  EXPECT_LE(r.rho, 1.0);
+  EXPECT_LE(r.explored_area, r.explorable_area + 1e-6);
+  if (r.success) {
+    EXPECT_GE(r.rho, 0.9);
+  }
+}
+
+TEST(HeadlessExploration, RandomStartsAreFreeAndSeeded) {
+  sim::GroundTruthMap truth;
+  truth.width = 100;
+  truth.height = 100;
+  truth.resolution = 0.1;
+  truth.occupancy.assign(100 * 100, 0);
+  for (int y = 0; y < 100; ++y) {
+    for (int x = 0; x < 50; ++x) truth.occupancy[static_cast<std::size_t>(y) * 100 + x] = 100;
+  }
+  const sim::Pose2 a = randomStart(truth, 0.5, 3);
+  const sim::Pose2 b = randomStart(truth, 0.5, 3);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.yaw, b.yaw);
+  EXPECT_GE(a.x, 5.5);  // half a metre clear of the occupied half
+  truth.occupancy.assign(100 * 100, 100);
+  EXPECT_THROW(randomStart(truth, 0.5, 3), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::exploration

@@ -1,0 +1,13 @@
+# depth_image_node: cylindrical projection of the LiDAR scan (paper eq. 1). Angles in radians.
+input_topic: /velodyne_points
+output_topic: /active_slam/depth_image
+height: 16              # rows; one per VLP-16 beam
+width: 256              # columns over 360 deg
+fov_up: 0.261799387799  # elevation of the highest beam (+15 deg)
+fov_down: -0.261799387799  # elevation of the lowest beam (-15 deg)
+min_range: 0.4          # m, closer returns are ignored
+max_range: 80.0         # m, farther returns are ignored
+no_return_value: 80.0   # m written where no return fell (nothing closer than max_range)
+row_source: auto        # auto | ring | elevation
+scan_period: 0.1        # s per revolution, for azimuth-derived point times
+clockwise: true         # spin direction seen from above, for azimuth-derived point times
