@@ -308,9 +308,10 @@ int main(int argc, char** argv) {
     if (log != nullptr) std::fclose(log);
     std::fprintf(stderr, "\n");
     record.writeCsv(stem + ".csv");
-    mapping::saveMapServer(mapping::toMapServerMap(env->mapper().grid()), stem + "_map.yaml");
     {
+      // One conversion of the final grid serves both the map_server files and the picture.
       const mapping::MapServerMap m = mapping::toMapServerMap(env->mapper().grid());
+      mapping::saveMapServer(m, stem + "_map.yaml");
       exploration::GridPicture picture;
       picture.width = m.width;
       picture.height = m.height;
