@@ -6,20 +6,25 @@
 #include <limits>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
+#include "lidar_active_slam/common/map_server_io.hpp"
 #include "lidar_active_slam/sim/grid_visibility.hpp"
-#include "lidar_active_slam/sim/map_image_world.hpp"
 
 namespace lidar_active_slam::sim {
 
 std::string GroundTruthMapConfig::validate() const {
-  if (!(resolution > 0.005 && resolution <= 5.0)) return "resolution must be in (0.005, 5] m";
-  if (!(band_high > band_low)) return "band_high must be above band_low";
-  if (!(margin >= 0.0)) return "margin must be >= 0";
-  if (!(robot_radius >= 0.0)) return "robot_radius must be >= 0";
-  if (!(sensor_range > 0.0)) return "sensor_range must be > 0";
-  if (!(viewpoint_spacing > 0.0)) return "viewpoint_spacing must be > 0";
-  if (visibility_rays < 8) return "visibility_rays must be >= 8";
-  if (gap_fill < 0) return "gap_fill must be >= 0";
+  if (!(resolution > 0.005 && resolution <= 5.0))
+    return common::badValue("resolution", resolution, "must be in (0.005, 5] m");
+  if (!(band_high > band_low))
+    return common::badValue("band_high", band_high, "must be above band_low");
+  if (!(margin >= 0.0)) return common::badValue("margin", margin, "must be >= 0");
+  if (!(robot_radius >= 0.0)) return common::badValue("robot_radius", robot_radius, "must be >= 0");
+  if (!(sensor_range > 0.0)) return common::badValue("sensor_range", sensor_range, "must be > 0");
+  if (!(viewpoint_spacing > 0.0))
+    return common::badValue("viewpoint_spacing", viewpoint_spacing, "must be > 0");
+  if (visibility_rays < 8)
+    return common::badValue("visibility_rays", visibility_rays, "must be >= 8");
+  if (gap_fill < 0) return common::badValue("gap_fill", gap_fill, "must be >= 0");
   return "";
 }
 
@@ -291,10 +296,24 @@ GroundTruthMap computeGroundTruthMap(const World& world, const Pose2& start,
 }
 
 void writeGroundTruthMaps(const GroundTruthMap& map, const std::string& stem) {
-  writeMapImage(stem + "_occupancy.yaml", map.occupancy, map.width, map.height, map.resolution,
-                map.origin_x, map.origin_y);
-  writeMapImage(stem + "_explorable.yaml", map.explorable, map.width, map.height, map.resolution,
-                map.origin_x, map.origin_y);
+  common::MapServerMap out;
+  out.width = map.width;
+  out.height = map.height;
+  out.resolution = map.resolution;
+  out.origin_x = map.origin_x;
+  out.origin_y = map.origin_y;
+  // The rasters hold 100 occupied, 0 free, -1 unknown, row 0 at the bottom, as map_server maps.
+  const auto write = [&](const std::vector<std::int8_t>& cells, const std::string& yaml) {
+    out.cells.resize(cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      out.cells[i] =
+          cells[i] < 0 ? common::CellState::kUnknown
+                       : (cells[i] >= 50 ? common::CellState::kOccupied : common::CellState::kFree);
+    }
+    common::saveMapServer(out, yaml);
+  };
+  write(map.occupancy, stem + "_occupancy.yaml");
+  write(map.explorable, stem + "_explorable.yaml");
 }
 
 }  // namespace lidar_active_slam::sim

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/sim/map_image_world.hpp"
 #include "lidar_active_slam/sim/pedestrians.hpp"
 #include "lidar_active_slam/sim/sdf_world_loader.hpp"
@@ -14,7 +15,7 @@ std::string WorldSource::validate() const {
     return "world_type = '" + type + "': must be sdf, map or procedural";
   }
   if (type != "procedural" && file.empty()) return "world_file is empty for world_type " + type;
-  if (!(wall_height > 0.0)) return "wall_height = " + std::to_string(wall_height) + ": must be > 0";
+  if (!(wall_height > 0.0)) return common::badValue("wall_height", wall_height, "must be > 0");
   if (type == "procedural") return procedural.validate();
   return "";
 }
@@ -26,7 +27,7 @@ std::shared_ptr<const World> loadWorld(const WorldSource& source) {
   if (source.type == "sdf") {
     *world = loadSdfWorld(source.file, splitModelPath(source.model_path));
   } else if (source.type == "map") {
-    *world = extrudeMapImage(loadMapImage(source.file), source.wall_height);
+    *world = extrudeMapImage(common::loadMapServer(source.file), source.wall_height, source.file);
   } else {
     *world = generateProceduralWorld(source.procedural);
   }

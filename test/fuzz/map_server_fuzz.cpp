@@ -1,6 +1,6 @@
-// map_server maps: a YAML and its PGM, through both loaders (mapping's loadMapServer for the
-// occupancy grid, sim's loadMapImage for the simulator's worlds). The input is the YAML, a NUL
-// byte, then the image file's bytes.
+// map_server maps: a YAML and its PGM through the one loader (common::loadMapServer), then into
+// the grid's helpers and the simulator's extrusion. The input is the YAML, a NUL byte, then the
+// image file's bytes.
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -22,18 +22,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       throw std::logic_error("cells disagree with the size");
     }
     lidar_active_slam::mapping::freeArea(map);
+    if (map.width <= 2000 && map.height <= 2000) {
+      lidar_active_slam::sim::extrudeMapImage(map, 2.5);
+    }
   } catch (const std::runtime_error&) {
-    // refused with a reason: fine
-  }
-  try {
-    const auto image = lidar_active_slam::sim::loadMapImage(yaml);
-    if (image.pixels.size() != static_cast<std::size_t>(image.width) * image.height) {
-      throw std::logic_error("pixels disagree with the size");
-    }
-    if (image.width <= 2000 && image.height <= 2000) {
-      lidar_active_slam::sim::extrudeMapImage(image, 2.5);
-    }
-  } catch (const std::invalid_argument&) {
     // refused with a reason: fine
   }
   return 0;

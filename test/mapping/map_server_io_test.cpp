@@ -86,32 +86,6 @@ TEST(MapServerIo, PgmTopRowIsTheNorthEdge) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(MapServerIo, BadFilesThrowNamingTheFile) {
-  const auto dir = scratchDir("bad");
-  const auto expectThrow = [](const std::string& path, const std::string& needle) {
-    try {
-      loadMapServer(path);
-    } catch (const std::runtime_error& error) {
-      EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();
-      return;
-    }
-    ADD_FAILURE() << "no throw for " << path;
-  };
-  expectThrow((dir / "missing.yaml").string(), "missing.yaml");
-  std::ofstream(dir / "no_origin.yaml") << "image: a.pgm\nresolution: 0.1\n";
-  expectThrow((dir / "no_origin.yaml").string(), "origin");
-  std::ofstream(dir / "ascii.yaml") << "image: ascii.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n";
-  std::ofstream(dir / "ascii.pgm") << "P2\n2 2\n255\n0 0 0 0\n";
-  expectThrow((dir / "ascii.yaml").string(), "P5");
-  std::ofstream(dir / "short.yaml") << "image: short.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n";
-  std::ofstream(dir / "short.pgm", std::ios::binary) << "P5\n10 10\n255\nabc";
-  expectThrow((dir / "short.yaml").string(), "truncated");
-  std::ofstream(dir / "mode.yaml")
-      << "image: short.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nmode: fancy\n";
-  expectThrow((dir / "mode.yaml").string(), "fancy");
-  std::filesystem::remove_all(dir);
-}
-
 TEST(MapServerIo, NegatedAndScaleImagesFollowMapServer) {
   const auto dir = scratchDir("negate");
   std::ofstream(dir / "n.yaml") << "image: n.pgm\nresolution: 0.5\norigin: [-1.0, 2.0, 0.0]\n"

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "box_room_world.hpp"
+#include "lidar_active_slam/common/map_server_io.hpp"
 #include "lidar_active_slam/sim/grid_visibility.hpp"
 #include "lidar_active_slam/sim/ground_truth_map.hpp"
-#include "lidar_active_slam/sim/map_image_world.hpp"
 
 namespace lidar_active_slam::sim {
 namespace {
@@ -113,21 +113,23 @@ TEST(GroundTruthMap, ExportsMapServerMaps) {
   const GroundTruthMap map = computeGroundTruthMap(*world, Pose2{}, GroundTruthMapConfig{});
   const std::string stem = ::testing::TempDir() + "ground_truth";
   writeGroundTruthMaps(map, stem);
-  const MapImage occupancy = loadMapImage(stem + "_occupancy.yaml");
-  const MapImage explorable = loadMapImage(stem + "_explorable.yaml");
+  const common::MapServerMap occupancy = common::loadMapServer(stem + "_occupancy.yaml");
+  const common::MapServerMap explorable = common::loadMapServer(stem + "_explorable.yaml");
   EXPECT_EQ(occupancy.width, map.width);
   EXPECT_EQ(explorable.height, map.height);
-  EXPECT_NEAR(occupancy.origin_x, map.origin_x, 1e-9);
+  EXPECT_EQ(occupancy.origin_x, map.origin_x);
+  EXPECT_EQ(occupancy.origin_y, map.origin_y);
+  // Cell for cell, both rasters row 0 at the bottom.
   std::size_t occupied = 0;
-  std::size_t occupied_cells = 0;
-  for (int r = 0; r < map.height; ++r) {
-    for (int c = 0; c < map.width; ++c) {
-      occupied += occupancy.occupied(c, r);
-      occupied_cells +=
-          map.occupancy[static_cast<std::size_t>(map.height - 1 - r) * map.width + c] == 100;
-    }
+  std::size_t explorable_cells = 0;
+  for (std::size_t i = 0; i < map.occupancy.size(); ++i) {
+    const bool wall = map.occupancy[i] == 100;
+    EXPECT_EQ(occupancy.cells[i] == common::CellState::kOccupied, wall) << i;
+    occupied += wall;
+    explorable_cells += explorable.cells[i] == common::CellState::kFree;
   }
-  EXPECT_EQ(occupied, occupied_cells);
+  EXPECT_GT(occupied, 0U);
+  EXPECT_EQ(explorable_cells, map.explorable_cells);
 }
 
 TEST(GroundTruthMap, RefusesBadConfigs) {

@@ -1,4 +1,5 @@
-// map_server maps: reading YAML + image, extruding occupied pixels, writing maps back.
+// map_server maps as worlds: occupied cells extruded into merged walls. (Reading and writing the
+// files is common::loadMapServer / saveMapServer, tested in test/common/map_server_io_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -37,20 +38,20 @@ std::string writeRoomMap(const std::string& name, const std::string& extra_yaml 
 }
 
 TEST(MapImageWorld, ReadsTheYamlAndTheImage) {
-  const MapImage map = loadMapImage(writeRoomMap("room"));
+  const common::MapServerMap map = common::loadMapServer(writeRoomMap("room"));
   EXPECT_EQ(map.width, 40);
   EXPECT_EQ(map.height, 30);
   EXPECT_DOUBLE_EQ(map.resolution, 0.1);
   EXPECT_DOUBLE_EQ(map.origin_x, -2.0);
-  EXPECT_TRUE(map.occupied(0, 0));
-  EXPECT_TRUE(map.occupied(22, 11));
-  EXPECT_FALSE(map.occupied(6, 22)) << "unknown is not occupied";
-  EXPECT_FALSE(map.occupied(10, 10));
+  // Image row r is map row 29 - r.
+  EXPECT_EQ(map.at(0, 29), common::CellState::kOccupied);
+  EXPECT_EQ(map.at(22, 18), common::CellState::kOccupied);
+  EXPECT_EQ(map.at(6, 7), common::CellState::kUnknown) << "grey is unknown";
+  EXPECT_EQ(map.at(10, 19), common::CellState::kFree);
 }
 
 TEST(MapImageWorld, ExtrudesOccupiedPixelsIntoMergedWalls) {
-  const MapImage map = loadMapImage(writeRoomMap("room2"));
-  const World world = extrudeMapImage(map, 2.0);
+  const World world = extrudeMapImage(common::loadMapServer(writeRoomMap("room2")), 2.0);
   // Top row, bottom row, left and right columns (between them) and the pillar: 5 rectangles.
   EXPECT_EQ(world.count(ShapeType::kBox), 5U);
   EXPECT_EQ(world.count(ShapeType::kPlane), 1U);
@@ -76,68 +77,19 @@ TEST(MapImageWorld, ExtrudesOccupiedPixelsIntoMergedWalls) {
   EXPECT_NE(collision.robotContact(Pose2{0.25, 0.85, 0.0}), "");
 }
 
-TEST(MapImageWorld, NegateAndThresholdsFollowMapServer) {
-  MapImage negated = loadMapImage(writeRoomMap("neg", "negate: 1\n"));
-  EXPECT_TRUE(negated.negate);
-  negated.negate = true;
-  EXPECT_FALSE(negated.occupied(0, 0));
-  EXPECT_TRUE(negated.occupied(10, 10));
-}
-
-TEST(MapImageWorld, BadFilesAreRefusedWithTheReason) {
-  const std::string dir = ::testing::TempDir();
-  const auto refuses = [&](const std::string& yaml, const std::string& reason) {
-    std::ofstream(dir + "bad_map.yaml") << yaml;
-    try {
-      loadMapImage(dir + "bad_map.yaml");
-      ADD_FAILURE() << "accepted: " << yaml;
-    } catch (const std::invalid_argument& error) {
-      EXPECT_NE(std::string(error.what()).find(reason), std::string::npos) << error.what();
-    }
-  };
-  refuses("resolution: 0.1\norigin: [0, 0, 0]\n", "image");
-  refuses("image: x.pgm\norigin: [0, 0, 0]\n", "resolution");
-  refuses("image: x.pgm\nresolution: 0.1\norigin: [0, 0]\n", "origin");
-  refuses("image: x.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "resolution");
-  refuses("image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "cannot read");
-  refuses("image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "missing.pgm");
-  refuses("image: x.pgm\nresolution: 0.1\norigin: [.nan, 0, 0]\n", "origin");
-  refuses("image: x.pgm\nresolution: .inf\norigin: [0, 0, 0]\n", "resolution");
-  std::ofstream(dir + "garbage.pgm") << "P5\n10 10\n255\n";  // a header without its pixels
-  refuses("image: garbage.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "garbage.pgm");
-  // Every refusal names the YAML file it came from.
-  refuses("image: x.pgm\norigin: [0, 0, 0]\n", "bad_map.yaml");
-  try {
-    loadMapImage(dir + "no_such_map.yaml");
-    ADD_FAILURE() << "a missing YAML file was accepted";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("no_such_map.yaml"), std::string::npos)
-        << error.what();
+TEST(MapImageWorld, NegatedMapsFollowMapServer) {
+  // Negated (p = value / 255): the black walls and the pillar read free, the white floor and the
+  // grey patch (205: p = 0.80) occupied.
+  const World negated =
+      extrudeMapImage(common::loadMapServer(writeRoomMap("neg", "negate: 1\n")), 2.0);
+  double area = 0.0;
+  for (const WorldShape& shape : negated.shapes) {
+    if (shape.type == ShapeType::kBox) area += shape.size.x() * shape.size.y();
   }
-  refuses("image: [\n", "bad_map.yaml");
-}
-
-TEST(MapImageWorld, WrittenMapsReadBackCellForCell) {
-  const int width = 7;
-  const int height = 5;
-  std::vector<std::int8_t> cells(width * height, 0);
-  cells[0] = 100;                  // bottom-left
-  cells[width * height - 1] = -1;  // top-right
-  const std::string path = ::testing::TempDir() + "written.yaml";
-  writeMapImage(path, cells, width, height, 0.2, -1.0, 2.0);
-  const MapImage map = loadMapImage(path);
-  EXPECT_EQ(map.width, width);
-  EXPECT_EQ(map.height, height);
-  EXPECT_DOUBLE_EQ(map.origin_y, 2.0);
-  EXPECT_TRUE(map.occupied(0, height - 1));  // image rows run top-down
-  EXPECT_FALSE(map.occupied(width - 1, 0));
-  EXPECT_EQ(map.pixels[width - 1], 205);
-  // The origin keeps its digits (6 significant digits turned -1234.56789 into -1234.57).
-  writeMapImage(path, cells, width, height, 0.05, -1234.56789, 9876.54321);
-  const MapImage far = loadMapImage(path);
-  EXPECT_DOUBLE_EQ(far.origin_x, -1234.56789);
-  EXPECT_DOUBLE_EQ(far.origin_y, 9876.54321);
-  EXPECT_DOUBLE_EQ(far.resolution, 0.05);
+  // Inside the outer wall: 38 * 28 pixels, less the 15 of the pillar, at 0.01 m^2 each.
+  EXPECT_NEAR(area, 10.49, 1e-9);
+  CollisionWorld collision(negated, DriveConfig{});
+  EXPECT_NE(collision.robotContact(Pose2{-1.0, 0.0, 0.0}), "");
 }
 
 }  // namespace

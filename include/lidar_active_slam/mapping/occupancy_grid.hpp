@@ -8,12 +8,13 @@
 #include <unordered_map>
 #include <vector>
 
+#include "lidar_active_slam/common/map_server_io.hpp"
 #include "lidar_active_slam/mapping/cell_entropy.hpp"
 
 namespace lidar_active_slam::mapping {
 
-/// What a cell is.
-enum class CellState : std::uint8_t { kFree = 0, kUnknown = 1, kOccupied = 2 };
+/// What a cell is (the same three states as a map_server map's).
+using common::CellState;
 
 /// The state of a pooled block from two of its cells: occupied beats free beats unknown, so that a
 /// wall never vanishes from a coarser view and a block partly seen free counts as seen.
