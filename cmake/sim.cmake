@@ -10,6 +10,7 @@ add_library(las_sim
   src/sim/environment.cpp
   src/sim/grid_visibility.cpp
   src/sim/ground_truth_map.cpp
+  src/sim/block_layout.cpp
   src/sim/imu_model.cpp
   src/sim/lidar_ray_caster.cpp
   src/sim/map_image_world.cpp
@@ -36,7 +37,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=
                               COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
-foreach(name collision_world drive environment ground_truth imu lidar map_image pedestrians
+foreach(name block_layout collision_world drive environment ground_truth imu lidar map_image
+             pedestrians
              procedural sdf_world sdf_world_writer training_world eval_worlds world_source)
   las_add_gtest(sim_${name}_test SOURCES test/sim/${name}_test.cpp DEPENDS las_sim)
 endforeach()

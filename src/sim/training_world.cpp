@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lidar_active_slam/common/config_error.hpp"
+#include "lidar_active_slam/sim/block_layout.hpp"
 
 namespace lidar_active_slam::sim {
 
@@ -29,6 +30,9 @@ std::string TrainingWorldConfig::validate() const {
   }
   if (!(block_max >= 2.0 * block_min + corridor_width)) {
     return badValue("block_max", block_max, "must be >= 2 block_min + corridor_width");
+  }
+  if (!(block_min + corridor_width <= std::min(size_x, size_y))) {
+    return badValue("block_min", block_min, "must be <= the shorter side - corridor_width");
   }
   if (!(hall_fraction >= 0.0 && hall_fraction <= 1.0)) {
     return badValue("hall_fraction", hall_fraction, "must be in [0, 1]");
@@ -67,10 +71,6 @@ TrainingWorldConfig trainingWorldConfig(std::uint64_t seed, double min_size, dou
 
 namespace {
 
-struct Rect {
-  double x0, y0, x1, y1;
-};
-
 struct Disc {
   double x, y, r;
 };
@@ -78,18 +78,16 @@ struct Disc {
 class TrainingGenerator {
  public:
   explicit TrainingGenerator(const TrainingWorldConfig& config)
-      : config_(config), rng_(config.seed) {}
+      : config_(config),
+        layout_(config.seed, config.size_x, config.size_y,
+                BlockLayout::Walls{config.wall_thickness, config.wall_height}) {}
 
   World run() {
     World world;
     world.name = "training_" + std::to_string(config_.seed);
     world.addGroundPlane();
-    split(Rect{0.0, 0.0, config_.size_x, config_.size_y});
-    if (corridors_.empty()) {
-      // Too small to split: one hall with a corridor strip along its south side.
-      corridors_.push_back({0.0, 0.0, config_.size_x, config_.corridor_width});
-      leaves_.push_back({0.0, config_.corridor_width, config_.size_x, config_.size_y});
-    }
+    layout_.split(config_.block_min, config_.block_max, config_.corridor_width,
+                  [this](const Rect& block) { leaves_.push_back(block); });
     // Walls (and their doors' keep-out discs) first, clutter after, so no clutter lands in a door.
     std::vector<bool> hall(leaves_.size());
     std::vector<bool> closed(leaves_.size());
@@ -107,50 +105,15 @@ class TrainingGenerator {
     for (std::size_t i = 0; i < leaves_.size(); ++i) {
       if (!closed[i]) clutter(leaves_[i], hall[i], "block_" + std::to_string(i), &world);
     }
-    outerWalls(&world);
-    const Rect& first = corridors_.front();
-    world.start =
-        Pose2{0.5 * (first.x0 + first.x1), 0.5 * (first.y0 + first.y1), uniform(-M_PI, M_PI)};
-    people(&world);
-    const Eigen::Vector3d shift(-0.5 * config_.size_x, -0.5 * config_.size_y, 0.0);
-    for (WorldShape& shape : world.shapes) {
-      if (shape.type != ShapeType::kPlane) shape.pose.pretranslate(shift);
-    }
-    world.start->x += shift.x();
-    world.start->y += shift.y();
-    for (PedestrianRoute& route : world.pedestrians) {
-      for (Eigen::Vector2d& p : route.waypoints) p += shift.head<2>();
-    }
+    layout_.outerWalls(&world);
+    world.start = layout_.startInFirstCorridor();
+    layout_.corridorPeople(config_.pedestrians, &world);
+    layout_.centreOnOrigin(&world);
     return world;
   }
 
  private:
-  double uniform(double low, double high) {
-    return std::uniform_real_distribution<double>(low, high)(rng_);
-  }
-
-  void split(const Rect& block) {
-    const double w = block.x1 - block.x0;
-    const double h = block.y1 - block.y0;
-    const double gap = config_.corridor_width;
-    if (std::max(w, h) <= config_.block_max || std::max(w, h) < 2.0 * config_.block_min + gap) {
-      leaves_.push_back(block);
-      return;
-    }
-    const bool along_x = w >= h;
-    const double length = along_x ? w : h;
-    const double low = std::max(config_.block_min, 0.3 * length);
-    const double cut = uniform(low, std::max(low, length - gap - low));
-    if (along_x) {
-      corridors_.push_back({block.x0 + cut, block.y0, block.x0 + cut + gap, block.y1});
-      split(Rect{block.x0, block.y0, block.x0 + cut, block.y1});
-      split(Rect{block.x0 + cut + gap, block.y0, block.x1, block.y1});
-    } else {
-      corridors_.push_back({block.x0, block.y0 + cut, block.x1, block.y0 + cut + gap});
-      split(Rect{block.x0, block.y0, block.x1, block.y0 + cut});
-      split(Rect{block.x0, block.y0 + cut + gap, block.x1, block.y1});
-    }
-  }
+  double uniform(double low, double high) { return layout_.uniform(low, high); }
 
   /// Walls just inside the block; one door (a dead end) or, with chance second_door, two. A door
   /// on the outer wall would lead nowhere, so doors go on sides that face a corridor.
@@ -173,7 +136,7 @@ class TrainingGenerator {
     }
     std::vector<bool> door(4, false);
     if (!candidates.empty()) {
-      std::shuffle(candidates.begin(), candidates.end(), rng_);
+      std::shuffle(candidates.begin(), candidates.end(), layout_.rng());
       door[static_cast<std::size_t>(candidates[0])] = true;
       if (candidates.size() > 1 && uniform(0.0, 1.0) < config_.second_door) {
         door[static_cast<std::size_t>(candidates[1])] = true;
@@ -182,35 +145,23 @@ class TrainingGenerator {
     for (std::size_t i = 0; i < 4; ++i) {
       const Side& s = sides[i];
       if (door[i]) {
-        wallWithDoor(name + s.name, s.ax, s.ay, s.bx, s.by, world);
+        addDoorWall(name + s.name, s.ax, s.ay, s.bx, s.by, world);
       } else {
-        wall(name + s.name, s.ax, s.ay, s.bx, s.by, 0.0, std::hypot(s.bx - s.ax, s.by - s.ay),
-             world);
+        layout_.wall(name + s.name, s.ax, s.ay, s.bx, s.by, 0.0,
+                     std::hypot(s.bx - s.ax, s.by - s.ay), world);
       }
     }
   }
 
-  void wallWithDoor(const std::string& name, double ax, double ay, double bx, double by,
-                    World* world) {
-    const double length = std::hypot(bx - ax, by - ay);
+  /// A wall with a door, and the door's keep-out disc for the clutter.
+  void addDoorWall(const std::string& name, double ax, double ay, double bx, double by,
+                   World* world) {
     const double door = config_.door_width;
-    const double centre = uniform(0.5 * door + 0.8, length - 0.5 * door - 0.8);
-    wall(name + "_a", ax, ay, bx, by, 0.0, centre - 0.5 * door, world);
-    wall(name + "_b", ax, ay, bx, by, centre + 0.5 * door, length, world);
+    const double centre = layout_.wallWithDoor(name, ax, ay, bx, by, door, 0.8, world);
+    const double length = std::hypot(bx - ax, by - ay);
     const double ux = (bx - ax) / length;
     const double uy = (by - ay) / length;
     keep_out_.push_back({ax + ux * centre, ay + uy * centre, 0.5 * door + config_.door_clearance});
-  }
-
-  void wall(const std::string& name, double ax, double ay, double bx, double by, double from,
-            double to, World* world) {
-    const double length = std::hypot(bx - ax, by - ay);
-    if (to - from < 0.05) return;
-    const double ux = (bx - ax) / length;
-    const double uy = (by - ay) / length;
-    const double mid = 0.5 * (from + to);
-    world->addBox(name, ax + ux * mid, ay + uy * mid, std::atan2(uy, ux), to - from,
-                  config_.wall_thickness, config_.wall_height);
   }
 
   bool clear(double x, double y, double r) const {
@@ -280,38 +231,8 @@ class TrainingGenerator {
     }
   }
 
-  void outerWalls(World* world) {
-    const double t = config_.wall_thickness;
-    const double sx = config_.size_x;
-    const double sy = config_.size_y;
-    wall("outer_south", -t, -0.5 * t, sx + t, -0.5 * t, 0.0, sx + 2 * t, world);
-    wall("outer_north", -t, sy + 0.5 * t, sx + t, sy + 0.5 * t, 0.0, sx + 2 * t, world);
-    wall("outer_west", -0.5 * t, 0.0, -0.5 * t, sy, 0.0, sy, world);
-    wall("outer_east", sx + 0.5 * t, 0.0, sx + 0.5 * t, sy, 0.0, sy, world);
-  }
-
-  void people(World* world) {
-    for (int i = 0; i < config_.pedestrians; ++i) {
-      const std::size_t first = corridors_.size() > 1 ? 1 : 0;
-      const std::size_t index = first + static_cast<std::size_t>(i) % (corridors_.size() - first);
-      const Rect& c = corridors_[index];
-      PedestrianRoute route;
-      route.name = "pedestrian_" + std::to_string(i);
-      const bool along_x = (c.x1 - c.x0) > (c.y1 - c.y0);
-      const double cx = 0.5 * (c.x0 + c.x1);
-      const double cy = 0.5 * (c.y0 + c.y1);
-      if (along_x) {
-        route.waypoints = {{c.x0 + 1.0, cy}, {c.x1 - 1.0, cy}};
-      } else {
-        route.waypoints = {{cx, c.y0 + 1.0}, {cx, c.y1 - 1.0}};
-      }
-      world->pedestrians.push_back(route);
-    }
-  }
-
   TrainingWorldConfig config_;
-  std::mt19937_64 rng_;
-  std::vector<Rect> corridors_;
+  BlockLayout layout_;
   std::vector<Rect> leaves_;
   std::vector<Disc> keep_out_;
 };
