@@ -1,6 +1,7 @@
 #include "lidar_active_slam/exploration/run_record.hpp"
 
 #include "lidar_active_slam/common/atomic_file.hpp"
+#include "lidar_active_slam/common/config_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,13 +15,12 @@
 namespace lidar_active_slam::exploration {
 
 std::string RunRecordConfig::validate() const {
-  std::ostringstream why;
   if (!(success_ratio > 0.0 && success_ratio <= 1.0)) {
-    why << "success_ratio = " << success_ratio << ": must be in (0, 1]";
+    return common::badValue("success_ratio", success_ratio, "must be in (0, 1]");
   } else if (!(min_pose_spacing >= 0.0 && std::isfinite(min_pose_spacing))) {
-    why << "min_pose_spacing = " << min_pose_spacing << ": must be finite and >= 0";
+    return common::badValue("min_pose_spacing", min_pose_spacing, "must be finite and >= 0");
   }
-  return why.str();
+  return "";
 }
 
 RunRecord::RunRecord(const RunRecordConfig& config) : config_(config) {

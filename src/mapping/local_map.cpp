@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "lidar_active_slam/common/config_error.hpp"
+
 namespace lidar_active_slam::mapping {
 
 namespace {
@@ -75,13 +77,12 @@ double blockSize(const OccupancyGrid2D& grid) { return grid.resolution() * grid.
 float localMapValue(CellState state) { return kValues[static_cast<int>(state)]; }
 
 std::string LocalMapConfig::validate() const {
-  std::ostringstream out;
   if (size < 2 || size > 4096 || size % 2 != 0) {
-    out << "size = " << size << ": must be even, in [2, 4096]";
+    return common::badValue("size", size, "must be even, in [2, 4096]");
   } else if (!std::isfinite(resolution) || resolution <= 0.0 || resolution > 10.0) {
-    out << "resolution = " << resolution << ": must be in (0, 10] m";
+    return common::badValue("resolution", resolution, "must be in (0, 10] m");
   }
-  return out.str();
+  return "";
 }
 
 void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,

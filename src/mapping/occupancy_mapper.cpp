@@ -1,5 +1,7 @@
 #include "lidar_active_slam/mapping/occupancy_mapper.hpp"
 
+#include "lidar_active_slam/common/config_error.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -17,26 +19,21 @@ std::string OccupancyMapperConfig::finalise() {
   }
   why = grid.validate();
   if (why.empty()) why = projection.validate();
-  std::ostringstream out;
   if (why.empty() && projection.max_range / grid.resolution > 4096.0) {
     // ScanInserter's byte window spans 2 max_range: keep it under 64 MiB.
-    out << "max_range = " << projection.max_range << ": at most 4096 cells (resolution "
-        << grid.resolution << " m)";
-    why = out.str();
+    why = common::badValue("max_range", projection.max_range,
+                           "must be at most 4096 cells of the grid's resolution");
   }
   if (why.empty() && octomap.enabled) why = octomap.validate();
   if (why.empty()) why = pose_jump.validate();
   if (why.empty() && (octomap_every_n_scans < 1 || octomap_every_n_scans > 1000)) {
-    out << "octomap_every_n_scans = " << octomap_every_n_scans << ": must be in [1, 1000]";
-    why = out.str();
+    why = common::badValue("octomap_every_n_scans", octomap_every_n_scans, "must be in [1, 1000]");
   }
   if (why.empty() && (!std::isfinite(base_link_height) || std::fabs(base_link_height) > 10.0)) {
-    out << "base_link_height = " << base_link_height << ": must be in [-10, 10] m";
-    why = out.str();
+    why = common::badValue("base_link_height", base_link_height, "must be in [-10, 10] m");
   }
   if (why.empty() && !std::isfinite(explorable_area)) {
-    out << "explorable_area = " << explorable_area << ": must be finite (<= 0: unknown)";
-    why = out.str();
+    why = common::badValue("explorable_area", explorable_area, "must be finite (<= 0: unknown)");
   }
   return why;
 }

@@ -1,6 +1,7 @@
 #include "lidar_active_slam/mapping/octomap_3d.hpp"
 
 #include "lidar_active_slam/common/atomic_file.hpp"
+#include "lidar_active_slam/common/config_error.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -11,22 +12,21 @@
 namespace lidar_active_slam::mapping {
 
 std::string OctoMapConfig::validate() const {
-  std::ostringstream out;
   const auto probability = [](double p) { return std::isfinite(p) && p > 0.0 && p < 1.0; };
   if (!std::isfinite(resolution) || resolution < 0.01 || resolution > 10.0) {
-    out << "octomap_resolution = " << resolution << ": must be in [0.01, 10] m";
+    return common::badValue("octomap_resolution", resolution, "must be in [0.01, 10] m");
   } else if (!std::isfinite(max_range) || max_range <= 0.0) {
-    out << "octomap_max_range = " << max_range << ": must be > 0 m";
+    return common::badValue("octomap_max_range", max_range, "must be > 0 m");
   } else if (!probability(hit_probability) || hit_probability <= 0.5) {
-    out << "octomap_hit_probability = " << hit_probability << ": must be in (0.5, 1)";
+    return common::badValue("octomap_hit_probability", hit_probability, "must be in (0.5, 1)");
   } else if (!probability(miss_probability) || miss_probability >= 0.5) {
-    out << "octomap_miss_probability = " << miss_probability << ": must be in (0, 0.5)";
+    return common::badValue("octomap_miss_probability", miss_probability, "must be in (0, 0.5)");
   } else if (!probability(min_probability) || min_probability >= 0.5) {
-    out << "octomap_min_probability = " << min_probability << ": must be in (0, 0.5)";
+    return common::badValue("octomap_min_probability", min_probability, "must be in (0, 0.5)");
   } else if (!probability(max_probability) || max_probability <= 0.5) {
-    out << "octomap_max_probability = " << max_probability << ": must be in (0.5, 1)";
+    return common::badValue("octomap_max_probability", max_probability, "must be in (0.5, 1)");
   }
-  return out.str();
+  return "";
 }
 
 OctoMap3D::OctoMap3D(const OctoMapConfig& config)

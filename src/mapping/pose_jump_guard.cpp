@@ -3,18 +3,19 @@
 #include <cmath>
 #include <sstream>
 
+#include "lidar_active_slam/common/config_error.hpp"
+
 namespace lidar_active_slam::mapping {
 
 std::string PoseJumpConfig::validate() const {
-  std::ostringstream out;
   if (!std::isfinite(max_translation) || max_translation <= 0.0) {
-    out << "max_pose_jump = " << max_translation << ": must be > 0 m";
+    return common::badValue("max_pose_jump", max_translation, "must be > 0 m");
   } else if (!std::isfinite(max_rotation) || max_rotation <= 0.0) {
-    out << "max_pose_rotation_jump = " << max_rotation << ": must be > 0 rad";
+    return common::badValue("max_pose_rotation_jump", max_rotation, "must be > 0 rad");
   } else if (confirm_scans < 1 || confirm_scans > 1000) {
-    out << "pose_jump_confirm_scans = " << confirm_scans << ": must be in [1, 1000]";
+    return common::badValue("pose_jump_confirm_scans", confirm_scans, "must be in [1, 1000]");
   }
-  return out.str();
+  return "";
 }
 
 bool PoseJumpGuard::isJump(const RobotPose& from, const RobotPose& to) const {

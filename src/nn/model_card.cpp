@@ -5,6 +5,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "lidar_active_slam/common/config_error.hpp"
+
 namespace lidar_active_slam::nn {
 
 namespace {
@@ -173,7 +175,7 @@ std::string ModelCard::validate() const {
            "': only dual_branch_d3qn and rnd_feature_net are known";
   }
   if (!std::isfinite(noisy_sigma0) || noisy_sigma0 < 0.0) {
-    return "noisy_sigma0 = " + std::to_string(noisy_sigma0) + ": must be >= 0";
+    return common::badValue("noisy_sigma0", noisy_sigma0, "must be >= 0");
   }
   std::vector<std::pair<const char*, const InputSpec*>> inputs = {{"depth", &depth_input}};
   if (!isFeatureNet()) inputs.emplace_back("map", &map_input);
@@ -183,8 +185,8 @@ std::string ModelCard::validate() const {
     }
     const InputNormalisation& n = in->normalisation;
     if (!std::isfinite(n.divide_by) || n.divide_by <= 0.0) {
-      return std::string("inputs.") + label +
-             ".normalisation.divide_by = " + std::to_string(n.divide_by) + ": must be > 0";
+      const std::string field = std::string("inputs.") + label + ".normalisation.divide_by";
+      return common::badValue(field.c_str(), n.divide_by, "must be > 0");
     }
     if (!(n.clamp_min < n.clamp_max)) {
       return std::string("inputs.") + label + ".normalisation: clamp_min must be < clamp_max";

@@ -16,6 +16,7 @@
 #include "lidar_active_slam/exploration/frontier_explorer.hpp"
 #include "lidar_active_slam/ros/frontier_params.hpp"
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
+#include "lidar_active_slam/ros/yaw_quaternion.hpp"
 
 namespace lidar_active_slam {
 
@@ -62,9 +63,7 @@ class FrontierNode {
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     const auto& p = msg->pose.pose;
-    const auto& q = p.orientation;
-    const double yaw =
-        std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+    const double yaw = ros_conversions::yawOf(p.orientation);
     if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(yaw)) {
       warn("odometry refused: a non-finite pose");
       return;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/policy/beta_consistency.hpp"
 
 namespace lidar_active_slam::policy {
@@ -26,11 +27,10 @@ bool allFinite(const std::vector<float>& values) {
 std::string PolicyConfig::validate() const {
   if (model_card.empty()) return "model_card is empty: the policy needs a model card path";
   if (!std::isfinite(beta) || beta < 0.0 || beta > 1.0) {
-    return "beta = " + std::to_string(beta) + ": must be in [0, 1] (a softmax difference)";
+    return common::badValue("beta", beta, "must be in [0, 1] (a softmax difference)");
   }
   if (!std::isfinite(max_linear_speed) || max_linear_speed < 0.0) {
-    return "max_linear_speed = " + std::to_string(max_linear_speed) +
-           ": must be >= 0 m/s (0: no cap)";
+    return common::badValue("max_linear_speed", max_linear_speed, "must be >= 0 m/s (0: no cap)");
   }
   if (linear_precision != "fp32" && linear_precision != "int8") {
     return "linear_precision = '" + linear_precision + "': must be fp32 or int8";

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
+
 namespace lidar_active_slam::policy {
 
 namespace {
@@ -19,7 +21,7 @@ std::string age(double seconds) {
 
 std::string validateMaxInputAge(double max_input_age) {
   if (!std::isfinite(max_input_age) || max_input_age <= 0.0) {
-    return "max_input_age = " + std::to_string(max_input_age) + ": must be > 0 s";
+    return common::badValue("max_input_age", max_input_age, "must be > 0 s");
   }
   return "";
 }

@@ -1,5 +1,6 @@
 #include "lidar_active_slam/ros/encoding_params.hpp"
 
+#include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/ros/cloud_conversion_params.hpp"
 
 #include <cmath>
@@ -36,8 +37,8 @@ DepthImageNodeConfig loadDepthImageNodeConfig(const ParamReader& params) {
   const std::string view_why = config.view.validate();
   if (!view_why.empty()) throw std::invalid_argument(view_why);
   if (!std::isfinite(config.input_silence_warning) || config.input_silence_warning <= 0.0) {
-    throw std::invalid_argument("input_silence_warning = " +
-                                std::to_string(config.input_silence_warning) + ": must be > 0 s");
+    throw std::invalid_argument(
+        common::badValue("input_silence_warning", config.input_silence_warning, "must be > 0 s"));
   }
   return config;
 }

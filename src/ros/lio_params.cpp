@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
+#include "lidar_active_slam/ros/cloud_conversion_params.hpp"
+
 namespace lidar_active_slam::ros_conversions {
 
 namespace {
@@ -85,8 +88,7 @@ LioNodeConfig loadLioNodeConfig(const ParamReader& params) {
   params.get("imu_wait", &config.imu_wait);
   params.get("map_save_path", &config.map_save_path);
   params.get("trajectory_path", &config.trajectory_path);
-  params.get("scan_period", &config.cloud.scan_period);
-  params.get("clockwise", &config.cloud.clockwise);
+  config.cloud = loadCloudConversionConfig(params);  // scan_period, clockwise: as every node
   loadLioConfig(params, &config.lio);
   if (config.imu_topic.empty()) config.lio.use_imu = false;
   if (config.cloud_topic.empty()) throw std::invalid_argument("cloud_topic is empty");
@@ -94,13 +96,13 @@ LioNodeConfig loadLioNodeConfig(const ParamReader& params) {
     throw std::invalid_argument("odom_frame and base_frame must be set");
   if (!(config.map_publish_period > 0.0))
     throw std::invalid_argument(
-        "map_publish_period = " + std::to_string(config.map_publish_period) + ": must be > 0");
+        common::badValue("map_publish_period", config.map_publish_period, "must be > 0"));
   if (config.path_max_poses < 1)
-    throw std::invalid_argument("path_max_poses = " + std::to_string(config.path_max_poses) +
-                                ": must be >= 1");
+    throw std::invalid_argument(
+        common::badValue("path_max_poses", config.path_max_poses, "must be >= 1"));
   if (!(config.imu_wait >= 0.0 && config.imu_wait <= 1.0))
-    throw std::invalid_argument("imu_wait = " + std::to_string(config.imu_wait) +
-                                ": must be in [0, 1] s");
+    throw std::invalid_argument(
+        common::badValue("imu_wait", config.imu_wait, "must be in [0, 1] s"));
   return config;
 }
 

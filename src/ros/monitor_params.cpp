@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
+
 namespace lidar_active_slam::ros_conversions {
 
 MonitorNodeConfig loadMonitorNodeConfig(const ParamReader& params) {
@@ -26,12 +28,12 @@ MonitorNodeConfig loadMonitorNodeConfig(const ParamReader& params) {
     if (value.empty()) throw std::invalid_argument(std::string(name) + " is empty");
   }
   if (!std::isfinite(config.input_silence_warning) || config.input_silence_warning <= 0.0) {
-    throw std::invalid_argument("input_silence_warning = " +
-                                std::to_string(config.input_silence_warning) + ": must be > 0 s");
+    throw std::invalid_argument(
+        common::badValue("input_silence_warning", config.input_silence_warning, "must be > 0 s"));
   }
   if (!std::isfinite(config.duration) || config.duration < 0.0) {
-    throw std::invalid_argument("duration = " + std::to_string(config.duration) +
-                                ": must be >= 0 seconds (0 = until shutdown)");
+    throw std::invalid_argument(
+        common::badValue("duration", config.duration, "must be >= 0 seconds (0 = until shutdown)"));
   }
   const std::string why = config.record.validate();
   if (!why.empty()) throw std::invalid_argument(why);

@@ -1,5 +1,6 @@
 #include "lidar_active_slam/ros/occupancy_params.hpp"
 
+#include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/ros/cloud_conversion_params.hpp"
 
 #include <cmath>
@@ -16,7 +17,7 @@ void requireNonEmpty(const std::string& name, const std::string& value) {
 
 void requirePositive(const std::string& name, double value) {
   if (!std::isfinite(value) || value <= 0.0) {
-    throw std::invalid_argument(name + " = " + std::to_string(value) + ": must be > 0");
+    throw std::invalid_argument(common::badValue(name.c_str(), value, "must be > 0"));
   }
 }
 
@@ -48,8 +49,8 @@ OccupancyNodeConfig loadOccupancyNodeConfig(const ParamReader& params) {
   params.get("autosave_period", &config.autosave_period);
   params.get("resume_after_respawn", &config.resume_after_respawn);
   if (!std::isfinite(config.autosave_period) || config.autosave_period < 0.0) {
-    throw std::invalid_argument("autosave_period = " + std::to_string(config.autosave_period) +
-                                ": must be >= 0 s (0 = no autosave)");
+    throw std::invalid_argument(common::badValue("autosave_period", config.autosave_period,
+                                                 "must be >= 0 s (0 = no autosave)"));
   }
   params.get("explorable_area_param", &config.explorable_area_param);
   params.get("explorable_map", &config.explorable_map);
@@ -108,8 +109,8 @@ OccupancyNodeConfig loadOccupancyNodeConfig(const ParamReader& params) {
         {"sensor_offset_y", config.sensor_offset_y},
         {"sensor_offset_z", config.sensor_offset_z}}) {
     if (!std::isfinite(value) || std::fabs(value) > 10.0) {
-      throw std::invalid_argument(std::string(name) + " = " + std::to_string(value) +
-                                  ": must be within 10 m of base_frame");
+      throw std::invalid_argument(
+          common::badValue(name, value, "must be within 10 m of base_frame"));
     }
   }
   const std::string why = m.finalise();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/policy/policy_controller.hpp"
 #include "lidar_active_slam/ros/image_conversion.hpp"
 #include "lidar_active_slam/ros/safety_params.hpp"
@@ -43,20 +44,20 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   if (why.empty()) why = policy::validateMaxInputAge(config.max_input_age);
   if (!why.empty()) throw std::invalid_argument(why);
   if (!std::isfinite(config.watchdog_rate) || config.watchdog_rate <= 0.0) {
-    throw std::invalid_argument("watchdog_rate = " + std::to_string(config.watchdog_rate) +
-                                ": must be > 0 Hz");
+    throw std::invalid_argument(
+        common::badValue("watchdog_rate", config.watchdog_rate, "must be > 0 Hz"));
   }
   if (!std::isfinite(config.warn_period) || config.warn_period < 0.0) {
-    throw std::invalid_argument("warn_period = " + std::to_string(config.warn_period) +
-                                ": must be >= 0 s");
+    throw std::invalid_argument(
+        common::badValue("warn_period", config.warn_period, "must be >= 0 s"));
   }
   if (!std::isfinite(config.input_silence_warning) || config.input_silence_warning <= 0.0) {
-    throw std::invalid_argument("input_silence_warning = " +
-                                std::to_string(config.input_silence_warning) + ": must be > 0 s");
+    throw std::invalid_argument(
+        common::badValue("input_silence_warning", config.input_silence_warning, "must be > 0 s"));
   }
   if (!std::isfinite(config.max_scan_age) || config.max_scan_age <= 0.0) {
-    throw std::invalid_argument("max_scan_age = " + std::to_string(config.max_scan_age) +
-                                ": must be > 0 s");
+    throw std::invalid_argument(
+        common::badValue("max_scan_age", config.max_scan_age, "must be > 0 s"));
   }
   return config;
 }

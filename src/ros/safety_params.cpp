@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
+
 namespace lidar_active_slam::ros_conversions {
 
 void loadSafetyFilterConfig(const ParamReader& params, const std::string& prefix,
@@ -52,8 +54,7 @@ SafetyFilterNodeConfig loadSafetyFilterNodeConfig(const ParamReader& params) {
        {std::pair<const char*, double>{"max_scan_age", config.max_scan_age},
         {"max_command_age", config.max_command_age}}) {
     if (!std::isfinite(value) || value <= 0.0) {
-      throw std::invalid_argument(std::string(name) + " = " + std::to_string(value) +
-                                  ": must be > 0 s");
+      throw std::invalid_argument(common::badValue(name, value, "must be > 0 s"));
     }
   }
   loadSafetyFilterConfig(params, "", &config.safety);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/config_error.hpp"
+
 namespace lidar_active_slam::ros_conversions {
 
 namespace {
@@ -96,13 +98,13 @@ SimNodeConfig loadSimNodeConfig(const ParamReader& params) {
     if (!why.empty()) throw std::invalid_argument(why);
   }
   if (!std::isfinite(config.real_time_factor) || config.real_time_factor < 0.0) {
-    throw std::invalid_argument("real_time_factor = " + std::to_string(config.real_time_factor) +
-                                ": must be >= 0 (0 = as fast as possible)");
+    throw std::invalid_argument(common::badValue("real_time_factor", config.real_time_factor,
+                                                 "must be >= 0 (0 = as fast as possible)"));
   }
   const double ticks_per_odom = s.physics_rate / config.odom_rate;
   if (!(config.odom_rate > 0.0) || std::fabs(ticks_per_odom - std::round(ticks_per_odom)) > 1e-9) {
-    throw std::invalid_argument("odom_rate = " + std::to_string(config.odom_rate) +
-                                ": must divide physics_rate");
+    throw std::invalid_argument(
+        common::badValue("odom_rate", config.odom_rate, "must divide physics_rate"));
   }
   if (!std::isfinite(config.start.x) || !std::isfinite(config.start.y) ||
       !std::isfinite(config.start.yaw)) {

@@ -34,6 +34,23 @@ std::shared_ptr<const sim::World> halls() {
   return world;
 }
 
+/// m^2 of ground-truth explorable cells that the grid knows, counted cell by cell from the grid's
+/// states at the cells' centres: not from the incremental counters the environment reports.
+double knownExplorableArea(const ExplorationEnv& env) {
+  const sim::GroundTruthMap& truth = env.groundTruth();
+  const mapping::OccupancyGrid2D& grid = env.mapper().grid();
+  std::size_t known = 0;
+  for (int r = 0; r < truth.height; ++r) {
+    for (int c = 0; c < truth.width; ++c) {
+      if (truth.explorable[static_cast<std::size_t>(r) * truth.width + c] != 0) continue;
+      const double x = truth.origin_x + (c + 0.5) * truth.resolution;
+      const double y = truth.origin_y + (r + 0.5) * truth.resolution;
+      known += grid.state(grid.cellOf(x, y)) != mapping::CellState::kUnknown;
+    }
+  }
+  return static_cast<double>(known) * truth.resolution * truth.resolution;
+}
+
 int zeroTurn(const nn::ModelCard& c) {
   for (std::size_t i = 0; i < c.angular_actions.size(); ++i) {
     if (c.angular_actions[i] == 0.0) return static_cast<int>(i);
@@ -83,22 +100,27 @@ TEST(ExplorationEnv, CompactCardObservationRewardAndInfo) {
   EXPECT_GT(start.explored_ratio, 0.4);
   EXPECT_LT(start.explored_ratio, 0.8);
   EXPECT_NEAR(start.explorable_area, 30.0 * 10.0, 20.0);
-  const double h0 = start.entropy;
+  EXPECT_NEAR(start.explorable_area, env.groundTruth().explorableArea(), 1e-9);
+  const double known0 = knownExplorableArea(env);
+  EXPECT_NEAR(start.explored_area, known0, 1e-9);
+  EXPECT_NEAR(start.entropy, start.explorable_area - known0, 1e-9);
 
   const EnvStep s = env.step(3, zeroTurn(compact));  // 0.6 m/s straight on
   EXPECT_FALSE(s.done);
   EXPECT_EQ(s.info.step, 1);
   EXPECT_NEAR(s.info.time, 0.1, 1e-9);
   EXPECT_DOUBLE_EQ(s.info.commanded_linear, 0.6);
-  EXPECT_NEAR(s.info.reward_map, h0 - s.info.entropy, 1e-9);
-  EXPECT_GE(s.info.reward_map, 0.0);
+  // R_map (eq. 13) is the explorable area this step made known, recounted from the grid.
+  const double known1 = knownExplorableArea(env);
+  EXPECT_NEAR(s.info.reward_map, known1 - known0, 1e-9);
+  EXPECT_NEAR(s.info.explored_area, known1, 1e-9);
   EXPECT_NEAR(s.info.reward_control, 0.6, 1e-12);
   EXPECT_NEAR(s.reward, 0.5 * s.info.reward_map + 0.02 * 0.6, 1e-9);
   EXPECT_GT(s.info.path_length, 0.0);
   EXPECT_LT(s.info.path_length, 0.07);  // accelerating at 2 m/s^2 from rest
   EXPECT_GT(s.info.linear_velocity, 0.0);
-  EXPECT_NEAR(s.info.explored_area, s.info.explored_ratio * s.info.explorable_area, 1e-9);
-  EXPECT_NEAR(s.info.entropy, s.info.explorable_area - s.info.explored_area, 1e-6);
+  EXPECT_NEAR(s.info.explored_ratio, known1 / env.groundTruth().explorableArea(), 1e-12);
+  EXPECT_NEAR(s.info.entropy, env.groundTruth().explorableArea() - known1, 1e-9);
   // The 0.6 m crate 3 m ahead, 2 m left is in the map.
   EXPECT_EQ(env.mapper().grid().state(env.mapper().grid().cellOf(-7.0 - 0.25, 2.0)),
             mapping::CellState::kOccupied);
