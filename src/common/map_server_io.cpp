@@ -88,6 +88,27 @@ std::vector<unsigned char> readImage(const std::string& path, int* width, int* h
 
 }  // namespace
 
+MapServerMap mapServerMapOf(const std::vector<std::int8_t>& cells, int width, int height,
+                            double resolution, double origin_x, double origin_y,
+                            int occupied_percent) {
+  if (width < 0 || height < 0 || cells.size() != static_cast<std::size_t>(width) * height) {
+    throw std::invalid_argument(std::to_string(cells.size()) + " cells for a map of " +
+                                std::to_string(width) + " x " + std::to_string(height));
+  }
+  MapServerMap map;
+  map.width = width;
+  map.height = height;
+  map.resolution = resolution;
+  map.origin_x = origin_x;
+  map.origin_y = origin_y;
+  map.cells.reserve(cells.size());
+  for (const std::int8_t v : cells) {
+    map.cells.push_back(v < 0 ? CellState::kUnknown
+                              : (v >= occupied_percent ? CellState::kOccupied : CellState::kFree));
+  }
+  return map;
+}
+
 void saveMapServer(const MapServerMap& map, const std::string& yaml_path) {
   if (map.width < 0 || map.height < 0 ||
       map.cells.size() != static_cast<std::size_t>(map.width) * map.height) {

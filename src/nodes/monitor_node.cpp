@@ -117,19 +117,9 @@ class RunMonitor {
  private:
   // The last map as a map_server PGM + YAML (occupied >= 60 %, as occupancy_node thresholds it).
   void saveMapPgm(const std::string& yaml_path) const {
-    mapping::MapServerMap m;
-    m.width = map_.width;
-    m.height = map_.height;
-    m.resolution = map_.resolution;
-    m.origin_x = map_.origin_x;
-    m.origin_y = map_.origin_y;
-    m.cells.reserve(map_.cells.size());
-    for (const std::int8_t v : map_.cells) {
-      m.cells.push_back(
-          v < 0 ? mapping::CellState::kUnknown
-                : (v >= 60 ? mapping::CellState::kOccupied : mapping::CellState::kFree));
-    }
-    mapping::saveMapServer(m, yaml_path);
+    common::saveMapServer(common::mapServerMapOf(map_.cells, map_.width, map_.height,
+                                                 map_.resolution, map_.origin_x, map_.origin_y, 60),
+                          yaml_path);
   }
 
   double sinceStart(const ros::Time& stamp) {

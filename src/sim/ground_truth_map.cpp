@@ -296,24 +296,12 @@ GroundTruthMap computeGroundTruthMap(const World& world, const Pose2& start,
 }
 
 void writeGroundTruthMaps(const GroundTruthMap& map, const std::string& stem) {
-  common::MapServerMap out;
-  out.width = map.width;
-  out.height = map.height;
-  out.resolution = map.resolution;
-  out.origin_x = map.origin_x;
-  out.origin_y = map.origin_y;
-  // The rasters hold 100 occupied, 0 free, -1 unknown, row 0 at the bottom, as map_server maps.
-  const auto write = [&](const std::vector<std::int8_t>& cells, const std::string& yaml) {
-    out.cells.resize(cells.size());
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      out.cells[i] =
-          cells[i] < 0 ? common::CellState::kUnknown
-                       : (cells[i] >= 50 ? common::CellState::kOccupied : common::CellState::kFree);
-    }
-    common::saveMapServer(out, yaml);
-  };
-  write(map.occupancy, stem + "_occupancy.yaml");
-  write(map.explorable, stem + "_explorable.yaml");
+  for (const auto& [cells, suffix] : {std::pair{&map.occupancy, "_occupancy.yaml"},
+                                      std::pair{&map.explorable, "_explorable.yaml"}}) {
+    common::saveMapServer(common::mapServerMapOf(*cells, map.width, map.height, map.resolution,
+                                                 map.origin_x, map.origin_y),
+                          stem + suffix);
+  }
 }
 
 }  // namespace lidar_active_slam::sim

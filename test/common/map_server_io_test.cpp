@@ -177,6 +177,21 @@ TEST(MapServerIo, BadFilesAreRefusedNamingTheFileAndTheFault) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(MapServerIo, OccupancyGridCellsBecomeTheThreeStates) {
+  const std::vector<std::int8_t> cells = {-1, 0, 49, 50, 59, 60, 100, -128};
+  const MapServerMap half = mapServerMapOf(cells, 4, 2, 0.1, -3.0, 4.0);
+  using S = CellState;
+  EXPECT_EQ(half.cells, (std::vector<S>{S::kUnknown, S::kFree, S::kFree, S::kOccupied, S::kOccupied,
+                                        S::kOccupied, S::kOccupied, S::kUnknown}));
+  EXPECT_EQ(half.at(3, 0), S::kOccupied);  // row 0 is the first row of cells
+  EXPECT_EQ(half.origin_x, -3.0);
+  const MapServerMap sixty = mapServerMapOf(cells, 4, 2, 0.1, 0.0, 0.0, 60);
+  EXPECT_EQ(sixty.at(1, 1), S::kOccupied);  // 60
+  EXPECT_EQ(sixty.at(0, 1), S::kFree);      // 59
+  EXPECT_EQ(sixty.at(3, 0), S::kFree);      // 50
+  EXPECT_THROW(mapServerMapOf(cells, 3, 2, 0.1, 0.0, 0.0), std::invalid_argument);
+}
+
 TEST(MapServerIo, SavingABadMapOrToNowhereThrows) {
   const auto dir = scratchDir("bad_save");
   MapServerMap torn = randomMap(4, 4, 1);

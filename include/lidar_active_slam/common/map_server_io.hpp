@@ -22,6 +22,13 @@ struct MapServerMap {
   CellState at(int x, int y) const { return cells[static_cast<std::size_t>(y) * width + x]; }
 };
 
+/// A map from cells as nav_msgs/OccupancyGrid holds them (-1 unknown, else the occupancy in
+/// percent, occupied from `occupied_percent`), row 0 at the bottom. Throws std::invalid_argument
+/// when the cells do not match width x height.
+MapServerMap mapServerMapOf(const std::vector<std::int8_t>& cells, int width, int height,
+                            double resolution, double origin_x, double origin_y,
+                            int occupied_percent = 50);
+
 /// Writes `<yaml_path>` and the PGM beside it (same name, .pgm): occupied 0, free 254, unknown
 /// 205, mode trinary, occupied_thresh 0.65, free_thresh 0.196, as map_saver writes them; numbers
 /// with 17 significant digits, so that they read back exactly. Both files are replaced atomically.
