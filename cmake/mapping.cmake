@@ -1,6 +1,6 @@
 # Occupancy mapping (issue 4): tiled 2D log-odds grid, 3D -> 2D projection, local map, entropy,
 # OctoMap wrapper, map_server I/O. ROS-free.
-# yaml-cpp is found by cmake/ros.cmake, included before this file.
+# yaml-cpp is found by cmake/common.cmake, included before this file.
 find_package(octomap REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -1,6 +1,5 @@
-# Message conversions and parameter loading: the only library that sees ROS types.
-find_package(yaml-cpp REQUIRED)
-
+# Message conversions and parameter loading: the only library that sees ROS types (yaml-cpp is
+# found by cmake/common.cmake).
 add_library(las_ros src/ros/point_cloud_conversion.cpp src/ros/image_conversion.cpp
                     src/ros/param_reader.cpp src/ros/encoding_params.cpp
                     src/ros/cloud_conversion_params.cpp)
