@@ -13,6 +13,7 @@ add_library(las_lio
   src/lio/imu_preintegration.cpp
   src/lio/lio_config.cpp
   src/lio/lio_estimator.cpp
+  src/lio/point_files.cpp
   src/lio/pose_manifold.cpp
   src/lio/preprocessor.cpp
   src/lio/scan_matcher.cpp
@@ -24,7 +25,8 @@ install(TARGETS las_lio
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
-foreach(name factors imu_preintegration preprocessor deskew registration estimator trajectory)
+foreach(name factors imu_preintegration preprocessor deskew registration estimator trajectory
+             point_files)
   las_add_gtest(lio_${name}_test SOURCES test/lio/${name}_test.cpp DEPENDS las_lio)
 endforeach()
 
@@ -60,11 +62,19 @@ las_strict_warnings(trajectory_eval)
 install(TARGETS las_lio_reference las_ros_lio
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS lio_node lio_offline trajectory_eval
+add_executable(ply_to_kitti src/tools/ply_to_kitti.cpp)
+target_link_libraries(ply_to_kitti las_lio)
+las_strict_warnings(ply_to_kitti)
+
+install(TARGETS lio_node lio_offline trajectory_eval ply_to_kitti
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   las_add_gtest(ros_lio_config_test SOURCES test/ros/lio_config_test.cpp DEPENDS las_ros_lio)
+  add_rostest_gtest(lio_node_rostest test/lio/lio_node.test test/lio/lio_node_rostest.cpp)
+  target_link_libraries(lio_node_rostest las_ros ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  add_dependencies(lio_node_rostest lio_node sim_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  las_strict_warnings(lio_node_rostest)
 endif()
 
 # The evaluation drive: a route planner on the simulator's ground truth and the recorder.

@@ -6,6 +6,7 @@ find_package(sdformat12 REQUIRED)
 find_package(assimp REQUIRED)
 
 add_library(las_sim
+  src/sim/chassis_motion.cpp
   src/sim/collision_world.cpp
   src/sim/environment.cpp
   src/sim/grid_visibility.cpp
@@ -36,7 +37,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=
                               COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
-foreach(name collision_world drive environment ground_truth imu lidar map_image pedestrians
+foreach(name chassis collision_world drive environment ground_truth imu lidar map_image pedestrians
              procedural sdf_world sdf_world_writer training_world eval_worlds world_source)
   las_add_gtest(sim_${name}_test SOURCES test/sim/${name}_test.cpp DEPENDS las_sim)
 endforeach()

@@ -12,6 +12,8 @@ procedural_open_fraction: 0.3   # share of open areas among the blocks
 procedural_room_clutter: 0.04   # obstacles per m^2 in rooms
 procedural_open_clutter: 0.06   # obstacles per m^2 in open areas
 procedural_pedestrians: 0       # people walking corridors (0.7 m/s)
+procedural_ramps: 0             # gentle round hills driven over (chassis_motion gives height, roll, pitch)
+procedural_ramp_height: 0.2     # m (over a 3 m smootherstep run)
 add_ground_plane: true    # add z = 0 when the world has no plane
 # Episode
 use_world_start: true     # start where the world says (procedural: a free corridor pose)
@@ -46,6 +48,16 @@ lidar_range_noise_stddev: 0.01  # m
 lidar_mount_x: 0.0            # m, velodyne in base_link (see urdf/scout_mini.urdf)
 lidar_mount_y: 0.0
 lidar_mount_z: 0.32
+lidar_body_occlusion: false   # the chassis blocks the beams that meet it (the lowest rings)
+# Chassis motion beyond the planar drive (off: the robot drives on z = 0, level)
+chassis_motion: false
+chassis_vibration_roll: 0.0   # rad, amplitude at chassis_vibration_speed and above
+chassis_vibration_pitch: 0.0  # rad
+chassis_vibration_heave: 0.0  # m
+chassis_vibration_speed: 1.0  # m/s
+chassis_bump_spacing: 0.0     # m between bumps on the floor (0 = none; else >= 4 bump radii)
+chassis_bump_height: 0.02     # m
+chassis_bump_radius: 0.15     # m
 # IMU (MEMS densities, Kalibr convention)
 imu_rate: 200.0                     # Hz (divides physics_rate)
 imu_accel_noise_density: 2.0e-3     # m/s^2/sqrt(Hz)

@@ -1,5 +1,6 @@
 #include "lidar_active_slam/lio/gicp_odometry.hpp"
 
+#include <cmath>
 #include <deque>
 
 #include <pcl/common/transforms.h>
@@ -29,8 +30,12 @@ Eigen::Isometry3d GicpOdometry::process(const std::vector<Eigen::Vector3d>& poin
   Impl& s = *impl_;
   pcl::PointCloud<pcl::PointXYZ>::Ptr raw(new pcl::PointCloud<pcl::PointXYZ>);
   raw->reserve(points.size());
-  for (const auto& p : points)
-    raw->push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
+  // PCL's kd-trees abort on a non-finite query: only finite points reach PCL.
+  for (const auto& p : points) {
+    const pcl::PointXYZ q(float(p.x()), float(p.y()), float(p.z()));
+    if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) raw->push_back(q);
+  }
+  if (raw->size() < 10) return s.pose;
   pcl::PointCloud<pcl::PointXYZ>::Ptr scan(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   const float leaf = static_cast<float>(s.config.voxel_size);

@@ -90,8 +90,12 @@ class SimPublisher {
     }
     if (++ticks_since_odom_ >= ticks_per_odom_) {
       ticks_since_odom_ = 0;
-      const nav_msgs::Odometry odom = ros_conversions::toOdometryMsg(
-          env_.pose(), env_.twist(), stamp, config_.world_frame, config_.base_frame);
+      const nav_msgs::Odometry odom =
+          config_.sim.chassis.enabled
+              ? ros_conversions::toOdometryMsg(env_.pose3(), env_.twist(), stamp,
+                                               config_.world_frame, config_.base_frame)
+              : ros_conversions::toOdometryMsg(env_.pose(), env_.twist(), stamp,
+                                               config_.world_frame, config_.base_frame);
       odom_.publish(odom);
       if (tf_) tf_->sendTransform(ros_conversions::toTransformMsg(odom));
     }

@@ -42,6 +42,26 @@ nav_msgs::Odometry toOdometryMsg(const sim::Pose2& pose, const sim::Twist2& twis
   return msg;
 }
 
+nav_msgs::Odometry toOdometryMsg(const Eigen::Isometry3d& pose, const sim::Twist2& twist,
+                                 double stamp, const std::string& world_frame,
+                                 const std::string& base_frame) {
+  nav_msgs::Odometry msg;
+  msg.header.stamp = ros::Time(stamp);
+  msg.header.frame_id = world_frame;
+  msg.child_frame_id = base_frame;
+  msg.pose.pose.position.x = pose.translation().x();
+  msg.pose.pose.position.y = pose.translation().y();
+  msg.pose.pose.position.z = pose.translation().z();
+  const Eigen::Quaterniond q(pose.rotation());
+  msg.pose.pose.orientation.w = q.w();
+  msg.pose.pose.orientation.x = q.x();
+  msg.pose.pose.orientation.y = q.y();
+  msg.pose.pose.orientation.z = q.z();
+  msg.twist.twist.linear.x = twist.linear;
+  msg.twist.twist.angular.z = twist.angular;
+  return msg;
+}
+
 geometry_msgs::TransformStamped toTransformMsg(const nav_msgs::Odometry& odom) {
   geometry_msgs::TransformStamped msg;
   msg.header = odom.header;

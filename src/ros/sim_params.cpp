@@ -42,6 +42,17 @@ SimNodeConfig loadSimNodeConfig(const ParamReader& params) {
   params.get("lidar_max_range", &l.max_range);
   params.get("lidar_range_noise_stddev", &l.range_noise_stddev);
   readVector(params, "lidar_mount", &l.mount_xyz);
+  params.get("lidar_body_occlusion", &l.body_occlusion);
+
+  sim::ChassisConfig& c = s.chassis;
+  params.get("chassis_motion", &c.enabled);
+  params.get("chassis_vibration_roll", &c.vibration_roll);
+  params.get("chassis_vibration_pitch", &c.vibration_pitch);
+  params.get("chassis_vibration_heave", &c.vibration_heave);
+  params.get("chassis_vibration_speed", &c.vibration_speed);
+  params.get("chassis_bump_spacing", &c.bump_spacing);
+  params.get("chassis_bump_height", &c.bump_height);
+  params.get("chassis_bump_radius", &c.bump_radius);
 
   sim::ImuConfig& i = s.imu;
   params.get("imu_rate", &i.rate);
@@ -72,6 +83,8 @@ SimNodeConfig loadSimNodeConfig(const ParamReader& params) {
   params.get("procedural_room_clutter", &p.room_clutter);
   params.get("procedural_open_clutter", &p.open_clutter);
   params.get("procedural_pedestrians", &p.pedestrians);
+  params.get("procedural_ramps", &p.ramps);
+  params.get("procedural_ramp_height", &p.ramp_height);
 
   params.get("use_world_start", &config.use_world_start);
   params.get("start_x", &config.start.x);

@@ -28,6 +28,7 @@ SimEnvironment::SimEnvironment(const SimConfig& config)
       dt_(1.0 / config.physics_rate),
       ticks_per_imu_(static_cast<int>(std::lround(config.physics_rate / config.imu.rate))),
       drive_(config.drive),
+      chassis_(config.chassis, config.drive),
       imu_(config.imu),
       lidar_(config.lidar) {
   auto empty = std::make_shared<World>();
@@ -73,6 +74,7 @@ void SimEnvironment::reset(std::shared_ptr<const World> world, const Pose2& star
     collision_world_ = std::move(collision_world);
     ray_scene_ = std::move(ray_scene);
     world_ = world;
+    chassis_.setWorld(world_.get());
   }
   pedestrians_ = std::move(pedestrians);
   ray_scene_->setPedestrians(pedestrians_->capsules());
@@ -84,6 +86,32 @@ void SimEnvironment::reset(std::shared_ptr<const World> world, const Pose2& star
   next_firing_ = 0;
   collisions_ = 0;
   scan_ = lidar_.emptyScan(0.0);
+}
+
+Eigen::Isometry3d SimEnvironment::pose3() const {
+  const Pose2& p = drive_.pose();
+  if (!config_.chassis.enabled) {
+    return Eigen::Translation3d(p.x, p.y, 0.0) * Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ());
+  }
+  return chassis_.pose(p, drive_.twist().linear, time());
+}
+
+ImuSample SimEnvironment::tiltedImuSample(double stamp) {
+  // Central differences of the chassis pose (the drive extrapolated with the step's constant
+  // accelerations, which is exact within the step): O(h^2) truncation, ~1e-6 m/s^2 of rounding.
+  constexpr double h = 2e-4;
+  const Eigen::Vector3d mount = imu_.mount().translation();
+  Eigen::Isometry3d poses[3];
+  for (int k = 0; k < 3; ++k) {
+    const double tau = (k - 1) * h;
+    poses[k] = chassis_.pose(drive_.extrapolate(tau), drive_.speedExtrapolated(tau), stamp + tau);
+  }
+  const Eigen::Vector3d acceleration =
+      (poses[2] * mount - 2.0 * (poses[1] * mount) + poses[0] * mount) / (h * h);
+  const Eigen::AngleAxisd turn(poses[0].rotation().transpose() * poses[2].rotation());
+  const Eigen::Vector3d angular_velocity = turn.angle() * turn.axis() / (2.0 * h);
+  return imu_.measureTilted(stamp, poses[1].rotation(), acceleration, angular_velocity,
+                            dt_ * ticks_per_imu_);
 }
 
 void SimEnvironment::setCommand(const Twist2& command) { drive_.setCommand(command, time()); }
@@ -99,8 +127,13 @@ void SimEnvironment::castFiringsUntil(double step_start, double step_end) {
   while (next_firing_ < lidar_.firings()) {
     const double t = scan_start + lidar_.firingTime(next_firing_);
     if (t >= step_end - 1e-12) break;
-    lidar_.castFiring(*ray_scene_, sensorInWorld(drive_.poseAfter(t - step_start)), next_firing_,
-                      &lidar_rng_, &scan_);
+    const double tau = t - step_start;
+    const Eigen::Isometry3f sensor =
+        config_.chassis.enabled ? (chassis_.pose(drive_.poseAfter(tau), drive_.speedAfter(tau), t) *
+                                   Eigen::Translation3d(config_.lidar.mount_xyz))
+                                      .cast<float>()
+                                : sensorInWorld(drive_.poseAfter(tau));
+    lidar_.castFiring(*ray_scene_, sensor, next_firing_, &lidar_rng_, &scan_);
     ++next_firing_;
   }
 }
@@ -129,7 +162,9 @@ TickResult SimEnvironment::tick() {
   }
   ++ticks_;
   result.time = time();
-  if (ticks_ % ticks_per_imu_ == 0) {
+  if (ticks_ % ticks_per_imu_ == 0 && config_.chassis.enabled) {
+    result.imu = tiltedImuSample(result.time);
+  } else if (ticks_ % ticks_per_imu_ == 0) {
     BodyMotion motion;
     const Twist2& twist = drive_.twist();
     // Planar motion: forward acceleration dv/dt, centripetal v w, yaw rate and its derivative.
@@ -166,6 +201,7 @@ StepResult SimEnvironment::step(const Twist2& command) {
   }
   result.time = time();
   result.pose = drive_.pose();
+  result.pose3 = pose3();
   result.twist = drive_.twist();
   return result;
 }

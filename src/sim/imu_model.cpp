@@ -43,14 +43,41 @@ ImuSample ImuModel::trueSample(double stamp, const BodyMotion& motion) const {
   return sample;
 }
 
+ImuSample ImuModel::trueSampleTilted(double stamp, const Eigen::Matrix3d& base_in_world,
+                                     const Eigen::Vector3d& mount_acceleration_world,
+                                     const Eigen::Vector3d& angular_velocity) const {
+  const Eigen::Vector3d specific_force_world =
+      mount_acceleration_world + Eigen::Vector3d(0, 0, config_.gravity);
+  const Eigen::Matrix3d to_imu = mount_.rotation().transpose();
+  ImuSample sample;
+  sample.stamp = stamp;
+  sample.specific_force = to_imu * (base_in_world.transpose() * specific_force_world);
+  sample.angular_velocity = to_imu * angular_velocity;
+  return sample;
+}
+
+ImuSample ImuModel::corrupt(const ImuSample& truth, double sqrt_dt) {
+  ImuSample sample = truth;
+  sample.specific_force += accel_bias_ + config_.accel_noise_density / sqrt_dt * gaussian3();
+  sample.angular_velocity += gyro_bias_ + config_.gyro_noise_density / sqrt_dt * gaussian3();
+  return sample;
+}
+
 ImuSample ImuModel::measure(double stamp, const BodyMotion& motion, double dt) {
   const double sqrt_dt = std::sqrt(dt);
   accel_bias_ += config_.accel_bias_random_walk * sqrt_dt * gaussian3();
   gyro_bias_ += config_.gyro_bias_random_walk * sqrt_dt * gaussian3();
-  ImuSample sample = trueSample(stamp, motion);
-  sample.specific_force += accel_bias_ + config_.accel_noise_density / sqrt_dt * gaussian3();
-  sample.angular_velocity += gyro_bias_ + config_.gyro_noise_density / sqrt_dt * gaussian3();
-  return sample;
+  return corrupt(trueSample(stamp, motion), sqrt_dt);
+}
+
+ImuSample ImuModel::measureTilted(double stamp, const Eigen::Matrix3d& base_in_world,
+                                  const Eigen::Vector3d& mount_acceleration_world,
+                                  const Eigen::Vector3d& angular_velocity, double dt) {
+  const double sqrt_dt = std::sqrt(dt);
+  accel_bias_ += config_.accel_bias_random_walk * sqrt_dt * gaussian3();
+  gyro_bias_ += config_.gyro_bias_random_walk * sqrt_dt * gaussian3();
+  return corrupt(trueSampleTilted(stamp, base_in_world, mount_acceleration_world, angular_velocity),
+                 sqrt_dt);
 }
 
 }  // namespace lidar_active_slam::sim

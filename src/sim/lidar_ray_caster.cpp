@@ -1,8 +1,32 @@
 #include "lidar_active_slam/sim/lidar_ray_caster.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace lidar_active_slam::sim {
+
+namespace {
+
+/// Entry distance of the ray from the origin along unit direction d into the box [lo, hi] (slab
+/// method), infinity when it misses. The origin is outside the box.
+float rayBoxEntry(const Eigen::Vector3d& d, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  double enter = 0.0, leave = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    if (std::fabs(d[k]) < 1e-12) {
+      if (lo[k] > 0.0 || hi[k] < 0.0) return std::numeric_limits<float>::infinity();
+      continue;
+    }
+    double t0 = lo[k] / d[k], t1 = hi[k] / d[k];
+    if (t0 > t1) std::swap(t0, t1);
+    enter = std::max(enter, t0);
+    leave = std::min(leave, t1);
+  }
+  return enter <= leave && enter > 0.0 ? static_cast<float>(enter)
+                                       : std::numeric_limits<float>::infinity();
+}
+
+}  // namespace
 
 LidarRayCaster::LidarRayCaster(const LidarConfig& config) : config_(config) {
   directions_.reserve(static_cast<std::size_t>(config.firings_per_revolution * config.rings));
@@ -15,6 +39,21 @@ LidarRayCaster::LidarRayCaster(const LidarConfig& config) : config_(config) {
                                static_cast<float>(std::sin(e)));
     }
   }
+  if (config.body_occlusion) {
+    // The body is rigid with the sensor: each beam's distance to it is fixed.
+    const Eigen::Vector3d lo = config.body_min - config.mount_xyz;
+    const Eigen::Vector3d hi = config.body_max - config.mount_xyz;
+    body_range_.reserve(directions_.size());
+    for (const Eigen::Vector3f& d : directions_) {
+      body_range_.push_back(rayBoxEntry(d.cast<double>().normalized(), lo, hi));
+    }
+  }
+}
+
+
+float LidarRayCaster::bodyRange(int firing, int ring) const {
+  if (body_range_.empty()) return std::numeric_limits<float>::infinity();
+  return body_range_[static_cast<std::size_t>(firing * config_.rings + ring)];
 }
 
 double LidarRayCaster::elevation(int ring) const {
@@ -52,6 +91,18 @@ void LidarRayCaster::castFiring(const RayScene& scene, const Eigen::Isometry3f& 
     // Rays start at the sensor: something closer than min_range still blocks the beam (the
     // sensor drops that return rather than seeing past it).
     scene.castBundle(origin, world, count, 0.0F, max_range, range, cos_incidence);
+    if (!body_range_.empty()) {
+      // The beam meets the robot's own body first: that is what it returns, if anything.
+      const float* body = body_range_.data() + firing * config_.rings + first;
+      for (int i = 0; i < count; ++i) {
+        if (body[i] < range[i] || !std::isfinite(range[i])) {
+          if (std::isfinite(body[i])) {
+            range[i] = body[i];
+            cos_incidence[i] = 1.0F;
+          }
+        }
+      }
+    }
     for (int i = 0; i < count; ++i) {
       if (!std::isfinite(range[i]) || range[i] < min_range) continue;
       const float measured = range[i] + noise * normal(*rng);

@@ -28,6 +28,16 @@ std::string ProceduralWorldConfig::validate() const {
   if (!(room_clutter >= 0.0 && room_clutter <= 0.5)) {
     return bad("room_clutter", room_clutter, "in [0, 0.5] per m^2");
   }
+  if (!(ramps >= 0 && ramps <= 10000)) return bad("ramps", ramps, "in [0, 10000]");
+  if (!(ramp_height >= 0.0 && ramp_height <= 1.0)) {
+    return bad("ramp_height", ramp_height, "in [0, 1] m");
+  }
+  if (!(ramp_plateau_radius >= 0.0 && ramp_plateau_radius <= 20.0)) {
+    return bad("ramp_plateau_radius", ramp_plateau_radius, "in [0, 20] m");
+  }
+  if (!(ramp_run >= 0.5 && ramp_run <= 50.0 && ramp_height <= 0.15 * ramp_run)) {
+    return bad("ramp_run", ramp_run, "in [0.5, 50] m and >= ramp_height / 0.15 (gentle)");
+  }
   if (!(open_clutter >= 0.0 && open_clutter <= 0.5)) {
     return bad("open_clutter", open_clutter, "in [0, 0.5] per m^2");
   }
@@ -59,6 +69,7 @@ class Generator {
     world.start =
         Pose2{0.5 * (first.x0 + first.x1), 0.5 * (first.y0 + first.y1), uniform(-M_PI, M_PI)};
     people(&world);
+    ramps(&world);
     // Centre the place on the world origin, as maps and rviz expect.
     const Eigen::Vector3d shift(-0.5 * config_.size_x, -0.5 * config_.size_y, 0.0);
     for (WorldShape& shape : world.shapes) {
@@ -68,6 +79,10 @@ class Generator {
     world.start->y += shift.y();
     for (PedestrianRoute& route : world.pedestrians) {
       for (Eigen::Vector2d& p : route.waypoints) p += shift.head<2>();
+    }
+    for (Ramp& ramp : world.ramps) {
+      ramp.x += shift.x();
+      ramp.y += shift.y();
     }
     return world;
   }
@@ -180,6 +195,52 @@ class Generator {
         route.waypoints = {{cx, c.y0 + 1.0}, {cx, c.y1 - 1.0}};
       }
       world->pedestrians.push_back(route);
+    }
+  }
+
+  // Distance in the ground plane from (x, y) to a box's or cylinder's footprint.
+  static double footprintDistance(const WorldShape& shape, double x, double y) {
+    const Eigen::Vector3d local =
+        shape.pose.inverse() * Eigen::Vector3d(x, y, shape.pose.translation().z());
+    if (shape.type == ShapeType::kCylinder) {
+      return std::max(0.0, std::hypot(local.x(), local.y()) - shape.radius);
+    }
+    const double dx = std::max(0.0, std::fabs(local.x()) - 0.5 * shape.size.x());
+    const double dy = std::max(0.0, std::fabs(local.y()) - 0.5 * shape.size.y());
+    return std::hypot(dx, dy);
+  }
+
+  void ramps(World* world) {
+    if (config_.ramps <= 0) return;
+    std::mt19937_64 rng(config_.seed ^ 0x52414D50ULL);
+    const auto draw = [&rng](double low, double high) {
+      return std::uniform_real_distribution<double>(low, high)(rng);
+    };
+    Ramp ramp;
+    ramp.height = config_.ramp_height;
+    ramp.plateau_radius = config_.ramp_plateau_radius;
+    ramp.run = config_.ramp_run;
+    const double keep_clear = ramp.plateau_radius + 0.5;
+    for (int attempt = 0;
+         attempt < 200 * config_.ramps && static_cast<int>(world->ramps.size()) < config_.ramps;
+         ++attempt) {
+      ramp.x = draw(keep_clear, config_.size_x - keep_clear);
+      ramp.y = draw(keep_clear, config_.size_y - keep_clear);
+      if (std::hypot(ramp.x - world->start->x, ramp.y - world->start->y) <
+          ramp.outerRadius() + 1.0) {
+        continue;
+      }
+      bool clear = true;
+      for (const Ramp& other : world->ramps) {
+        clear = clear && std::hypot(ramp.x - other.x, ramp.y - other.y) >
+                             ramp.outerRadius() + other.outerRadius();
+      }
+      for (const WorldShape& shape : world->shapes) {
+        if (!clear) break;
+        if (shape.type != ShapeType::kBox && shape.type != ShapeType::kCylinder) continue;
+        clear = footprintDistance(shape, ramp.x, ramp.y) > keep_clear;
+      }
+      if (clear) world->ramps.push_back(ramp);
     }
   }
 

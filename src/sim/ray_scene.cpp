@@ -85,6 +85,14 @@ RayScene::RayScene(const World& world, int cylinder_segments) {
       triangles.push_back(triangle + Eigen::Vector3i::Constant(offset));
     }
   }
+  for (const Ramp& ramp : world.ramps) {
+    const TriangleMesh mesh = triangulate(ramp);
+    const int offset = static_cast<int>(vertices.size());
+    vertices.insert(vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
+    for (const Eigen::Vector3i& triangle : mesh.triangles) {
+      triangles.push_back(triangle + Eigen::Vector3i::Constant(offset));
+    }
+  }
   triangle_count_ = triangles.size();
   if (!triangles.empty()) attachTriangles(device_, static_scene_, vertices, triangles);
   attachSpheres(device_, static_scene_, world);

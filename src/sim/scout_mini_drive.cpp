@@ -49,6 +49,10 @@ void ScoutMiniDrive::plan(double now, double dt) {
 
 Pose2 ScoutMiniDrive::poseAfter(double tau) const {
   if (tau <= 0.0 || stopped_) return pose_;
+  return extrapolate(tau);
+}
+
+Pose2 ScoutMiniDrive::extrapolate(double tau) const {
   // RK4 on x' = v cos(yaw), y' = v sin(yaw), yaw' = w with v, w linear in time. The yaw is exact
   // (quadratic), so only the position carries RK4's O(tau^5) error: below 1e-12 m per step.
   const double v0 = twist_.linear;

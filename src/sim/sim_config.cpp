@@ -65,7 +65,13 @@ std::string LidarConfig::validate() const {
               "> min_range"),
         check(nonNegative(range_noise_stddev), "lidar.range_noise_stddev", range_noise_stddev,
               ">= 0 m"),
-        check(mount_xyz.allFinite(), "lidar.mount_z", mount_xyz.z(), "finite")}) {
+        check(mount_xyz.allFinite(), "lidar.mount_z", mount_xyz.z(), "finite"),
+        check(
+            body_min.allFinite() && body_max.allFinite() && (body_max - body_min).minCoeff() > 0.0,
+            "lidar.body_max - body_min", (body_max - body_min).minCoeff(), "> 0 m on each axis"),
+        check(!body_occlusion || (mount_xyz.array() < body_min.array()).any() ||
+                  (mount_xyz.array() > body_max.array()).any(),
+              "lidar.mount_z", mount_xyz.z(), "outside the body box when body_occlusion is on")}) {
     if (!why.empty()) return why;
   }
   return "";
@@ -94,6 +100,28 @@ std::string ImuConfig::validate() const {
   return "";
 }
 
+std::string ChassisConfig::validate() const {
+  for (const std::string& why :
+       {check(nonNegative(vibration_roll) && vibration_roll < 0.2, "chassis.vibration_roll",
+              vibration_roll, "in [0, 0.2) rad"),
+        check(nonNegative(vibration_pitch) && vibration_pitch < 0.2, "chassis.vibration_pitch",
+              vibration_pitch, "in [0, 0.2) rad"),
+        check(nonNegative(vibration_heave) && vibration_heave < 0.1, "chassis.vibration_heave",
+              vibration_heave, "in [0, 0.1) m"),
+        check(positive(vibration_speed), "chassis.vibration_speed", vibration_speed, "> 0 m/s"),
+        check(nonNegative(bump_spacing), "chassis.bump_spacing", bump_spacing, ">= 0 m"),
+        check(nonNegative(bump_height) && bump_height < 0.2, "chassis.bump_height", bump_height,
+              "in [0, 0.2) m"),
+        check(positive(bump_radius) && bump_radius < 2.0, "chassis.bump_radius", bump_radius,
+              "in (0, 2) m"),
+        check(bump_spacing == 0.0 || bump_spacing >= 4.0 * bump_radius, "chassis.bump_spacing",
+              bump_spacing, "0 or >= 4 bump_radius"),
+        check(positive(wheelbase), "chassis.wheelbase", wheelbase, "> 0 m")}) {
+    if (!why.empty()) return why;
+  }
+  return "";
+}
+
 std::string SimConfig::validate() const {
   if (!positive(physics_rate) || physics_rate > 10000.0) {
     return check(false, "physics_rate", physics_rate, "in (0, 10000] Hz");
@@ -101,7 +129,8 @@ std::string SimConfig::validate() const {
   if (cylinder_segments < 3 || cylinder_segments > 1024) {
     return check(false, "cylinder_segments", cylinder_segments, "in [3, 1024]");
   }
-  for (const std::string& why : {drive.validate(), lidar.validate(), imu.validate()}) {
+  for (const std::string& why :
+       {drive.validate(), lidar.validate(), imu.validate(), chassis.validate()}) {
     if (!why.empty()) return why;
   }
   if (!isMultiple(physics_rate, imu.rate)) {

@@ -32,6 +32,25 @@ void World::addCylinder(const std::string& cylinder_name, double x, double y, do
   shapes.push_back(std::move(shape));
 }
 
+double Ramp::heightAt(double px, double py) const {
+  const double r = std::hypot(px - x, py - y);
+  if (r >= plateau_radius + run) return 0.0;
+  if (r <= plateau_radius) return height;
+  const double u = (plateau_radius + run - r) / run;  // 0 at the foot, 1 at the plateau
+  return height * u * u * u * (u * (6.0 * u - 15.0) + 10.0);
+}
+
+double World::groundHeight(double px, double py) const {
+  double h = 0.0;
+  for (const Ramp& ramp : ramps) {
+    if (std::fabs(px - ramp.x) < ramp.outerRadius() &&
+        std::fabs(py - ramp.y) < ramp.outerRadius()) {
+      h = std::max(h, ramp.heightAt(px, py));
+    }
+  }
+  return h;
+}
+
 void World::addGroundPlane() {
   WorldShape shape;
   shape.name = "ground_plane";
@@ -145,6 +164,32 @@ TriangleMesh triangulate(const WorldShape& shape, int segments, double plane_ext
   const Eigen::Isometry3f pose = shape.pose.cast<float>();
   for (Eigen::Vector3f& vertex : local.vertices) vertex = pose * vertex;
   return local;
+}
+
+TriangleMesh triangulate(const Ramp& ramp, int segments, double ring_step) {
+  TriangleMesh mesh;
+  const int rings = std::max(1, static_cast<int>(std::ceil(ramp.run / ring_step)));
+  // Vertex 0: the plateau's centre; then ring k (k = 0 the plateau's edge, k = rings the foot).
+  mesh.vertices.emplace_back(static_cast<float>(ramp.x), static_cast<float>(ramp.y),
+                             static_cast<float>(ramp.height));
+  for (int k = 0; k <= rings; ++k) {
+    const double r = ramp.plateau_radius + ramp.run * k / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double a = 2.0 * M_PI * j / segments;
+      const double px = ramp.x + r * std::cos(a);
+      const double py = ramp.y + r * std::sin(a);
+      mesh.vertices.emplace_back(static_cast<float>(px), static_cast<float>(py),
+                                 static_cast<float>(ramp.heightAt(px, py)));
+    }
+  }
+  const auto at = [segments](int k, int j) { return 1 + k * segments + (j % segments); };
+  for (int j = 0; j < segments; ++j) mesh.triangles.emplace_back(0, at(0, j), at(0, j + 1));
+  for (int k = 0; k < rings; ++k) {
+    for (int j = 0; j < segments; ++j) {
+      addQuad(&mesh, at(k, j), at(k + 1, j), at(k + 1, j + 1), at(k, j + 1));
+    }
+  }
+  return mesh;
 }
 
 }  // namespace lidar_active_slam::sim

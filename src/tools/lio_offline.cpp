@@ -23,6 +23,7 @@
 
 #include "lidar_active_slam/lio/gicp_odometry.hpp"
 #include "lidar_active_slam/lio/lio_estimator.hpp"
+#include "lidar_active_slam/lio/point_files.hpp"
 #include "lidar_active_slam/lio/trajectory.hpp"
 #include "lidar_active_slam/ros/lio_params.hpp"
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
@@ -134,23 +135,6 @@ class Runner {
   long scans_ = 0;
 };
 
-common::LidarScan readKittiBin(const std::string& path, double stamp) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot be read");
-  common::LidarScan scan;
-  scan.stamp = stamp;
-  float v[4];
-  while (in.read(reinterpret_cast<char*>(v), sizeof(v))) {
-    common::LidarPoint p;
-    p.x = v[0];
-    p.y = v[1];
-    p.z = v[2];
-    p.intensity = v[3];
-    scan.points.push_back(p);
-  }
-  return scan;
-}
-
 void runKitti(const Options& options, Runner* runner) {
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(options.kitti)) {
@@ -168,7 +152,7 @@ void runKitti(const Options& options, Runner* runner) {
     if (!stamps.empty()) break;
   }
   for (std::size_t i = 0; i < files.size() && !runner->done(); ++i) {
-    runner->cloud(readKittiBin(files[i], i < stamps.size() ? stamps[i] : 0.1 * double(i)));
+    runner->cloud(lio::readKittiBin(files[i], i < stamps.size() ? stamps[i] : 0.1 * double(i)));
   }
 }
 

@@ -1,7 +1,10 @@
 // record_sim_drive --world W --length METRES --output BAG [--seed S] [--size METRES]
+//                  [--chassis 0|1] [--ramps N]
 // Drives the simulated Scout-mini along a tour of random reachable waypoints (up to 1.8 m/s and
 // pi/3 rad/s) and records /velodyne_points, /imu/data and /ground_truth/odom (50 Hz) to a bag.
-// W: "procedural", a Gazebo .world / model.sdf, or a map_server .yaml.
+// W: "procedural", a Gazebo .world / model.sdf, or a map_server .yaml. --chassis 1: roll/pitch/
+// heave vibration, bumps, the body occluding the lowest rings, and (procedural) one ramp per
+// 400 m^2 unless --ramps says otherwise; the ground truth then carries height, roll and pitch.
 #include <cmath>
 #include <exception>
 #include <iostream>
@@ -23,6 +26,8 @@ int main(int argc, char** argv) {
   std::string world_arg, output;
   double length = 0.0, size = 80.0;
   std::uint64_t seed = 1;
+  bool chassis = false;
+  int ramps = -1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string arg = argv[i], value = argv[i + 1];
     if (arg == "--world")
@@ -35,6 +40,10 @@ int main(int argc, char** argv) {
       seed = std::stoull(value);
     else if (arg == "--size")
       size = std::stod(value);
+    else if (arg == "--chassis")
+      chassis = value == "1";
+    else if (arg == "--ramps")
+      ramps = std::stoi(value);
     else {
       std::cerr << "record_sim_drive: unknown option " << arg << "\n";
       return 2;
@@ -42,7 +51,7 @@ int main(int argc, char** argv) {
   }
   if (world_arg.empty() || output.empty() || !(length > 0.0)) {
     std::cerr << "usage: record_sim_drive --world procedural|FILE.world|MAP.yaml --length METRES "
-                 "--output BAG [--seed S] [--size METRES]\n";
+                 "--output BAG [--seed S] [--size METRES] [--chassis 0|1] [--ramps N]\n";
     return 2;
   }
   try {
@@ -52,6 +61,8 @@ int main(int argc, char** argv) {
       source.procedural.size_x = size;
       source.procedural.size_y = size;
       source.procedural.seed = seed;
+      source.procedural.ramps =
+          ramps >= 0 ? ramps : (chassis ? static_cast<int>(size * size / 400.0) : 0);
     } else {
       const bool yaml = world_arg.size() > 5 && world_arg.substr(world_arg.size() - 5) == ".yaml";
       source.type = yaml ? "map" : "sdf";
@@ -60,6 +71,15 @@ int main(int argc, char** argv) {
     const auto world = sim::loadWorld(source);
     if (!world->start) throw std::invalid_argument(world_arg + ": the world names no start pose");
     sim::SimConfig config;
+    if (chassis) {
+      config.chassis.enabled = true;
+      config.chassis.vibration_roll = 0.005;   // rad (0.29 deg)
+      config.chassis.vibration_pitch = 0.007;  // rad (0.4 deg)
+      config.chassis.vibration_heave = 0.004;  // m
+      config.chassis.bump_spacing = 3.0;
+      config.chassis.bump_height = 0.02;
+      config.lidar.body_occlusion = true;
+    }
     sim::SimEnvironment env(config);
     env.reset(world, *world->start, seed);
     sim::GroundTruthMapConfig map_config;
@@ -103,9 +123,11 @@ int main(int argc, char** argv) {
                   rc::toImuMsg(*tick.imu, offset + tick.imu->stamp, config.imu, "imu_link"));
       }
       if (ticks % ticks_per_odom == 0) {
-        bag.write(
-            "/ground_truth/odom", now,
-            rc::toOdometryMsg(env.pose(), env.twist(), offset + tick.time, "world", "base_link"));
+        bag.write("/ground_truth/odom", now,
+                  chassis ? rc::toOdometryMsg(env.pose3(), env.twist(), offset + tick.time, "world",
+                                              "base_link")
+                          : rc::toOdometryMsg(env.pose(), env.twist(), offset + tick.time, "world",
+                                              "base_link"));
       }
       if (tick.scan) {
         sensor_msgs::PointCloud2 cloud = rc::toPointCloud2(*tick.scan);
@@ -123,6 +145,8 @@ int main(int argc, char** argv) {
       if (unstuck > 50) throw std::runtime_error("the robot keeps getting stuck");
     }
     bag.close();
+    std::cerr << "\nrecord_sim_drive: " << world->ramps.size() << " ramps, final height "
+              << env.pose3().translation().z() << " m";
     std::cerr << "\nrecord_sim_drive: " << driven << " m in " << env.time() << " s, " << scans
               << " scans, " << env.collisions() << " collisions, " << unstuck << " times stuck, "
               << route.legs() << " legs\n";

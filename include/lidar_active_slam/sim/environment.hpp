@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lidar_active_slam/common/lidar_scan.hpp"
+#include "lidar_active_slam/sim/chassis_motion.hpp"
 #include "lidar_active_slam/sim/collision_world.hpp"
 #include "lidar_active_slam/sim/imu_model.hpp"
 #include "lidar_active_slam/sim/lidar_ray_caster.hpp"
@@ -33,8 +34,9 @@ struct StepResult {
   double time = 0.0;
   common::LidarScan scan;
   std::vector<ImuSample> imu;
-  Pose2 pose;    ///< ground truth at the end of the step
-  Twist2 twist;  ///< ground truth body velocity
+  Pose2 pose;                                               ///< ground truth at the end of the step
+  Eigen::Isometry3d pose3 = Eigen::Isometry3d::Identity();  ///< the same with height, roll, pitch
+  Twist2 twist;                                             ///< ground truth body velocity
   bool collision = false;
   std::string collided_with;
 };
@@ -60,6 +62,9 @@ class SimEnvironment {
 
   double time() const { return static_cast<double>(ticks_) * dt_; }
   const Pose2& pose() const { return drive_.pose(); }
+  /// base_link in the world with the chassis' height, roll and pitch (planar when
+  /// config.chassis.enabled is false).
+  Eigen::Isometry3d pose3() const;
   const Twist2& twist() const { return drive_.twist(); }
   const ImuModel& imu() const { return imu_; }
   const World& world() const { return *world_; }
@@ -69,6 +74,8 @@ class SimEnvironment {
 
  private:
   Eigen::Isometry3f sensorInWorld(const Pose2& pose) const;
+  /// The IMU's true motion from differentiating the chassis pose around the end of the step.
+  ImuSample tiltedImuSample(double stamp);
   void castFiringsUntil(double step_start, double step_end);
 
   SimConfig config_;
@@ -79,6 +86,7 @@ class SimEnvironment {
   std::unique_ptr<RayScene> ray_scene_;
   std::unique_ptr<Pedestrians> pedestrians_;
   ScoutMiniDrive drive_;
+  ChassisMotion chassis_;
   ImuModel imu_;
   LidarRayCaster lidar_;
   std::mt19937_64 lidar_rng_;

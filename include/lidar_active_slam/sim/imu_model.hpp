@@ -34,6 +34,17 @@ class ImuModel {
   /// The reading the sensor reports: trueSample plus the biases (advanced by dt) plus noise.
   ImuSample measure(double stamp, const BodyMotion& motion, double dt);
 
+  /// The noise-free reading of a chassis that is not level: base_link's orientation in the world,
+  /// the world-frame acceleration of the IMU's mounting point and base_link's angular velocity
+  /// (in base_link).
+  ImuSample trueSampleTilted(double stamp, const Eigen::Matrix3d& base_in_world,
+                             const Eigen::Vector3d& mount_acceleration_world,
+                             const Eigen::Vector3d& angular_velocity) const;
+  /// trueSampleTilted plus biases and noise, as measure().
+  ImuSample measureTilted(double stamp, const Eigen::Matrix3d& base_in_world,
+                          const Eigen::Vector3d& mount_acceleration_world,
+                          const Eigen::Vector3d& angular_velocity, double dt);
+
   const Eigen::Vector3d& accelBias() const { return accel_bias_; }
   const Eigen::Vector3d& gyroBias() const { return gyro_bias_; }
   /// imu_link in base_link.
@@ -41,6 +52,7 @@ class ImuModel {
 
  private:
   Eigen::Vector3d gaussian3();
+  ImuSample corrupt(const ImuSample& truth, double sqrt_dt);
 
   ImuConfig config_;
   Eigen::Isometry3d mount_ = Eigen::Isometry3d::Identity();

@@ -25,6 +25,9 @@ class LidarRayCaster {
   /// Seconds from the scan start to firing k.
   double firingTime(int firing) const { return firing * period() / firings(); }
   double elevation(int ring) const;
+  /// Where beam (firing, ring) meets the robot's body (infinity when it does not or occlusion is
+  /// off).
+  float bodyRange(int firing, int ring) const;
 
   /// Casts firing k from sensor_in_world and appends its returns to scan, in the sensor frame of
   /// that instant, with ring, time since the scan start and Gaussian range noise from rng.
@@ -37,6 +40,9 @@ class LidarRayCaster {
  private:
   LidarConfig config_;
   std::vector<Eigen::Vector3f> directions_;  ///< [firing * rings + ring], sensor frame
+  /// Range at which each beam leaves the sensor through the robot's own body (infinity: it does
+  /// not meet the body), when config.body_occlusion.
+  std::vector<float> body_range_;
 };
 
 }  // namespace lidar_active_slam::sim

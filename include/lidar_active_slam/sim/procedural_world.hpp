@@ -22,6 +22,12 @@ struct ProceduralWorldConfig {
   double room_clutter = 0.04;    ///< obstacles per m^2 in rooms
   double open_clutter = 0.06;    ///< obstacles per m^2 in open areas
   int pedestrians = 0;           ///< people walking loops in corridors
+  /// Ramps (World::ramps) to place where their plateau is clear of every shape, away from the
+  /// start; drawn from their own stream, so the rest of the world is the same with or without.
+  int ramps = 0;
+  double ramp_height = 0.2;          ///< m
+  double ramp_plateau_radius = 1.0;  ///< m
+  double ramp_run = 3.0;             ///< m (0.2 over 3 m: at most 7 deg with the smootherstep)
   std::string validate() const;
 };
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+
 #include "lidar_active_slam/sim/sim_config.hpp"
 #include "lidar_active_slam/sim/types.hpp"
 
@@ -22,6 +24,15 @@ class ScoutMiniDrive {
   void plan(double now, double dt);
   /// The pose tau seconds into the planned step (0 <= tau <= dt).
   Pose2 poseAfter(double tau) const;
+  /// The pose tau seconds from the current pose with the planned accelerations, for any tau
+  /// (negative: back in time), ignoring a stop: what differentiating the motion needs.
+  Pose2 extrapolate(double tau) const;
+  /// The forward speed tau seconds into the planned step (0 after a stop).
+  double speedAfter(double tau) const {
+    return stopped_ ? 0.0 : twist_.linear + linear_acceleration_ * std::max(0.0, tau);
+  }
+  /// The forward speed tau seconds from now with the planned acceleration, for any tau.
+  double speedExtrapolated(double tau) const { return twist_.linear + linear_acceleration_ * tau; }
   /// Moves to the end of the planned step.
   void advance();
   /// A collision: the step is discarded and the robot stands still where it was; the step's

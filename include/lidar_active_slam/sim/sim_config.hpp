@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,30 @@ struct LidarConfig {
   double max_range = 80.0;                    ///< m, the paper's setting (VLP-16: 100 m)
   double range_noise_stddev = 0.01;           ///< m, Gaussian
   Eigen::Vector3d mount_xyz{0.0, 0.0, 0.32};  ///< velodyne in base_link (m, axes aligned)
+  /// The robot's own chassis blocks the beams that hit it (the lowest rings, as on the real
+  /// robot): such a beam returns the chassis (dropped when nearer than min_range), never what lies
+  /// behind it. Off by default so that the pinned regression and the training inputs stay as
+  /// they were.
+  bool body_occlusion = false;
+  Eigen::Vector3d body_min{-0.306, -0.290, 0.0};  ///< m, chassis box in base_link (Scout-mini)
+  Eigen::Vector3d body_max{0.306, 0.290, 0.245};  ///< m
+  std::string validate() const;
+};
+
+/// Chassis motion beyond the planar drive (all off by default: the sim is then planar, z = 0):
+/// roll / pitch / heave vibration that grows with speed, bumps under the wheels, and the terrain
+/// height of the world's ramps (World::ramps) sampled under the four wheels.
+struct ChassisConfig {
+  bool enabled = false;
+  double vibration_roll = 0.0;   ///< rad, amplitude at vibration_speed and above
+  double vibration_pitch = 0.0;  ///< rad
+  double vibration_heave = 0.0;  ///< m
+  double vibration_speed = 1.0;  ///< m/s at which the vibration reaches its amplitude
+  double bump_spacing = 0.0;     ///< m, mean distance between bumps on the floor (0 = none)
+  double bump_height = 0.02;     ///< m
+  double bump_radius = 0.15;     ///< m, a bump is a smooth disc of this radius
+  double wheelbase = 0.464;      ///< m, between the front and rear axles
+  std::uint64_t seed = 7;        ///< phases of the vibration and the bumps' places
   std::string validate() const;
 };
 
@@ -65,6 +90,7 @@ struct SimConfig {
   DriveConfig drive;
   LidarConfig lidar;
   ImuConfig imu;
+  ChassisConfig chassis;
   /// Empty when valid, else a sentence naming the first bad field and its value.
   std::string validate() const;
 };

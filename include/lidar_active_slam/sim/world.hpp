@@ -43,6 +43,21 @@ struct PedestrianRoute {
   double height = 1.7;  ///< m
 };
 
+/// A gentle round hill the robot drives over: a plateau of `plateau_radius` at `height` above the
+/// z = 0 ground, falling to the ground over `run` metres with a smootherstep profile (C2, so the
+/// chassis' accelerations stay bounded). Seen by the LiDAR, not an obstacle: not in the collision
+/// world and not in the ground-truth occupancy.
+struct Ramp {
+  double x = 0.0;
+  double y = 0.0;
+  double plateau_radius = 2.0;  ///< m
+  double run = 5.0;             ///< m, horizontal length of the slope
+  double height = 0.3;          ///< m
+  double outerRadius() const { return plateau_radius + run; }
+  /// Height above z = 0 at (px, py); 0 outside.
+  double heightAt(double px, double py) const;
+};
+
 /// The static geometry of a place, what a loader could not use, and its people.
 struct World {
   std::string name;
@@ -50,6 +65,10 @@ struct World {
   std::vector<std::string> skipped;  ///< "name: why" for every item a loader left out
   std::vector<PedestrianRoute> pedestrians;
   std::optional<Pose2> start;  ///< a free pose the generator or loader knows of
+  std::vector<Ramp> ramps;     ///< terrain the robot drives over (procedural worlds)
+
+  /// The ground's height at (x, y): the highest ramp there, else 0.
+  double groundHeight(double x, double y) const;
 
   std::size_t count(ShapeType type) const;
   bool hasPlane() const { return count(ShapeType::kPlane) > 0; }
@@ -67,5 +86,8 @@ struct World {
 /// `segments` facets for a cylinder, a geodesic-like UV sphere for a sphere, a square of
 /// half-size plane_extent for a plane.
 TriangleMesh triangulate(const WorldShape& shape, int segments, double plane_extent = 1000.0);
+/// A ramp's surface as world-frame triangles: rings every `ring_step` m of radius, `segments`
+/// facets around (within a millimetre of Ramp::heightAt for the defaults).
+TriangleMesh triangulate(const Ramp& ramp, int segments = 96, double ring_step = 0.25);
 
 }  // namespace lidar_active_slam::sim
