@@ -9,6 +9,7 @@ publish_tf: true                 # odom -> base_link
 map_publish_period: 2.0          # /lio/map (the local map) is throttled
 path_max_poses: 20000
 imu_wait: 0.1                    # a sweep waits this long for IMU readings past its end
+skip_when_behind: true           # live: an older sweep is skipped when a newer one is complete
 map_save_path: lio_map.pcd       # ~save_map (std_srvs/Trigger) writes the global map here
 trajectory_path: ""              # TUM file written on shutdown when set
 # Preprocessing

@@ -155,9 +155,13 @@ TrajectoryErrors evaluateTrajectory(const Trajectory& estimate, const Trajectory
     out.rpe_trans_percent = trans_sum / segments;
     out.rpe_rot_deg_per_m = rot_sum / segments;
   }
-  // Height drift: both trajectories started from the same pose.
-  const Eigen::Isometry3d start = ref.front().pose * est.front().pose.inverse();
+  // Height drift from the same start position and heading: z is the odometry's up.
   out.final_height_error_m =
+      std::abs((est.back().pose.translation().z() - est.front().pose.translation().z()) -
+               (ref.back().pose.translation().z() - ref.front().pose.translation().z()));
+  // ... and from the same full start pose.
+  const Eigen::Isometry3d start = ref.front().pose * est.front().pose.inverse();
+  out.final_height_error_6dof_start_m =
       std::abs((start * est.back().pose).translation().z() - ref.back().pose.translation().z());
   return out;
 }

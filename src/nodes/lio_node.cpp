@@ -47,7 +47,9 @@ class LioOdometryServer {
     path_pub_ = nh.advertise<nav_msgs::Path>("/lio/path", 2);
     cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/lio/cloud_registered", 5);
     map_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/lio/map", 1);
-    cloud_sub_ = nh.subscribe(config_.cloud_topic, 10, &LioOdometryServer::onCloud, this);
+    // A short cloud queue: a sweep that waited long is stale (skip_when_behind drops it anyway).
+    cloud_sub_ = nh.subscribe(config_.cloud_topic, config_.skip_when_behind ? 2 : 50,
+                              &LioOdometryServer::onCloud, this);
     if (config_.lio.use_imu) {
       imu_sub_ = nh.subscribe(config_.imu_topic, 2000, &LioOdometryServer::onImu, this);
     }
@@ -111,11 +113,27 @@ class LioOdometryServer {
     processPending(true);
   }
 
+  static double sweepEnd(const common::LidarScan& scan) {
+    double end = scan.stamp;
+    for (const auto& p : scan.points) end = std::max(end, scan.stamp + double(p.time));
+    return end;
+  }
+
   void processPending(bool timed_out) {
+    if (config_.skip_when_behind) {
+      // Behind: a newer sweep is complete already; registering the older one first would only
+      // add latency. The IMU bridges the skipped sweep.
+      while (pending_.size() > 1 &&
+             (!config_.lio.use_imu || latest_imu_ >= sweepEnd(pending_[1]))) {
+        pending_.pop_front();
+        ++skipped_sweeps_;
+        ROS_WARN_THROTTLE(10.0, "lio_node: behind the input, skipped %zu sweeps so far",
+                          skipped_sweeps_);
+      }
+    }
     while (!pending_.empty()) {
       const common::LidarScan& scan = pending_.front();
-      double end = scan.stamp;
-      for (const auto& p : scan.points) end = std::max(end, scan.stamp + double(p.time));
+      const double end = sweepEnd(scan);
       const bool imu_ready = !config_.lio.use_imu || latest_imu_ >= end;
       const double newest_cloud = pending_.back().stamp;
       const bool waited = timed_out && newest_cloud - scan.stamp >= config_.imu_wait - 1e-3;
@@ -234,6 +252,7 @@ class LioOdometryServer {
   double latest_imu_ = -1.0;
   double last_map_publish_ = -1e9;
   std::size_t bad_clouds_ = 0;
+  std::size_t skipped_sweeps_ = 0;
   nav_msgs::Path path_;
   lio::Trajectory trajectory_;
   ros::Publisher odometry_pub_, path_pub_, cloud_pub_, map_pub_;

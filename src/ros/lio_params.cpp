@@ -83,6 +83,7 @@ LioNodeConfig loadLioNodeConfig(const ParamReader& params) {
   params.get("map_publish_period", &config.map_publish_period);
   params.get("path_max_poses", &config.path_max_poses);
   params.get("imu_wait", &config.imu_wait);
+  params.get("skip_when_behind", &config.skip_when_behind);
   params.get("map_save_path", &config.map_save_path);
   params.get("trajectory_path", &config.trajectory_path);
   params.get("scan_period", &config.cloud.scan_period);

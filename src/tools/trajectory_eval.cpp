@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
     out["rpe_trans_percent"] = e.rpe_trans_percent;
     out["rpe_rot_deg_per_m"] = e.rpe_rot_deg_per_m;
     out["final_height_error_m"] = e.final_height_error_m;
+    out["final_height_error_6dof_start_m"] = e.final_height_error_6dof_start_m;
     out["matched_poses"] = e.matched_poses;
     out["path_length_m"] = e.path_length_m;
     std::cout << out.dump() << std::endl;

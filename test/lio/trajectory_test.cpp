@@ -29,7 +29,7 @@ Trajectory referencePath() {
 TEST(Trajectory, RigidlyMovedCopyHasNoError) {
   const Trajectory ref = referencePath();
   Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
-  offset.linear() = expSo3(Eigen::Vector3d(0.01, -0.02, 1.0));
+  offset.linear() = expSo3(Eigen::Vector3d(0.0, 0.0, 1.0));  // heading and position only
   offset.translation() = Eigen::Vector3d(5, -3, 1);
   Trajectory est;
   for (std::size_t i = 0; i < ref.size(); i += 5)
@@ -40,7 +40,27 @@ TEST(Trajectory, RigidlyMovedCopyHasNoError) {
   EXPECT_LT(e.rpe_trans_percent, 1e-7);
   EXPECT_LT(e.rpe_rot_deg_per_m, 1e-7);
   EXPECT_LT(e.final_height_error_m, 1e-9);
+  EXPECT_LT(e.final_height_error_6dof_start_m, 1e-9);
   EXPECT_NEAR(e.path_length_m, pathLength(ref), 0.05);
+}
+
+// A copy in a tilted frame: the shape is right (no ATE after SE(3) alignment), but its z axis is
+// not up, so the height goes wrong with the distance; aligning the full start pose hides that.
+TEST(Trajectory, TiltedFrameIsAHeightErrorUnlessTheStartPoseIsAligned) {
+  const Trajectory ref = referencePath();
+  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
+  offset.linear() = expSo3(Eigen::Vector3d(0.01, -0.02, 1.0));
+  offset.translation() = Eigen::Vector3d(5, -3, 1);
+  Trajectory est;
+  for (std::size_t i = 0; i < ref.size(); i += 5)
+    est.push_back({ref[i].time, offset * ref[i].pose});
+  const TrajectoryErrors e = evaluateTrajectory(est, ref);
+  EXPECT_LT(e.ate_rmse_m, 1e-9);
+  EXPECT_LT(e.final_height_error_6dof_start_m, 1e-9);
+  const Eigen::Vector3d moved = ref.back().pose.translation() - ref.front().pose.translation();
+  const double expected = std::abs((offset.linear() * moved).z() - moved.z());
+  EXPECT_NEAR(e.final_height_error_m, expected, 1e-9);
+  EXPECT_GT(e.final_height_error_m, 0.1);
 }
 
 TEST(Trajectory, ScaleDriftShowsInEveryMetric) {
@@ -55,6 +75,7 @@ TEST(Trajectory, ScaleDriftShowsInEveryMetric) {
   EXPECT_NEAR(e.rpe_trans_percent, 1.0, 0.05);
   EXPECT_GT(e.ate_rmse_m, 0.05);
   EXPECT_NEAR(e.final_height_error_m, 0.01 * ref.back().pose.translation().z(), 1e-3);
+  EXPECT_NEAR(e.final_height_error_6dof_start_m, 0.01 * ref.back().pose.translation().z(), 1e-3);
 }
 
 TEST(Trajectory, TumRoundTripAndBadFiles) {

@@ -31,7 +31,13 @@ struct TrajectoryErrors {
   double ate_rmse_percent_of_path = 0.0;  ///< of the reference path over the matched poses
   double rpe_trans_percent = 0.0;         ///< mean over 10 m segments
   double rpe_rot_deg_per_m = 0.0;
-  double final_height_error_m = 0.0;  ///< at the last pose, both started at the same pose
+  /// At the last pose, both started at the same position and heading (position + yaw, as
+  /// rpg_trajectory_evaluation aligns VIO: roll and pitch are observable through gravity, so an
+  /// odometry's z axis is its estimate of up and a tilt of its frame is a height error).
+  double final_height_error_m = 0.0;
+  /// The same with the full start pose aligned (an initial roll/pitch error then tilts the whole
+  /// estimate).
+  double final_height_error_6dof_start_m = 0.0;
   double path_length_m = 0.0;
   std::size_t matched_poses = 0;
 };

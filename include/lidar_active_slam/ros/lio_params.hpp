@@ -22,6 +22,10 @@ struct LioNodeConfig {
   double map_publish_period = 2.0;  ///< s between /lio/map messages
   int path_max_poses = 20000;       ///< /lio/path keeps the latest ones
   double imu_wait = 0.1;  ///< s a sweep waits for IMU readings past its end before going on
+  /// Behind live input (a newer sweep already complete when one is due), the older sweep is
+  /// skipped (counted): the pose stays current instead of lagging ever more. Off for bag replays
+  /// that must register every sweep.
+  bool skip_when_behind = true;
   std::string map_save_path = "lio_map.pcd";  ///< ~save_map writes the global map here
   std::string trajectory_path;                ///< TUM trajectory written on shutdown when set
   lio::LioConfig lio;
