@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <set>
+#include <utility>
 
 #include "lidar_active_slam/sim/chassis_motion.hpp"
 #include "lidar_active_slam/sim/environment.hpp"
@@ -158,21 +160,23 @@ TEST(Chassis, BumpsAreSmoothDiscsAtTheConfiguredSpacing) {
   config.bump_height = 0.02;
   config.bump_radius = 0.15;
   ChassisMotion motion(config, DriveConfig{});
-  // Sampled finely over a 30 x 30 m patch: one bump per 3 m cell, peak at its height.
-  int peaks = 0;
+  // Sampled finely over a 30 x 30 m patch: one bump in each of the 100 cells of 3 m, peaking at
+  // its height.
+  std::set<std::pair<int, int>> cells_with_bump;
   double highest = 0.0;
-  for (double x = 0.0; x < 30.0; x += 0.02) {
-    for (double y = 0.0; y < 30.0; y += 0.02) {
+  for (double x = 0.01; x < 30.0; x += 0.02) {
+    for (double y = 0.01; y < 30.0; y += 0.02) {
       const double h = motion.bumpHeight(x, y);
       ASSERT_GE(h, 0.0);
       ASSERT_LE(h, 0.02);
       highest = std::max(highest, h);
-      if (h > 0.0199) ++peaks;
+      if (h > 0.01) cells_with_bump.insert({static_cast<int>(x / 3.0), static_cast<int>(y / 3.0)});
     }
   }
   EXPECT_GT(highest, 0.0199);
-  EXPECT_GE(peaks, 100);  // ~100 cells, each with a bump
-  EXPECT_LE(peaks, 400);
+  EXPECT_EQ(cells_with_bump.size(), 100U);
+  config.bump_spacing = 0.0;
+  EXPECT_EQ(ChassisMotion(config, DriveConfig{}).bumpHeight(1.0, 2.0), 0.0);
 }
 
 TEST(Chassis, RampMeshMatchesItsHeightFunction) {
@@ -287,11 +291,11 @@ TEST(Chassis, ConfigRefusesBadValues) {
 
 // Pins the simulator with every chassis feature on (the other regression pins it with them off,
 // the default): measured once, see the printf; a change means the simulation changed.
-constexpr double kChassisZ = 0.0;
-constexpr double kChassisRoll = 0.0;
-constexpr double kChassisPitch = 0.0;
-constexpr double kChassisFz = 0.0;
-constexpr std::size_t kChassisPoints = 0;
+constexpr double kChassisZ = -0.000099075;
+constexpr double kChassisRoll = 0.000247318;
+constexpr double kChassisPitch = 0.000056804;
+constexpr double kChassisFz = 9.988062191;
+constexpr std::size_t kChassisPoints = 410562;
 
 TEST(Chassis, FixedStepRegressionWithChassisMotion) {
   ProceduralWorldConfig world_config;
