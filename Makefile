@@ -17,9 +17,10 @@ fuzz:
 soak:
 	@bash scripts/soak.sh
 
-# make demo PLANNER=frontier|policy (frontier by default until a trained policy explores).
+# make demo PLANNER=frontier|policy (frontier by default until a trained policy explores),
+# POSE_SOURCE=ground_truth|lio.
 demo:
-	@PLANNER=$(PLANNER) bash scripts/demo.sh
+	@PLANNER=$(PLANNER) POSE_SOURCE=$(POSE_SOURCE) bash scripts/demo.sh
 
 clean:
 	rm -rf build
