@@ -156,7 +156,9 @@ TEST_F(LioNodeTest, FollowsTheGroundTruthOnAShortDriveAndSurvivesBadInput) {
     const Eigen::Isometry3d pose = toIsometry(m.pose.pose);
     ASSERT_TRUE(pose.matrix().allFinite());
     ASSERT_TRUE(std::isfinite(m.twist.twist.linear.x));
-    if (i > first) ASSERT_GT(m.header.stamp, lio_[i - 1].header.stamp);
+    if (i > first) {
+      ASSERT_GT(m.header.stamp, lio_[i - 1].header.stamp);
+    }
     Eigen::Isometry3d truth;
     if (!truthAt(m.header.stamp.toSec(), &truth)) continue;
     const Eigen::Isometry3d expected = truth_start.inverse() * truth;
