@@ -50,7 +50,6 @@ LidarRayCaster::LidarRayCaster(const LidarConfig& config) : config_(config) {
   }
 }
 
-
 float LidarRayCaster::bodyRange(int firing, int ring) const {
   if (body_range_.empty()) return std::numeric_limits<float>::infinity();
   return body_range_[static_cast<std::size_t>(firing * config_.rings + ring)];
