@@ -117,6 +117,10 @@ void BlockLayout::centreOnOrigin(World* world) const {
   for (PedestrianRoute& route : world->pedestrians) {
     for (Eigen::Vector2d& p : route.waypoints) p += shift.head<2>();
   }
+  for (Ramp& ramp : world->ramps) {
+    ramp.x += shift.x();
+    ramp.y += shift.y();
+  }
 }
 
 }  // namespace lidar_active_slam::sim

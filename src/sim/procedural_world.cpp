@@ -34,6 +34,17 @@ std::string ProceduralWorldConfig::validate() const {
   if (!(room_clutter >= 0.0 && room_clutter <= 0.5)) {
     return badValue("room_clutter", room_clutter, "must be in [0, 0.5] per m^2");
   }
+  if (!(ramps >= 0 && ramps <= 10000)) return badValue("ramps", ramps, "must be in [0, 10000]");
+  if (!(ramp_height >= 0.0 && ramp_height <= 1.0)) {
+    return badValue("ramp_height", ramp_height, "must be in [0, 1] m");
+  }
+  if (!(ramp_plateau_radius >= 0.0 && ramp_plateau_radius <= 20.0)) {
+    return badValue("ramp_plateau_radius", ramp_plateau_radius, "must be in [0, 20] m");
+  }
+  if (!(ramp_run >= 0.5 && ramp_run <= 50.0 && ramp_height <= 0.15 * ramp_run)) {
+    return badValue("ramp_run", ramp_run,
+                    "must be in [0.5, 50] m and >= ramp_height / 0.15 (gentle)");
+  }
   if (!(open_clutter >= 0.0 && open_clutter <= 0.5)) {
     return badValue("open_clutter", open_clutter, "must be in [0, 0.5] per m^2");
   }
@@ -60,6 +71,7 @@ class Generator {
     layout_.outerWalls(&world);
     world.start = layout_.startInFirstCorridor();
     layout_.corridorPeople(config_.pedestrians, &world);
+    ramps(&world);
     layout_.centreOnOrigin(&world);
     return world;
   }
@@ -101,6 +113,52 @@ class Generator {
                          world);
     layout_.wallWithDoor(name + "_east", b.x1 - 0.5 * t, b.y0, b.x1 - 0.5 * t, b.y1, door, 0.5,
                          world);
+  }
+
+  // Distance in the ground plane from (x, y) to a box's or cylinder's footprint.
+  static double footprintDistance(const WorldShape& shape, double x, double y) {
+    const Eigen::Vector3d local =
+        shape.pose.inverse() * Eigen::Vector3d(x, y, shape.pose.translation().z());
+    if (shape.type == ShapeType::kCylinder) {
+      return std::max(0.0, std::hypot(local.x(), local.y()) - shape.radius);
+    }
+    const double dx = std::max(0.0, std::fabs(local.x()) - 0.5 * shape.size.x());
+    const double dy = std::max(0.0, std::fabs(local.y()) - 0.5 * shape.size.y());
+    return std::hypot(dx, dy);
+  }
+
+  void ramps(World* world) {
+    if (config_.ramps <= 0) return;
+    std::mt19937_64 rng(config_.seed ^ 0x52414D50ULL);
+    const auto draw = [&rng](double low, double high) {
+      return std::uniform_real_distribution<double>(low, high)(rng);
+    };
+    Ramp ramp;
+    ramp.height = config_.ramp_height;
+    ramp.plateau_radius = config_.ramp_plateau_radius;
+    ramp.run = config_.ramp_run;
+    const double keep_clear = ramp.plateau_radius + 0.5;
+    for (int attempt = 0;
+         attempt < 200 * config_.ramps && static_cast<int>(world->ramps.size()) < config_.ramps;
+         ++attempt) {
+      ramp.x = draw(keep_clear, config_.size_x - keep_clear);
+      ramp.y = draw(keep_clear, config_.size_y - keep_clear);
+      if (std::hypot(ramp.x - world->start->x, ramp.y - world->start->y) <
+          ramp.outerRadius() + 1.0) {
+        continue;
+      }
+      bool clear = true;
+      for (const Ramp& other : world->ramps) {
+        clear = clear && std::hypot(ramp.x - other.x, ramp.y - other.y) >
+                             ramp.outerRadius() + other.outerRadius();
+      }
+      for (const WorldShape& shape : world->shapes) {
+        if (!clear) break;
+        if (shape.type != ShapeType::kBox && shape.type != ShapeType::kCylinder) continue;
+        clear = footprintDistance(shape, ramp.x, ramp.y) > keep_clear;
+      }
+      if (clear) world->ramps.push_back(ramp);
+    }
   }
 
   ProceduralWorldConfig config_;
