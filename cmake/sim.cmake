@@ -38,8 +38,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=
                               COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
-foreach(name block_layout chassis collision_world drive environment ground_truth imu lidar map_image
-             pedestrians
+foreach(name block_layout chassis collision_world drive environment ground_truth imu lidar
+             map_image pedestrians
              procedural sdf_world sdf_world_writer training_world eval_worlds world_source)
   las_add_gtest(sim_${name}_test SOURCES test/sim/${name}_test.cpp DEPENDS las_sim)
 endforeach()
