@@ -34,6 +34,14 @@ if [ "${LAS_SANITIZE}" = 1 ]; then
               "-DCMAKE_C_FLAGS=${sanitize}" "-DCMAKE_EXE_LINKER_FLAGS=${sanitize}"
               "-DCMAKE_SHARED_LINKER_FLAGS=${sanitize}")
   log="${LAS_ROOT}/build/build-asan.log"
+  # Only what the tests run: the gtests (catkin's `tests` target) and the nodes the rostests
+  # launch; no benchmarks (Google Benchmark is not looked for) and no tools (and so not the PCL
+  # registration library only lio_offline links), which the Release workspace builds and tests.
+  build_type+=(-DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON)
+  if [ $# -eq 0 ]; then
+    set -- tests
+    for node in "${LAS_ROOT}"/src/nodes/*.cpp; do set -- "$@" "$(basename "${node}" .cpp)"; done
+  fi
 fi
 if ! catkin_make "${build_type[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
     -DCATKIN_ENABLE_TESTING=ON "${launcher[@]}" -j"${LAS_JOBS}" "$@" >"${log}" 2>&1; then

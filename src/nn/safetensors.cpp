@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lidar_active_slam/common/atomic_file.hpp"
+
 namespace lidar_active_slam::nn {
 
 namespace {
@@ -42,16 +44,27 @@ void writeSafetensors(const std::string& path, const std::vector<NamedTensor>& t
   if (!metadata.empty()) header["__metadata__"] = metadata;
   std::string text = header.dump();
   text.append((8 - text.size() % 8) % 8, ' ');  // keeps the data 8-byte aligned, as the spec allows
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw fail(path, "cannot open for writing");
-  const std::uint64_t length = text.size();
-  out.write(reinterpret_cast<const char*>(&length), sizeof(length));
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  for (const NamedTensor& t : tensors) {
-    out.write(reinterpret_cast<const char*>(t.data),
-              static_cast<std::streamsize>(shapeSize(t.shape) * sizeof(float)));
+  // Through a temporary file renamed over `path`: a kill in the middle of a save (a checkpoint, a
+  // model) leaves the previous file whole.
+  try {
+    common::writeAtomically(path, [&](const std::string& temporary) {
+      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+      if (!out) throw fail(path, "cannot open for writing");
+      const std::uint64_t length = text.size();
+      out.write(reinterpret_cast<const char*>(&length), sizeof(length));
+      out.write(text.data(), static_cast<std::streamsize>(text.size()));
+      for (const NamedTensor& t : tensors) {
+        out.write(reinterpret_cast<const char*>(t.data),
+                  static_cast<std::streamsize>(shapeSize(t.shape) * sizeof(float)));
+      }
+      out.close();
+      if (!out) throw fail(path, "write failed");
+    });
+  } catch (const WeightFileError&) {
+    throw;
+  } catch (const std::runtime_error& error) {
+    throw fail(path, error.what());  // the flush or the rename
   }
-  if (!out) throw fail(path, "write failed");
 }
 
 SafetensorsFile readSafetensors(const std::string& path) {

@@ -8,6 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "lidar_active_slam/common/atomic_file.hpp"
+
 namespace lidar_active_slam::sim {
 
 bool MapImage::occupied(int col, int row) const {
@@ -135,14 +137,20 @@ void writeMapImage(const std::string& yaml_path, const std::vector<std::int8_t>&
   std::string image_path = yaml_path;
   const std::size_t dot = image_path.find_last_of('.');
   image_path = (dot == std::string::npos ? image_path : image_path.substr(0, dot)) + ".pgm";
-  if (!cv::imwrite(image_path, image)) throw std::runtime_error("cannot write " + image_path);
-  std::ofstream yaml(yaml_path);
-  if (!yaml) throw std::runtime_error("cannot write " + yaml_path);
-  yaml << std::setprecision(17);  // the default 6 digits moved a 1 km origin by up to 0.5 m
-  const std::size_t slash = image_path.find_last_of('/');
-  yaml << "image: " << (slash == std::string::npos ? image_path : image_path.substr(slash + 1))
-       << "\nresolution: " << resolution << "\norigin: [" << origin_x << ", " << origin_y
-       << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  // Both files through temporaries, the image renamed before the YAML that names it: a kill in the
+  // middle of a save leaves the previous map whole.
+  common::writeAtomically({image_path, yaml_path}, [&](const std::vector<std::string>& temporary) {
+    if (!cv::imwrite(temporary[0], image)) throw std::runtime_error("cannot write " + image_path);
+    std::ofstream yaml(temporary[1]);
+    if (!yaml) throw std::runtime_error("cannot write " + yaml_path);
+    yaml << std::setprecision(17);  // the default 6 digits moved a 1 km origin by up to 0.5 m
+    const std::size_t slash = image_path.find_last_of('/');
+    yaml << "image: " << (slash == std::string::npos ? image_path : image_path.substr(slash + 1))
+         << "\nresolution: " << resolution << "\norigin: [" << origin_x << ", " << origin_y
+         << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    yaml.close();
+    if (!yaml) throw std::runtime_error("cannot write " + yaml_path);
+  });
 }
 
 }  // namespace lidar_active_slam::sim

@@ -22,6 +22,10 @@ std::string ProceduralWorldConfig::validate() const {
   if (!(block_max >= 2.0 * block_min + corridor_width)) {
     return bad("block_max", block_max, ">= 2 block_min + corridor_width");
   }
+  // The place holds at least one block beside one corridor (also when it is not split at all).
+  if (!(block_min + corridor_width <= std::min(size_x, size_y))) {
+    return bad("block_min", block_min, "<= the shorter side - corridor_width");
+  }
   if (!(open_fraction >= 0.0 && open_fraction <= 1.0)) {
     return bad("open_fraction", open_fraction, "in [0, 1]");
   }
@@ -53,7 +57,14 @@ class Generator {
     World world;
     world.name = "procedural_" + std::to_string(config_.seed);
     world.addGroundPlane();
-    split(Block{0.0, 0.0, config_.size_x, config_.size_y}, &world);
+    if (std::max(config_.size_x, config_.size_y) <= config_.block_max) {
+      // Too small to split: one block beside a corridor strip along the south side, so that the
+      // start pose and the people have a corridor (there was none: front() of an empty vector).
+      corridors_.push_back({0.0, 0.0, config_.size_x, config_.corridor_width});
+      leaf(Block{0.0, config_.corridor_width, config_.size_x, config_.size_y}, &world);
+    } else {
+      split(Block{0.0, 0.0, config_.size_x, config_.size_y}, &world);
+    }
     outerWalls(&world);
     const Corridor& first = corridors_.front();
     world.start =

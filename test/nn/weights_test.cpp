@@ -1,10 +1,15 @@
 // Model cards and safetensors: round trips, and every way a file can be wrong.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -267,6 +272,40 @@ TEST(CommittedWeights, CompactWeightsMatchTheirCardAndTheSeededInitialisation) {
     ASSERT_EQ(std::memcmp(a[i].second->data(), b[i].second->data(), a[i].second->size() * 4), 0)
         << a[i].first << ": regenerate with init_model --card models/compact.yaml --seed 1";
   }
+}
+
+// Saves are atomic (checkpoints and models): a process killed at random moments while it writes
+// weights file after weights file always leaves one that reads whole, one of the two it wrote.
+TEST(Safetensors, AKillDuringASaveLeavesAWholeFile) {
+  const std::filesystem::path dir = tempPath("kill");
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "weights.safetensors").string();
+  std::vector<float> small(300000, 1.0F);
+  std::vector<float> large(900000, 2.0F);
+  const std::vector<NamedTensor> a = {{"w", {300, 1000}, small.data()}};
+  const std::vector<NamedTensor> b = {{"w", {900, 1000}, large.data()}};
+  writeSafetensors(path, a);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> delay_us(0, 40000);
+  for (int round = 0; round < 12; ++round) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      for (int i = 0;; ++i) writeSafetensors(path, i % 2 == 0 ? b : a);
+    }
+    ::usleep(static_cast<useconds_t>(delay_us(rng)));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    SafetensorsFile file;
+    ASSERT_NO_THROW(file = readSafetensors(path)) << "round " << round << ": a torn file";
+    ASSERT_EQ(file.tensors.count("w"), 1U);
+    const Tensor& w = file.tensors.at("w");
+    const bool is_a = w.size() == small.size() && w[0] == 1.0F && w[w.size() - 1] == 1.0F;
+    const bool is_b = w.size() == large.size() && w[0] == 2.0F && w[w.size() - 1] == 2.0F;
+    EXPECT_TRUE(is_a || is_b) << "round " << round;
+  }
+  std::filesystem::remove_all(dir);  // with the temporaries the killed saves left beside it
 }
 
 }  // namespace

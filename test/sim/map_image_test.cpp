@@ -1,7 +1,14 @@
 // map_server maps: reading YAML + image, extruding occupied pixels, writing maps back.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "lidar_active_slam/sim/collision_world.hpp"
 #include "lidar_active_slam/sim/map_image_world.hpp"
@@ -138,6 +145,53 @@ TEST(MapImageWorld, WrittenMapsReadBackCellForCell) {
   EXPECT_DOUBLE_EQ(far.origin_x, -1234.56789);
   EXPECT_DOUBLE_EQ(far.origin_y, 9876.54321);
   EXPECT_DOUBLE_EQ(far.resolution, 0.05);
+}
+
+// Saves are atomic: a process killed at random moments while it writes map after map (two sizes)
+// always leaves a map whose YAML and image load whole and agree (never a torn image, never a YAML
+// naming an image of the other size).
+TEST(MapImageWorld, AKillDuringASaveLeavesAWholeMap) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("map_image_kill_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "map.yaml").string();
+  const std::vector<std::int8_t> a(1500U * 1100U, 0);
+  const std::vector<std::int8_t> b(1100U * 1600U, 100);
+  writeMapImage(path, a, 1500, 1100, 0.2, 0.0, 0.0);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> delay_us(0, 40000);
+  for (int round = 0; round < 12; ++round) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      for (int i = 0;; ++i) {
+        if (i % 2 == 0) {
+          writeMapImage(path, b, 1100, 1600, 0.1, 1.0, 0.0);
+        } else {
+          writeMapImage(path, a, 1500, 1100, 0.2, 0.0, 0.0);
+        }
+      }
+    }
+    ::usleep(static_cast<useconds_t>(delay_us(rng)));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    MapImage map;
+    ASSERT_NO_THROW(map = loadMapImage(path)) << "round " << round << ": a torn map";
+    ASSERT_EQ(map.pixels.size(), static_cast<std::size_t>(map.width) * map.height);
+    // The image that is there belongs to the YAML that is there: the image is renamed first, so
+    // the image may be newer than the YAML, but both maps keep their sizes, and the pixels are
+    // whole (all one value).
+    EXPECT_TRUE((map.width == 1500 && map.height == 1100) ||
+                (map.width == 1100 && map.height == 1600))
+        << map.width << " x " << map.height;
+    const std::uint8_t first = map.pixels.front();
+    EXPECT_TRUE(first == 254 || first == 0) << int(first);
+    EXPECT_EQ(std::count(map.pixels.begin(), map.pixels.end(), first),
+              static_cast<std::ptrdiff_t>(map.pixels.size()))
+        << "round " << round << ": the image is torn";
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

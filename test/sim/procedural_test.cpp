@@ -68,6 +68,36 @@ TEST(ProceduralWorld, RefusesBadConfigs) {
   config = ProceduralWorldConfig{};
   config.block_max = 6.0;
   EXPECT_THROW(generateProceduralWorld(config), std::invalid_argument);
+  // No room for a block beside a corridor across the shorter side.
+  config = ProceduralWorldConfig{};
+  config.size_y = 20.0;
+  config.block_min = 17.0;
+  config.block_max = 40.0;
+  EXPECT_THROW(generateProceduralWorld(config), std::invalid_argument);
+  config.block_min = 18.0;  // 18 + 2 = 20: just fits
+  EXPECT_NO_THROW(generateProceduralWorld(config));
+}
+
+// Regression (fuzz input test/fuzz/regressions/procedural_world/): a place no larger than
+// block_max was never split, had no corridor, and the start pose was read from an empty vector.
+TEST(ProceduralWorld, APlaceTooSmallToSplitStillHasACorridorToStartIn) {
+  for (double block_max : {60.0, 1.2360555385073479e308}) {
+    ProceduralWorldConfig config;
+    config.size_x = 48.6;
+    config.size_y = 50.4;
+    config.block_max = block_max;
+    config.pedestrians = 2;
+    const World world = generateProceduralWorld(config);
+    ASSERT_TRUE(world.start.has_value());
+    EXPECT_NEAR(world.start->y, -0.5 * config.size_y + 0.5 * config.corridor_width, 1e-9);
+    ASSERT_EQ(world.pedestrians.size(), 2U);
+    for (const PedestrianRoute& route : world.pedestrians) {
+      ASSERT_EQ(route.waypoints.size(), 2U);
+      EXPECT_NEAR(route.waypoints[0].y(), world.start->y, 1e-9);
+    }
+    CollisionWorld collision(world, DriveConfig{});
+    EXPECT_EQ(collision.robotContact(*world.start), "");
+  }
 }
 
 }  // namespace
