@@ -1,7 +1,7 @@
 # libFuzzer targets (make fuzz, scripts/fuzz.sh): one per parser of outside data, built only in
 # the clang workspace build/ws-fuzz (-DLAS_FUZZ=ON), where every library is compiled with
 # -fsanitize=fuzzer-no-link,address,undefined. Seeds: test/fuzz/corpus/<name>/.
-# A new parser (LIO inputs, checkpoints, ...) adds one line to las_fuzz_target below.
+# A new parser adds one line to las_fuzz_target below.
 # In every other build each target's committed inputs (seed corpus and the regression inputs of
 # fixed crashes, test/fuzz/regressions/<name>/) are replayed as a gtest, fuzz_replay_<name>; it
 # needs FuzzedDataProvider.h, from Debian's libclang-rt-14-dev.
@@ -46,4 +46,7 @@ las_fuzz_target(map_server DEPENDS las_mapping las_sim)
 las_fuzz_target(pedestrians DEPENDS las_sim)
 las_fuzz_target(sdf_world DEPENDS las_sim)
 las_fuzz_target(procedural_world DEPENDS las_sim)
-las_fuzz_target(config_yaml DEPENDS las_ros_policy las_ros_mapping las_ros_exploration las_ros_sim)
+las_fuzz_target(checkpoint DEPENDS las_nn)
+las_fuzz_target(lio_inputs DEPENDS las_ros_lio)
+las_fuzz_target(config_yaml DEPENDS las_ros_policy las_ros_mapping las_ros_exploration las_ros_sim
+                las_ros_lio las_learning_core)

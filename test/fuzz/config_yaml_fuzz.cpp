@@ -6,11 +6,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "lidar_active_slam/learning/trainer_config.hpp"
 #include "lidar_active_slam/ros/encoding_params.hpp"
+#include "lidar_active_slam/ros/frontier_params.hpp"
+#include "lidar_active_slam/ros/lio_params.hpp"
 #include "lidar_active_slam/ros/monitor_params.hpp"
 #include "lidar_active_slam/ros/occupancy_params.hpp"
 #include "lidar_active_slam/ros/param_reader.hpp"
 #include "lidar_active_slam/ros/policy_params.hpp"
+#include "lidar_active_slam/ros/safety_params.hpp"
 #include "lidar_active_slam/ros/sim_params.hpp"
 
 namespace {
@@ -28,9 +32,29 @@ void refuseOrLoad(const lidar_active_slam::ros_conversions::ParamReader& params,
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace lidar_active_slam::ros_conversions;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  // The trainer's config (train_policy --config): refused with the key, or loaded; what loads
+  // is written back (the run folder's config.yaml) and must load again.
+  lidar_active_slam::learning::TrainerConfig trainer;
+  bool trainer_loaded = false;
+  try {
+    trainer = lidar_active_slam::learning::parseTrainerConfig(text, "fuzz");
+    trainer_loaded = true;
+  } catch (const std::invalid_argument&) {
+    // refused with a reason: fine
+  }
+  if (trainer_loaded) {
+    try {
+      lidar_active_slam::learning::parseTrainerConfig(lidar_active_slam::learning::toYaml(trainer),
+                                                      "the written config");
+    } catch (const std::invalid_argument& error) {
+      throw std::logic_error(std::string("a loaded trainer config does not load again: ") +
+                             error.what());
+    }
+  }
   YAML::Node root;
   try {
-    root = YAML::Load(std::string(reinterpret_cast<const char*>(data), size));
+    root = YAML::Load(text);
   } catch (const YAML::Exception&) {
     return 0;  // not YAML: the file reader refuses it before any loader sees it
   }
@@ -41,5 +65,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   refuseOrLoad(params, loadMonitorNodeConfig);
   refuseOrLoad(params, loadPolicyNodeConfig);
   refuseOrLoad(params, loadSimNodeConfig);
+  refuseOrLoad(params, loadFrontierNodeConfig);
+  refuseOrLoad(params, loadSafetyFilterNodeConfig);
+  refuseOrLoad(params, loadLioNodeConfig);
   return 0;
 }

@@ -1,0 +1,59 @@
+# frontier_node: nearest-frontier exploration (the paper's baseline, done well). explore_lite's
+# names where they mean the same. Lengths in metres, times in seconds, speeds in m/s and rad/s.
+map_topic: /map                    # nav_msgs/OccupancyGrid (occupancy_node)
+odometry_topic: /lio/odometry      # nav_msgs/Odometry of base_link, in the map's frame
+cloud_topic: /velodyne_points      # sensor_msgs/PointCloud2 in the LiDAR's frame
+cmd_vel_topic: /cmd_vel
+plan_topic: ~plan                  # nav_msgs/Path of the current plan
+sensor_offset_x: 0.0               # LiDAR frame in base_link (axes aligned)
+sensor_offset_y: 0.0
+sensor_offset_z: 0.32
+control_rate: 10.0                 # Hz of /cmd_vel
+max_input_age: 0.5                 # an older scan or pose, or no map, stops the robot
+occupied_threshold: 60             # /map percent at and above which a cell is occupied
+warn_period: 2.0
+
+# Planning (explore_lite names)
+planner_frequency: 2.0             # Hz of replanning, and whenever the goal stops being a frontier
+min_frontier_size: 0.6             # m of frontier; smaller clusters are ignored
+potential_scale: 1.0               # weight of the path length (m)
+gain_scale: 0.0                    # weight of the frontier size (m); 0: plain nearest frontier
+progress_timeout: 20.0             # s without getting progress_distance nearer: blacklist the goal
+progress_distance: 0.5
+unknown_cost: 2.0                  # a step through unknown space costs this many free steps; 0: never
+min_goal_distance: 0.6             # m of path; nearer frontier cells are not goals
+blacklist_radius: 1.0              # m around a blacklisted goal
+
+# Costmap from the Scout-mini's footprint
+robot_radius: 0.40                 # cells nearer an obstacle are lethal (half width 0.29, half diagonal 0.42)
+inflation_radius: 1.2              # the extra cost falls to zero here
+inflation_cost: 60.0               # cost added at robot_radius (a free step costs 10)
+
+# Path following (the policy's limits: 1.8 m/s, pi/3 rad/s)
+max_linear_speed: 1.8
+max_angular_speed: 1.0471975512
+lookahead_distance: 1.2            # at full speed (0.5 m + 0.4 s x speed)
+rotate_in_place_angle: 0.9         # rad; larger heading errors turn on the spot
+heading_gain: 1.5
+goal_tolerance: 0.4
+slow_distance: 1.5                 # clearance below which the speed falls
+min_speed: 0.25
+body_length: 0.612
+body_width: 0.580
+safety_margin: 0.04                # around the body in the swept check of each command
+deceleration: 1.5                  # assumed when braking (the drive does 2 m/s^2)
+reaction_time: 0.3
+path_check_distance: 3.0           # path ahead checked against the latest scan
+path_clearance: 0.25               # a return this near the path blocks it (a person, a new obstacle)
+person_speed: 0.7                  # returns the map does not explain may walk towards the robot this fast
+obstacle_min_height: 0.05          # returns between these heights above the ground can touch the body
+obstacle_max_height: 0.6
+obstacle_range: 4.0
+
+# Getting unstuck
+stuck_timeout: 5.0                 # s without moving stuck_distance: recover
+stuck_distance: 0.25
+blocked_timeout: 6.0               # s blocked on one goal: blacklist it
+recovery_rotate_time: 3.0          # turn on the spot ...
+recovery_backoff_time: 1.5         # ... then back off
+recovery_backoff_speed: 0.2
