@@ -9,7 +9,8 @@ sensor_offset_x: 0.0               # LiDAR frame in base_link (axes aligned)
 sensor_offset_y: 0.0
 sensor_offset_z: 0.32
 control_rate: 10.0                 # Hz of /cmd_vel
-max_input_age: 0.5                 # an older scan or pose, or no map, stops the robot
+max_input_age: 0.15                # an older pose (scan: plus a scan period), or no map, stops the robot
+watchdog_rate: 50.0                # Hz of the stale-input check: zero within 0.2 s of the last input
 occupied_threshold: 60             # /map percent at and above which a cell is occupied
 warn_period: 2.0
 

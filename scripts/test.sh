@@ -23,9 +23,6 @@ if [ "${LAS_SANITIZE}" = 1 ]; then
   export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=${reports}/asan:suppressions=${suppressions}/asan.supp"
   export LSAN_OPTIONS="suppressions=${suppressions}/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=${reports}/ubsan:suppressions=${suppressions}/ubsan.supp"
-  # Left out under the sanitizers for time only: it alone took 24 min there (1428 s on the shared
-  # 2-core machine, int8 GEMMs over the paper card's 60 M weights); it runs in the normal suite.
-  export GTEST_FILTER="-DualBranchQNetwork.Int8LinearLayersChooseTheFp32Actions"
 fi
 cd "${LAS_WS}"
 # run_tests exits 0 when tests fail (their results say so) but not when a test fails to build.
@@ -36,7 +33,7 @@ else
 fi
 echo "tests: log in ${test_log#"${LAS_ROOT}/"}"
 if [ "${LAS_SANITIZE}" = 1 ]; then
-  unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS GTEST_FILTER
+  unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
   checks="${results}/lidar_active_slam"
   report_log="${LAS_ROOT}/build/sanitizer-reports.log"
   : >"${report_log}"

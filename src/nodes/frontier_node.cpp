@@ -36,6 +36,8 @@ class FrontierNode {
     cloud_sub_ = nh.subscribe(config_.cloud_topic, 2, &FrontierNode::onCloud, this);
     timer_ =
         nh.createTimer(ros::Duration(1.0 / config_.control_rate), &FrontierNode::onTimer, this);
+    watchdog_ =
+        nh.createTimer(ros::Duration(1.0 / config_.watchdog_rate), &FrontierNode::onWatchdog, this);
   }
 
  private:
@@ -69,8 +71,10 @@ class FrontierNode {
       warn("odometry refused: a non-finite pose");
       return;
     }
+    const double stamp = stampOf(msg->header.stamp);
+    if (stamp < pose_stamp_ - 1e-6) startAfresh("odometry stamp went back");
     pose_ = exploration::Pose2D{p.position.x, p.position.y, yaw};
-    pose_stamp_ = stampOf(msg->header.stamp);
+    pose_stamp_ = stamp;
   }
 
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
@@ -80,15 +84,21 @@ class FrontierNode {
       warn("cloud refused: " + converted.error);
       return;
     }
+    const double stamp = stampOf(msg->header.stamp);
+    if (stamp < scan_stamp_ - 1e-6) startAfresh("scan stamp went back");
     obstacles_ =
         exploration::scanObstacles(scan_.points, config_.sensor_offset_x, config_.sensor_offset_y,
                                    config_.sensor_offset_z, config_.explorer);
-    scan_stamp_ = stampOf(msg->header.stamp);
+    scan_stamp_ = stamp;
   }
 
-  void onTimer(const ros::TimerEvent&) {
-    const double now = ros::Time::now().toSec();
-    geometry_msgs::Twist twist;  // zero unless the explorer decides
+  // Why the robot must stand still now ("" when it may drive). Inputs stamped after now mean the
+  // clock went back (a simulator reset, a bag loop): everything is forgotten and begins anew.
+  std::string stopReason(double now) {
+    if (pose_stamp_ > now + 1e-3 || scan_stamp_ > now + 1e-3 || now < last_now_ - 1e-3) {
+      startAfresh("time went back");
+    }
+    last_now_ = now;
     std::string why;
     if (!have_map_) {
       why = "no map on " + config_.map_topic + " yet";
@@ -98,15 +108,42 @@ class FrontierNode {
     } else if (scan_stamp_ < 0.0 || now - scan_stamp_ > config_.max_input_age + 0.1) {
       why = "no scan on " + config_.cloud_topic + " for " + std::to_string(age(scan_stamp_)) + " s";
     }
+    return why;
+  }
+
+  void startAfresh(const std::string& what) {
+    warn(what + ": inputs and plan forgotten, starting afresh");
+    pose_stamp_ = -1.0;
+    scan_stamp_ = -1.0;
+    obstacles_.clear();
+    explorer_.reset();
+  }
+
+  // Between commands: a zero as soon as an input goes stale (within 1 / watchdog_rate).
+  void onWatchdog(const ros::TimerEvent&) {
+    if (!moving_) return;
+    const std::string why = stopReason(ros::Time::now().toSec());
+    if (why.empty()) return;
+    warn("zero velocity: " + why);
+    cmd_vel_.publish(geometry_msgs::Twist());
+    moving_ = false;
+  }
+
+  void onTimer(const ros::TimerEvent&) {
+    const double now = ros::Time::now().toSec();
+    geometry_msgs::Twist twist;  // zero unless the explorer decides
+    const std::string why = stopReason(now);
     if (!why.empty()) {
       warn("zero velocity: " + why);
       cmd_vel_.publish(twist);
+      moving_ = false;
       return;
     }
     const exploration::ExplorerDecision d = explorer_.decide(now, pose_, *grid_, obstacles_);
     twist.linear.x = d.linear;
     twist.angular.z = d.angular;
     cmd_vel_.publish(twist);
+    moving_ = twist.linear.x != 0.0 || twist.angular.z != 0.0;
     if (!d.note.empty()) ROS_INFO("frontier_node: %s", d.note.c_str());
     if (d.replanned) publishPlan();
   }
@@ -153,12 +190,15 @@ class FrontierNode {
   common::LidarScan scan_;
   std::vector<exploration::Point2> obstacles_;
   double scan_stamp_ = -1.0;
+  double last_now_ = 0.0;
+  bool moving_ = false;
   ros::Publisher cmd_vel_;
   ros::Publisher plan_;
   ros::Subscriber map_sub_;
   ros::Subscriber odom_sub_;
   ros::Subscriber cloud_sub_;
   ros::Timer timer_;
+  ros::Timer watchdog_;
   std::map<std::string, ros::WallTime> last_warning_;
 };
 

@@ -19,6 +19,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("sensor_offset_z", &config.sensor_offset_z);
   params.get("control_rate", &config.control_rate);
   params.get("max_input_age", &config.max_input_age);
+  params.get("watchdog_rate", &config.watchdog_rate);
   params.get("occupied_threshold", &config.occupied_threshold);
   params.get("warn_period", &config.warn_period);
   exploration::FrontierExplorerConfig& e = config.explorer;
@@ -84,6 +85,11 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   if (!std::isfinite(config.max_input_age) || config.max_input_age <= 0.0) {
     throw std::invalid_argument(
         common::badValue("max_input_age", config.max_input_age, "must be > 0 s"));
+  }
+  if (!std::isfinite(config.watchdog_rate) || config.watchdog_rate <= 0.0 ||
+      config.watchdog_rate > 1000.0) {
+    throw std::invalid_argument(
+        common::badValue("watchdog_rate", config.watchdog_rate, "must be in (0, 1000] Hz"));
   }
   if (config.occupied_threshold < 1 || config.occupied_threshold > 100) {
     throw std::invalid_argument(common::badValue("occupied_threshold", config.occupied_threshold,

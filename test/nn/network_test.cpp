@@ -2,8 +2,10 @@
 // reference layers, noisy acting, and int8 storage of the branch Linear layers against fp32.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -146,8 +148,27 @@ TEST(DualBranchQNetwork, BadInputShapesAreRefused) {
 
 // The reduced-precision option: int8 branch Linear layers choose the same actions as fp32 on at
 // least 99 % of 1000 random observations (the acceptance rule), on the paper network.
-TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
-  DualBranchQNetwork fp32(ModelCard::fromFile(kModels + "paper.yaml"));
+// Under AddressSanitizer (make test SANITIZE=1) the paper card's 2 x 1000 forward passes took
+// 24 min on the shared machine; there the agreement over 1000 observations is checked on the
+// compact card (the same layer types, int8 kernels and action tables, 60 x fewer weights), and a
+// few paper-card passes run the int8 path at its full size under the sanitizers.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// Int8 storage of the branch Linear layers against fp32 on `trials` random observations: at least
+// `min_agree` decisions the same, at least `min_distinct` distinct fp32 decisions.
+void expectInt8ChoosesTheFp32Actions(const std::string& card, int trials, int min_agree,
+                                     std::size_t min_distinct) {
+  DualBranchQNetwork fp32(ModelCard::fromFile(kModels + card));
   DualBranchQNetwork int8(fp32.card());
   for (DualBranchQNetwork* net : {&fp32, &int8}) {
     net->initialise(1);
@@ -164,8 +185,7 @@ TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
   int agree = 0;
   double worst = 0.0;
   std::set<std::pair<int, int>> chosen;  // the fp32 decisions must vary, or agreement is trivial
-  constexpr int kTrials = 1000;
-  for (int t = 0; t < kTrials; ++t) {
+  for (int t = 0; t < trials; ++t) {
     randomInputs(fp32.card(), rng, &depth, &map);
     const QValues a = fp32.forward(depth, map);
     const QValues b = int8.forward(depth, map);
@@ -175,11 +195,20 @@ TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
       worst = std::max(worst, double(std::fabs(a.linear[i] - b.linear[i])));
     }
   }
-  std::printf("int8 vs fp32: %d / %d decisions agree, largest |dQ1| %.3g, %zu distinct decisions\n",
-              agree, kTrials, worst, chosen.size());
-  EXPECT_GE(agree, 990);
-  EXPECT_GE(chosen.size(), 10U);
-  EXPECT_GT(worst, 0.0);  // the int8 path really ran
+  std::printf("%s, int8 vs fp32: %d / %d decisions agree, largest |dQ1| %.3g, %zu distinct\n",
+              card.c_str(), agree, trials, worst, chosen.size());
+  EXPECT_GE(agree, min_agree) << card;
+  EXPECT_GE(chosen.size(), min_distinct) << card;
+  EXPECT_GT(worst, 0.0) << card;  // the int8 path really ran
+}
+
+TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
+  expectInt8ChoosesTheFp32Actions("compact.yaml", 1000, 990, 10);
+  if (kSanitized) {
+    expectInt8ChoosesTheFp32Actions("paper.yaml", 12, 11, 1);
+  } else {
+    expectInt8ChoosesTheFp32Actions("paper.yaml", 1000, 990, 10);
+  }
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ TEST(FrontierConfig, BadValuesAreNamed) {
   EXPECT_NE(message("progress_timeout: -3").find("progress_timeout"), std::string::npos);
   EXPECT_NE(message("control_rate: 0").find("control_rate"), std::string::npos);
   EXPECT_NE(message("max_input_age: 0").find("max_input_age"), std::string::npos);
+  EXPECT_NE(message("watchdog_rate: 0").find("watchdog_rate = 0"), std::string::npos);
   EXPECT_NE(message("occupied_threshold: 0").find("occupied_threshold"), std::string::npos);
   EXPECT_NE(message("cloud_topic: ''").find("cloud_topic is empty"), std::string::npos);
   EXPECT_EQ(message("min_frontier_size: wide"),

@@ -19,7 +19,8 @@ struct FrontierNodeConfig {
   double sensor_offset_y = 0.0;
   double sensor_offset_z = 0.32;
   double control_rate = 10.0;   ///< Hz of /cmd_vel
-  double max_input_age = 0.5;   ///< s; an older scan or pose (or no map) stops the robot
+  double max_input_age = 0.15;  ///< s; an older scan or pose (or no map) stops the robot
+  double watchdog_rate = 50.0;  ///< Hz of the stale-input check between commands
   int occupied_threshold = 60;  ///< percent of /map at and above which a cell is occupied
   double warn_period = 2.0;     ///< s between repeated warnings of one kind
   exploration::FrontierExplorerConfig explorer;
