@@ -58,7 +58,7 @@ class FrontierNode {
       have_map_ = true;
       map_frame_ = msg->header.frame_id;
     } catch (const std::invalid_argument& error) {
-      warn(std::string("map refused: ") + error.what());
+      warn("map refused (" + std::to_string(++refused_maps_) + " so far): " + error.what());
     }
   }
 
@@ -68,7 +68,8 @@ class FrontierNode {
     const double yaw =
         std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
     if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(yaw)) {
-      warn("odometry refused: a non-finite pose");
+      warn("odometry refused (" + std::to_string(++refused_odometry_) +
+           " so far): a non-finite pose");
       return;
     }
     const double stamp = stampOf(msg->header.stamp);
@@ -81,7 +82,7 @@ class FrontierNode {
     const ros_conversions::CloudConversionResult converted =
         ros_conversions::fromPointCloud2(*msg, ros_conversions::CloudConversionConfig{}, &scan_);
     if (!converted.ok) {
-      warn("cloud refused: " + converted.error);
+      warn("cloud refused (" + std::to_string(++refused_clouds_) + " so far): " + converted.error);
       return;
     }
     const double stamp = stampOf(msg->header.stamp);
@@ -192,6 +193,9 @@ class FrontierNode {
   double scan_stamp_ = -1.0;
   double last_now_ = 0.0;
   bool moving_ = false;
+  std::size_t refused_maps_ = 0;
+  std::size_t refused_odometry_ = 0;
+  std::size_t refused_clouds_ = 0;
   ros::Publisher cmd_vel_;
   ros::Publisher plan_;
   ros::Subscriber map_sub_;
