@@ -20,6 +20,16 @@ las_strict_warnings(decision_marker_node)
 install(TARGETS decision_marker_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  # Injected faults (malformed bursts, time going back) against each node, one .test per node.
+  add_rostest_gtest(node_faults_rostest test/system/node_faults_depth_image.test
+                    test/system/node_faults_rostest.cpp)
+  target_link_libraries(node_faults_rostest las_ros ${GTEST_LIBRARIES})
+  add_dependencies(node_faults_rostest depth_image_node lio_node occupancy_node monitor_node
+                   safety_filter_node frames_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  las_strict_warnings(node_faults_rostest)
+  foreach(node lio occupancy monitor safety_filter frames)
+    add_rostest(test/system/node_faults_${node}.test DEPENDENCIES node_faults_rostest)
+  endforeach()
   add_rostest(test/system/shadow_mode.test)
   add_rostest(test/system/full_stack.test)
 endif()

@@ -71,7 +71,22 @@ class LioOdometryServer {
   }
 
  private:
+  // The clock itself went back (a simulator restarted without an episode reset, a bag played in
+  // a loop): what the estimator holds belongs to another timeline, so it starts afresh. A single
+  // message with an old stamp on a steady clock is refused as out of order instead.
+  void checkClock() {
+    const double now = ros::Time::now().toSec();
+    if (now < last_clock_ - 0.5) {
+      ++time_jumps_;
+      ROS_WARN("lio_node: time went back %.2f s (jump %zu): restarting the estimator",
+               last_clock_ - now, time_jumps_);
+      restart();
+    }
+    last_clock_ = now;
+  }
+
   void onImu(const sensor_msgs::Imu::ConstPtr& msg) {
+    checkClock();
     const lio::ImuInput input = estimator_.addImu(ros_conversions::fromImuMessage(*msg));
     if (input == lio::ImuInput::kStampNotIncreasing) {
       ROS_WARN_THROTTLE(5.0, "lio_node: IMU stamps repeat or go back (%zu dropped)",
@@ -88,6 +103,7 @@ class LioOdometryServer {
   }
 
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    checkClock();
     common::LidarScan scan;
     const ros_conversions::CloudConversionResult converted =
         ros_conversions::fromPointCloud2(*msg, config_.cloud, &scan);
@@ -213,6 +229,10 @@ class LioOdometryServer {
   void onReset(const std_msgs::Header::ConstPtr& msg) {
     ROS_INFO("lio_node: episode %u reset at %.3f s: restarting the estimator", msg->seq,
              msg->stamp.toSec());
+    restart();
+  }
+
+  void restart() {
     estimator_.reset();
     pending_.clear();
     path_.poses.clear();
@@ -233,6 +253,8 @@ class LioOdometryServer {
   std::deque<common::LidarScan> pending_;
   double latest_imu_ = -1.0;
   double last_map_publish_ = -1e9;
+  double last_clock_ = 0.0;
+  std::size_t time_jumps_ = 0;
   std::size_t bad_clouds_ = 0;
   nav_msgs::Path path_;
   lio::Trajectory trajectory_;
