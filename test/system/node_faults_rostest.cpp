@@ -279,7 +279,9 @@ class NodeFaults : public ::testing::Test {
 
 TEST_F(NodeFaults, MalformedBurstsAndTimeGoingBackwardsAreSurvived) {
   run(3.0, false);
-  if (output_sub_) ASSERT_GT(outputs_, 0U) << node_ << " gave no output on the valid stream";
+  if (output_sub_) {
+    ASSERT_GT(outputs_, 0U) << node_ << " gave no output on the valid stream";
+  }
   const std::size_t warnings_before = warnings_.size();
   std::size_t outputs_before = outputs_;
   run(8.0, true);
