@@ -26,6 +26,12 @@ fi
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 flags="${flags} -Wno-unknown-warning-option"
 log="${LAS_ROOT}/build/build-fuzz.log"
+# LAS_FUZZ_TARGETS builds only those targets (and the libraries they link), not every fuzzer.
+build_targets=(las_fuzzers)
+if [ -n "${LAS_FUZZ_TARGETS:-}" ]; then
+  build_targets=()
+  for name in ${LAS_FUZZ_TARGETS}; do build_targets+=("fuzz_${name}"); done
+fi
 cd "${ws}"
 if ! catkin_make -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DLAS_FUZZ=ON \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
@@ -33,7 +39,7 @@ if ! catkin_make -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DL
     "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
     "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" \
     -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON "${launcher[@]}" \
-    -j"${LAS_JOBS}" las_fuzzers >"${log}" 2>&1; then
+    -j"${LAS_JOBS}" "${build_targets[@]}" >"${log}" 2>&1; then
   tail -n 60 "${log}"
   echo "fuzz: build FAILED (full log in ${log})"
   exit 1
