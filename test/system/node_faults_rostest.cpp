@@ -194,9 +194,23 @@ class NodeFaults : public ::testing::Test {
       if (kind == "image") {
         output_sub_ = nh_.subscribe<sensor_msgs::Image>(topic, 100, count);
       } else if (kind == "odometry") {
-        output_sub_ = nh_.subscribe<nav_msgs::Odometry>(topic, 100, count);
+        output_sub_ = nh_.subscribe<nav_msgs::Odometry>(
+            topic, 100, [this](const nav_msgs::Odometry::ConstPtr& msg) {
+              ++outputs_;
+              const auto& p = msg->pose.pose;
+              if (!std::isfinite(p.position.x + p.position.y + p.position.z + p.orientation.x +
+                                 p.orientation.y + p.orientation.z + p.orientation.w)) {
+                ++non_finite_outputs_;
+              }
+            });
       } else if (kind == "twist") {
-        output_sub_ = nh_.subscribe<geometry_msgs::Twist>(topic, 100, count);
+        output_sub_ = nh_.subscribe<geometry_msgs::Twist>(
+            topic, 100, [this](const geometry_msgs::Twist::ConstPtr& msg) {
+              ++outputs_;
+              if (!std::isfinite(msg->linear.x + msg->linear.y + msg->angular.z)) {
+                ++non_finite_outputs_;
+              }
+            });
       } else if (kind == "grid") {
         output_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(topic, 100, count);
       } else if (kind == "status") {
@@ -273,7 +287,8 @@ class NodeFaults : public ::testing::Test {
   long phase_ = 0;
   int fault_ = 0;
   std::size_t malformed_ = 0;
-  std::size_t outputs_ = 0;  // messages on ~output so far
+  std::size_t outputs_ = 0;             // messages on ~output so far
+  std::size_t non_finite_outputs_ = 0;  // of them with a NaN or infinite pose or velocity
   std::vector<std::string> warnings_;
 };
 
@@ -309,6 +324,7 @@ TEST_F(NodeFaults, MalformedBurstsAndTimeGoingBackwardsAreSurvived) {
   if (output_sub_) {
     EXPECT_GT(outputs_, outputs_before) << node_ << " did not carry on after the time jump";
   }
+  EXPECT_EQ(non_finite_outputs_, 0U) << node_ << " passed a malformed input on";
 }
 
 }  // namespace
