@@ -71,7 +71,7 @@ TEST(ProceduralWorld, RefusesBadConfigs) {
   // No room for a block beside a corridor across the shorter side.
   config = ProceduralWorldConfig{};
   config.size_y = 20.0;
-  config.block_min = 17.0;
+  config.block_min = 19.0;  // 19 + 2 m corridor > 20
   config.block_max = 40.0;
   EXPECT_THROW(generateProceduralWorld(config), std::invalid_argument);
   config.block_min = 18.0;  // 18 + 2 = 20: just fits
