@@ -1,5 +1,6 @@
 // safety_filter_node: any planner's velocity command in, the same command limited so the robot can
 // stop before what the latest scan shows in its swept path out (exploration::SafetyFilter).
+#include <cmath>
 #include <exception>
 #include <memory>
 #include <string>
@@ -45,6 +46,17 @@ class SafetyFilterNode {
   void onCommand(const geometry_msgs::Twist::ConstPtr& msg) {
     last_command_ = ros::Time::now();
     geometry_msgs::Twist out;
+    // No drive goes this fast: a command beyond it is malformed, not a request (the swept path of
+    // 1e300 m/s is longer than any vector can hold: std::length_error killed the node).
+    constexpr double kMaxSpeed = 20.0;  // m/s and rad/s
+    if (!(std::abs(msg->linear.x) <= kMaxSpeed && std::abs(msg->angular.z) <= kMaxSpeed)) {
+      ++refused_commands_;
+      ROS_WARN_THROTTLE(2.0, "safety_filter_node: command refused (%zu so far): %g m/s, %g rad/s",
+                        refused_commands_, msg->linear.x, msg->angular.z);
+      moving_ = false;
+      output_.publish(out);
+      return;
+    }
     const ros::Time now = ros::Time::now();
     const bool scan_fresh = config_.safety.enabled && !last_scan_.isZero() && now >= last_scan_ &&
                             (now - last_scan_).toSec() <= config_.max_scan_age;
@@ -79,6 +91,7 @@ class SafetyFilterNode {
   ros::Time last_command_;
   bool moving_ = false;
   std::size_t refused_scans_ = 0;
+  std::size_t refused_commands_ = 0;
   ros::Publisher output_;
   ros::Subscriber command_sub_;
   ros::Subscriber cloud_sub_;
