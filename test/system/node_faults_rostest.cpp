@@ -5,7 +5,8 @@
 // output, where it has one, keeps coming) and, after the jump, reset or refuse cleanly and carry
 // on. Which node, its inputs and its output: private parameters of the .test file.
 //   ~node: its name; ~inputs: ["topic kind", ...] with kind cloud, imu, odometry, grid, twist,
-//   status, string; ~output: "topic kind" (kind image, odometry, twist, grid, status) or "".
+//   status, string; ~output: "topic kind" (kind image, odometry, twist, grid, status) or "";
+//   ~cloud_frame (velodyne), ~odometry_frame (map): frames of the clouds and odometry sent.
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -46,8 +47,18 @@ const common::LidarScan& roomScan() {
   return scan;
 }
 
+std::string& cloudFrame() {
+  static std::string frame = "velodyne";
+  return frame;
+}
+std::string& odometryFrame() {
+  static std::string frame = "map";
+  return frame;
+}
+
 sensor_msgs::PointCloud2 cloud(ros::Time stamp, int fault) {
   common::LidarScan scan = roomScan();
+  scan.frame_id = cloudFrame();
   scan.stamp = stamp.toSec();
   sensor_msgs::PointCloud2 msg = ros_conversions::toPointCloud2(scan);
   msg.header.stamp = stamp;
@@ -86,7 +97,7 @@ sensor_msgs::Imu imu(ros::Time stamp, int fault) {
 nav_msgs::Odometry odometry(ros::Time stamp, int fault) {
   nav_msgs::Odometry msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = "map";
+  msg.header.frame_id = odometryFrame();
   msg.child_frame_id = "base_link";
   msg.pose.pose.orientation.w = 1.0;
   if (fault == 0) msg.pose.pose.position.x = kNaN;
@@ -162,6 +173,8 @@ class NodeFaults : public ::testing::Test {
     ASSERT_TRUE(private_nh.getParam("inputs", inputs)) << "~inputs not set";
     std::string output;
     private_nh.getParam("output", output);
+    private_nh.getParam("cloud_frame", cloudFrame());
+    private_nh.getParam("odometry_frame", odometryFrame());
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     for (const std::string& line : inputs) {
       Input in;
@@ -317,7 +330,7 @@ TEST_F(NodeFaults, MalformedBurstsAndTimeGoingBackwardsAreSurvived) {
   now_ -= 5.0;  // the clock goes back: a simulator reset, a bag loop
   run(1.0, false);
   outputs_before = outputs_;
-  run(3.0, false);
+  run(5.0, false);  // time to start afresh (lio_node initialises on the IMU again)
   for (const Input& in : inputs_) {
     EXPECT_GT(in.pub.getNumSubscribers(), 0U) << node_ << " is gone after the time jump";
   }
