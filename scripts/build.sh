@@ -16,8 +16,8 @@ for entry in "${LAS_ROOT}"/*; do
   [ "${name}" = build ] || ln -s "../../../../${name}" "${package}/${name}"
 done
 cd "${LAS_WS}"
-# ccache, when installed, shares compiled objects between clones and worktrees (paths are taken
-# relative to the repository root); the build does not need it.
+# ccache (installed with the build packages, so CI has it too) shares compiled objects between
+# clones, worktrees and runs (paths are taken relative to the repository root).
 launcher=()
 if command -v ccache >/dev/null 2>&1; then
   export CCACHE_BASEDIR="${LAS_ROOT}"
