@@ -16,8 +16,8 @@ for entry in "${LAS_ROOT}"/*; do
   [ "${name}" = build ] || ln -s "../../../../${name}" "${package}/${name}"
 done
 cd "${LAS_WS}"
-# ccache, when installed, shares compiled objects between clones and worktrees (paths are taken
-# relative to the repository root); the build does not need it.
+# ccache (installed with the build packages, so CI has it too) shares compiled objects between
+# clones, worktrees and runs (paths are taken relative to the repository root).
 launcher=()
 if command -v ccache >/dev/null 2>&1; then
   export CCACHE_BASEDIR="${LAS_ROOT}"
@@ -34,6 +34,14 @@ if [ "${LAS_SANITIZE}" = 1 ]; then
               "-DCMAKE_C_FLAGS=${sanitize}" "-DCMAKE_EXE_LINKER_FLAGS=${sanitize}"
               "-DCMAKE_SHARED_LINKER_FLAGS=${sanitize}")
   log="${LAS_ROOT}/build/build-asan.log"
+  # Only what the tests run: the gtests (catkin's `tests` target) and the nodes the rostests
+  # launch; no benchmarks (Google Benchmark is not looked for) and no tools (and so not the PCL
+  # registration library only lio_offline links), which the Release workspace builds and tests.
+  build_type+=(-DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON)
+  if [ $# -eq 0 ]; then
+    set -- tests
+    for node in "${LAS_ROOT}"/src/nodes/*.cpp; do set -- "$@" "$(basename "${node}" .cpp)"; done
+  fi
 fi
 if ! catkin_make "${build_type[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
     -DCATKIN_ENABLE_TESTING=ON "${launcher[@]}" -j"${LAS_JOBS}" "$@" >"${log}" 2>&1; then
