@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
@@ -291,6 +292,9 @@ GroundTruthMap computeGroundTruthMap(const World& world, const Pose2& start,
 }
 
 void writeGroundTruthMaps(const GroundTruthMap& map, const std::string& stem) {
+  // A stem in a folder that does not exist yet (a launch file's /tmp/<test>/world) gets it.
+  const std::filesystem::path folder = std::filesystem::path(stem).parent_path();
+  if (!folder.empty()) std::filesystem::create_directories(folder);
   writeMapImage(stem + "_occupancy.yaml", map.occupancy, map.width, map.height, map.resolution,
                 map.origin_x, map.origin_y);
   writeMapImage(stem + "_explorable.yaml", map.explorable, map.width, map.height, map.resolution,

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "box_room_world.hpp"
 #include "lidar_active_slam/sim/grid_visibility.hpp"
@@ -128,6 +129,16 @@ TEST(GroundTruthMap, ExportsMapServerMaps) {
     }
   }
   EXPECT_EQ(occupied, occupied_cells);
+}
+
+TEST(GroundTruthMap, CreatesTheStemsFolder) {
+  const auto world = testing::boxRoomWorld(common::BoxRoom{-2.0, 2.0, -1.0, 1.0, 2.0});
+  const GroundTruthMap map = computeGroundTruthMap(*world, Pose2{}, GroundTruthMapConfig{});
+  const std::string folder = ::testing::TempDir() + "ground_truth_new_folder/inner";
+  std::filesystem::remove_all(::testing::TempDir() + "ground_truth_new_folder");
+  writeGroundTruthMaps(map, folder + "/world");
+  EXPECT_TRUE(std::filesystem::is_regular_file(folder + "/world_occupancy.pgm"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(folder + "/world_explorable.yaml"));
 }
 
 TEST(GroundTruthMap, RefusesBadConfigs) {

@@ -53,7 +53,8 @@ struct GroundTruthMap {
 GroundTruthMap computeGroundTruthMap(const World& world, const Pose2& start,
                                      const GroundTruthMapConfig& config);
 
-/// Writes <stem>_occupancy.{yaml,pgm} and <stem>_explorable.{yaml,pgm} as map_server maps.
+/// Writes <stem>_occupancy.{yaml,pgm} and <stem>_explorable.{yaml,pgm} as map_server maps,
+/// creating the stem's folder when it is missing.
 void writeGroundTruthMaps(const GroundTruthMap& map, const std::string& stem);
 
 }  // namespace lidar_active_slam::sim
