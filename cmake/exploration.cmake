@@ -5,7 +5,8 @@ include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS})
 add_library(las_exploration src/exploration/run_record.cpp src/exploration/map_picture.cpp
   src/exploration/safety_filter.cpp
   src/exploration/planning_grid.cpp src/exploration/frontier_planner.cpp
-  src/exploration/path_follower.cpp src/exploration/frontier_explorer.cpp
+  src/exploration/path_follower.cpp src/exploration/moving_obstacles.cpp
+  src/exploration/frontier_explorer.cpp
   src/exploration/run_plot.cpp src/exploration/tum_trajectory.cpp)
 las_module(las_exploration DEPENDS las_common las_mapping nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 
@@ -17,7 +18,7 @@ las_add_gtest(exploration_tum_trajectory_test SOURCES test/exploration/tum_traje
               DEPENDS las_exploration)
 las_add_gtest(exploration_map_picture_test SOURCES test/exploration/map_picture_test.cpp
               DEPENDS las_exploration)
-foreach(name planning_grid frontier_planner path_follower frontier_explorer)
+foreach(name planning_grid frontier_planner path_follower moving_obstacles frontier_explorer)
   las_add_gtest(exploration_${name}_test SOURCES test/exploration/${name}_test.cpp
                 DEPENDS las_exploration)
 endforeach()
@@ -27,10 +28,6 @@ add_library(las_evaluation src/exploration/headless_exploration.cpp
                            src/exploration/policy_agent.cpp)
 las_module(las_evaluation DEPENDS las_exploration las_sim las_mapping las_policy las_encoding)
 
-add_executable(evaluate src/tools/evaluate.cpp)
-target_link_libraries(evaluate las_evaluation yaml-cpp)
-las_strict_warnings(evaluate)
-install(TARGETS evaluate RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(benchmark_FOUND)
   add_executable(exploration_bench bench/exploration_bench.cpp)
   target_link_libraries(exploration_bench las_evaluation benchmark::benchmark)
@@ -53,6 +50,12 @@ add_executable(monitor_node src/nodes/monitor_node.cpp)
 target_link_libraries(monitor_node las_ros_exploration)
 add_dependencies(monitor_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
 las_strict_warnings(monitor_node)
+
+# evaluate reads frontier_node's parameter files (--frontier-config), hence las_ros_exploration.
+add_executable(evaluate src/tools/evaluate.cpp)
+target_link_libraries(evaluate las_evaluation las_ros_exploration yaml-cpp)
+las_strict_warnings(evaluate)
+install(TARGETS evaluate RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 add_executable(frontier_node src/nodes/frontier_node.cpp)
 target_link_libraries(frontier_node las_ros_exploration)

@@ -57,3 +57,22 @@ blocked_timeout: 6.0               # s blocked on one goal: blacklist it
 recovery_rotate_time: 3.0          # turn on the spot ...
 recovery_backoff_time: 1.5         # ... then back off
 recovery_backoff_speed: 0.2
+
+# People (they walk their routes and do not avoid the robot): small clusters of returns are
+# tracked; one predicted to come nearer than avoid_clearance within avoid_horizon gets the robot
+# out of its way (forward, aside or back, whichever keeps it farthest and passes the swept check).
+avoid_people: true
+person_radius: 0.35                # m around a tracked cluster's centre
+moving_speed: 0.25                 # m/s above which a tracked cluster is moving
+avoid_horizon: 3.0                 # s of constant-velocity prediction
+avoid_clearance: 0.5               # m wanted between the body and a person
+
+# The safety filter (beyond the paper) on every command: on on the robot, off in evaluate unless
+# --safety-filter on. It reads the scan band above (obstacle_min_height .. obstacle_max_height);
+# the names are safety_filter_node's with the prefix safety_ (config/safety_filter.yaml explains them).
+safety_enabled: true
+safety_stop_margin: 0.15
+safety_linear_deceleration: 1.0
+safety_angular_deceleration: 2.0
+safety_reaction_time: 0.15
+safety_obstacle_speed: 0.7

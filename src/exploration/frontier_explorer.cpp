@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "lidar_active_slam/common/config_error.hpp"
@@ -37,6 +38,8 @@ std::string FrontierExplorerConfig::validate() const {
   std::string why = costmap.validate();
   if (why.empty()) why = planner.validate();
   if (why.empty()) why = follower.validate();
+  if (why.empty()) why = avoidance.validate();
+  if (why.empty() && !safety.validate().empty()) why = "safety_" + safety.validate();
   if (!why.empty()) return why;
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(planner_frequency) || planner_frequency > 50.0) {
@@ -110,7 +113,10 @@ std::vector<Point2> scanObstacles(const std::vector<common::LidarPoint>& points,
 }
 
 FrontierExplorer::FrontierExplorer(const FrontierExplorerConfig& config)
-    : config_(config), follower_(config.follower) {
+    : config_(config),
+      follower_(config.follower),
+      tracker_(config.avoidance),
+      safety_(config.safety) {
   const std::string why = config.validate();
   if (!why.empty()) throw std::invalid_argument(why);
 }
@@ -125,6 +131,8 @@ void FrontierExplorer::reset() {
   blocked_since_ = -1.0;
   failed_plans_ = 0;
   started_ = false;
+  tracker_.reset();
+  dodging_ = false;
 }
 
 bool FrontierExplorer::planDue(double now) const {
@@ -260,15 +268,74 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
 
 ExplorerDecision FrontierExplorer::decide(double now, const Pose2D& pose, const PlanningGrid& grid,
                                           const std::vector<Point2>& scan_obstacles) {
+  ExplorerDecision out = explore(now, pose, grid, scan_obstacles);
+  if (config_.avoidance.enabled) avoidPeople(now, pose, scan_obstacles, &out);
+  if (config_.safety.enabled) {
+    std::vector<float> xy;
+    xy.reserve(2 * scan_obstacles.size());
+    for (const Point2& p : scan_obstacles) {
+      xy.push_back(static_cast<float>(p.x));
+      xy.push_back(static_cast<float>(p.y));
+    }
+    safety_.setObstacles(std::move(xy));
+    const SafeCommand safe = safety_.limit(out.linear, out.angular);
+    out.linear = safe.linear;
+    out.angular = safe.angular;
+    out.safety_limited = safe.limited;
+  }
+  return out;
+}
+
+void FrontierExplorer::avoidPeople(double now, const Pose2D& pose,
+                                   const std::vector<Point2>& scan_obstacles,
+                                   ExplorerDecision* out) {
+  tracker_.update(now, pose, scan_obstacles, unmapped_flags_, config_.obstacle_range);
+  const std::vector<MovingObstacle> people = tracker_.moving();
+  bool dodged = false;
+  if (!people.empty()) {
+    // The static world for the swept check of the ways out: everything but the people.
+    Obstacles statics;
+    statics.cell_size = obstacles_.cell_size;
+    statics.map_cells = obstacles_.map_cells;
+    const std::vector<std::uint8_t>& moving = tracker_.pointIsMoving();
+    for (std::size_t i = 0; i < scan_obstacles.size(); ++i) {
+      if (i < moving.size() && moving[i] != 0) continue;
+      statics.scan.push_back(scan_obstacles[i]);
+      if (i < unmapped_flags_.size() && unmapped_flags_[i] != 0) {
+        statics.unmapped.push_back(scan_obstacles[i]);
+      }
+    }
+    const DodgeCommand d =
+        dodgePeople(out->linear, out->angular, pose, people, statics, follower_, config_.avoidance);
+    if (d.dodged) {
+      out->linear = d.linear;
+      out->angular = d.angular;
+      out->dodged = dodged = true;
+      if (!dodging_) {
+        char text[120];
+        std::snprintf(text, sizeof(text),
+                      "stepping out of a moving obstacle's way (v %.2f, w %.2f, %.2f m predicted)",
+                      d.linear, d.angular, d.clearance);
+        out->note += out->note.empty() ? text : std::string("; ") + text;
+      }
+    }
+  }
+  dodging_ = dodged;
+}
+
+ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const PlanningGrid& grid,
+                                           const std::vector<Point2>& scan_obstacles) {
   ExplorerDecision out;
   obstacles_.scan = scan_obstacles;
   collectMapObstacles(pose, grid);
   // Returns with no occupied map cell within a cell of them are what the map does not know yet.
   obstacles_.unmapped.clear();
+  unmapped_flags_.assign(scan_obstacles.size(), 0);
   {
     const double c = std::cos(pose.yaw);
     const double s = std::sin(pose.yaw);
-    for (const Point2& p : scan_obstacles) {
+    for (std::size_t i = 0; i < scan_obstacles.size(); ++i) {
+      const Point2& p = scan_obstacles[i];
       const mapping::CellIndex cell =
           grid.cellOf(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y);
       bool mapped = false;
@@ -277,7 +344,10 @@ ExplorerDecision FrontierExplorer::decide(double now, const Pose2D& pose, const 
           mapped = grid.stateAt(cell.x + dx, cell.y + dy) == PlanningGrid::kOccupied;
         }
       }
-      if (!mapped) obstacles_.unmapped.push_back(p);
+      if (!mapped) {
+        obstacles_.unmapped.push_back(p);
+        unmapped_flags_[i] = 1;
+      }
     }
   }
   if (!started_) {

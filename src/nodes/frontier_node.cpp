@@ -36,6 +36,9 @@ class FrontierNode {
     cloud_sub_ = nh.subscribe(config_.cloud_topic, 2, &FrontierNode::onCloud, this);
     timer_ =
         nh.createTimer(ros::Duration(1.0 / config_.control_rate), &FrontierNode::onTimer, this);
+    ROS_INFO("frontier_node: safety filter %s, person avoidance %s",
+             config_.explorer.safety.enabled ? "on" : "off",
+             config_.explorer.avoidance.enabled ? "on" : "off");
   }
 
  private:

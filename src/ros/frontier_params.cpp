@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "lidar_active_slam/common/config_error.hpp"
+#include "lidar_active_slam/ros/safety_params.hpp"
 
 namespace lidar_active_slam::ros_conversions {
 
@@ -60,6 +61,15 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("path_check_distance", &f.path_check_distance);
   params.get("path_clearance", &f.path_clearance);
   params.get("person_speed", &f.person_speed);
+  exploration::PersonAvoidanceConfig& a = e.avoidance;
+  params.get("avoid_people", &a.enabled);
+  params.get("person_radius", &a.person_radius);
+  params.get("moving_speed", &a.moving_speed);
+  params.get("avoid_horizon", &a.horizon);
+  params.get("avoid_clearance", &a.clearance);
+  // On the robot the safety filter is on unless switched off (evaluate leaves it off).
+  e.safety.enabled = true;
+  loadSafetyFilterConfig(params, "safety_", &e.safety);
 
   for (const auto& [name, topic] :
        {std::pair<const char*, const std::string*>{"map_topic", &config.map_topic},
@@ -92,6 +102,11 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   if (!std::isfinite(config.warn_period) || config.warn_period < 0.0) {
     throw std::invalid_argument(
         common::badValue("warn_period", config.warn_period, "must be >= 0 s"));
+  }
+  // The avoidance's horizon and clearance are avoid_horizon and avoid_clearance here.
+  const std::string avoidance = e.avoidance.validate();
+  if (avoidance.rfind("horizon", 0) == 0 || avoidance.rfind("clearance", 0) == 0) {
+    throw std::invalid_argument("avoid_" + avoidance);
   }
   const std::string why = e.validate();
   if (!why.empty()) throw std::invalid_argument(why);

@@ -24,6 +24,7 @@
 #include "lidar_active_slam/exploration/policy_agent.hpp"
 #include "lidar_active_slam/exploration/run_plot.hpp"
 #include "lidar_active_slam/mapping/map_server_io.hpp"
+#include "lidar_active_slam/ros/frontier_params.hpp"
 #include "lidar_active_slam/sim/world_source.hpp"
 
 namespace fs = std::filesystem;
@@ -36,9 +37,12 @@ const char* kUsage =
     "SECONDS\n"
     "                --pose ground_truth|lio --output DIR [--model FILE] [--pedestrians FILE]\n"
     "                [--start X,Y,YAW] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
+    "                [--safety-filter on|off] [--frontier-config FILE.yaml]\n"
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
-    "  procedural:SIZE_X,SIZE_Y,SEED.\n";
+    "  procedural:SIZE_X,SIZE_Y,SEED. --safety-filter: the safety layer on every command (off by\n"
+    "  default, as in the paper); --frontier-config: frontier_node's parameters (config/frontier.yaml\n"
+    "  layout) instead of the built-in defaults.\n";
 
 struct Options {
   std::string world;
@@ -55,6 +59,7 @@ struct Options {
   double explorable_area = 0.0;
   std::string model_path;
   std::string frontier_config;
+  bool safety_filter = false;
 };
 
 [[noreturn]] void fail(const std::string& why, int code = 1) {
@@ -123,6 +128,9 @@ Options parse(int argc, char** argv) {
       o.model_path = value;
     } else if (flag == "--frontier-config") {
       o.frontier_config = value;
+    } else if (flag == "--safety-filter") {
+      if (value != "on" && value != "off") fail("--safety-filter '" + value + "': must be on or off");
+      o.safety_filter = value == "on";
     } else {
       fail("unknown option " + flag + "\n" + kUsage);
     }
@@ -139,6 +147,9 @@ Options parse(int argc, char** argv) {
   }
   if (o.pose != "ground_truth") fail("--pose '" + o.pose + "': must be ground_truth or lio");
   if (o.planner == "policy" && o.model.empty()) fail("--planner policy needs --model CARD.yaml");
+  if (o.planner == "policy" && o.safety_filter) {
+    fail("--safety-filter on: only the frontier planner runs it in evaluate so far");
+  }
   return o;
 }
 
@@ -240,6 +251,17 @@ int main(int argc, char** argv) {
   mapping::OccupancyMapperConfig mapper_config;
   mapper_config.octomap.enabled = false;
   exploration::FrontierExplorerConfig frontier_config;
+  if (!o.frontier_config.empty()) {
+    try {
+      frontier_config = ros_conversions::loadFrontierNodeConfig(
+                            ros_conversions::YamlParamReader::fromFile(o.frontier_config))
+                            .explorer;
+    } catch (const std::exception& error) {
+      fail("--frontier-config " + o.frontier_config + ": " + error.what());
+    }
+  }
+  // Off unless asked for, whatever the file says: the paper's numbers have no safety layer.
+  frontier_config.safety.enabled = o.safety_filter;
   std::unique_ptr<exploration::HeadlessExploration> env;
   std::unique_ptr<exploration::ExplorationAgent> agent;
   try {
@@ -268,6 +290,7 @@ int main(int argc, char** argv) {
   std::vector<double> lengths;
   std::vector<double> decisions;
   int successes = 0;
+  int collisions = 0;
   double explorable = 0.0;
   for (int run = 0; run < o.runs; ++run) {
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(run);
@@ -346,6 +369,7 @@ int main(int argc, char** argv) {
     line["rho"] = r.rho;
     line["collisions"] = r.collisions;
     line["hit"] = r.hit;
+    line["safety_filter"] = o.safety_filter;
     line["decision_ms_median"] = r.decision_ms_median;
     line["wall_s"] = r.wall_s;
     line["real_time_factor"] = r.wall_s > 0.0 ? r.time / r.wall_s : 0.0;
@@ -355,6 +379,7 @@ int main(int argc, char** argv) {
     std::cout << line.dump() << std::endl;
     std::ofstream(stem + ".json") << line.dump(2) << "\n";
     decisions.push_back(r.decision_ms_median);
+    collisions += r.collisions;
     if (r.success) {
       ++successes;
       times.push_back(r.time);
@@ -377,6 +402,8 @@ int main(int argc, char** argv) {
   summary["trajectory_length_mean"] = lm;
   summary["trajectory_length_std"] = stddev(lengths, lm);
   summary["decision_ms_mean"] = meanOf(decisions);
+  summary["safety_filter"] = o.safety_filter;
+  summary["collisions"] = collisions;
   std::cout << summary.dump() << std::endl;
   std::ofstream(o.output + "/summary.json") << summary.dump(2) << "\n";
   return 0;

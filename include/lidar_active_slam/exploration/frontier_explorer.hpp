@@ -1,12 +1,15 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "lidar_active_slam/common/lidar_scan.hpp"
 #include "lidar_active_slam/exploration/frontier_planner.hpp"
+#include "lidar_active_slam/exploration/moving_obstacles.hpp"
 #include "lidar_active_slam/exploration/path_follower.hpp"
 #include "lidar_active_slam/exploration/planning_grid.hpp"
+#include "lidar_active_slam/exploration/safety_filter.hpp"
 
 namespace lidar_active_slam::exploration {
 
@@ -27,6 +30,16 @@ struct FrontierExplorerConfig {
   double obstacle_min_height = 0.05;    ///< m above the ground: lower returns are the ground
   double obstacle_max_height = 0.6;     ///< m above the ground: higher returns clear the body
   double obstacle_range = 4.0;          ///< m around the robot that the checks look at
+  /// Tracking people in the scan and stepping out of their way (they do not avoid the robot).
+  PersonAvoidanceConfig avoidance;
+  /// The safety layer (beyond the paper) on every command, fed with the scan's returns in the
+  /// body's height band: off here, so that evaluations stay comparable with the paper;
+  /// frontier_node switches it on (config/frontier.yaml, safety_enabled).
+  SafetyFilterConfig safety = [] {
+    SafetyFilterConfig c;
+    c.enabled = false;
+    return c;
+  }();
   /// Empty when usable, else "field = value: rule" for the first bad field.
   std::string validate() const;
 };
@@ -40,6 +53,8 @@ struct ExplorerDecision {
   ExplorerState state = ExplorerState::kIdle;
   bool replanned = false;
   double plan_ms = 0.0;  ///< of the planning, when replanned
+  bool dodged = false;   ///< the command steps out of a moving obstacle's way
+  bool safety_limited = false;  ///< the safety filter slowed or stopped the command
   std::string note;      ///< what changed (new goal, blacklisted, recovering, done ...)
 };
 
@@ -67,8 +82,14 @@ class FrontierExplorer {
   const FrontierExplorerConfig& config() const { return config_; }
   /// The obstacles of the last decision (robot frame).
   const Obstacles& obstacles() const { return obstacles_; }
+  /// The people (moving obstacles) tracked in the scan.
+  const MovingObstacleTracker& tracker() const { return tracker_; }
 
  private:
+  ExplorerDecision explore(double now, const Pose2D& pose, const PlanningGrid& grid,
+                           const std::vector<Point2>& scan_obstacles);
+  void avoidPeople(double now, const Pose2D& pose, const std::vector<Point2>& scan_obstacles,
+                   ExplorerDecision* out);
   void replan(double now, const Pose2D& pose, const PlanningGrid& grid, ExplorerDecision* out);
   void blacklistGoal(const std::string& why, ExplorerDecision* out);
   void startRecovery(double now, ExplorerDecision* out);
@@ -78,6 +99,10 @@ class FrontierExplorer {
 
   FrontierExplorerConfig config_;
   PathFollower follower_;
+  MovingObstacleTracker tracker_;
+  SafetyFilter safety_;
+  std::vector<std::uint8_t> unmapped_flags_;  ///< per scan obstacle of the last decision
+  bool dodging_ = false;
   SearchWorkspace workspace_;
   PlannedPath plan_;
   std::vector<Point2> blacklist_;

@@ -1,0 +1,89 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lidar_active_slam/exploration/path_follower.hpp"
+#include "lidar_active_slam/exploration/planning_grid.hpp"
+
+namespace lidar_active_slam::exploration {
+
+/// Tracking the small things that move (people) in the scan, and stepping out of their way.
+struct PersonAvoidanceConfig {
+  bool enabled = true;
+  double cluster_gap = 0.35;     ///< m between neighbouring returns of one object
+  double max_extent = 1.0;       ///< m; wider clusters are walls, not people
+  double gate = 0.6;             ///< m a track may move between two scans
+  double track_timeout = 0.6;    ///< s unseen before a track is dropped
+  int confirm_scans = 3;         ///< associations before a track's velocity is trusted
+  double moving_speed = 0.25;    ///< m/s above which a track is a moving obstacle
+  double person_radius = 0.35;   ///< m around a track's (visible surface) centre
+  double horizon = 3.0;          ///< s of constant-velocity prediction
+  double clearance = 0.5;        ///< m wanted between the body and a moving obstacle
+  double velocity_smoothing = 0.4;  ///< weight of a new velocity measurement (0, 1]
+  /// Empty when usable, else "field = value: rule".
+  std::string validate() const;
+};
+
+/// One tracked object in the map frame.
+struct MovingObstacle {
+  int id = 0;
+  Point2 position;  ///< centroid of its returns (m)
+  Point2 velocity;  ///< m/s
+  double extent = 0.0;  ///< m, the cluster's largest distance from its centroid
+  double unmapped_fraction = 0.0;  ///< of its points in the last scan
+  int hits = 0;
+  double last_seen = 0.0;
+};
+
+/// Nearest-neighbour tracking of the scan's small clusters (a person is one cluster of returns
+/// narrower than max_extent) with smoothed finite-difference velocities.
+class MovingObstacleTracker {
+ public:
+  /// Throws std::invalid_argument when config.validate() complains.
+  explicit MovingObstacleTracker(const PersonAvoidanceConfig& config);
+
+  /// One scan: `points` in the robot frame in angular order (scanObstacles()'s output), with
+  /// `unmapped` flags (1: no occupied map cell explains the point). Clusters reaching beyond
+  /// `range` (m from the robot) may be cut by it and are not tracked; a track counts as moving
+  /// only while at least a third of its points are unmapped (a wall's sliding end is mapped).
+  void update(double time, const Pose2D& pose, const std::vector<Point2>& points,
+              const std::vector<std::uint8_t>& unmapped, double range);
+  void reset();
+
+  const std::vector<MovingObstacle>& tracks() const { return tracks_; }
+  /// Confirmed tracks faster than moving_speed.
+  std::vector<MovingObstacle> moving() const;
+  /// Per point of the last update: whether it belongs to a moving track.
+  const std::vector<std::uint8_t>& pointIsMoving() const { return point_moving_; }
+
+ private:
+  PersonAvoidanceConfig config_;
+  std::vector<MovingObstacle> tracks_;
+  std::vector<std::uint8_t> point_moving_;
+  double last_time_ = -1.0;
+  int next_id_ = 1;
+};
+
+/// The smallest distance (m) between the body outline, driven at (linear, angular) from `pose`,
+/// and any of the people walking on at their velocities, over the horizon (0 when they touch).
+double predictedClearance(double linear, double angular, const Pose2D& pose,
+                          const std::vector<MovingObstacle>& people,
+                          const PersonAvoidanceConfig& config, const FollowerConfig& body);
+
+/// What to drive instead of (linear, angular) when a moving obstacle would come nearer than the
+/// clearance: of a fan of commands (forward, still, reverse, turning) that the follower's swept
+/// check passes against the static obstacles, the one that keeps the people farthest (ties go to
+/// the one nearest the wanted command). `dodged` says whether it differs from the wanted one.
+struct DodgeCommand {
+  double linear = 0.0;
+  double angular = 0.0;
+  bool dodged = false;
+  double clearance = 0.0;  ///< predicted (m)
+};
+DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
+                         const std::vector<MovingObstacle>& people, const Obstacles& statics,
+                         const PathFollower& follower, const PersonAvoidanceConfig& config);
+
+}  // namespace lidar_active_slam::exploration

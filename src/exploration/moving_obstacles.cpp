@@ -1,0 +1,278 @@
+#include "lidar_active_slam/exploration/moving_obstacles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <tuple>
+
+#include "lidar_active_slam/common/config_error.hpp"
+
+namespace lidar_active_slam::exploration {
+
+namespace {
+
+// Distance of a point (body frame) to a centred rectangle of half sizes hx, hy; 0 inside.
+double outlineDistance(double x, double y, double hx, double hy) {
+  const double dx = std::max(std::fabs(x) - hx, 0.0);
+  const double dy = std::max(std::fabs(y) - hy, 0.0);
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+struct Cluster {
+  Point2 centroid;
+  double extent = 0.0;
+  double unmapped_fraction = 0.0;
+  std::vector<int> points;
+};
+
+}  // namespace
+
+std::string PersonAvoidanceConfig::validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(cluster_gap)) return common::badValue("cluster_gap", cluster_gap, "must be > 0 m");
+  if (!positive(max_extent)) return common::badValue("max_extent", max_extent, "must be > 0 m");
+  if (!positive(gate)) return common::badValue("gate", gate, "must be > 0 m");
+  if (!positive(track_timeout)) {
+    return common::badValue("track_timeout", track_timeout, "must be > 0 s");
+  }
+  if (confirm_scans < 1) return common::badValue("confirm_scans", confirm_scans, "must be >= 1");
+  if (!std::isfinite(moving_speed) || moving_speed < 0.0) {
+    return common::badValue("moving_speed", moving_speed, "must be >= 0 m/s");
+  }
+  if (!std::isfinite(person_radius) || person_radius < 0.0) {
+    return common::badValue("person_radius", person_radius, "must be >= 0 m");
+  }
+  if (!positive(horizon) || horizon > 10.0) {
+    return common::badValue("horizon", horizon, "must be in (0, 10] s");
+  }
+  if (!std::isfinite(clearance) || clearance < 0.0) {
+    return common::badValue("clearance", clearance, "must be >= 0 m");
+  }
+  if (!positive(velocity_smoothing) || velocity_smoothing > 1.0) {
+    return common::badValue("velocity_smoothing", velocity_smoothing, "must be in (0, 1]");
+  }
+  return "";
+}
+
+MovingObstacleTracker::MovingObstacleTracker(const PersonAvoidanceConfig& config)
+    : config_(config) {
+  const std::string why = config.validate();
+  if (!why.empty()) throw std::invalid_argument(why);
+}
+
+void MovingObstacleTracker::reset() {
+  tracks_.clear();
+  point_moving_.clear();
+  last_time_ = -1.0;
+}
+
+void MovingObstacleTracker::update(double time, const Pose2D& pose,
+                                   const std::vector<Point2>& points,
+                                   const std::vector<std::uint8_t>& unmapped, double range) {
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  std::vector<Point2> world(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    world[i] = {pose.x + c * points[i].x - s * points[i].y,
+                pose.y + s * points[i].x + c * points[i].y};
+  }
+  // Scan segmentation: neighbours in angular order closer than cluster_gap are one object.
+  std::vector<std::vector<int>> groups;
+  const double gap2 = config_.cluster_gap * config_.cluster_gap;
+  const auto near = [&](std::size_t a, std::size_t b) {
+    const double dx = world[a].x - world[b].x;
+    const double dy = world[a].y - world[b].y;
+    return dx * dx + dy * dy <= gap2;
+  };
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    if (groups.empty() || !near(i - 1, i)) groups.emplace_back();
+    groups.back().push_back(static_cast<int>(i));
+  }
+  if (groups.size() > 1 && near(world.size() - 1, 0)) {  // the scan's seam
+    groups.front().insert(groups.front().end(), groups.back().begin(), groups.back().end());
+    groups.pop_back();
+  }
+  const double edge = range - 0.25;
+  std::vector<Cluster> clusters;
+  for (const std::vector<int>& group : groups) {
+    if (group.size() < 2) continue;
+    Cluster cluster;
+    int free = 0;
+    bool cut = false;
+    for (const int i : group) {
+      cluster.centroid.x += world[static_cast<std::size_t>(i)].x;
+      cluster.centroid.y += world[static_cast<std::size_t>(i)].y;
+      const Point2& p = points[static_cast<std::size_t>(i)];
+      cut = cut || p.x * p.x + p.y * p.y > edge * edge;
+      free += i < static_cast<int>(unmapped.size()) && unmapped[static_cast<std::size_t>(i)] != 0;
+    }
+    if (cut) continue;
+    cluster.centroid.x /= static_cast<double>(group.size());
+    cluster.centroid.y /= static_cast<double>(group.size());
+    for (const int i : group) {
+      cluster.extent = std::max(cluster.extent,
+                                std::hypot(world[static_cast<std::size_t>(i)].x - cluster.centroid.x,
+                                           world[static_cast<std::size_t>(i)].y - cluster.centroid.y));
+    }
+    if (2.0 * cluster.extent > config_.max_extent) continue;
+    cluster.unmapped_fraction = static_cast<double>(free) / static_cast<double>(group.size());
+    cluster.points = group;
+    clusters.push_back(std::move(cluster));
+  }
+  const double dt = last_time_ < 0.0 ? 0.0 : time - last_time_;
+  last_time_ = time;
+  // Greedy nearest-neighbour association against each track's prediction.
+  std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    const MovingObstacle& track = tracks_[t];
+    const double px = track.position.x + track.velocity.x * dt;
+    const double py = track.position.y + track.velocity.y * dt;
+    for (std::size_t k = 0; k < clusters.size(); ++k) {
+      const double d = std::hypot(clusters[k].centroid.x - px, clusters[k].centroid.y - py);
+      if (d <= config_.gate) pairs.emplace_back(d, t, k);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<int> track_of(clusters.size(), -1);
+  std::vector<std::uint8_t> track_used(tracks_.size(), 0);
+  for (const auto& [d, t, k] : pairs) {
+    if (track_used[t] != 0 || track_of[k] >= 0) continue;
+    track_used[t] = 1;
+    track_of[k] = static_cast<int>(t);
+  }
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    const Cluster& cluster = clusters[k];
+    if (track_of[k] < 0) {
+      MovingObstacle track;
+      track.id = next_id_++;
+      track.position = cluster.centroid;
+      track.extent = cluster.extent;
+      track.unmapped_fraction = cluster.unmapped_fraction;
+      track.hits = 1;
+      track.last_seen = time;
+      track_of[k] = static_cast<int>(tracks_.size());
+      tracks_.push_back(track);
+      track_used.push_back(1);
+      continue;
+    }
+    MovingObstacle& track = tracks_[static_cast<std::size_t>(track_of[k])];
+    const double since = time - track.last_seen;
+    if (since > 1e-6) {
+      const double a = track.hits == 1 ? 1.0 : config_.velocity_smoothing;
+      track.velocity.x =
+          (1.0 - a) * track.velocity.x + a * (cluster.centroid.x - track.position.x) / since;
+      track.velocity.y =
+          (1.0 - a) * track.velocity.y + a * (cluster.centroid.y - track.position.y) / since;
+    }
+    track.position = cluster.centroid;
+    track.extent = cluster.extent;
+    track.unmapped_fraction = cluster.unmapped_fraction;
+    ++track.hits;
+    track.last_seen = time;
+  }
+  // Forget what has not been seen for a while; keep the cluster -> track link valid.
+  std::vector<int> renumber(tracks_.size(), -1);
+  std::vector<MovingObstacle> kept;
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    if (time - tracks_[t].last_seen > config_.track_timeout) continue;
+    renumber[t] = static_cast<int>(kept.size());
+    kept.push_back(tracks_[t]);
+  }
+  tracks_ = std::move(kept);
+  point_moving_.assign(points.size(), 0);
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    const int t = renumber[static_cast<std::size_t>(track_of[k])];
+    if (t < 0) continue;
+    const MovingObstacle& track = tracks_[static_cast<std::size_t>(t)];
+    const bool moving = track.hits >= config_.confirm_scans &&
+                        std::hypot(track.velocity.x, track.velocity.y) > config_.moving_speed &&
+                        track.unmapped_fraction >= 1.0 / 3.0;
+    if (!moving) continue;
+    for (const int i : clusters[k].points) point_moving_[static_cast<std::size_t>(i)] = 1;
+  }
+}
+
+std::vector<MovingObstacle> MovingObstacleTracker::moving() const {
+  std::vector<MovingObstacle> out;
+  for (const MovingObstacle& track : tracks_) {
+    if (track.hits >= config_.confirm_scans && track.last_seen >= last_time_ - 1e-9 &&
+        std::hypot(track.velocity.x, track.velocity.y) > config_.moving_speed &&
+        track.unmapped_fraction >= 1.0 / 3.0) {
+      out.push_back(track);
+    }
+  }
+  return out;
+}
+
+double predictedClearance(double linear, double angular, const Pose2D& pose,
+                          const std::vector<MovingObstacle>& people,
+                          const PersonAvoidanceConfig& config, const FollowerConfig& body) {
+  const double hx = 0.5 * body.body_length;
+  const double hy = 0.5 * body.body_width;
+  constexpr double kDt = 0.1;
+  double best = std::numeric_limits<double>::infinity();
+  double x = pose.x;
+  double y = pose.y;
+  double yaw = pose.yaw;
+  for (double t = 0.0; t <= config.horizon + 1e-9; t += kDt) {
+    const double c = std::cos(yaw);
+    const double s = std::sin(yaw);
+    for (const MovingObstacle& person : people) {
+      const double dx = person.position.x + person.velocity.x * t - x;
+      const double dy = person.position.y + person.velocity.y * t - y;
+      const double d = outlineDistance(c * dx + s * dy, -s * dx + c * dy, hx, hy);
+      best = std::min(best, std::max(0.0, d - config.person_radius));
+    }
+    x += linear * kDt * std::cos(yaw + 0.5 * angular * kDt);
+    y += linear * kDt * std::sin(yaw + 0.5 * angular * kDt);
+    yaw += angular * kDt;
+  }
+  return best;
+}
+
+DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
+                         const std::vector<MovingObstacle>& people, const Obstacles& statics,
+                         const PathFollower& follower, const PersonAvoidanceConfig& config) {
+  DodgeCommand out;
+  out.linear = linear;
+  out.angular = angular;
+  const FollowerConfig& body = follower.config();
+  out.clearance = predictedClearance(linear, angular, pose, people, config, body);
+  if (people.empty() || out.clearance >= config.clearance) return out;
+  const double vmax = body.max_linear_speed;
+  const double wmax = body.max_angular_speed;
+  const double speeds[] = {vmax, 0.6 * vmax, 0.3 * vmax, 0.15 * vmax, 0.0, -0.3, -0.6};
+  const double turns[] = {0.0, 0.5 * wmax, -0.5 * wmax, wmax, -wmax};
+  // Keeping the people farther counts up to a little beyond the clearance; past that, the
+  // command nearest the wanted one wins.
+  const double cap = config.clearance + 0.3;
+  double best_score = -std::numeric_limits<double>::infinity();
+  bool found = false;
+  const auto consider = [&](double v, double w) {
+    if (!follower.safe(v, w, statics)) return;
+    const double clearance = predictedClearance(v, w, pose, people, config, body);
+    const double deviation = std::fabs(v - linear) / vmax + 0.5 * std::fabs(w - angular) / wmax;
+    const double score = std::min(clearance, cap) - 0.05 * deviation;
+    if (score > best_score) {
+      best_score = score;
+      out.linear = v;
+      out.angular = w;
+      out.clearance = clearance;
+      found = true;
+    }
+  };
+  consider(linear, angular);
+  for (const double v : speeds) {
+    for (const double w : turns) consider(v, w);
+  }
+  if (!found) {
+    out.linear = linear;
+    out.angular = angular;
+    return out;
+  }
+  out.dodged = out.linear != linear || out.angular != angular;
+  return out;
+}
+
+}  // namespace lidar_active_slam::exploration

@@ -1,0 +1,151 @@
+#include "lidar_active_slam/exploration/moving_obstacles.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace lidar_active_slam::exploration {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The returns of a person (a 0.3 m disc) at (cx, cy) in the robot frame, the half facing the
+// robot, in angular order as scanObstacles() gives them.
+std::vector<Point2> personReturns(double cx, double cy) {
+  std::vector<Point2> out;
+  const double facing = std::atan2(-cy, -cx);
+  for (int k = -6; k <= 6; ++k) {
+    const double a = facing - k * kPi / 14.0;
+    out.push_back({cx + 0.3 * std::cos(a), cy + 0.3 * std::sin(a)});
+  }
+  return out;
+}
+
+// A straight wall of returns from (x0, y0) to (x1, y1), one every 5 cm.
+std::vector<Point2> wallReturns(double x0, double y0, double x1, double y1) {
+  std::vector<Point2> out;
+  const int n = static_cast<int>(std::hypot(x1 - x0, y1 - y0) / 0.05);
+  for (int i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    out.push_back({x0 + t * (x1 - x0), y0 + t * (y1 - y0)});
+  }
+  return out;
+}
+
+TEST(MovingObstacleTracker, EstimatesAWalkingPersonsVelocityAndIgnoresWalls) {
+  PersonAvoidanceConfig config;
+  MovingObstacleTracker tracker(config);
+  // The robot itself drives at 0.5 m/s along x while the person walks at 0.7 m/s along -y; the
+  // tracker works in the map frame, so the robot's motion must not show in the estimate.
+  for (int i = 0; i < 15; ++i) {
+    const double t = 0.1 * i;
+    const Pose2D pose{0.5 * t, 0.0, 0.0};
+    const double px = 2.5;
+    const double py = 1.5 - 0.7 * t;
+    std::vector<Point2> points = personReturns(px - pose.x, py);
+    const std::vector<Point2> wall = wallReturns(-1.0 - pose.x, -1.5, 1.5 - pose.x, -1.5);
+    points.insert(points.end(), wall.begin(), wall.end());
+    std::vector<std::uint8_t> unmapped(points.size(), 0);
+    for (std::size_t k = 0; k < 13; ++k) unmapped[k] = 1;  // the person is not in the map
+    tracker.update(t, pose, points, unmapped, 4.0);
+  }
+  const std::vector<MovingObstacle> moving = tracker.moving();
+  ASSERT_EQ(moving.size(), 1U);
+  EXPECT_NEAR(moving[0].velocity.x, 0.0, 0.1);
+  EXPECT_NEAR(moving[0].velocity.y, -0.7, 0.1);
+  const std::vector<std::uint8_t>& flags = tracker.pointIsMoving();
+  for (std::size_t k = 0; k < flags.size(); ++k) EXPECT_EQ(flags[k] != 0, k < 13) << k;
+}
+
+TEST(MovingObstacleTracker, AStandingObjectAndAMappedOneDoNotMove) {
+  MovingObstacleTracker tracker{PersonAvoidanceConfig{}};
+  for (int i = 0; i < 10; ++i) {
+    const double t = 0.1 * i;
+    // A box standing still (unmapped) and a small mapped thing that seems to slide (a wall's end
+    // cut by an occluder): neither is a moving obstacle.
+    std::vector<Point2> points = personReturns(2.0, 0.0);
+    const std::vector<Point2> sliding = personReturns(-2.0, 1.0 + 0.8 * t);
+    points.insert(points.end(), sliding.begin(), sliding.end());
+    std::vector<std::uint8_t> unmapped(points.size(), 0);
+    for (std::size_t k = 0; k < 13; ++k) unmapped[k] = 1;
+    tracker.update(t, Pose2D{}, points, unmapped, 4.0);
+  }
+  EXPECT_EQ(tracker.tracks().size(), 2U);
+  EXPECT_TRUE(tracker.moving().empty());
+}
+
+TEST(MovingObstacleTracker, DropsTracksNotSeenAndRefusesBadConfigs) {
+  MovingObstacleTracker tracker{PersonAvoidanceConfig{}};
+  const std::vector<Point2> points = personReturns(2.0, 0.0);
+  tracker.update(0.0, Pose2D{}, points, std::vector<std::uint8_t>(points.size(), 1), 4.0);
+  EXPECT_EQ(tracker.tracks().size(), 1U);
+  tracker.update(1.0, Pose2D{}, {}, {}, 4.0);
+  EXPECT_TRUE(tracker.tracks().empty());
+  // A cluster at the edge of the checked range may be cut by it: not tracked.
+  const std::vector<Point2> far = personReturns(3.9, 0.0);
+  tracker.update(1.1, Pose2D{}, far, std::vector<std::uint8_t>(far.size(), 1), 4.0);
+  EXPECT_TRUE(tracker.tracks().empty());
+  PersonAvoidanceConfig bad;
+  bad.horizon = 0.0;
+  EXPECT_THROW(MovingObstacleTracker{bad}, std::invalid_argument);
+  bad = PersonAvoidanceConfig{};
+  bad.velocity_smoothing = 1.5;
+  EXPECT_NE(bad.validate().find("velocity_smoothing"), std::string::npos);
+}
+
+TEST(PersonAvoidance, PredictedClearanceMatchesAHandComputedEncounter) {
+  PersonAvoidanceConfig config;
+  config.horizon = 2.0;
+  FollowerConfig body;  // 0.612 x 0.580 m
+  // A person 3 m ahead walking straight at a robot standing still reaches it after
+  // (3 - 0.306 - 0.35) / 0.7 = 3.35 s, beyond the 2 s horizon: 3 - 0.306 - 0.35 - 1.4 m remain.
+  MovingObstacle person;
+  person.position = {3.0, 0.0};
+  person.velocity = {-0.7, 0.0};
+  EXPECT_NEAR(predictedClearance(0.0, 0.0, Pose2D{}, {person}, config, body),
+              3.0 - 0.306 - 0.35 - 1.4, 1e-9);
+  // Driving towards each other at 0.5 m/s they touch.
+  EXPECT_EQ(predictedClearance(0.5, 0.0, Pose2D{}, {person}, config, body), 0.0);
+  // Walking away from a robot that stands still: the clearance now is the smallest.
+  person.velocity = {0.7, 0.0};
+  EXPECT_NEAR(predictedClearance(0.0, 0.0, Pose2D{}, {person}, config, body), 3.0 - 0.306 - 0.35,
+              1e-9);
+  EXPECT_TRUE(std::isinf(predictedClearance(0.0, 0.0, Pose2D{}, {}, config, body)));
+}
+
+TEST(PersonAvoidance, StepsAsideFromAPersonWalkingAtTheRobotButNotIntoAWall) {
+  PersonAvoidanceConfig config;
+  PathFollower follower{FollowerConfig{}};
+  MovingObstacle person;
+  person.position = {2.0, 0.0};
+  person.velocity = {-0.7, 0.0};
+  // Standing still, the person would walk into it; the dodge keeps the clearance.
+  Obstacles none;
+  const DodgeCommand d = dodgePeople(0.0, 0.0, Pose2D{}, {person}, none, follower, config);
+  EXPECT_TRUE(d.dodged);
+  EXPECT_GE(d.clearance, config.clearance);
+  EXPECT_GE(predictedClearance(d.linear, d.angular, Pose2D{}, {person}, config,
+                               follower.config()),
+            config.clearance);
+  // With a wall right behind and on the left it cannot back off or turn left: it goes right.
+  Obstacles walls;
+  walls.scan = wallReturns(-0.45, -3.0, -0.45, 3.0);
+  const std::vector<Point2> left = wallReturns(-0.4, 0.4, 3.0, 0.4);
+  walls.scan.insert(walls.scan.end(), left.begin(), left.end());
+  const DodgeCommand r = dodgePeople(0.0, 0.0, Pose2D{}, {person}, walls, follower, config);
+  EXPECT_TRUE(r.dodged);
+  EXPECT_TRUE(follower.safe(r.linear, r.angular, walls));
+  EXPECT_GE(r.linear, 0.0);
+  EXPECT_LE(r.angular, 0.0);
+  // A person walking away needs no dodge: the wanted command stays.
+  person.velocity = {0.7, 0.0};
+  const DodgeCommand keep = dodgePeople(0.8, 0.1, Pose2D{}, {person}, none, follower, config);
+  EXPECT_FALSE(keep.dodged);
+  EXPECT_EQ(keep.linear, 0.8);
+  EXPECT_EQ(keep.angular, 0.1);
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::exploration
