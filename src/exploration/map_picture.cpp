@@ -17,6 +17,39 @@ const cv::Vec3b kOccupied(0, 0, 0);
 
 }  // namespace
 
+GridPicture toGridPicture(const mapping::MapServerMap& map) {
+  GridPicture picture;
+  picture.width = map.width;
+  picture.height = map.height;
+  picture.resolution = map.resolution;
+  picture.origin_x = map.origin_x;
+  picture.origin_y = map.origin_y;
+  picture.cells.reserve(map.cells.size());
+  for (const mapping::CellState c : map.cells) {
+    picture.cells.push_back(
+        c == mapping::CellState::kFree
+            ? std::int8_t{0}
+            : (c == mapping::CellState::kOccupied ? std::int8_t{100} : std::int8_t{-1}));
+  }
+  return picture;
+}
+
+mapping::MapServerMap toMapServerMap(const GridPicture& picture, int occupied_percent) {
+  mapping::MapServerMap m;
+  m.width = picture.width;
+  m.height = picture.height;
+  m.resolution = picture.resolution;
+  m.origin_x = picture.origin_x;
+  m.origin_y = picture.origin_y;
+  m.cells.reserve(picture.cells.size());
+  for (const std::int8_t v : picture.cells) {
+    m.cells.push_back(v < 0 ? mapping::CellState::kUnknown
+                            : (v >= occupied_percent ? mapping::CellState::kOccupied
+                                                     : mapping::CellState::kFree));
+  }
+  return m;
+}
+
 cv::Mat drawExplorationMap(const GridPicture& grid, const std::vector<PathPoint>& path,
                            const std::vector<PathPoint>& collision_places) {
   if (grid.width <= 0 || grid.height <= 0 ||

@@ -139,4 +139,44 @@ void RunRecord::writeJson(const std::string& path) const {
   });
 }
 
+nlohmann::json tableSummary(const std::vector<RunOutcome>& runs) {
+  std::vector<double> times;
+  std::vector<double> lengths;
+  double decision_sum = 0.0;
+  int decisions = 0;
+  for (const RunOutcome& r : runs) {
+    if (r.success) {
+      times.push_back(r.time);
+      lengths.push_back(r.trajectory_length);
+    }
+    if (r.decision_ms >= 0.0) {
+      decision_sum += r.decision_ms;
+      ++decisions;
+    }
+  }
+  const auto mean = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (const double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  const auto deviation = [](const std::vector<double>& v, double m) {
+    if (v.size() < 2) return 0.0;
+    double s = 0.0;
+    for (const double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / static_cast<double>(v.size() - 1));
+  };
+  nlohmann::json out;
+  out["runs"] = runs.size();
+  out["success_rate"] =
+      runs.empty() ? 0.0 : static_cast<double>(times.size()) / static_cast<double>(runs.size());
+  const double tm = mean(times);
+  const double lm = mean(lengths);
+  out["time_mean"] = tm;
+  out["time_std"] = deviation(times, tm);
+  out["trajectory_length_mean"] = lm;
+  out["trajectory_length_std"] = deviation(lengths, lm);
+  if (decisions > 0) out["decision_ms_mean"] = decision_sum / decisions;
+  return out;
+}
+
 }  // namespace lidar_active_slam::exploration

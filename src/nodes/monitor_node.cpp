@@ -90,13 +90,11 @@ class RunMonitor {
         saveMapPgm(dir + "map.yaml");
       }
       // The same files as the evaluate tool: the Table III summary of this one run.
-      nlohmann::json summary;
-      summary["runs"] = 1;
-      summary["success_rate"] = run.success ? 1.0 : 0.0;
-      summary["time_mean"] = run.success ? run.time_to_success : 0.0;
-      summary["time_std"] = 0.0;
-      summary["trajectory_length_mean"] = run.success ? run.trajectory_length : 0.0;
-      summary["trajectory_length_std"] = 0.0;
+      exploration::RunOutcome outcome;
+      outcome.success = run.success;
+      outcome.time = run.time_to_success;
+      outcome.trajectory_length = run.trajectory_length;
+      nlohmann::json summary = exploration::tableSummary({outcome});
       summary["explored_area"] = run.explored_area;
       summary["rho"] = run.explored_ratio;
       summary["collisions"] = run.collisions;
@@ -117,18 +115,7 @@ class RunMonitor {
  private:
   // The last map as a map_server PGM + YAML (occupied >= 60 %, as occupancy_node thresholds it).
   void saveMapPgm(const std::string& yaml_path) const {
-    mapping::MapServerMap m;
-    m.width = map_.width;
-    m.height = map_.height;
-    m.resolution = map_.resolution;
-    m.origin_x = map_.origin_x;
-    m.origin_y = map_.origin_y;
-    m.cells.reserve(map_.cells.size());
-    for (const std::int8_t v : map_.cells) {
-      m.cells.push_back(
-          v < 0 ? mapping::CellState::kUnknown
-                : (v >= 60 ? mapping::CellState::kOccupied : mapping::CellState::kFree));
-    }
+    const mapping::MapServerMap m = exploration::toMapServerMap(map_, 60);
     mapping::saveMapServer(m, yaml_path);
   }
 

@@ -218,19 +218,6 @@ sim::WorldSource worldSource(const Options& o) {
   return source;
 }
 
-double stddev(const std::vector<double>& v, double mean) {
-  if (v.size() < 2) return 0.0;
-  double s = 0.0;
-  for (const double x : v) s += (x - mean) * (x - mean);
-  return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
-
-double meanOf(const std::vector<double>& v) {
-  double s = 0.0;
-  for (const double x : v) s += x;
-  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -286,10 +273,7 @@ int main(int argc, char** argv) {
     free_area *= occupancy.resolution * occupancy.resolution;
   }
   std::vector<exploration::ExplorationCurve> curves;
-  std::vector<double> times;
-  std::vector<double> lengths;
-  std::vector<double> decisions;
-  int successes = 0;
+  std::vector<exploration::RunOutcome> outcomes;
   int collisions = 0;
   double explorable = 0.0;
   for (int run = 0; run < o.runs; ++run) {
@@ -335,19 +319,7 @@ int main(int argc, char** argv) {
       // One conversion of the final grid serves both the map_server files and the picture.
       const mapping::MapServerMap m = mapping::toMapServerMap(env->mapper().grid());
       mapping::saveMapServer(m, stem + "_map.yaml");
-      exploration::GridPicture picture;
-      picture.width = m.width;
-      picture.height = m.height;
-      picture.resolution = m.resolution;
-      picture.origin_x = m.origin_x;
-      picture.origin_y = m.origin_y;
-      picture.cells.reserve(m.cells.size());
-      for (const mapping::CellState c : m.cells) {
-        picture.cells.push_back(
-            c == mapping::CellState::kFree
-                ? std::int8_t{0}
-                : (c == mapping::CellState::kOccupied ? std::int8_t{100} : std::int8_t{-1}));
-      }
+      const exploration::GridPicture picture = exploration::toGridPicture(m);
       std::vector<exploration::PathPoint> hits;
       if (r.ended == "collision" && !record.path().empty()) hits.push_back(record.path().back());
       cv::Mat image = exploration::drawExplorationMap(picture, record.path(), hits);
@@ -378,13 +350,8 @@ int main(int argc, char** argv) {
     line["sim_per_cpu_s"] = cpu_s > 0.0 ? r.time / cpu_s : 0.0;
     std::cout << line.dump() << std::endl;
     std::ofstream(stem + ".json") << line.dump(2) << "\n";
-    decisions.push_back(r.decision_ms_median);
+    outcomes.push_back({r.success, r.time, r.trajectory_length, r.decision_ms_median});
     collisions += r.collisions;
-    if (r.success) {
-      ++successes;
-      times.push_back(r.time);
-      lengths.push_back(r.trajectory_length);
-    }
   }
   exploration::writePng(
       exploration::drawExplorationCurves(curves, explorable,
@@ -393,15 +360,7 @@ int main(int argc, char** argv) {
   nlohmann::json summary;
   summary["world"] = o.world;
   summary["planner"] = o.planner;
-  summary["runs"] = o.runs;
-  summary["success_rate"] = static_cast<double>(successes) / o.runs;
-  const double tm = meanOf(times);
-  const double lm = meanOf(lengths);
-  summary["time_mean"] = tm;
-  summary["time_std"] = stddev(times, tm);
-  summary["trajectory_length_mean"] = lm;
-  summary["trajectory_length_std"] = stddev(lengths, lm);
-  summary["decision_ms_mean"] = meanOf(decisions);
+  summary.update(exploration::tableSummary(outcomes));
   summary["safety_filter"] = o.safety_filter;
   summary["collisions"] = collisions;
   std::cout << summary.dump() << std::endl;

@@ -29,6 +29,24 @@ TEST(MapPicture, CellsKeepTheirMeaningAndNorthIsUp) {
   EXPECT_EQ(picture.at<cv::Vec3b>(0, 1), cv::Vec3b(0, 0, 0));
 }
 
+TEST(MapPicture, ConvertsToTheTrinaryMapAndBack) {
+  const GridPicture grid = threeByTwo();
+  const mapping::MapServerMap m = toMapServerMap(grid, 60);
+  ASSERT_EQ(m.cells.size(), 6U);
+  using mapping::CellState;
+  const CellState want[] = {CellState::kUnknown, CellState::kFree,     CellState::kOccupied,
+                            CellState::kFree,    CellState::kOccupied, CellState::kUnknown};
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(m.cells[i], want[i]) << i;
+  // 65 % is free under a threshold of 70 %.
+  EXPECT_EQ(toMapServerMap(grid, 70).cells[4], CellState::kFree);
+  const GridPicture back = toGridPicture(m);
+  EXPECT_EQ(back.width, 3);
+  EXPECT_EQ(back.height, 2);
+  EXPECT_DOUBLE_EQ(back.resolution, 1.0);
+  const std::vector<std::int8_t> cells = {-1, 0, 100, 0, 100, -1};
+  EXPECT_EQ(back.cells, cells);
+}
+
 TEST(MapPicture, PathIsDrawnWhereTheRobotWent) {
   GridPicture grid;
   grid.width = 40;

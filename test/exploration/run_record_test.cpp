@@ -100,6 +100,25 @@ TEST(RunRecord, CsvAndJsonHoldTheRun) {
   EXPECT_THROW(record.writeJson("/nonexistent-dir/run.json"), std::runtime_error);
 }
 
+TEST(RunRecord, TableSummaryCountsOnlyTheSuccessfulRuns) {
+  // Three successes (100, 200, 300 s; 50, 70, 90 m) and a failure that must not count.
+  const nlohmann::json s = tableSummary({{true, 100.0, 50.0, 1.0},
+                                         {false, 999.0, 999.0, 3.0},
+                                         {true, 200.0, 70.0, -1.0},
+                                         {true, 300.0, 90.0, 2.0}});
+  EXPECT_EQ(s["runs"].get<int>(), 4);
+  EXPECT_DOUBLE_EQ(s["success_rate"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(s["time_mean"].get<double>(), 200.0);
+  EXPECT_DOUBLE_EQ(s["time_std"].get<double>(), 100.0);  // sample std
+  EXPECT_DOUBLE_EQ(s["trajectory_length_mean"].get<double>(), 70.0);
+  EXPECT_DOUBLE_EQ(s["trajectory_length_std"].get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(s["decision_ms_mean"].get<double>(), 2.0);  // the unmeasured run left out
+  const nlohmann::json none = tableSummary({{false, 10.0, 5.0, -1.0}});
+  EXPECT_DOUBLE_EQ(none["success_rate"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(none["time_mean"].get<double>(), 0.0);
+  EXPECT_FALSE(none.contains("decision_ms_mean"));
+}
+
 TEST(RunRecord, BadConfigIsNamed) {
   RunRecordConfig config;
   config.success_ratio = 1.5;

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "lidar_active_slam/exploration/run_record.hpp"
+#include "lidar_active_slam/mapping/map_server_io.hpp"
 
 namespace lidar_active_slam::exploration {
 
@@ -26,6 +27,12 @@ struct GridPicture {
 /// std::invalid_argument for a grid whose cells do not fill width x height.
 cv::Mat drawExplorationMap(const GridPicture& grid, const std::vector<PathPoint>& path,
                            const std::vector<PathPoint>& collision_places);
+
+/// The trinary map as a picture (free 0, occupied 100, unknown -1), and back (cells at and above
+/// occupied_percent are occupied, as occupancy_node thresholds /map): evaluate and monitor_node
+/// share these.
+GridPicture toGridPicture(const mapping::MapServerMap& map);
+mapping::MapServerMap toMapServerMap(const GridPicture& picture, int occupied_percent = 60);
 
 /// Writes the picture as a PNG; throws std::runtime_error naming the file on failure.
 void writePng(const cv::Mat& picture, const std::string& path);

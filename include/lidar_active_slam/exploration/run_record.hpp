@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace lidar_active_slam::exploration {
 
 /// What makes a run a success, and how finely its path is kept.
@@ -83,5 +85,19 @@ class RunRecord {
   double length_ = 0.0;
   int refused_ = 0;
 };
+
+/// One run as Table III counts it.
+struct RunOutcome {
+  bool success = false;
+  double time = 0.0;  ///< s to success (used only when successful)
+  double trajectory_length = 0.0;
+  double decision_ms = -1.0;  ///< median decision time; < 0: not measured
+};
+
+/// Table III's summary of some runs under the keys evaluate and monitor_node both write: `runs`,
+/// `success_rate` (0-1), `time_mean`, `time_std`, `trajectory_length_mean`,
+/// `trajectory_length_std` (over the successful runs; sample std, 0 for fewer than two; means 0
+/// without any) and `decision_ms_mean` (over the runs that measured it; absent when none did).
+nlohmann::json tableSummary(const std::vector<RunOutcome>& runs);
 
 }  // namespace lidar_active_slam::exploration
