@@ -25,6 +25,7 @@
 #include "lidar_active_slam/exploration/run_plot.hpp"
 #include "lidar_active_slam/mapping/map_server_io.hpp"
 #include "lidar_active_slam/ros/frontier_params.hpp"
+#include "lidar_active_slam/sim/training_world.hpp"
 #include "lidar_active_slam/sim/world_source.hpp"
 
 namespace fs = std::filesystem;
@@ -40,7 +41,8 @@ const char* kUsage =
     "                [--safety-filter on|off] [--frontier-config FILE.yaml]\n"
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
-    "  procedural:SIZE_X,SIZE_Y,SEED. --safety-filter: the safety layer on every command (off by\n"
+    "  procedural:SIZE_X,SIZE_Y,SEED or training:SIZE,SEED (a held-out training-kind world of\n"
+    "  SIZE x SIZE m, as compare_policies draws them). --safety-filter: the safety layer on every command (off by\n"
     "  default, as in the paper); --frontier-config: frontier_node's parameters (config/frontier.yaml\n"
     "  layout) instead of the built-in defaults.\n";
 
@@ -224,7 +226,17 @@ int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   std::shared_ptr<const sim::World> world;
   try {
-    world = sim::loadWorld(worldSource(o));
+    if (o.world.rfind("training:", 0) == 0) {
+      std::stringstream in(o.world.substr(9));
+      std::string part;
+      std::vector<double> v;
+      while (std::getline(in, part, ',')) v.push_back(number("--world", part));
+      if (v.size() != 2 || v[1] < 0.0) fail("--world training:SIZE,SEED");
+      world = std::make_shared<const sim::World>(sim::generateTrainingWorld(
+          sim::trainingWorldConfig(static_cast<std::uint64_t>(v[1]), v[0], v[0])));
+    } else {
+      world = sim::loadWorld(worldSource(o));
+    }
   } catch (const std::exception& error) {
     fail(std::string("world not loaded: ") + error.what());
   }
@@ -305,6 +317,7 @@ int main(int argc, char** argv) {
     };
     const std::string stem = o.output + "/run_" + std::to_string(run);
     std::FILE* log = std::fopen((stem + "_explorer.log").c_str(), "w");
+    if (log != nullptr) std::setvbuf(log, nullptr, _IOLBF, 0);  // readable while it runs
     auto* frontier = dynamic_cast<exploration::FrontierAgent*>(agent.get());
     if (frontier != nullptr) frontier->setLog(log);
     const std::clock_t cpu_start = std::clock();
