@@ -111,9 +111,9 @@ void MovingObstacleTracker::update(double time, const Pose2D& pose,
     cluster.centroid.x /= static_cast<double>(group.size());
     cluster.centroid.y /= static_cast<double>(group.size());
     for (const int i : group) {
-      cluster.extent = std::max(cluster.extent,
-                                std::hypot(world[static_cast<std::size_t>(i)].x - cluster.centroid.x,
-                                           world[static_cast<std::size_t>(i)].y - cluster.centroid.y));
+      cluster.extent = std::max(
+          cluster.extent, std::hypot(world[static_cast<std::size_t>(i)].x - cluster.centroid.x,
+                                     world[static_cast<std::size_t>(i)].y - cluster.centroid.y));
     }
     if (2.0 * cluster.extent > config_.max_extent) continue;
     cluster.unmapped_fraction = static_cast<double>(free) / static_cast<double>(group.size());

@@ -42,8 +42,10 @@ const char* kUsage =
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
     "  procedural:SIZE_X,SIZE_Y,SEED or training:SIZE,SEED (a held-out training-kind world of\n"
-    "  SIZE x SIZE m, as compare_policies draws them). --safety-filter: the safety layer on every command (off by\n"
-    "  default, as in the paper); --frontier-config: frontier_node's parameters (config/frontier.yaml\n"
+    "  SIZE x SIZE m, as compare_policies draws them). --safety-filter: the safety layer on every "
+    "command (off by\n"
+    "  default, as in the paper); --frontier-config: frontier_node's parameters "
+    "(config/frontier.yaml\n"
     "  layout) instead of the built-in defaults.\n";
 
 struct Options {
@@ -131,7 +133,8 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--frontier-config") {
       o.frontier_config = value;
     } else if (flag == "--safety-filter") {
-      if (value != "on" && value != "off") fail("--safety-filter '" + value + "': must be on or off");
+      if (value != "on" && value != "off")
+        fail("--safety-filter '" + value + "': must be on or off");
       o.safety_filter = value == "on";
     } else {
       fail("unknown option " + flag + "\n" + kUsage);

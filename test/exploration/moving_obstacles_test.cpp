@@ -126,8 +126,7 @@ TEST(PersonAvoidance, StepsAsideFromAPersonWalkingAtTheRobotButNotIntoAWall) {
   const DodgeCommand d = dodgePeople(0.0, 0.0, Pose2D{}, {person}, none, follower, config);
   EXPECT_TRUE(d.dodged);
   EXPECT_GE(d.clearance, config.clearance);
-  EXPECT_GE(predictedClearance(d.linear, d.angular, Pose2D{}, {person}, config,
-                               follower.config()),
+  EXPECT_GE(predictedClearance(d.linear, d.angular, Pose2D{}, {person}, config, follower.config()),
             config.clearance);
   // With a wall right behind and on the left it cannot back off or turn left: it goes right.
   Obstacles walls;

@@ -23,8 +23,8 @@ TEST(FrontierConfig, ShippedFileLoadsWithExploreLiteNames) {
   // An empty parameter set keeps the filter on too; evaluate's struct default has it off.
   EXPECT_TRUE(loadFrontierNodeConfig(YamlParamReader(YAML::Load("{}"))).explorer.safety.enabled);
   EXPECT_FALSE(exploration::FrontierExplorerConfig{}.safety.enabled);
-  EXPECT_FALSE(
-      loadFrontierNodeConfig(YamlParamReader(YAML::Load("safety_enabled: false"))).explorer.safety.enabled);
+  EXPECT_FALSE(loadFrontierNodeConfig(YamlParamReader(YAML::Load("safety_enabled: false")))
+                   .explorer.safety.enabled);
 }
 
 TEST(FrontierConfig, BadValuesAreNamed) {

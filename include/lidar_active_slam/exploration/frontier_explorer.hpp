@@ -52,10 +52,10 @@ struct ExplorerDecision {
   double angular = 0.0;
   ExplorerState state = ExplorerState::kIdle;
   bool replanned = false;
-  double plan_ms = 0.0;  ///< of the planning, when replanned
-  bool dodged = false;   ///< the command steps out of a moving obstacle's way
+  double plan_ms = 0.0;         ///< of the planning, when replanned
+  bool dodged = false;          ///< the command steps out of a moving obstacle's way
   bool safety_limited = false;  ///< the safety filter slowed or stopped the command
-  std::string note;      ///< what changed (new goal, blacklisted, recovering, done ...)
+  std::string note;             ///< what changed (new goal, blacklisted, recovering, done ...)
 };
 
 /// Nearest-frontier exploration as a state machine around the pure planner: replans at

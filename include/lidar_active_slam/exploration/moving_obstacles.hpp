@@ -12,15 +12,15 @@ namespace lidar_active_slam::exploration {
 /// Tracking the small things that move (people) in the scan, and stepping out of their way.
 struct PersonAvoidanceConfig {
   bool enabled = true;
-  double cluster_gap = 0.35;     ///< m between neighbouring returns of one object
-  double max_extent = 1.0;       ///< m; wider clusters are walls, not people
-  double gate = 0.6;             ///< m a track may move between two scans
-  double track_timeout = 0.6;    ///< s unseen before a track is dropped
-  int confirm_scans = 3;         ///< associations before a track's velocity is trusted
-  double moving_speed = 0.25;    ///< m/s above which a track is a moving obstacle
-  double person_radius = 0.35;   ///< m around a track's (visible surface) centre
-  double horizon = 3.0;          ///< s of constant-velocity prediction
-  double clearance = 0.5;        ///< m wanted between the body and a moving obstacle
+  double cluster_gap = 0.35;        ///< m between neighbouring returns of one object
+  double max_extent = 1.0;          ///< m; wider clusters are walls, not people
+  double gate = 0.6;                ///< m a track may move between two scans
+  double track_timeout = 0.6;       ///< s unseen before a track is dropped
+  int confirm_scans = 3;            ///< associations before a track's velocity is trusted
+  double moving_speed = 0.25;       ///< m/s above which a track is a moving obstacle
+  double person_radius = 0.35;      ///< m around a track's (visible surface) centre
+  double horizon = 3.0;             ///< s of constant-velocity prediction
+  double clearance = 0.5;           ///< m wanted between the body and a moving obstacle
   double velocity_smoothing = 0.4;  ///< weight of a new velocity measurement (0, 1]
   /// Empty when usable, else "field = value: rule".
   std::string validate() const;
@@ -29,9 +29,9 @@ struct PersonAvoidanceConfig {
 /// One tracked object in the map frame.
 struct MovingObstacle {
   int id = 0;
-  Point2 position;  ///< centroid of its returns (m)
-  Point2 velocity;  ///< m/s
-  double extent = 0.0;  ///< m, the cluster's largest distance from its centroid
+  Point2 position;                 ///< centroid of its returns (m)
+  Point2 velocity;                 ///< m/s
+  double extent = 0.0;             ///< m, the cluster's largest distance from its centroid
   double unmapped_fraction = 0.0;  ///< of its points in the last scan
   int hits = 0;
   double last_seen = 0.0;
