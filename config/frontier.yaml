@@ -46,8 +46,8 @@ reaction_time: 0.3
 path_check_distance: 3.0           # path ahead checked against the latest scan
 path_clearance: 0.25               # a return this near the path blocks it (a person, a new obstacle)
 person_speed: 0.7                  # returns the map does not explain may walk towards the robot this fast
-obstacle_min_height: 0.05          # returns between these heights above the ground can touch the body
-obstacle_max_height: 0.6
+obstacle_min_height: 0.10          # returns between these heights above the ground can touch the body
+obstacle_max_height: 0.40          # (the body's band, and the mapper's: what the checks see, the map gets)
 obstacle_range: 4.0
 
 # Getting unstuck

@@ -253,9 +253,10 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
   failed_plans_ = 0;
   const bool new_goal = !plan_.found || distance(plan_.goal, next.goal.x, next.goal.y) > 1.0;
   if (new_goal) {
+    // blocked_since_ stays: a robot blocked between two goals that take turns would otherwise
+    // never reach blocked_timeout.
     progress_best_ = distance(next.goal, pose.x, pose.y);
     progress_time_ = now;
-    blocked_since_ = -1.0;
     out->note = "goal (" + std::to_string(next.goal.x) + ", " + std::to_string(next.goal.y) +
                 "), " + std::to_string(next.length) + " m away";
   }
@@ -404,9 +405,13 @@ ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const
     command = follower_.follow(pose, obstacles_);
   }
   if (command.status == FollowStatus::kBlocked) {
+    // The first blocked scan plans again with what it added to the map; after that the
+    // planner_frequency does (planning at every scan of a long block cost most of a run's time).
+    if (blocked_since_ < 0.0) {
+      blocked_since_ = now;
+      force_plan_ = true;
+    }
     state_ = ExplorerState::kBlocked;
-    if (blocked_since_ < 0.0) blocked_since_ = now;
-    force_plan_ = true;  // the next scan plans again with what this one added to the map
     if (now - blocked_since_ > config_.blocked_timeout) {
       blacklistGoal("blocked for " + std::to_string(config_.blocked_timeout) + " s", &out);
     }

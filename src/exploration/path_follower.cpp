@@ -109,28 +109,33 @@ bool PathFollower::safe(double linear, double angular, const Obstacles& obstacle
                        config_.safety_margin + obstacles.cell_size;
   const double reach2 = reach * reach;
   const double half_cell = 0.5 * obstacles.cell_size;
-  // The nearest obstacle to the outline at a pose along the arc.
+  // The nearest obstacle to the outline at a pose along the arc: as things stand (`still`), and
+  // with what the map does not explain (perhaps a person) walking towards the robot (`grown`).
+  struct Nearest {
+    double still;
+    double grown;
+  };
   const auto nearest = [&](double px, double py, double yaw, double t) {
     const double c = std::cos(yaw);
     const double s = std::sin(yaw);
-    double best = std::numeric_limits<double>::infinity();
-    const auto visit = [&](const std::vector<Point2>& points, double shrink) {
+    Nearest best{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    const auto visit = [&](const std::vector<Point2>& points, double shrink, double growth) {
       for (const Point2& p : points) {
         if (p.x * p.x + p.y * p.y > reach2) continue;
         const double dx = p.x - px;
         const double dy = p.y - py;
-        best = std::min(
-            best,
-            std::max(0.0, outlineDistance(c * dx + s * dy, -s * dx + c * dy, hx, hy) - shrink));
+        const double d =
+            std::max(0.0, outlineDistance(c * dx + s * dy, -s * dx + c * dy, hx, hy) - shrink);
+        best.still = std::min(best.still, d);
+        best.grown = std::min(best.grown, std::max(0.0, d - growth));
       }
     };
-    visit(obstacles.scan, 0.0);
-    visit(obstacles.map_cells, half_cell);
-    // A person may walk towards the robot while it drives.
-    visit(obstacles.unmapped, config_.person_speed * t);
+    visit(obstacles.scan, 0.0, 0.0);
+    visit(obstacles.map_cells, half_cell, 0.0);
+    visit(obstacles.unmapped, 0.0, config_.person_speed * t);
     return best;
   };
-  const double start = nearest(0.0, 0.0, 0.0, 0.0);
+  const Nearest start = nearest(0.0, 0.0, 0.0, 0.0);
   constexpr double kDt = 0.1;
   double x = 0.0;
   double y = 0.0;
@@ -139,10 +144,13 @@ bool PathFollower::safe(double linear, double angular, const Obstacles& obstacle
     x += linear * kDt * std::cos(yaw + 0.5 * angular * kDt);
     y += linear * kDt * std::sin(yaw + 0.5 * angular * kDt);
     yaw += angular * kDt;
-    const double d = nearest(x, y, yaw, t);
+    const Nearest d = nearest(x, y, yaw, t);
+    // Whether the motion itself brings the body nearer is judged on things as they stand: the
+    // walking margin alone would shrink every distance and forbid even driving away (a robot
+    // beside an unmapped obstacle was wedged for good that way).
     if (floor >= 0.0) {
-      if (d < floor) return false;
-    } else if (d <= config_.safety_margin && d < start - 1e-3) {
+      if (d.still < floor && d.still < start.still - 1e-3) return false;
+    } else if (d.grown <= config_.safety_margin && d.still < start.still - 1e-3) {
       return false;
     }
   }

@@ -121,6 +121,25 @@ TEST(PathFollower, KeepsFurtherFromWhatMayBeAPersonWalking) {
   EXPECT_FALSE(f.safe(0.5, 0.0, person));
 }
 
+TEST(PathFollower, DrivesAwayFromAnUnmappedObstacleRightBesideIt) {
+  // A return 0.1 m behind the body that the map does not explain (env-1 wedged a robot this way
+  // for 500 s: the walking margin made every command look like it came nearer). Driving away or
+  // turning away is safe; backing into it is not; creeping keeps its floor.
+  PathFollower f{FollowerConfig{}};
+  Obstacles o;
+  o.scan = {{-0.306 - 0.1, 0.0}};
+  o.unmapped = o.scan;
+  EXPECT_TRUE(f.safe(0.5, 0.0, o));
+  EXPECT_TRUE(f.safe(0.3, 0.5, o));
+  EXPECT_FALSE(f.safe(-0.2, 0.0, o));
+  EXPECT_TRUE(f.safe(0.1, 0.0, o, 0.012));
+  EXPECT_FALSE(f.safe(-0.1, 0.0, o, 0.012));
+  f.setPath(straightPath());
+  const FollowCommand c = f.follow(Pose2D{0.0, 0.0, 0.0}, o);
+  EXPECT_EQ(c.status, FollowStatus::kFollowing);
+  EXPECT_GT(c.linear, 0.0);
+}
+
 TEST(FollowerConfig, TheLimitsAreThePolicysAndBadValuesAreNamed) {
   FollowerConfig c;
   c.max_linear_speed = 2.0;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "lidar_active_slam/common/height_band.hpp"
 #include "lidar_active_slam/common/lidar_scan.hpp"
 #include "lidar_active_slam/exploration/frontier_planner.hpp"
 #include "lidar_active_slam/exploration/moving_obstacles.hpp"
@@ -27,8 +28,10 @@ struct FrontierExplorerConfig {
   double recovery_rotate_time = 3.0;    ///< s turning on the spot (pi/3 rad/s: about a half turn)
   double recovery_backoff_time = 1.5;   ///< s backing off after the turn
   double recovery_backoff_speed = 0.2;  ///< m/s
-  double obstacle_min_height = 0.05;    ///< m above the ground: lower returns are the ground
-  double obstacle_max_height = 0.6;     ///< m above the ground: higher returns clear the body
+  /// m above the ground: lower returns are the ground. The body's band, the mapper's too: a
+  /// return the checks see but the map never gets blocked paths the planner could not avoid.
+  double obstacle_min_height = common::kObstacleBandLow;
+  double obstacle_max_height = common::kObstacleBandHigh;  ///< m: higher returns clear the body
   double obstacle_range = 4.0;          ///< m around the robot that the checks look at
   /// Tracking people in the scan and stepping out of their way (they do not avoid the robot).
   PersonAvoidanceConfig avoidance;
