@@ -132,8 +132,11 @@ TEST(PathFollower, DrivesAwayFromAnUnmappedObstacleRightBesideIt) {
   EXPECT_TRUE(f.safe(0.5, 0.0, o));
   EXPECT_TRUE(f.safe(0.3, 0.5, o));
   EXPECT_FALSE(f.safe(-0.2, 0.0, o));
-  EXPECT_TRUE(f.safe(0.1, 0.0, o, 0.012));
-  EXPECT_FALSE(f.safe(-0.1, 0.0, o, 0.012));
+  Obstacles touching;
+  touching.scan = {{-0.306 - 0.03, 0.0}};
+  touching.unmapped = touching.scan;
+  EXPECT_TRUE(f.safe(0.1, 0.0, touching, 0.012));
+  EXPECT_FALSE(f.safe(-0.1, 0.0, touching, 0.012));
   f.setPath(straightPath());
   const FollowCommand c = f.follow(Pose2D{0.0, 0.0, 0.0}, o);
   EXPECT_EQ(c.status, FollowStatus::kFollowing);
