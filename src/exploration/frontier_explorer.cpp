@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lidar_active_slam/common/config_error.hpp"
+#include "lidar_active_slam/common/fast_math.hpp"
 
 namespace lidar_active_slam::exploration {
 
@@ -96,7 +97,9 @@ std::vector<Point2> scanObstacles(const std::vector<common::LidarPoint>& points,
     const double y = p.y + mount_y;
     const double r2 = x * x + y * y;
     if (!(r2 <= range2)) continue;
-    int bin = static_cast<int>((std::atan2(y, x) + kPi) / (2.0 * kPi) * kBins);
+    int bin =
+        static_cast<int>((common::fastAtan2(static_cast<float>(y), static_cast<float>(x)) + kPi) /
+                         (2.0 * kPi) * kBins);
     bin = std::clamp(bin, 0, kBins - 1);
     if (nearest[static_cast<std::size_t>(bin)] < 0.0F ||
         r2 < nearest[static_cast<std::size_t>(bin)]) {

@@ -100,23 +100,40 @@ const ExplorationStep& HeadlessExploration::step(const sim::Twist2& command) {
   const double sy = ty[mid] + sn[mid] * mount.x() + cs[mid] * mount.y();
   changed.include(static_cast<std::int32_t>(std::floor(sx / r)),
                   static_cast<std::int32_t>(std::floor(sy / r)));
-  for (std::size_t i = 0; i < result.scan.points.size(); ++i) {
+  // The changed rectangle is kept in metres and turned into cells once (a floor and a rectangle
+  // update per point cost a tenth of a step); the same loop no longer rounds with lround.
+  const double slices_per_second = kSlices / period;
+  const auto mx = static_cast<float>(mount.x());
+  const auto my = static_cast<float>(mount.y());
+  const auto mz = static_cast<float>(mount.z());
+  float lo_x = static_cast<float>(sx);
+  float lo_y = static_cast<float>(sy);
+  float hi_x = lo_x;
+  float hi_y = lo_y;
+  const auto range2 = static_cast<float>(max_range2);
+  const std::size_t n = result.scan.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
     const common::LidarPoint& p = result.scan.points[i];
-    const int k = std::clamp(static_cast<int>(std::lround(p.time / period * kSlices)), 0, kSlices);
-    const double bx = p.x + mount.x();
-    const double by = p.y + mount.y();
+    const int k =
+        std::clamp(static_cast<int>(p.time * slices_per_second + 0.5), 0, kSlices);  // time >= 0
+    const double bx = p.x + mx;
+    const double by = p.y + my;
     common::LidarPoint& q = world_points_[i];
     q = p;
     q.x = static_cast<float>(tx[k] + cs[k] * bx - sn[k] * by);
     q.y = static_cast<float>(ty[k] + sn[k] * bx + cs[k] * by);
-    q.z = static_cast<float>(p.z + mount.z());
-    if (static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y +
-            static_cast<double>(p.z) * p.z <=
-        max_range2) {
-      changed.include(static_cast<std::int32_t>(std::floor(q.x / r)),
-                      static_cast<std::int32_t>(std::floor(q.y / r)));
+    q.z = p.z + mz;
+    if (p.x * p.x + p.y * p.y + p.z * p.z <= range2) {
+      lo_x = std::min(lo_x, q.x);
+      hi_x = std::max(hi_x, q.x);
+      lo_y = std::min(lo_y, q.y);
+      hi_y = std::max(hi_y, q.y);
     }
   }
+  changed.include(static_cast<std::int32_t>(std::floor(lo_x / r)),
+                  static_cast<std::int32_t>(std::floor(lo_y / r)));
+  changed.include(static_cast<std::int32_t>(std::floor(hi_x / r)),
+                  static_cast<std::int32_t>(std::floor(hi_y / r)));
   mapping::RobotPose robot;
   robot.x = result.pose.x;
   robot.y = result.pose.y;
