@@ -1,7 +1,9 @@
 #include "lidar_active_slam/exploration/frontier_explorer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -96,6 +98,96 @@ TEST(FrontierExplorer, BlacklistsAGoalItCannotGetNearerToAndRecovers) {
     recovered = recovered || d.state == ExplorerState::kRecovering;
   }
   EXPECT_TRUE(recovered);
+}
+
+// The returns a scan gets of a person (a 0.3 m disc at (px, py) in the map frame): the half that
+// faces the robot, in the robot frame, in angular order as scanObstacles() gives them.
+std::vector<Point2> personSeenFrom(const Pose2D& robot, double px, double py) {
+  const double c = std::cos(robot.yaw);
+  const double s = std::sin(robot.yaw);
+  const double bx = c * (px - robot.x) + s * (py - robot.y);
+  const double by = -s * (px - robot.x) + c * (py - robot.y);
+  std::vector<Point2> out;
+  const double facing = std::atan2(-by, -bx);
+  for (int k = -6; k <= 6; ++k) {
+    const double a = facing + k * 3.14159265358979 / 14.0;
+    out.push_back({bx + 0.3 * std::cos(a), by + 0.3 * std::sin(a)});
+  }
+  std::sort(out.begin(), out.end(), [](const Point2& a, const Point2& b) {
+    return std::atan2(a.y, a.x) < std::atan2(b.y, b.x);
+  });
+  return out;
+}
+
+// A person walks down the room at the robot (0.7 m/s); returns the smallest gap between the body
+// and the person over the encounter.
+double personEncounter(bool avoid) {
+  FrontierExplorerConfig config;
+  config.avoidance.enabled = avoid;
+  FrontierExplorer explorer(config);
+  const PlanningGrid g = room(true);
+  Pose2D pose{2.0, 1.5, 0.0};
+  double gap = 1e9;
+  for (int i = 0; i < 100; ++i) {
+    const double t = 0.1 * i;
+    const double px = 6.5 - 0.7 * t;
+    const double py = 1.5;
+    const ExplorerDecision d = explorer.decide(t, pose, g, personSeenFrom(pose, px, py));
+    EXPECT_LE(d.linear, 1.8);
+    EXPECT_LE(std::fabs(d.angular), 1.0471975512 + 1e-9);
+    pose.x += d.linear * 0.1 * std::cos(pose.yaw);
+    pose.y += d.linear * 0.1 * std::sin(pose.yaw);
+    pose.yaw += d.angular * 0.1;
+    const double c = std::cos(pose.yaw);
+    const double s = std::sin(pose.yaw);
+    const double bx = c * (px - pose.x) + s * (py - pose.y);
+    const double by = -s * (px - pose.x) + c * (py - pose.y);
+    const double dx = std::max(std::fabs(bx) - 0.306, 0.0);
+    const double dy = std::max(std::fabs(by) - 0.29, 0.0);
+    gap = std::min(gap, std::hypot(dx, dy) - 0.3);
+    // The robot stays inside the room.
+    EXPECT_GT(pose.y, 0.29);
+    EXPECT_LT(pose.y, 3.0 - 0.29);
+  }
+  return gap;
+}
+
+TEST(FrontierExplorer, StepsOutOfTheWayOfAPersonWalkingAtIt) {
+  // Without the avoidance the robot stops before the person, who walks into it.
+  EXPECT_LE(personEncounter(false), 0.0);
+  EXPECT_GT(personEncounter(true), 0.1);
+}
+
+TEST(FrontierExplorer, TheSafetyFilterLimitsItsCommandsWhenOn) {
+  FrontierExplorerConfig config;
+  EXPECT_FALSE(config.safety.enabled);  // off by default: evaluations stay the paper's
+  config.avoidance.enabled = false;
+  const PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  // A box 1.0 m ahead that only the scan shows (the map does not have it yet) and is off the
+  // planned path's 0.25 m check: the follower slows for it, the filter stops short of it.
+  const std::vector<Point2> box = {{1.0, 0.3}, {1.0, 0.35}, {1.0, 0.4}};
+  FrontierExplorer plain(config);
+  ExplorerDecision off;
+  for (int i = 0; i < 3; ++i) off = plain.decide(0.1 * i, pose, g, box);
+  config.safety.enabled = true;
+  FrontierExplorer filtered(config);
+  ExplorerDecision on;
+  for (int i = 0; i < 3; ++i) on = filtered.decide(0.1 * i, pose, g, box);
+  EXPECT_FALSE(off.safety_limited);
+  EXPECT_LE(on.linear, off.linear);
+  if (off.linear > 0.0) {
+    SafetyFilter reference(config.safety);
+    std::vector<float> xy;
+    for (const Point2& p : box) {
+      xy.push_back(static_cast<float>(p.x));
+      xy.push_back(static_cast<float>(p.y));
+    }
+    reference.setObstacles(xy);
+    const SafeCommand want = reference.limit(off.linear, off.angular);
+    EXPECT_NEAR(on.linear, want.linear, 1e-9);
+    EXPECT_EQ(on.safety_limited, want.limited);
+  }
 }
 
 TEST(FrontierExplorer, ScanObstaclesKeepTheBodyBand) {
