@@ -32,7 +32,7 @@ struct FrontierExplorerConfig {
   /// return the checks see but the map never gets blocked paths the planner could not avoid.
   double obstacle_min_height = common::kObstacleBandLow;
   double obstacle_max_height = common::kObstacleBandHigh;  ///< m: higher returns clear the body
-  double obstacle_range = 4.0;          ///< m around the robot that the checks look at
+  double obstacle_range = 4.0;  ///< m around the robot that the checks look at
   /// Tracking people in the scan and stepping out of their way (they do not avoid the robot).
   PersonAvoidanceConfig avoidance;
   /// The safety layer (beyond the paper) on every command, fed with the scan's returns in the
