@@ -17,6 +17,28 @@ const cv::Vec3b kOccupied(0, 0, 0);
 
 }  // namespace
 
+GridPicture toGridPicture(const mapping::MapServerMap& map) {
+  GridPicture picture;
+  picture.width = map.width;
+  picture.height = map.height;
+  picture.resolution = map.resolution;
+  picture.origin_x = map.origin_x;
+  picture.origin_y = map.origin_y;
+  picture.cells.reserve(map.cells.size());
+  for (const mapping::CellState c : map.cells) {
+    picture.cells.push_back(
+        c == mapping::CellState::kFree
+            ? std::int8_t{0}
+            : (c == mapping::CellState::kOccupied ? std::int8_t{100} : std::int8_t{-1}));
+  }
+  return picture;
+}
+
+mapping::MapServerMap toMapServerMap(const GridPicture& picture, int occupied_percent) {
+  return common::mapServerMapOf(picture.cells, picture.width, picture.height, picture.resolution,
+                                picture.origin_x, picture.origin_y, occupied_percent);
+}
+
 cv::Mat drawExplorationMap(const GridPicture& grid, const std::vector<PathPoint>& path,
                            const std::vector<PathPoint>& collision_places) {
   if (grid.width <= 0 || grid.height <= 0 ||

@@ -39,6 +39,9 @@ class FrontierNode {
         nh.createTimer(ros::Duration(1.0 / config_.control_rate), &FrontierNode::onTimer, this);
     watchdog_ =
         nh.createTimer(ros::Duration(1.0 / config_.watchdog_rate), &FrontierNode::onWatchdog, this);
+    ROS_INFO("frontier_node: safety filter %s, person avoidance %s",
+             config_.explorer.safety.enabled ? "on" : "off",
+             config_.explorer.avoidance.enabled ? "on" : "off");
   }
 
  private:

@@ -90,13 +90,11 @@ class RunMonitor {
         saveMapPgm(dir + "map.yaml");
       }
       // The same files as the evaluate tool: the Table III summary of this one run.
-      nlohmann::json summary;
-      summary["runs"] = 1;
-      summary["success_rate"] = run.success ? 1.0 : 0.0;
-      summary["time_mean"] = run.success ? run.time_to_success : 0.0;
-      summary["time_std"] = 0.0;
-      summary["trajectory_length_mean"] = run.success ? run.trajectory_length : 0.0;
-      summary["trajectory_length_std"] = 0.0;
+      exploration::RunOutcome outcome;
+      outcome.success = run.success;
+      outcome.time = run.time_to_success;
+      outcome.trajectory_length = run.trajectory_length;
+      nlohmann::json summary = exploration::tableSummary({outcome});
       summary["explored_area"] = run.explored_area;
       summary["rho"] = run.explored_ratio;
       summary["collisions"] = run.collisions;

@@ -24,6 +24,8 @@
 #include "lidar_active_slam/exploration/policy_agent.hpp"
 #include "lidar_active_slam/exploration/run_plot.hpp"
 #include "lidar_active_slam/mapping/map_server_io.hpp"
+#include "lidar_active_slam/ros/frontier_params.hpp"
+#include "lidar_active_slam/sim/training_world.hpp"
 #include "lidar_active_slam/sim/world_source.hpp"
 
 namespace fs = std::filesystem;
@@ -36,9 +38,15 @@ const char* kUsage =
     "SECONDS\n"
     "                --pose ground_truth|lio --output DIR [--model FILE] [--pedestrians FILE]\n"
     "                [--start X,Y,YAW] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
+    "                [--safety-filter on|off] [--frontier-config FILE.yaml]\n"
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
-    "  procedural:SIZE_X,SIZE_Y,SEED.\n";
+    "  procedural:SIZE_X,SIZE_Y,SEED or training:SIZE,SEED (a held-out training-kind world of\n"
+    "  SIZE x SIZE m, as compare_policies draws them). --safety-filter: the safety layer on every "
+    "command (off by\n"
+    "  default, as in the paper); --frontier-config: frontier_node's parameters "
+    "(config/frontier.yaml\n"
+    "  layout) instead of the built-in defaults.\n";
 
 struct Options {
   std::string world;
@@ -55,6 +63,7 @@ struct Options {
   double explorable_area = 0.0;
   std::string model_path;
   std::string frontier_config;
+  bool safety_filter = false;
 };
 
 [[noreturn]] void fail(const std::string& why, int code = 1) {
@@ -123,6 +132,10 @@ Options parse(int argc, char** argv) {
       o.model_path = value;
     } else if (flag == "--frontier-config") {
       o.frontier_config = value;
+    } else if (flag == "--safety-filter") {
+      if (value != "on" && value != "off")
+        fail("--safety-filter '" + value + "': must be on or off");
+      o.safety_filter = value == "on";
     } else {
       fail("unknown option " + flag + "\n" + kUsage);
     }
@@ -139,6 +152,9 @@ Options parse(int argc, char** argv) {
   }
   if (o.pose != "ground_truth") fail("--pose '" + o.pose + "': must be ground_truth or lio");
   if (o.planner == "policy" && o.model.empty()) fail("--planner policy needs --model CARD.yaml");
+  if (o.planner == "policy" && o.safety_filter) {
+    fail("--safety-filter on: only the frontier planner runs it in evaluate so far");
+  }
   return o;
 }
 
@@ -207,26 +223,23 @@ sim::WorldSource worldSource(const Options& o) {
   return source;
 }
 
-double stddev(const std::vector<double>& v, double mean) {
-  if (v.size() < 2) return 0.0;
-  double s = 0.0;
-  for (const double x : v) s += (x - mean) * (x - mean);
-  return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
-
-double meanOf(const std::vector<double>& v) {
-  double s = 0.0;
-  for (const double x : v) s += x;
-  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   std::shared_ptr<const sim::World> world;
   try {
-    world = sim::loadWorld(worldSource(o));
+    if (o.world.rfind("training:", 0) == 0) {
+      std::stringstream in(o.world.substr(9));
+      std::string part;
+      std::vector<double> v;
+      while (std::getline(in, part, ',')) v.push_back(number("--world", part));
+      if (v.size() != 2 || v[1] < 0.0) fail("--world training:SIZE,SEED");
+      world = std::make_shared<const sim::World>(sim::generateTrainingWorld(
+          sim::trainingWorldConfig(static_cast<std::uint64_t>(v[1]), v[0], v[0])));
+    } else {
+      world = sim::loadWorld(worldSource(o));
+    }
   } catch (const std::exception& error) {
     fail(std::string("world not loaded: ") + error.what());
   }
@@ -240,6 +253,17 @@ int main(int argc, char** argv) {
   mapping::OccupancyMapperConfig mapper_config;
   mapper_config.octomap.enabled = false;
   exploration::FrontierExplorerConfig frontier_config;
+  if (!o.frontier_config.empty()) {
+    try {
+      frontier_config = ros_conversions::loadFrontierNodeConfig(
+                            ros_conversions::YamlParamReader::fromFile(o.frontier_config))
+                            .explorer;
+    } catch (const std::exception& error) {
+      fail("--frontier-config " + o.frontier_config + ": " + error.what());
+    }
+  }
+  // Off unless asked for, whatever the file says: the paper's numbers have no safety layer.
+  frontier_config.safety.enabled = o.safety_filter;
   std::unique_ptr<exploration::HeadlessExploration> env;
   std::unique_ptr<exploration::ExplorationAgent> agent;
   try {
@@ -264,10 +288,8 @@ int main(int argc, char** argv) {
     free_area *= occupancy.resolution * occupancy.resolution;
   }
   std::vector<exploration::ExplorationCurve> curves;
-  std::vector<double> times;
-  std::vector<double> lengths;
-  std::vector<double> decisions;
-  int successes = 0;
+  std::vector<exploration::RunOutcome> outcomes;
+  int collisions = 0;
   double explorable = 0.0;
   for (int run = 0; run < o.runs; ++run) {
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(run);
@@ -298,6 +320,7 @@ int main(int argc, char** argv) {
     };
     const std::string stem = o.output + "/run_" + std::to_string(run);
     std::FILE* log = std::fopen((stem + "_explorer.log").c_str(), "w");
+    if (log != nullptr) std::setvbuf(log, nullptr, _IOLBF, 0);  // readable while it runs
     auto* frontier = dynamic_cast<exploration::FrontierAgent*>(agent.get());
     if (frontier != nullptr) frontier->setLog(log);
     const std::clock_t cpu_start = std::clock();
@@ -312,19 +335,7 @@ int main(int argc, char** argv) {
       // One conversion of the final grid serves both the map_server files and the picture.
       const mapping::MapServerMap m = mapping::toMapServerMap(env->mapper().grid());
       mapping::saveMapServer(m, stem + "_map.yaml");
-      exploration::GridPicture picture;
-      picture.width = m.width;
-      picture.height = m.height;
-      picture.resolution = m.resolution;
-      picture.origin_x = m.origin_x;
-      picture.origin_y = m.origin_y;
-      picture.cells.reserve(m.cells.size());
-      for (const mapping::CellState c : m.cells) {
-        picture.cells.push_back(
-            c == mapping::CellState::kFree
-                ? std::int8_t{0}
-                : (c == mapping::CellState::kOccupied ? std::int8_t{100} : std::int8_t{-1}));
-      }
+      const exploration::GridPicture picture = exploration::toGridPicture(m);
       std::vector<exploration::PathPoint> hits;
       if (r.ended == "collision" && !record.path().empty()) hits.push_back(record.path().back());
       cv::Mat image = exploration::drawExplorationMap(picture, record.path(), hits);
@@ -346,6 +357,7 @@ int main(int argc, char** argv) {
     line["rho"] = r.rho;
     line["collisions"] = r.collisions;
     line["hit"] = r.hit;
+    line["safety_filter"] = o.safety_filter;
     line["decision_ms_median"] = r.decision_ms_median;
     line["wall_s"] = r.wall_s;
     line["real_time_factor"] = r.wall_s > 0.0 ? r.time / r.wall_s : 0.0;
@@ -354,12 +366,8 @@ int main(int argc, char** argv) {
     line["sim_per_cpu_s"] = cpu_s > 0.0 ? r.time / cpu_s : 0.0;
     std::cout << line.dump() << std::endl;
     std::ofstream(stem + ".json") << line.dump(2) << "\n";
-    decisions.push_back(r.decision_ms_median);
-    if (r.success) {
-      ++successes;
-      times.push_back(r.time);
-      lengths.push_back(r.trajectory_length);
-    }
+    outcomes.push_back({r.success, r.time, r.trajectory_length, r.decision_ms_median});
+    collisions += r.collisions;
   }
   exploration::writePng(
       exploration::drawExplorationCurves(curves, explorable,
@@ -368,15 +376,9 @@ int main(int argc, char** argv) {
   nlohmann::json summary;
   summary["world"] = o.world;
   summary["planner"] = o.planner;
-  summary["runs"] = o.runs;
-  summary["success_rate"] = static_cast<double>(successes) / o.runs;
-  const double tm = meanOf(times);
-  const double lm = meanOf(lengths);
-  summary["time_mean"] = tm;
-  summary["time_std"] = stddev(times, tm);
-  summary["trajectory_length_mean"] = lm;
-  summary["trajectory_length_std"] = stddev(lengths, lm);
-  summary["decision_ms_mean"] = meanOf(decisions);
+  summary.update(exploration::tableSummary(outcomes));
+  summary["safety_filter"] = o.safety_filter;
+  summary["collisions"] = collisions;
   std::cout << summary.dump() << std::endl;
   std::ofstream(o.output + "/summary.json") << summary.dump(2) << "\n";
   return 0;
