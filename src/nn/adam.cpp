@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kernels_x86.hpp"
 #include "lidar_active_slam/common/config_error.hpp"
 
 namespace lidar_active_slam::nn {
@@ -62,12 +63,10 @@ void Adam::zeroGradients() {
 }
 
 double Adam::gradientNorm() const {
+  const x86::SumSquares sum_squares = x86::kernels().sum_squares;
   double sum = 0.0;
   for (const ParameterGroup& g : groups_) {
-    for (const Parameter& p : g.parameters) {
-      const float* d = p.grad->data();
-      for (std::size_t i = 0; i < p.grad->size(); ++i) sum += static_cast<double>(d[i]) * d[i];
-    }
+    for (const Parameter& p : g.parameters) sum += sum_squares(p.grad->size(), p.grad->data());
   }
   return std::sqrt(sum);
 }
@@ -88,22 +87,16 @@ double Adam::step() {
   const float c1 = static_cast<float>(1.0 / (1.0 - std::pow(config_.beta1, t)));
   const float c2 = static_cast<float>(1.0 / (1.0 - std::pow(config_.beta2, t)));
   const float eps = static_cast<float>(config_.epsilon);
+  // The update itself is a dispatched kernel (AVX-512 or portable, tested against each other).
+  const x86::AdamStep update = x86::kernels().adam_step;
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     const ParameterGroup& g = groups_[gi];
     const float lr =
         static_cast<float>(g.learning_rate > 0.0 ? g.learning_rate : config_.learning_rate);
+    const x86::AdamConstants constants{scale, b1, b2, lr, c1, c2, eps};
     for (std::size_t pi = 0; pi < g.parameters.size(); ++pi) {
-      float* w = g.parameters[pi].value->data();
-      const float* d = g.parameters[pi].grad->data();
-      float* m = first_[gi][pi].data();
-      float* v = second_[gi][pi].data();
-      const std::size_t n = g.parameters[pi].value->size();
-      for (std::size_t i = 0; i < n; ++i) {
-        const float grad = d[i] * scale;
-        m[i] = b1 * m[i] + (1.0F - b1) * grad;
-        v[i] = b2 * v[i] + (1.0F - b2) * grad * grad;
-        w[i] -= lr * (m[i] * c1) / (std::sqrt(v[i] * c2) + eps);
-      }
+      update(g.parameters[pi].value->size(), constants, g.parameters[pi].grad->data(),
+             first_[gi][pi].data(), second_[gi][pi].data(), g.parameters[pi].value->data());
     }
   }
   return norm;

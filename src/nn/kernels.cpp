@@ -79,19 +79,34 @@ PatchSource preparePatches(const float* input, const ConvGeometry& g, std::vecto
 
 void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n1, float* columns,
                  std::size_t ld) {
+  // Hoisted: the compiler cannot prove that the stores below leave `g` alone, and outHeight()
+  // divides (an idiv per output row was a third of this function's time).
+  const int oh = g.outHeight();
   const int ow = g.outWidth();
   const int sw = g.stride_w;
+  const int sh = g.stride_h;
+  const int pad_h = g.pad_h;
+  const int in_height = g.in_height;
   const std::size_t width = ld != 0 ? ld : static_cast<std::size_t>(n1 - n0);
   const x86::CopyRow copy_row = x86::kernels().copy_row;
+  const x86::CopyRows copy_rows = x86::kernels().copy_rows;
+  // Output column ox reads input column ox * sw + shift = (ox + offset) * sw + phase, shift =
+  // kj - pad_w; phase and offset step with kj (no division per tap: the taps of the small late
+  // layers copy only a few floats each).
+  const int phase0 = ((-g.pad_w % sw) + sw) % sw;
+  const int offset0 = (-g.pad_w - phase0) / sw;
   float* row = columns;
   for (int c = 0; c < g.in_channels; ++c) {
     const float* plane = source.data + static_cast<std::size_t>(c) * g.in_height * source.row_len;
     for (int ki = 0; ki < g.kernel_h; ++ki) {
+      int phase = phase0;
+      int offset = offset0;
       for (int kj = 0; kj < g.kernel_w; ++kj, row += width) {
-        // Output column ox reads input column ox * sw + shift = (ox + offset) * sw + phase.
+        if (kj > 0 && ++phase == sw) {
+          phase = 0;
+          ++offset;
+        }
         const int shift = kj - g.pad_w;
-        const int phase = ((shift % sw) + sw) % sw;
-        const int offset = (shift - phase) / sw;
         int ox_begin = 0;
         while (ox_begin < ow && ox_begin * sw + shift < 0) ++ox_begin;
         int ox_end = ow;
@@ -99,13 +114,23 @@ void im2colRange(const PatchSource& source, const ConvGeometry& g, int n0, int n
         const float* base =
             plane +
             (sw > 1 ? static_cast<std::ptrdiff_t>(phase) * source.phase_len + offset : shift);
-        if (n0 == 0 && n1 == g.outHeight() * ow) {
+        const int iy_first = ki - pad_h;
+        if (n0 == 0 && n1 == oh * ow && ox_begin == 0 && ox_end == ow && iy_first >= 0 &&
+            (oh - 1) * sh + iy_first < in_height) {
+          // The whole matrix and a tap that never meets the padding (every tap of the cards'
+          // layers): all its output rows in one call.
+          copy_rows(oh, ow, base + static_cast<std::size_t>(iy_first) * source.row_len,
+                    static_cast<std::size_t>(sh) * source.row_len, row,
+                    static_cast<std::size_t>(ow));
+          continue;
+        }
+        if (n0 == 0 && n1 == oh * ow) {
           // The whole matrix (the layers' case): output rows in turn, short runs copied inline
           // (a call per run would cost more than the copy for the 4- to 15-wide maps).
           float* dst = row;
-          for (int oy = 0; oy < g.outHeight(); ++oy, dst += ow) {
-            const int iy = oy * g.stride_h - g.pad_h + ki;
-            if (iy < 0 || iy >= g.in_height) {
+          for (int oy = 0; oy < oh; ++oy, dst += ow) {
+            const int iy = oy * sh - pad_h + ki;
+            if (iy < 0 || iy >= in_height) {
               for (int x = 0; x < ow; ++x) dst[x] = 0.0F;
               continue;
             }
@@ -170,14 +195,20 @@ void col2im(const float* columns, const ConvGeometry& g, float* grad_input,
     target = scratch->data();
   }
   std::fill(target, target + plane_rows * row_len, 0.0F);
+  const int phase0 = ((-g.pad_w % sw) + sw) % sw;  // stepped with kj as in im2colRange
+  const int offset0 = (-g.pad_w - phase0) / sw;
   const float* row = columns;
   for (int c = 0; c < g.in_channels; ++c) {
     float* plane = target + static_cast<std::size_t>(c) * g.in_height * row_len;
     for (int ki = 0; ki < g.kernel_h; ++ki) {
+      int phase = phase0;
+      int offset = offset0;
       for (int kj = 0; kj < g.kernel_w; ++kj, row += ld) {
+        if (kj > 0 && ++phase == sw) {
+          phase = 0;
+          ++offset;
+        }
         const int shift = kj - g.pad_w;
-        const int phase = ((shift % sw) + sw) % sw;
-        const int offset = (shift - phase) / sw;
         int ox_begin = 0;
         while (ox_begin < ow && ox_begin * sw + shift < 0) ++ox_begin;
         int ox_end = ow;

@@ -1,6 +1,7 @@
 #include "kernels_x86.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 // GCC 12's AVX-512 headers start results from _mm512_undefined_*(), which its own
 // -Wuninitialized flags when inlined into our code (a false positive in the headers).
@@ -83,12 +84,36 @@ void copyRowGeneric(int n, const float* src, float* dst) {
   for (int i = 0; i < n; ++i) dst[i] = src[i];
 }
 
+void copyRowsGeneric(int rows, int n, const float* src, std::size_t src_stride, float* dst,
+                     std::size_t dst_stride) {
+  for (int r = 0; r < rows; ++r, src += src_stride, dst += dst_stride) {
+    for (int i = 0; i < n; ++i) dst[i] = src[i];
+  }
+}
+
 void splitPhasesGeneric(int stride, int width, const float* src, float* dst, int phase_len) {
   for (int p = 0; p < stride; ++p) {
     float* phase = dst + static_cast<std::size_t>(p) * phase_len;
     int j = 0;
     for (int x = p; x < width; x += stride) phase[j++] = src[x];
   }
+}
+
+void adamStepGeneric(std::size_t n, const AdamConstants& k, const float* grad, float* m, float* v,
+                     float* w) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float g = grad[i] * k.scale;
+    m[i] = k.beta1 * m[i] + (1.0F - k.beta1) * g;
+    v[i] = k.beta2 * v[i] + (1.0F - k.beta2) * g * g;
+    w[i] -=
+        k.learning_rate * (m[i] * k.correction1) / (std::sqrt(v[i] * k.correction2) + k.epsilon);
+  }
+}
+
+double sumSquaresGeneric(std::size_t n, const float* x) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += static_cast<double>(x[i]) * x[i];
+  return sum;
 }
 
 // ---- AVX2 + FMA --------------------------------------------------------------------------------
@@ -387,6 +412,18 @@ __attribute__((target("avx512f"))) void copyRowAvx512(int n, const float* src, f
   }
 }
 
+__attribute__((target("avx512f"))) void copyRowsAvx512(int rows, int n, const float* src,
+                                                       std::size_t src_stride, float* dst,
+                                                       std::size_t dst_stride) {
+  const int whole = n & ~15;
+  const __mmask16 tail = static_cast<__mmask16>((1U << (n - whole)) - 1);
+  for (int r = 0; r < rows; ++r, src += src_stride, dst += dst_stride) {
+    for (int i = 0; i < whole; i += 16) _mm512_storeu_ps(dst + i, _mm512_loadu_ps(src + i));
+    if (tail != 0)
+      _mm512_mask_storeu_ps(dst + whole, tail, _mm512_maskz_loadu_ps(tail, src + whole));
+  }
+}
+
 // Strides 2 and 4 (every strided layer of both cards) with two-source permutes, 16 outputs of
 // each phase per step; other strides and the tail of the row take the portable loop.
 __attribute__((target("avx512f"))) void splitPhasesAvx512(int stride, int width, const float* src,
@@ -421,10 +458,58 @@ __attribute__((target("avx512f"))) void splitPhasesAvx512(int stride, int width,
       }
     }
   }
+  // The tail (done is a multiple of stride): a running index, not a division per column.
   for (int p = 0; p < stride; ++p) {
-    float* phase = dst + static_cast<std::size_t>(p) * phase_len;
-    for (int x = done + p; x < width; x += stride) phase[x / stride] = src[x];
+    float* phase = dst + static_cast<std::size_t>(p) * phase_len + done / stride;
+    int j = 0;
+    for (int x = done + p; x < width; x += stride) phase[j++] = src[x];
   }
+}
+
+// Adam over 16 values per step, the same operations in the same order as the portable loop
+// (only the multiply-adds may fuse), the tail masked.
+__attribute__((target("avx512f"))) void adamStepAvx512(std::size_t n, const AdamConstants& k,
+                                                       const float* grad, float* m, float* v,
+                                                       float* w) {
+  const __m512 scale = _mm512_set1_ps(k.scale);
+  const __m512 b1 = _mm512_set1_ps(k.beta1);
+  const __m512 b2 = _mm512_set1_ps(k.beta2);
+  const __m512 one_b1 = _mm512_set1_ps(1.0F - k.beta1);
+  const __m512 one_b2 = _mm512_set1_ps(1.0F - k.beta2);
+  const __m512 lr = _mm512_set1_ps(k.learning_rate);
+  const __m512 c1 = _mm512_set1_ps(k.correction1);
+  const __m512 c2 = _mm512_set1_ps(k.correction2);
+  const __m512 eps = _mm512_set1_ps(k.epsilon);
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 mask =
+        n - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1U << (n - i)) - 1);
+    const __m512 g = _mm512_mul_ps(_mm512_maskz_loadu_ps(mask, grad + i), scale);
+    const __m512 mi = _mm512_add_ps(_mm512_mul_ps(b1, _mm512_maskz_loadu_ps(mask, m + i)),
+                                    _mm512_mul_ps(one_b1, g));
+    const __m512 vi = _mm512_add_ps(_mm512_mul_ps(b2, _mm512_maskz_loadu_ps(mask, v + i)),
+                                    _mm512_mul_ps(_mm512_mul_ps(one_b2, g), g));
+    const __m512 step = _mm512_div_ps(_mm512_mul_ps(lr, _mm512_mul_ps(mi, c1)),
+                                      _mm512_add_ps(_mm512_sqrt_ps(_mm512_mul_ps(vi, c2)), eps));
+    _mm512_mask_storeu_ps(m + i, mask, mi);
+    _mm512_mask_storeu_ps(v + i, mask, vi);
+    _mm512_mask_storeu_ps(w + i, mask, _mm512_sub_ps(_mm512_maskz_loadu_ps(mask, w + i), step));
+  }
+}
+
+__attribute__((target("avx512f"))) double sumSquaresAvx512(std::size_t n, const float* x) {
+  __m512d s0 = _mm512_setzero_pd();
+  __m512d s1 = _mm512_setzero_pd();
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 mask =
+        n - i >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1U << (n - i)) - 1);
+    const __m512 v = _mm512_maskz_loadu_ps(mask, x + i);
+    const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(v));
+    const __m512d hi =
+        _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1)));
+    s0 = _mm512_fmadd_pd(lo, lo, s0);
+    s1 = _mm512_fmadd_pd(hi, hi, s1);
+  }
+  return _mm512_reduce_add_pd(_mm512_add_pd(s0, s1));
 }
 
 bool cpuHasAvx512() {
@@ -449,18 +534,46 @@ const Kernels kAvx512{"avx512",
                       ntTileAvx512,
                       addRowAvx512,
                       copyRowAvx512,
-                      splitPhasesAvx512};
-const Kernels kAvx2{
-    "avx2", kTileRows, 16,         tileAvx2,   dotAvx2,     dotInt8Avx2,       dotInt16Avx2,
-    4,      3,         ntTileAvx2, addRowAvx2, copyRowAvx2, splitPhasesGeneric};
+                      splitPhasesAvx512,
+                      copyRowsAvx512,
+                      adamStepAvx512,
+                      sumSquaresAvx512};
+const Kernels kAvx2{"avx2",
+                    kTileRows,
+                    16,
+                    tileAvx2,
+                    dotAvx2,
+                    dotInt8Avx2,
+                    dotInt16Avx2,
+                    4,
+                    3,
+                    ntTileAvx2,
+                    addRowAvx2,
+                    copyRowAvx2,
+                    splitPhasesGeneric,
+                    copyRowsGeneric,
+                    adamStepGeneric,
+                    sumSquaresGeneric};
 
 }  // namespace
 
 const Kernels& genericKernels() {
-  static const Kernels generic{
-      "generic",         kTileRows, 16, tileGeneric,   dotGeneric,    dotInt8Generic,
-      dotInt16Generic,   4,         4,  ntTileGeneric, addRowGeneric, copyRowGeneric,
-      splitPhasesGeneric};
+  static const Kernels generic{"generic",
+                               kTileRows,
+                               16,
+                               tileGeneric,
+                               dotGeneric,
+                               dotInt8Generic,
+                               dotInt16Generic,
+                               4,
+                               4,
+                               ntTileGeneric,
+                               addRowGeneric,
+                               copyRowGeneric,
+                               splitPhasesGeneric,
+                               copyRowsGeneric,
+                               adamStepGeneric,
+                               sumSquaresGeneric};
   return generic;
 }
 

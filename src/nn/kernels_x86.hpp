@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -41,9 +42,31 @@ using GemmNtTile = void (*)(int k, const float* const* a, const float* const* b,
 using AddRow = void (*)(int n, const float* src, float* dst);
 /// dst[i] = src[i] for i < n (im2col's short runs: a call of memcpy costs more than the copy).
 using CopyRow = void (*)(int n, const float* src, float* dst);
+/// `rows` runs of n floats: dst + r * dst_stride = src + r * src_stride (every output row of one
+/// im2col tap in one call).
+using CopyRows = void (*)(int rows, int n, const float* src, std::size_t src_stride, float* dst,
+                          std::size_t dst_stride);
 /// Splits one input row of `width` floats into its `stride` phases (phase p: columns p, p + stride,
 /// ...) at dst + p * phase_len: the layout that makes every strided kernel tap a contiguous copy.
 using SplitPhases = void (*)(int stride, int width, const float* src, float* dst, int phase_len);
+
+/// The constants of one Adam step (adam.cpp): gradient scale (clipping), the moments' decay
+/// rates, the learning rate and the bias corrections 1 / (1 - beta^t), epsilon.
+struct AdamConstants {
+  float scale;
+  float beta1;
+  float beta2;
+  float learning_rate;
+  float correction1;
+  float correction2;
+  float epsilon;
+};
+/// One Adam step over n values: g = scale * grad; m = b1 m + (1 - b1) g; v = b2 v + (1 - b2) g^2;
+/// w -= lr (m c1) / (sqrt(v c2) + eps).
+using AdamStep = void (*)(std::size_t n, const AdamConstants& k, const float* grad, float* m,
+                          float* v, float* w);
+/// sum of x[i]^2 over n floats, accumulated in double (the global gradient norm).
+using SumSquares = double (*)(std::size_t n, const float* x);
 
 struct Kernels {
   const char* isa;
@@ -59,6 +82,9 @@ struct Kernels {
   AddRow add_row;
   CopyRow copy_row;
   SplitPhases split_phases;
+  CopyRows copy_rows;
+  AdamStep adam_step;
+  SumSquares sum_squares;
 };
 
 /// The largest register tiles of any set (stack buffers are sized by them).

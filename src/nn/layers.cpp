@@ -121,6 +121,11 @@ std::vector<int> Conv2d::outputShape(const std::vector<int>& input) const {
   return {g.out_channels, g.outHeight(), g.outWidth()};
 }
 
+int Conv2d::chunkSamples() const {
+  const int pixels = geometry_.outHeight() * geometry_.outWidth();
+  return std::clamp((kWideColumns + pixels - 1) / pixels, 1, kChunkSamples);
+}
+
 void Conv2d::run(const float* input, int batch, float* output) {
   const ConvGeometry& g = geometry_;
   const int pixels = g.outHeight() * g.outWidth();
@@ -138,20 +143,44 @@ void Conv2d::run(const float* input, int batch, float* output) {
                &gemm_, workers_);
     return;
   }
-  // One sample at a time: its patch matrix is still in L2 when the product reads it, and the
-  // product lands in the output's (N, C, H, W) layout directly. The weights (a few kB) stay in
-  // cache across the batch; the matrices that batching reads once are the Linear layers'. Chunks
-  // of samples go to the worker threads (each with its own scratch).
-  const int chunks = (batch + kChunkSamples - 1) / kChunkSamples;
+  // Chunks of samples side by side: the patch matrices of a chunk's samples form one wide matrix
+  // (C*kh*kw x samples * OH*OW), so that the small late layers (16 to 42 output pixels a sample)
+  // fill whole GEMM tiles and their weight gradients are long dot products; a chunk stays in L2
+  // while the product reads it. The chunks go to the worker threads (each with its own scratch).
+  const int per_chunk = chunkSamples();
+  const int chunks = (batch + per_chunk - 1) / per_chunk;
   if (chunks_.size() < static_cast<std::size_t>(chunks)) chunks_.resize(chunks);
+  for (int c = 0; c < chunks; ++c) {  // sized here, on the calling thread
+    Tensor& product = chunks_[c].product;
+    if (per_chunk > 1 && product.size() != out_size * per_chunk) {
+      product.reshape({g.out_channels, per_chunk * pixels});
+    }
+  }
   runParts(workers_, chunks, [&](int chunk) {
     ChunkScratch& scratch = chunks_[chunk];
-    for (int n = chunk * kChunkSamples; n < std::min(batch, (chunk + 1) * kChunkSamples); ++n) {
-      float* columns = columns_.data() + n * patch;
-      const PatchSource source = preparePatches(input + n * in_size, g, &scratch.phases);
-      im2colRange(source, g, 0, pixels, columns);
-      gemmPacked(packed_weight_, pixels, columns, pixels, bias.data(), output + n * out_size,
+    const int n0 = chunk * per_chunk;
+    const int count = std::min(batch, n0 + per_chunk) - n0;
+    const std::size_t wide = static_cast<std::size_t>(count) * pixels;
+    float* columns = columns_.data() + n0 * patch;  // (C*kh*kw) x wide, row stride wide
+    for (int s = 0; s < count; ++s) {
+      const PatchSource source = preparePatches(input + (n0 + s) * in_size, g, &scratch.phases);
+      im2colRange(source, g, 0, pixels, columns + static_cast<std::size_t>(s) * pixels, wide);
+    }
+    if (count == 1) {  // the product lands in place
+      gemmPacked(packed_weight_, pixels, columns, pixels, bias.data(), output + n0 * out_size,
                  pixels, false, &scratch.gemm, nullptr);
+      return;
+    }
+    const int n = static_cast<int>(wide);
+    gemmPacked(packed_weight_, n, columns, n, bias.data(), scratch.product.data(), n, false,
+               &scratch.gemm, nullptr);
+    // (out, samples * pixels) -> each sample's (out, pixels)
+    for (int s = 0; s < count; ++s) {
+      for (int o = 0; o < g.out_channels; ++o) {
+        const float* src = scratch.product.data() + o * wide + static_cast<std::size_t>(s) * pixels;
+        std::copy(src, src + pixels,
+                  output + (n0 + s) * out_size + static_cast<std::size_t>(o) * pixels);
+      }
     }
   });
 }
@@ -193,39 +222,56 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
     packRowsTransposed(g.patchSize(), g.out_channels, weight.data(), g.patchSize(),
                        &packed_weight_t_);
   }
-  const int chunks = (batch + kChunkSamples - 1) / kChunkSamples;
+  const int per_chunk = chunkSamples();
+  const int chunks = (batch + per_chunk - 1) / per_chunk;
   if (chunks_.size() < static_cast<std::size_t>(chunks)) chunks_.resize(chunks);
   for (int c = 0; c < chunks; ++c) {  // sized here, on the calling thread
     ChunkScratch& scratch = chunks_[c];
     if (!sameShape(scratch.weight_grad, weight)) scratch.weight_grad.reshape(weight.shape());
     if (!sameShape(scratch.bias_grad, bias)) scratch.bias_grad.reshape(bias.shape());
-    if (grad_input != nullptr && scratch.grad_columns.size() != patch) {
-      scratch.grad_columns.reshape({g.patchSize(), pixels});
+    if (grad_input != nullptr && scratch.grad_columns.size() != patch * per_chunk) {
+      scratch.grad_columns.reshape({g.patchSize(), per_chunk * pixels});
+    }
+    if (per_chunk > 1 && scratch.product.size() != out_size * per_chunk) {
+      scratch.product.reshape({g.out_channels, per_chunk * pixels});
     }
   }
   const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
   runParts(workers_, chunks, [&](int chunk) {
     ChunkScratch& scratch = chunks_[chunk];
-    scratch.weight_grad.fill(0.0F);
-    scratch.bias_grad.fill(0.0F);
-    for (int n = chunk * kChunkSamples; n < std::min(batch, (chunk + 1) * kChunkSamples); ++n) {
-      // dY of sample n is (out_channels, pixels), the GEMM's own layout.
-      const float* dy = grad_output.data() + n * out_size;
-      const float* columns = columns_.data() + n * patch;
-      for (int o = 0; o < g.out_channels; ++o) {
-        const float* row = dy + static_cast<std::size_t>(o) * pixels;
-        float sum = 0.0F;
-        for (int j = 0; j < pixels; ++j) sum += row[j];
-        scratch.bias_grad[o] += sum;
+    const int n0 = chunk * per_chunk;
+    const int count = std::min(batch, n0 + per_chunk) - n0;
+    const std::size_t wide = static_cast<std::size_t>(count) * pixels;
+    const int n = static_cast<int>(wide);
+    // dY of the chunk as (out_channels, samples * pixels), the layout of its patch matrix.
+    const float* dy = grad_output.data() + n0 * out_size;
+    if (count > 1) {
+      for (int s = 0; s < count; ++s) {
+        for (int o = 0; o < g.out_channels; ++o) {
+          const float* src = dy + s * out_size + static_cast<std::size_t>(o) * pixels;
+          std::copy(src, src + pixels,
+                    scratch.product.data() + o * wide + static_cast<std::size_t>(s) * pixels);
+        }
       }
-      // dW += dY cols^T
-      gemmNT(g.out_channels, g.patchSize(), pixels, dy, pixels, columns, pixels,
-             scratch.weight_grad.data(), g.patchSize(), true, nullptr);
-      if (grad_input == nullptr) continue;
-      // dcols = W^T dY, then col2im back onto the input (the columns are still in cache).
-      gemmPacked(packed_weight_t_, pixels, dy, pixels, nullptr, scratch.grad_columns.data(), pixels,
-                 false, &scratch.gemm, nullptr);
-      col2im(scratch.grad_columns.data(), g, grad_input->data() + n * in_size, &scratch.phases);
+      dy = scratch.product.data();
+    }
+    const float* columns = columns_.data() + n0 * patch;
+    for (int o = 0; o < g.out_channels; ++o) {
+      const float* row = dy + static_cast<std::size_t>(o) * wide;
+      float sum = 0.0F;
+      for (int j = 0; j < n; ++j) sum += row[j];
+      scratch.bias_grad[o] = sum;
+    }
+    // dW = dY cols^T over the chunk's samples at once (dot products of samples * pixels).
+    gemmNT(g.out_channels, g.patchSize(), n, dy, n, columns, n, scratch.weight_grad.data(),
+           g.patchSize(), false, nullptr);
+    if (grad_input == nullptr) return;
+    // dcols = W^T dY, then col2im back onto each input (the columns are still in cache).
+    gemmPacked(packed_weight_t_, n, dy, n, nullptr, scratch.grad_columns.data(), n, false,
+               &scratch.gemm, nullptr);
+    for (int s = 0; s < count; ++s) {
+      col2im(scratch.grad_columns.data() + static_cast<std::size_t>(s) * pixels, g,
+             grad_input->data() + (n0 + s) * in_size, &scratch.phases, wide);
     }
   });
   // The partial sums in chunk order: the same bits for any number of threads.

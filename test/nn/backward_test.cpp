@@ -244,6 +244,17 @@ TEST(Backward, LinearNoisyLinearAndRelu) {
   checkLayer(relu, {3, 5}, 4, 5);
 }
 
+// A batch runs in chunks of samples side by side (Conv2d::chunkSamples()): several whole chunks
+// and a shorter last one, forward and backward, against the reference and finite differences.
+TEST(Backward, ConvolutionChunksWithAShorterLastChunk) {
+  Conv2d conv({2, 10, 10, 3, 3, 3, 1, 1, 0, 0});  // 8 x 8 = 64 output pixels a sample
+  ASSERT_EQ(conv.chunkSamples(), 4);
+  checkLayer(conv, {2, 10, 10}, 11, 12);            // chunks of 4, 4 and 3 samples
+  Conv2d strided({3, 9, 40, 4, 3, 4, 2, 4, 0, 0});  // 4 x 10 = 40 pixels: 7 samples a chunk
+  ASSERT_EQ(strided.chunkSamples(), 7);
+  checkLayer(strided, {3, 9, 40}, 9, 13);
+}
+
 TEST(Backward, BatchOfOneEqualsTheSingleSamplePaths) {
   Linear linear(40, 33);
   checkLayer(linear, {40}, 1, 9);

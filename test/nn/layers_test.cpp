@@ -271,6 +271,21 @@ void checkKernels(const x86::Kernels& fast) {
     fast.copy_row(k, src.data(), copy.data());
     for (int i = 0; i < k; ++i) ASSERT_EQ(copy[i], src[i]) << k;
     ASSERT_EQ(copy[k], -3.0F) << "wrote past the row";
+    // Three runs of k floats between strided rows, nothing written between or past them.
+    std::vector<float> runs(3 * static_cast<std::size_t>(k + 2), -7.0F);
+    fast.copy_rows(3, k, src.data(), 0, runs.data(), k + 2);
+    for (int r = 0; r < 3; ++r) {
+      for (int i = 0; i < k; ++i) ASSERT_EQ(runs[r * (k + 2) + i], src[i]) << k;
+      ASSERT_EQ(runs[r * (k + 2) + k], -7.0F) << "wrote past a run";
+      ASSERT_EQ(runs[r * (k + 2) + k + 1], -7.0F) << "wrote past a run";
+    }
+    if (k >= 4) {
+      std::vector<float> a(2 * static_cast<std::size_t>(k / 2), 0.0F), b = a;
+      fast.copy_rows(2, k / 2, src.data(), k / 2, a.data(), k / 2);
+      plain.copy_rows(2, k / 2, src.data(), k / 2, b.data(), k / 2);
+      ASSERT_EQ(a, b);
+      for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], src[i]);
+    }
     for (const int stride : {1, 2, 3, 4, 5}) {
       const int phase_len = (k + stride - 1) / stride;
       std::vector<float> a(static_cast<std::size_t>(stride) * phase_len + 1, -5.0F), b = a;
@@ -281,6 +296,37 @@ void checkKernels(const x86::Kernels& fast) {
       }
       ASSERT_EQ(a, b) << "stride " << stride << " width " << k;
     }
+  }
+  // Adam's update and the squared norm of the gradients, against the portable loops (the same
+  // operations; a fused multiply-add may round the last bit differently), tails included.
+  for (const std::size_t n :
+       {std::size_t{1}, std::size_t{15}, std::size_t{16}, std::size_t{17}, std::size_t{1000}}) {
+    std::vector<float> grad(n), m(n), v(n), w(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      grad[i] = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      m[i] = static_cast<float>(rng() % 2001) / 10000.0F - 0.1F;
+      v[i] = static_cast<float>(rng() % 1000) / 10000.0F;
+      w[i] = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+    }
+    std::vector<float> m2 = m, v2 = v, w2 = w;
+    const x86::AdamConstants k{
+        0.7F, 0.9F, 0.999F, 1e-3F, 1.0F / (1.0F - 0.9F * 0.9F), 1.0F / (1.0F - 0.999F * 0.999F),
+        1e-8F};
+    std::vector<float> guard_m = m;
+    guard_m.push_back(-9.0F);  // a value past the end must stay untouched
+    fast.adam_step(n, k, grad.data(), guard_m.data(), v.data(), w.data());
+    ASSERT_EQ(guard_m[n], -9.0F) << "wrote past the end";
+    plain.adam_step(n, k, grad.data(), m2.data(), v2.data(), w2.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_NEAR(guard_m[i], m2[i], 1e-6F * (1.0F + std::fabs(m2[i]))) << n;
+      ASSERT_NEAR(v[i], v2[i], 1e-6F * (1.0F + std::fabs(v2[i]))) << n;
+      ASSERT_NEAR(w[i], w2[i], 1e-6F) << n;
+      ASSERT_NE(w[i], w[i] + 1.0F);  // finite
+    }
+    double naive = 0.0;
+    for (std::size_t i = 0; i < n; ++i) naive += double(grad[i]) * grad[i];
+    ASSERT_NEAR(fast.sum_squares(n, grad.data()), naive, 1e-9 * std::max(1.0, naive)) << n;
+    ASSERT_NEAR(plain.sum_squares(n, grad.data()), naive, 1e-9 * std::max(1.0, naive)) << n;
   }
   for (int k : {1, 7, 64, 577}) {
     const int rows = fast.tile_rows;

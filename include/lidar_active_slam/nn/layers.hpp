@@ -55,9 +55,11 @@ class Layer {
 int batchOf(const Tensor& input, std::size_t per_sample, const char* layer);
 
 /// 2-D convolution over a (C, H, W) input: im2col + blocked GEMM. Weight [out, in, kh, kw].
-/// Batches run sample by sample (each patch matrix is multiplied while it is in cache and the
-/// product lands in place; the small weights stay in cache); backward: dW += dY cols^T,
-/// dcols = W^T dY, col2im undoes the im2col layout and the stride-phase split.
+/// Batches run in chunks of samples whose patch matrices lie side by side (one wide matrix per
+/// chunk, multiplied while it is in cache; the small weights stay in cache), so the late layers'
+/// few output pixels still fill whole GEMM tiles; backward: dW += dY cols^T (dot products over
+/// the chunk's samples at once), dcols = W^T dY, col2im undoes the im2col layout and the
+/// stride-phase split.
 class Conv2d : public Layer {
  public:
   explicit Conv2d(const ConvGeometry& geometry);
@@ -72,8 +74,13 @@ class Conv2d : public Layer {
   }
   std::unique_ptr<Layer> clone() const override;
   const ConvGeometry& geometry() const { return geometry_; }
-  /// The patch matrices of the last forward pass, (N, C*kh*kw, OH*OW).
+  /// The patch matrices of the last forward pass, N * C*kh*kw * OH*OW floats: for a batch, chunk
+  /// after chunk of chunkSamples() samples (the last one may be shorter), each chunk one
+  /// (C*kh*kw) x (samples * OH*OW) matrix with the samples' columns side by side.
   const Tensor& columns() const { return columns_; }
+  /// Samples per chunk of a batch: enough that a chunk has kWideColumns output pixels, at most
+  /// kChunkSamples.
+  int chunkSamples() const;
 
   Tensor weight;
   Tensor bias;
@@ -87,10 +94,12 @@ class Conv2d : public Layer {
   /// scratch, and their weight-gradient partial sums are added in chunk order, so the result does
   /// not depend on the number of threads.
   static constexpr int kChunkSamples = 8;
+  static constexpr int kWideColumns = 256;
   struct ChunkScratch {
     std::vector<float> phases;
     GemmWorkspace gemm;
-    Tensor grad_columns;  // dcols of one sample
+    Tensor product;       // the chunk's (out, samples * pixels) output or dY
+    Tensor grad_columns;  // dcols of the chunk
     Tensor weight_grad;   // this chunk's partial sums
     Tensor bias_grad;
   };
