@@ -298,15 +298,18 @@ void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float
   const int col_blocks = (n + tile_cols - 1) / tile_cols;
   GemmWorkspace local;
   GemmWorkspace& ws = workspace != nullptr ? *workspace : local;
-  // The last, partial column block, zero-padded to a whole tile (copied once, before the parts).
+  // The last, partial column block, zero-padded to a whole tile, or to a half tile when it fits
+  // one (the half-width kernel then computes it: a 16-pixel layer wastes nothing); copied once,
+  // before the parts.
   const int edge_cols = n % tile_cols;
+  const int edge_width = edge_cols <= tile_cols / 2 ? tile_cols / 2 : tile_cols;
   if (edge_cols != 0) {
-    ws.edge.resize(static_cast<std::size_t>(k) * tile_cols);
+    ws.edge.resize(static_cast<std::size_t>(k) * edge_width);
     const int j0 = n - edge_cols;
     for (int p = 0; p < k; ++p) {
-      float* dst = ws.edge.data() + static_cast<std::size_t>(p) * tile_cols;
+      float* dst = ws.edge.data() + static_cast<std::size_t>(p) * edge_width;
       std::memcpy(dst, b + static_cast<std::size_t>(p) * ldb + j0, edge_cols * sizeof(float));
-      std::fill(dst + edge_cols, dst + tile_cols, 0.0F);
+      std::fill(dst + edge_cols, dst + edge_width, 0.0F);
     }
   }
   const float* edge = ws.edge.data();
@@ -315,17 +318,19 @@ void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float
     for (int cb = cb0; cb < cb1; ++cb) {
       const int j0 = cb * tile_cols;
       const int cols = std::min(tile_cols, n - j0);
-      const float* bp = cols < tile_cols ? edge : b + j0;
-      const int ld = cols < tile_cols ? tile_cols : ldb;
+      const bool at_edge = cols < tile_cols;
+      const float* bp = at_edge ? edge : b + j0;
+      const int ld = at_edge ? edge_width : ldb;
+      const int tile_width = at_edge ? edge_width : tile_cols;
+      const x86::GemmTile product = tile_width == tile_cols ? kern.gemm_tile : kern.gemm_tile_half;
       for (int blk = 0; blk < row_blocks; ++blk) {
-        kern.gemm_tile(k, a.panels.data() + static_cast<std::size_t>(blk) * k * tile_rows, bp, ld,
-                       tile);
+        product(k, a.panels.data() + static_cast<std::size_t>(blk) * k * tile_rows, bp, ld, tile);
         const int rows = std::min(tile_rows, m - blk * tile_rows);
         for (int r = 0; r < rows; ++r) {
           const int row = blk * tile_rows + r;
           const float add = bias != nullptr ? bias[row] : 0.0F;
           float* dst = c + static_cast<std::size_t>(row) * ldc + j0;
-          const float* src = tile + r * tile_cols;
+          const float* src = tile + r * tile_width;
           if (accumulate) {
             for (int j = 0; j < cols; ++j) dst[j] += src[j] + add;
           } else {

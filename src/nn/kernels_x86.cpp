@@ -18,18 +18,27 @@ namespace {
 
 // ---- portable ----------------------------------------------------------------------------------
 
-void tileGeneric(int k, const float* a, const float* b, int ldb, float* out) {
-  float acc[kTileRows][16] = {};
+template <int Cols>
+void tileGenericOf(int k, const float* a, const float* b, int ldb, float* out) {
+  float acc[kTileRows][Cols] = {};
   for (int p = 0; p < k; ++p) {
     const float* bp = b + static_cast<std::ptrdiff_t>(p) * ldb;
     for (int r = 0; r < kTileRows; ++r) {
       const float ar = a[p * kTileRows + r];
-      for (int j = 0; j < 16; ++j) acc[r][j] += ar * bp[j];
+      for (int j = 0; j < Cols; ++j) acc[r][j] += ar * bp[j];
     }
   }
   for (int r = 0; r < kTileRows; ++r) {
-    for (int j = 0; j < 16; ++j) out[r * 16 + j] = acc[r][j];
+    for (int j = 0; j < Cols; ++j) out[r * Cols + j] = acc[r][j];
   }
+}
+
+void tileGeneric(int k, const float* a, const float* b, int ldb, float* out) {
+  tileGenericOf<16>(k, a, b, ldb, out);
+}
+
+void tileGenericHalf(int k, const float* a, const float* b, int ldb, float* out) {
+  tileGenericOf<8>(k, a, b, ldb, out);
 }
 
 void dotGeneric(int cols, const float* const* w, const float* x, float* out) {
@@ -117,6 +126,20 @@ double sumSquaresGeneric(std::size_t n, const float* x) {
 }
 
 // ---- AVX2 + FMA --------------------------------------------------------------------------------
+
+// 6 x 8: the half tile, one vector per row.
+__attribute__((target("avx2,fma"))) void tileAvx2Half(int k, const float* a, const float* b,
+                                                      int ldb, float* out) {
+  __m256 c[kTileRows];
+  for (auto& row : c) row = _mm256_setzero_ps();
+  for (int p = 0; p < k; ++p) {
+    const __m256 b0 = _mm256_loadu_ps(b + static_cast<std::ptrdiff_t>(p) * ldb);
+    const float* ap = a + p * kTileRows;
+    for (int r = 0; r < kTileRows; ++r)
+      c[r] = _mm256_fmadd_ps(_mm256_broadcast_ss(ap + r), b0, c[r]);
+  }
+  for (int r = 0; r < kTileRows; ++r) _mm256_storeu_ps(out + r * 8, c[r]);
+}
 
 __attribute__((target("avx2,fma"))) float sum8(__m256 v) {
   __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
@@ -277,6 +300,21 @@ __attribute__((target("avx512f"))) void tileAvx512(int k, const float* a, const 
     _mm512_storeu_ps(out + r * 32, c[r][0]);
     _mm512_storeu_ps(out + r * 32 + 16, c[r][1]);
   }
+}
+
+// 8 x 16: the half tile (a last column block of at most 16 columns), one vector per row.
+__attribute__((target("avx512f"))) void tileAvx512Half(int k, const float* a, const float* b,
+                                                       int ldb, float* out) {
+  __m512 c[kTileRowsAvx512];
+  for (auto& row : c) row = _mm512_setzero_ps();
+  for (int p = 0; p < k; ++p) {
+    const __m512 b0 = _mm512_loadu_ps(b + static_cast<std::ptrdiff_t>(p) * ldb);
+    const float* ap = a + p * kTileRowsAvx512;
+    for (int r = 0; r < kTileRowsAvx512; ++r) {
+      c[r] = _mm512_fmadd_ps(_mm512_set1_ps(ap[r]), b0, c[r]);
+    }
+  }
+  for (int r = 0; r < kTileRowsAvx512; ++r) _mm512_storeu_ps(out + r * 16, c[r]);
 }
 
 __attribute__((target("avx512f"))) void dotAvx512(int cols, const float* const* w, const float* x,
@@ -526,6 +564,7 @@ const Kernels kAvx512{"avx512",
                       kTileRowsAvx512,
                       32,
                       tileAvx512,
+                      tileAvx512Half,
                       dotAvx512,
                       dotInt8Avx512,
                       dotInt16Avx512,
@@ -542,6 +581,7 @@ const Kernels kAvx2{"avx2",
                     kTileRows,
                     16,
                     tileAvx2,
+                    tileAvx2Half,
                     dotAvx2,
                     dotInt8Avx2,
                     dotInt16Avx2,
@@ -562,6 +602,7 @@ const Kernels& genericKernels() {
                                kTileRows,
                                16,
                                tileGeneric,
+                               tileGenericHalf,
                                dotGeneric,
                                dotInt8Generic,
                                dotInt16Generic,

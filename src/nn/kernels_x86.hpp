@@ -16,7 +16,8 @@ constexpr int kDotRows = 8;
 constexpr int kBlockCols = 64;
 
 /// One tile_rows x tile_cols tile of C = A B over the depth k: `a` packed k-major ([k][rows]), `b`
-/// with row stride ldb and at least cols() readable columns; the tile goes to out ([6][cols()]).
+/// with row stride ldb and at least tile_cols readable columns; the tile goes to out
+/// ([rows][tile_cols]). The half kernels do the same for tile_cols / 2 columns.
 using GemmTile = void (*)(int k, const float* a, const float* b, int ldb, float* out);
 /// out[i] = w_i . x for kDotRows rows of `cols` floats (or int8 values) each.
 using Dot = void (*)(int cols, const float* const* w, const float* x, float* out);
@@ -73,6 +74,7 @@ struct Kernels {
   int tile_rows;
   int tile_cols;
   GemmTile gemm_tile;
+  GemmTile gemm_tile_half;  ///< tile_rows x tile_cols / 2 (a narrow last column block)
   Dot dot;
   DotInt8 dot_int8;
   DotInt16 dot_int16;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <initializer_list>
 #include <stdexcept>
 
@@ -135,7 +136,17 @@ void Conv2d::run(const float* input, int batch, float* output) {
   if (columns_.size() != patch * batch) {
     columns_.reshape({batch, g.patchSize(), pixels});
   }
-  packRows(g.out_channels, g.patchSize(), weight.data(), g.patchSize(), &packed_weight_);
+  // Packed again only when the weights changed since the last pass (a bitwise compare with the
+  // copy packed last costs a fraction of the packing, which was 8 % of a batch-1 forward).
+  if (packed_from_.size() != weight.size() ||
+      std::memcmp(packed_from_.data(), weight.data(), weight.size() * sizeof(float)) != 0) {
+    packRows(g.out_channels, g.patchSize(), weight.data(), g.patchSize(), &packed_weight_);
+    if (packed_from_.size() == weight.size()) {  // (a Tensor assignment copies the shape)
+      std::memcpy(packed_from_.data(), weight.data(), weight.size() * sizeof(float));
+    } else {
+      packed_from_ = weight;
+    }
+  }
   if (batch == 1) {
     const PatchSource source = preparePatches(input, g, &phases_);
     im2colRange(source, g, 0, pixels, columns_.data());

@@ -131,7 +131,7 @@ TEST(Gemm, PackedProductWritesIntoStridedOutput) {
 TEST(Gemm, MatchesNaiveProductsIncludingEdges) {
   std::mt19937_64 rng(13);
   for (int m : {1, 5, 6, 7, 13, 64}) {
-    for (int n : {1, 15, 16, 17, 50}) {
+    for (int n : {1, 15, 16, 17, 40, 48, 50}) {
       for (int k : {1, 3, 33}) {
         Tensor a({m, k}), b({k, n}), bias({m}), c({m, n});
         randomFill(&a, rng);
@@ -329,17 +329,21 @@ void checkKernels(const x86::Kernels& fast) {
     ASSERT_NEAR(plain.sum_squares(n, grad.data()), naive, 1e-9 * std::max(1.0, naive)) << n;
   }
   for (int k : {1, 7, 64, 577}) {
-    const int rows = fast.tile_rows;
-    Tensor a({k * rows}), b({k * fast.tile_cols});
-    randomFill(&a, rng);
-    randomFill(&b, rng);
-    std::vector<float> tile(static_cast<std::size_t>(rows) * fast.tile_cols);
-    fast.gemm_tile(k, a.data(), b.data(), fast.tile_cols, tile.data());
-    for (int r = 0; r < rows; ++r) {
-      for (int j = 0; j < fast.tile_cols; ++j) {
-        double sum = 0.0;
-        for (int p = 0; p < k; ++p) sum += double(a[p * rows + r]) * b[p * fast.tile_cols + j];
-        ASSERT_NEAR(tile[r * fast.tile_cols + j], sum, 1e-4) << k;
+    for (const bool half : {false, true}) {
+      const int rows = fast.tile_rows;
+      const int cols = half ? fast.tile_cols / 2 : fast.tile_cols;
+      Tensor a({k * rows}), b({k * cols});
+      randomFill(&a, rng);
+      randomFill(&b, rng);
+      std::vector<float> tile(static_cast<std::size_t>(rows) * cols + 1, -4.0F);
+      (half ? fast.gemm_tile_half : fast.gemm_tile)(k, a.data(), b.data(), cols, tile.data());
+      ASSERT_EQ(tile.back(), -4.0F) << "wrote past the tile";
+      for (int r = 0; r < rows; ++r) {
+        for (int j = 0; j < cols; ++j) {
+          double sum = 0.0;
+          for (int p = 0; p < k; ++p) sum += double(a[p * rows + r]) * b[p * cols + j];
+          ASSERT_NEAR(tile[r * cols + j], sum, 1e-4) << k << (half ? " half" : "");
+        }
       }
     }
   }

@@ -108,6 +108,7 @@ class Conv2d : public Layer {
   Tensor columns_;
   std::vector<float> phases_;
   PackedRows packed_weight_;    // W in GEMM panels (forward)
+  Tensor packed_from_;          // the weights packed_weight_ was packed from
   PackedRows packed_weight_t_;  // W^T in GEMM panels (backward)
   GemmWorkspace gemm_;
   std::vector<ChunkScratch> chunks_;
