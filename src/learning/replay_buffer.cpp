@@ -16,6 +16,16 @@ std::uint8_t quantise(float x, float lo, float hi) {
   return static_cast<std::uint8_t>(std::lround(t * 255.0F));
 }
 
+// Depth on a square-root scale: code c means t = (c / 255)^2 of the range, so the step is
+// 2 sqrt(t) / 255 (of the compact card's 80 m: 5 cm at 0.5 m, 10 cm at 2 m, 0.6 m at 80 m) where
+// the linear code's 0.31 m everywhere hid how near an obstacle is.
+std::uint8_t quantiseSqrt(float x, float lo, float hi) {
+  const float t = (x - lo) / (hi - lo);
+  if (!(t > 0.0F)) return 0;  // also NaN
+  if (t >= 1.0F) return 255;
+  return static_cast<std::uint8_t>(std::lround(std::sqrt(t) * 255.0F));
+}
+
 }  // namespace
 
 PrioritisedReplay::PrioritisedReplay(const FrameShape& shape, std::size_t capacity, double alpha,
@@ -41,6 +51,11 @@ PrioritisedReplay::PrioritisedReplay(const FrameShape& shape, std::size_t capaci
       !(shape.map_max > shape.map_min)) {
     throw std::invalid_argument("replay frame shape is empty or has an empty value range");
   }
+  for (int c = 0; c < 256; ++c) {
+    const float t = static_cast<float>(c) / 255.0F;
+    depth_values_[static_cast<std::size_t>(c)] =
+        shape.depth_min + (shape.depth_max - shape.depth_min) * t * t;
+  }
   depth_frames_.resize(frame_capacity_ * shape.depthSize());
   map_frames_.resize(frame_capacity_ * shape.mapSize());
   transitions_.resize(capacity);
@@ -50,7 +65,7 @@ FrameId PrioritisedReplay::addFrames(const float* depth, const float* map) {
   const std::size_t slot = next_frame_ % frame_capacity_;
   std::uint8_t* d = depth_frames_.data() + slot * shape_.depthSize();
   for (std::size_t i = 0; i < shape_.depthSize(); ++i) {
-    d[i] = quantise(depth[i], shape_.depth_min, shape_.depth_max);
+    d[i] = quantiseSqrt(depth[i], shape_.depth_min, shape_.depth_max);
   }
   std::uint8_t* m = map_frames_.data() + slot * shape_.mapSize();
   for (std::size_t i = 0; i < shape_.mapSize(); ++i) {
@@ -80,14 +95,13 @@ void PrioritisedReplay::add(const Transition& transition) {
 }
 
 void PrioritisedReplay::decode(const StackIds& ids, float* depth, float* map) const {
-  const float ds = (shape_.depth_max - shape_.depth_min) / 255.0F;
   const float ms = (shape_.map_max - shape_.map_min) / 255.0F;
   for (std::size_t c = 0; c < ids.size(); ++c) {
     if (!holds(ids[c])) throw std::logic_error("replay frame " + std::to_string(ids[c]) + " gone");
     const std::size_t slot = ids[c] % frame_capacity_;
     const std::uint8_t* d = depth_frames_.data() + slot * shape_.depthSize();
     float* dout = depth + c * shape_.depthSize();
-    for (std::size_t i = 0; i < shape_.depthSize(); ++i) dout[i] = shape_.depth_min + ds * d[i];
+    for (std::size_t i = 0; i < shape_.depthSize(); ++i) dout[i] = depth_values_[d[i]];
     const std::uint8_t* m = map_frames_.data() + slot * shape_.mapSize();
     float* mout = map + c * shape_.mapSize();
     for (std::size_t i = 0; i < shape_.mapSize(); ++i) mout[i] = shape_.map_min + ms * m[i];

@@ -193,7 +193,10 @@ void Trainer::startEpisode(Actor* actor) {
   actor->nstep.clear();
   actor->previous_angular = -1;
   actor->episode = EpisodeSummary{};
-  actor->demonstrating = actor->teacher && iteration < config_.demonstration_steps;
+  // The first demonstration_steps iterations of this run(): a resumed run, whose replay starts
+  // empty, is seeded with demonstrations again.
+  actor->demonstrating =
+      actor->teacher && iteration - iterations_at_start_ < config_.demonstration_steps;
   if (actor->demonstrating) actor->teacher->reset(*actor->env);
   PendingFrame frame{next_frame_id_++, {}, {}};
   const nn::Tensor& d = actor->env->depthObservation();

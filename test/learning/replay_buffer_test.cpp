@@ -19,10 +19,13 @@ FrameShape tinyShape() {
   return s;
 }
 
+// The depth value that uint8 code c stands for (square-root scale on [0, 1]).
+float depthOfCode(int c) { return static_cast<float>(c * c) / (255.0F * 255.0F); }
+
 // A frame whose every value encodes its step number, so decoded stacks show which frame is where.
 FrameId addStepFrames(PrioritisedReplay* replay, int step) {
   const FrameShape& s = replay->shape();
-  std::vector<float> depth(s.depthSize(), static_cast<float>(step % 256) / 255.0F);
+  std::vector<float> depth(s.depthSize(), depthOfCode(step % 256));
   std::vector<float> map(s.mapSize(), static_cast<float>((255 - step % 256)) / 255.0F);
   return replay->addFrames(depth.data(), map.data());
 }
@@ -42,7 +45,7 @@ TEST(PrioritisedReplay, StoresFramesOnceAndDecodesStacks) {
   std::vector<float> depth(3 * 6), map(3 * 4);
   replay.decode(stacks[4], depth.data(), map.data());
   for (int c = 0; c < 3; ++c) {
-    EXPECT_NEAR(depth[c * 6], (4 - c) / 255.0, 1e-6);
+    EXPECT_NEAR(depth[c * 6], depthOfCode(4 - c), 1e-6);
     EXPECT_NEAR(map[c * 4 + 3], (255 - (4 - c)) / 255.0, 1e-6);
   }
   // Five steps, five frames: nothing copied per stack.
@@ -58,11 +61,34 @@ TEST(PrioritisedReplay, QuantisesWithinHalfAStepAndClampsOutOfRange) {
   const FrameId id = replay.addFrames(depth.data(), map.data());
   std::vector<float> d(18), m(12);
   replay.decode({id, id, id}, d.data(), m.data());
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(d[i], depth[i], 1.0 / 255.0 + 1e-6) << i;
+  // Depth on the square-root scale: within half a code, R (sqrt(t) / 255 + 1 / (4 255^2)).
+  for (int i = 0; i < 4; ++i) {
+    const double t = depth[i] / 2.0;
+    EXPECT_NEAR(d[i], depth[i], 2.0 * (std::sqrt(t) / 255.0 + 0.25 / (255.0 * 255.0)) + 1e-6) << i;
+  }
   EXPECT_EQ(d[4], 0.0F);
   EXPECT_EQ(d[5], 2.0F);
   EXPECT_NEAR(m[0], 0.5F, 0.5 / 255.0 + 1e-6);
   EXPECT_EQ(m[2], 0.0F);
+}
+
+TEST(PrioritisedReplay, KeepsNearDepthFinerThanALinearCode) {
+  // The compact card's 80 m range: a linear uint8 code steps 0.31 m, which makes 0.5 m and 0.6 m
+  // from the sensor (the body corner is at 0.42 m) the same value.
+  FrameShape s = tinyShape();
+  s.depth_max = 1.0F;
+  PrioritisedReplay replay(s, 4, 0.6, 1e-3);
+  const std::vector<float> metres = {0.5F, 0.6F, 1.0F, 2.0F, 40.0F, 80.0F};
+  std::vector<float> depth;
+  for (float m : metres) depth.push_back(m / 80.0F);
+  std::vector<float> map(4, 0.5F);
+  const FrameId id = replay.addFrames(depth.data(), map.data());
+  std::vector<float> d(18), m(12);
+  replay.decode({id, id, id}, d.data(), m.data());
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(d[i] * 80.0F, metres[i], 0.06F) << metres[i];
+  EXPECT_GT(d[1] - d[0], 0.05F / 80.0F);
+  EXPECT_NEAR(d[4] * 80.0F, 40.0F, 0.4F);
+  EXPECT_EQ(d[5], 1.0F);
 }
 
 TEST(PrioritisedReplay, SamplesByPriorityWithImportanceWeights) {

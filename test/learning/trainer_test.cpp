@@ -105,6 +105,44 @@ TEST(Trainer, ResumesFromCheckpointAndFromCommittedWeights) {
   EXPECT_THROW(d.resume(freshDir("empty").string()), std::invalid_argument);
 }
 
+// Drives straight on and counts its decisions.
+class CountingTeacher : public Teacher {
+ public:
+  explicit CountingTeacher(int* calls) : calls_(calls) {}
+  void reset(const ExplorationEnv&) override {}
+  std::pair<int, int> act(ExplorationEnv&) override {
+    ++*calls_;
+    return {0, 4};
+  }
+
+ private:
+  int* calls_;
+};
+
+TEST(Trainer, DemonstratesAtTheStartOfEveryRunAResumedOneIncluded) {
+  TrainerConfig c = tinyConfig();
+  c.demonstration_steps = 16;
+  c.episode_steps = 8;
+  const fs::path first = freshDir("demo_first");
+  int calls = 0;
+  Trainer a(c, first.string());
+  a.setTeacherFactory([&calls] { return std::make_unique<CountingTeacher>(&calls); });
+  a.run();
+  // Episodes that start before iteration 16 are demonstrated, later ones are not.
+  EXPECT_GE(calls, 16);
+  EXPECT_LT(calls, a.iteration());
+
+  TrainerConfig longer = c;
+  longer.iterations = a.iteration() + 48;
+  const int before = calls;
+  Trainer b(longer, freshDir("demo_second").string());
+  b.setTeacherFactory([&calls] { return std::make_unique<CountingTeacher>(&calls); });
+  b.resume(first.string());
+  b.run();
+  EXPECT_GE(calls - before, 16) << "the resumed run was not seeded with demonstrations";
+  EXPECT_LT(calls - before, b.iteration() - a.iteration());
+}
+
 TEST(Trainer, EvaluatesGreedilyOnHeldOutSeeds) {
   TrainerConfig c = tinyConfig();
   c.episode_steps = 12;

@@ -16,7 +16,8 @@ using FrameId = std::uint64_t;
 using StackIds = std::array<FrameId, 3>;
 
 /// The sizes of one frame of each modality, at the model card's input size, and the value range
-/// the card's normalisation clamps them to (what 0 and 255 of the uint8 storage mean).
+/// the card's normalisation clamps them to (what 0 and 255 of the uint8 storage mean). Maps are
+/// stored on a linear scale, depth on a square-root one (fine near the robot, coarse far away).
 struct FrameShape {
   int depth_height = 16;
   int depth_width = 256;
@@ -96,6 +97,7 @@ class PrioritisedReplay {
   double alpha_;
   double epsilon_;
   std::size_t frame_capacity_;
+  std::array<float, 256> depth_values_{};  ///< the depth value of each uint8 code
   std::vector<std::uint8_t> depth_frames_;
   std::vector<std::uint8_t> map_frames_;
   FrameId next_frame_ = 0;

@@ -76,8 +76,9 @@ class Trainer {
   /// counters, RND statistics, random streams. The replay buffer starts empty again and fills to
   /// learning_starts before the next update.
   void resume(const std::string& dir);
-  /// Makes one teacher per environment; they demonstrate during the first demonstration_steps
-  /// iterations (without one, demonstration_steps is ignored).
+  /// Makes one teacher per environment; they demonstrate in the episodes that start during the
+  /// first demonstration_steps iterations of each run(), a resumed one included (its replay starts
+  /// empty, so the demonstrations go into it again); without one, demonstration_steps is ignored.
   void setTeacherFactory(std::function<std::unique_ptr<Teacher>()> factory);
 
   /// Trains until config.iterations, until `stop_after_seconds` of wall time (0: no limit) or
