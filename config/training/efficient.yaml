@@ -19,7 +19,7 @@ beta_consistency: true
 rnd: false
 environments: 4
 threads: 1
-demonstration_steps: 5000
+demonstration_steps: 10000
 curriculum_world_sizes: [16.0, 20.0, 24.0]
 curriculum_until: [40000, 100000]
 log_interval: 200
