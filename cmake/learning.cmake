@@ -56,6 +56,8 @@ las_add_gtest(learning_dqn_loss_test SOURCES test/learning/dqn_loss_test.cpp
 las_add_gtest(learning_training_log_test SOURCES test/learning/training_log_test.cpp
               DEPENDS las_learning_core)
 las_add_gtest(learning_trainer_test SOURCES test/learning/trainer_test.cpp DEPENDS las_trainer)
+las_add_gtest(learning_baseline_agents_test SOURCES test/learning/baseline_agents_test.cpp
+              DEPENDS las_trainer)
 
 if(benchmark_FOUND)
   add_executable(replay_bench bench/replay_bench.cpp)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <limits>
 
 #include "lidar_active_slam/policy/beta_consistency.hpp"
 
@@ -75,12 +77,56 @@ std::pair<int, int> GreedyPolicyAgent::act(ExplorationEnv& env) {
   return {a1, a2};
 }
 
+double nearestObstacleAhead(const encoding::DepthImage& image, double lowest, double highest,
+                            double mount_height, double half_angle, double ground_clearance) {
+  const double pi = 3.14159265358979323846;
+  double nearest = std::numeric_limits<double>::infinity();
+  if (image.height < 1 || image.width < 1) return nearest;
+  for (int r = 0; r < image.height; ++r) {
+    const double elevation =
+        image.height == 1
+            ? highest
+            : highest - (highest - lowest) * r / static_cast<double>(image.height - 1);
+    for (int c = 0; c < image.width; ++c) {
+      // Column width/2 looks along +x; a column is 2 pi / width of azimuth.
+      const double azimuth = (c + 0.5 - image.width / 2.0) * 2.0 * pi / image.width;
+      if (std::fabs(azimuth) > half_angle + 1e-9) continue;
+      const double d = image.at(r, c);
+      if (!std::isfinite(d) || d <= 0.0) continue;
+      if (mount_height + d * std::sin(elevation) <= ground_clearance) continue;  // the floor
+      nearest = std::min(nearest, d * std::cos(elevation));
+    }
+  }
+  return nearest;
+}
+
 AgentRun runAgent(ExplorationEnv* env, Teacher* agent) {
   agent->reset(*env);
   AgentRun run;
+  const sim::LidarConfig& lidar = env->config().sim.lidar;
+  const double pi = 3.14159265358979323846;
+  const auto nearest = [&](double half_angle) {
+    return nearestObstacleAhead(env->depthImage(), lidar.lowest_elevation, lidar.highest_elevation,
+                                lidar.mount_xyz.z(), half_angle);
+  };
+  std::deque<double> ahead;  // the last 11 steps' nearestObstacleAhead, oldest first
+  double speed = env->info().linear_velocity;  // at the end of the previous step
   while (!env->done()) {
+    ahead.push_back(nearest(pi / 4.0));
+    if (ahead.size() > 11) ahead.pop_front();
+    const double around = nearest(pi);
     const auto [a1, a2] = agent->act(*env);
     const EnvStep s = env->step(a1, a2);
+    if (s.end == EpisodeEnd::kCollision) {
+      run.collided_with = s.info.collided_with;
+      run.collision_command = s.info.commanded_linear;
+      run.collision_speed = speed;
+      run.collision_turn = s.info.commanded_angular;
+      run.nearest_ahead = ahead.back();
+      run.nearest_ahead_1s = ahead.front();
+      run.nearest_around = around;
+    }
+    speed = s.info.linear_velocity;
     run.extrinsic_return += s.reward;
     run.steps = s.info.step;
     run.time = s.info.time;

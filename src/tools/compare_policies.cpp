@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
     if (!output.empty()) {
       csv.open(output);
       csv << "agent,run,seed,success,collision,time,path_length,explored_area,explored_ratio,"
-             "return,steps\n";
+             "return,steps,collided_with,collision_command,collision_speed,collision_turn,"
+             "nearest_ahead,nearest_ahead_1s,nearest_around\n";
     }
     std::cout << "agent     runs  success  collisions  time to rho>0.9 s (mean sd)  path m (mean "
                  "sd)  explored ratio  return\n";
@@ -155,7 +156,10 @@ int main(int argc, char** argv) {
         if (csv) {
           csv << name << ',' << r << ',' << s << ',' << run.success << ',' << run.collision << ','
               << run.time << ',' << run.path_length << ',' << run.explored_area << ','
-              << run.explored_ratio << ',' << run.extrinsic_return << ',' << run.steps << '\n';
+              << run.explored_ratio << ',' << run.extrinsic_return << ',' << run.steps << ','
+              << run.collided_with << ',' << run.collision_command << ',' << run.collision_speed
+              << ',' << run.collision_turn << ',' << run.nearest_ahead << ','
+              << run.nearest_ahead_1s << ',' << run.nearest_around << '\n';
         }
       }
       char line[256];

@@ -48,6 +48,13 @@ class GreedyPolicyAgent : public Teacher {
   int previous_ = -1;
 };
 
+/// The horizontal distance (m) of the nearest return within +-half_angle of straight ahead that is
+/// not ground (higher than ground_clearance above the floor), in a depth image whose rows span
+/// highest (row 0) .. lowest elevation (rad) from a sensor mount_height above the floor; infinity
+/// when none. Where an agent is when it collides: did the image show what it hit?
+double nearestObstacleAhead(const encoding::DepthImage& image, double lowest, double highest,
+                            double mount_height, double half_angle, double ground_clearance = 0.05);
+
 /// One evaluation run (Table III's columns).
 struct AgentRun {
   bool success = false;  ///< rho > 0.9 without a collision
@@ -58,6 +65,14 @@ struct AgentRun {
   double explored_ratio = 0.0;
   double extrinsic_return = 0.0;
   int steps = 0;
+  // Where a run ended in a collision: what, how fast, and what the depth image showed.
+  std::string collided_with;       ///< the obstacle's name ("" without a collision)
+  double collision_command = 0.0;  ///< m/s commanded in the colliding step
+  double collision_speed = 0.0;    ///< m/s driven when it was chosen (the step before)
+  double collision_turn = 0.0;     ///< rad/s commanded in the colliding step
+  double nearest_ahead = 0.0;      ///< m, nearestObstacleAhead (+-45 deg) when it chose that step
+  double nearest_ahead_1s = 0.0;   ///< m, the same 10 steps (1 s) earlier
+  double nearest_around = 0.0;     ///< m, the same all around (+-180 deg) when it chose that step
 };
 
 /// Runs `agent` on `env` (already reset) until the episode ends.
