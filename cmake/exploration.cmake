@@ -30,6 +30,7 @@ las_module(las_evaluation DEPENDS las_exploration las_sim las_mapping las_policy
 add_executable(evaluate src/tools/evaluate.cpp)
 target_link_libraries(evaluate las_evaluation yaml-cpp)
 las_strict_warnings(evaluate)
+target_compile_definitions(evaluate PRIVATE LAS_SOURCE_DIR="${LAS_REAL_SOURCE_DIR}")
 install(TARGETS evaluate RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(benchmark_FOUND)
   add_executable(exploration_bench bench/exploration_bench.cpp)

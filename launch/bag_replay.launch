@@ -18,7 +18,7 @@
   <arg name="odometry_topic" default="$(eval {'lio': '/lio/odometry', 'ground_truth': '/ground_truth/odom_local'}.get(pose_source, '/odom'))"/>
   <arg name="explorable_area" default="0.0"/>  <!-- m^2; 0 = unknown (rho stays 0) -->
   <arg name="explorable_map" default=""/>
-  <arg name="model" default="compact"/>
+  <arg name="model" default="trained_compact"/>
   <arg name="weights" default=""/>
   <arg name="output_dir" default="$(env HOME)/.ros/active_slam_replay"/>
   <arg name="rviz" default="false"/>

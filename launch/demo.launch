@@ -7,7 +7,7 @@
   <arg name="world_size" default="30.0"/>
   <arg name="world_seed" default="3"/>
   <arg name="real_time_factor" default="1.0"/>
-  <arg name="model" default="compact"/>
+  <arg name="model" default="trained_compact"/>
   <arg name="planner" default="frontier"/>
   <include file="$(find lidar_active_slam)/launch/sim_explore.launch">
     <arg name="output_dir" value="$(arg output_dir)"/>

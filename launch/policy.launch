@@ -1,6 +1,6 @@
 <launch>
   <!-- The D3QN policy: depth images + local maps in, /cmd_vel and decisions out. -->
-  <arg name="model" default="compact"/>  <!-- a card in models/: compact or paper -->
+  <arg name="model" default="trained_compact"/>  <!-- a card in models/: trained_compact (the trained policy), compact (its untrained initialisation) or paper -->
   <arg name="model_card" default="$(find lidar_active_slam)/models/$(arg model).yaml"/>
   <!-- The paper weights are generated, not shipped: init_model writes them (README, "Model cards": rosrun lidar_active_slam init_model). -->
   <arg name="weights" default=""/>

@@ -19,7 +19,7 @@
   <arg name="max_speed" default="0.5"/>    <!-- m/s cap on the linear command -->
   <arg name="dry_run" default="false"/>
   <arg name="planner" default="policy"/>   <!-- policy | frontier -->
-  <arg name="model" default="compact"/>
+  <arg name="model" default="trained_compact"/>
   <arg name="weights" default=""/>
   <!-- lio: lio_node; tf: another odometry already publishes odom -> base_link and nav_msgs/Odometry
        on odometry_topic (e.g. the base's wheel odometry), mapping uses the raw scan through tf -->

@@ -24,7 +24,7 @@
   <arg name="seed" default="1"/>                <!-- sensor noise seed -->
   <arg name="real_time_factor" default="1.0"/>
   <arg name="planner" default="policy"/>        <!-- policy | frontier -->
-  <arg name="model" default="compact"/>         <!-- a card in models/ -->
+  <arg name="model" default="trained_compact"/> <!-- a card in models/ -->
   <arg name="weights" default=""/>              <!-- "" = the card's weights -->
   <arg name="noisy" default="false"/>           <!-- act with NoisyNet noise -->
   <arg name="pose_source" default="ground_truth"/>  <!-- lio | ground_truth -->

@@ -1,4 +1,4 @@
-# Trained by train_policy (weights of runs/efficient_seed1): iteration 56448, 13608 updates, 214 episodes, config models/compact.yaml card.
+# Trained by train_policy (weights of runs/efficient_seed1d): iteration 114048, 27000 updates, 430 episodes, config models/compact.yaml card.
 # A compact dual-branch D3QN small enough to train on two CPU cores: the same structure and
 # action tables as "paper", narrower layers and a 64 x 64 local map (the 256 x 256 map averaged
 # over 4 x 4 cells, 1.6 m each). About 0.9 M weights (3.6 MB, committed: compact.safetensors).

@@ -36,6 +36,7 @@ const char* kUsage =
     "SECONDS\n"
     "                --pose ground_truth|lio --output DIR [--model FILE] [--pedestrians FILE]\n"
     "                [--start X,Y,YAW] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
+    "  --model: the policy's model card (default: models/trained_compact.yaml, the trained one)\n"
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
     "  procedural:SIZE_X,SIZE_Y,SEED.\n";
@@ -138,7 +139,10 @@ Options parse(int argc, char** argv) {
     fail("--pose lio: the LiDAR-inertial odometry has not landed yet; use --pose ground_truth", 2);
   }
   if (o.pose != "ground_truth") fail("--pose '" + o.pose + "': must be ground_truth or lio");
-  if (o.planner == "policy" && o.model.empty()) fail("--planner policy needs --model CARD.yaml");
+  // The shipped trained policy by default (README "Training the policy").
+  if (o.planner == "policy" && o.model.empty()) {
+    o.model = std::string(LAS_SOURCE_DIR) + "/models/trained_compact.yaml";
+  }
   return o;
 }
 
