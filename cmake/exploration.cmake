@@ -55,6 +55,7 @@ las_strict_warnings(monitor_node)
 add_executable(evaluate src/tools/evaluate.cpp)
 target_link_libraries(evaluate las_evaluation las_ros_exploration yaml-cpp)
 las_strict_warnings(evaluate)
+target_compile_definitions(evaluate PRIVATE LAS_SOURCE_DIR="${LAS_REAL_SOURCE_DIR}")
 install(TARGETS evaluate RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 add_executable(frontier_node src/nodes/frontier_node.cpp)

@@ -39,6 +39,7 @@ const char* kUsage =
     "                --pose ground_truth|lio --output DIR [--model FILE] [--pedestrians FILE]\n"
     "                [--start X,Y,YAW] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
     "                [--safety-filter on|off] [--frontier-config FILE.yaml]\n"
+    "  --model: the policy's model card (default: models/trained_compact.yaml, the trained one)\n"
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
     "  procedural:SIZE_X,SIZE_Y,SEED or training:SIZE,SEED (a held-out training-kind world of\n"
@@ -151,7 +152,10 @@ Options parse(int argc, char** argv) {
     fail("--pose lio: the LiDAR-inertial odometry has not landed yet; use --pose ground_truth", 2);
   }
   if (o.pose != "ground_truth") fail("--pose '" + o.pose + "': must be ground_truth or lio");
-  if (o.planner == "policy" && o.model.empty()) fail("--planner policy needs --model CARD.yaml");
+  // The shipped trained policy by default (README "Training the policy").
+  if (o.planner == "policy" && o.model.empty()) {
+    o.model = std::string(LAS_SOURCE_DIR) + "/models/trained_compact.yaml";
+  }
   if (o.planner == "policy" && o.safety_filter) {
     fail("--safety-filter on: only the frontier planner runs it in evaluate so far");
   }
