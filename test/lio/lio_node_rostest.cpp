@@ -1,5 +1,6 @@
 // Runs sim_node and lio_node: lio_node publishes finite odometry and tf odom -> base_link that
 // follow the simulator's ground truth on a short drive, and survives bad input on its topics.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -71,12 +72,16 @@ class LioNodeTest : public ::testing::Test {
 
   void publishBadInput() {
     const ros::Time now = ros::Time::now();
+    // Sim time starts at 0: stamps in the past are clamped to stay valid ROS times.
+    const auto ago = [&now](double seconds) {
+      return ros::Time(std::max(1e-3, now.toSec() - seconds));
+    };
     // IMU readings whose stamps go back by a second, and one that repeats.
     sensor_msgs::Imu imu;
     imu.header.frame_id = "imu_link";
     imu.linear_acceleration.z = 9.8;
     for (int i = 0; i < 5; ++i) {
-      imu.header.stamp = now - ros::Duration(1.0 + 0.01 * i);
+      imu.header.stamp = ago(1.0 + 0.01 * i);
       imu_.publish(imu);
     }
     // An empty cloud, an all-NaN cloud, a cloud without a time field and one far older.
@@ -107,8 +112,8 @@ class LioNodeTest : public ::testing::Test {
       old.points.push_back(p);
     }
     msg = ros_conversions::toPointCloud2(old);
-    msg.fields.pop_back();                        // the "time" field: times from the azimuth
-    msg.header.stamp = now - ros::Duration(5.0);  // older than the last
+    msg.fields.pop_back();        // the "time" field: times from the azimuth
+    msg.header.stamp = ago(5.0);  // older than the last
     cloud_.publish(msg);
   }
 
