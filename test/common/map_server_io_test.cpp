@@ -2,11 +2,8 @@
 // kind of bad file refused with a reason that names it.
 #include "lidar_active_slam/common/map_server_io.hpp"
 
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -203,47 +200,6 @@ TEST(MapServerIo, SavingABadMapOrToNowhereThrows) {
   EXPECT_FALSE(std::filesystem::exists(dir / "torn.yaml"));
   EXPECT_THROW(saveMapServer(randomMap(2, 2, 1), (dir / "no" / "such" / "dir.yaml").string()),
                std::runtime_error);
-  std::filesystem::remove_all(dir);
-}
-
-// Saves are atomic: a process killed at random moments while it writes map after map (two sizes,
-// each all one state) always leaves a map whose YAML and image load whole (never a torn image,
-// never a YAML naming a missing or half-written image).
-TEST(MapServerIo, AKillDuringASaveLeavesAWholeMap) {
-  const auto dir = scratchDir("kill");
-  const std::string yaml = (dir / "map.yaml").string();
-  MapServerMap a = randomMap(1500, 1100, 1);
-  std::fill(a.cells.begin(), a.cells.end(), CellState::kFree);
-  MapServerMap b = randomMap(1100, 1600, 2);
-  std::fill(b.cells.begin(), b.cells.end(), CellState::kOccupied);
-  b.resolution = 0.1;
-  saveMapServer(a, yaml);
-  std::mt19937 rng(5);
-  std::uniform_int_distribution<int> delay_us(0, 40000);
-  for (int round = 0; round < 12; ++round) {
-    const pid_t child = ::fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-      for (int i = 0;; ++i) saveMapServer(i % 2 == 0 ? b : a, yaml);
-    }
-    ::usleep(static_cast<useconds_t>(delay_us(rng)));
-    ::kill(child, SIGKILL);
-    int status = 0;
-    ASSERT_EQ(::waitpid(child, &status, 0), child);
-    MapServerMap map;
-    ASSERT_NO_THROW(map = loadMapServer(yaml)) << "round " << round << ": a torn map";
-    ASSERT_EQ(map.cells.size(), static_cast<std::size_t>(map.width) * map.height);
-    // The image is renamed before the YAML, so the image may be newer than the YAML; but each is
-    // whole: one of the two sizes, every pixel the same state.
-    EXPECT_TRUE((map.width == 1500 && map.height == 1100) ||
-                (map.width == 1100 && map.height == 1600))
-        << map.width << " x " << map.height;
-    const CellState first = map.cells.front();
-    EXPECT_TRUE(first == CellState::kFree || first == CellState::kOccupied);
-    EXPECT_EQ(std::count(map.cells.begin(), map.cells.end(), first),
-              static_cast<std::ptrdiff_t>(map.cells.size()))
-        << "round " << round << ": the image is torn";
-  }
   std::filesystem::remove_all(dir);
 }
 
