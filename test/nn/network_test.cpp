@@ -230,9 +230,10 @@ void expectInt8ChoosesTheFp32Actions(const std::string& card, bool trained, int 
 }
 
 TEST(DualBranchQNetwork, Int8LinearLayersChooseTheFp32Actions) {
-  // The trained compact network, whose decisions follow the scene (37 distinct ones here), agrees
-  // less often than the random paper network: 975 / 1000 when this was written.
-  expectInt8ChoosesTheFp32Actions("trained_compact.yaml", true, 1000, 965, 20);
+  // The trained compact network, whose decisions follow the scene, agrees less often than the
+  // random paper network: 975 / 1000 with 37 distinct decisions on the model shipped on 12-15,
+  // 991 / 1000 with 17 distinct on the one shipped on 12-17. Ten distinct keep it non-trivial.
+  expectInt8ChoosesTheFp32Actions("trained_compact.yaml", true, 1000, 965, 10);
   if (kSanitized) {
     expectInt8ChoosesTheFp32Actions("paper.yaml", false, 12, 11, 1);
   } else {
