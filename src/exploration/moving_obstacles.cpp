@@ -12,13 +12,6 @@ namespace lidar_active_slam::exploration {
 
 namespace {
 
-// Distance of a point (body frame) to a centred rectangle of half sizes hx, hy; 0 inside.
-double outlineDistance(double x, double y, double hx, double hy) {
-  const double dx = std::max(std::fabs(x) - hx, 0.0);
-  const double dy = std::max(std::fabs(y) - hy, 0.0);
-  return std::sqrt(dx * dx + dy * dy);
-}
-
 struct Cluster {
   Point2 centroid;
   double extent = 0.0;

@@ -10,17 +10,6 @@
 
 namespace lidar_active_slam::exploration {
 
-namespace {
-
-// Distance of a point (body frame) to a centred rectangle of half sizes hx, hy; 0 inside.
-double outlineDistance(double x, double y, double hx, double hy) {
-  const double dx = std::max(std::fabs(x) - hx, 0.0);
-  const double dy = std::max(std::fabs(y) - hy, 0.0);
-  return std::sqrt(dx * dx + dy * dy);
-}
-
-}  // namespace
-
 std::string FollowerConfig::validate() const {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(max_linear_speed) || max_linear_speed > 1.8 + 1e-9) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -7,6 +9,14 @@
 #include "lidar_active_slam/exploration/planning_grid.hpp"
 
 namespace lidar_active_slam::exploration {
+
+/// Distance of a point (body frame) to a centred rectangle of half sizes hx, hy; 0 inside (the
+/// follower's and the person tracker's footprint clearance).
+inline double outlineDistance(double x, double y, double hx, double hy) {
+  const double dx = std::max(std::fabs(x) - hx, 0.0);
+  const double dy = std::max(std::fabs(y) - hy, 0.0);
+  return std::sqrt(dx * dx + dy * dy);
+}
 
 /// Pure pursuit within the policy's velocity limits, with a swept-footprint check of every
 /// command against the latest scan and the mapped obstacles near the robot.
