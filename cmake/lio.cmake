@@ -8,6 +8,7 @@ add_library(las_lio
   src/lio/factors/imu_factor.cpp
   src/lio/factors/point_to_line_factor.cpp
   src/lio/factors/point_to_plane_factor.cpp
+  src/lio/factors/scan_factor.cpp
   src/lio/factors/speed_bias_prior_factor.cpp
   src/lio/feature_extractor.cpp
   src/lio/imu_preintegration.cpp
@@ -26,7 +27,7 @@ install(TARGETS las_lio
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 foreach(name factors imu_preintegration preprocessor deskew registration estimator trajectory
-             point_files)
+             point_files voxel_map)
   las_add_gtest(lio_${name}_test SOURCES test/lio/${name}_test.cpp DEPENDS las_lio)
 endforeach()
 

@@ -2,12 +2,10 @@
 
 #include <array>
 
-#include <ceres/loss_function.h>
 #include <ceres/solver.h>
 #include <Eigen/Eigenvalues>
 
-#include "lidar_active_slam/lio/factors/point_to_line_factor.hpp"
-#include "lidar_active_slam/lio/factors/point_to_plane_factor.hpp"
+#include "lidar_active_slam/lio/factors/scan_factor.hpp"
 #include "lidar_active_slam/lio/so3.hpp"
 
 namespace lidar_active_slam::lio {
@@ -61,17 +59,11 @@ ScanMatches ScanMatcher::associate(const LocalMaps& maps,
 
 void ScanMatcher::addResiduals(const ScanMatches& matches, double* pose_block,
                                ceres::Problem* problem) const {
+  if (matches.size() == 0) return;
   const double weight = 1.0 / config_.lidar_sigma;
-  // Huber on the whitened residual: quadratic within huber_loss metres.
-  const double scale = config_.huber_loss * weight;
-  for (const PlaneMatch& m : matches.planes) {
-    problem->AddResidualBlock(PointToPlaneFactor::Create(m.point, m.normal, m.d, weight),
-                              new ceres::HuberLoss(scale), pose_block);
-  }
-  for (const LineMatch& m : matches.lines) {
-    problem->AddResidualBlock(PointToLineFactor::Create(m.point, m.anchor, m.direction, weight),
-                              new ceres::HuberLoss(scale), pose_block);
-  }
+  // Huber on the whitened residual: quadratic within huber_loss metres, folded into one block.
+  problem->AddResidualBlock(ScanFactor::Create(matches, weight, config_.huber_loss * weight),
+                            nullptr, pose_block);
 }
 
 Eigen::Matrix<double, 6, 1> ScanMatcher::normalEigenvalues(const ScanMatches& matches,

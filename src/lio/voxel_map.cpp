@@ -1,7 +1,9 @@
 #include "lidar_active_slam/lio/voxel_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <fstream>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -39,31 +41,85 @@ void VoxelMap::removeFar(const Eigen::Vector3d& centre, double radius) {
   }
 }
 
+namespace {
+// The 27 offsets of a voxel's neighbourhood, the voxel itself first: its points usually fill the
+// k best early, so that most of the others are skipped by their distance bound.
+const std::array<VoxelKey, 27>& neighbourhood() {
+  static const std::array<VoxelKey, 27> offsets = [] {
+    std::array<VoxelKey, 27> out;
+    std::size_t i = 0;
+    out[i++] = VoxelKey(0, 0, 0);
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx != 0 || dy != 0 || dz != 0) out[i++] = VoxelKey(dx, dy, dz);
+        }
+      }
+    }
+    return out;
+  }();
+  return offsets;
+}
+
+// Squared distance from q to the nearest point of the voxel (a lower bound of its points').
+double boxDistanceSq(const Eigen::Vector3d& q, const VoxelKey& key, double size) {
+  double sq = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = key(a) * size;
+    const double hi = lo + size;
+    const double d = q(a) < lo ? lo - q(a) : (q(a) > hi ? q(a) - hi : 0.0);
+    sq += d * d;
+  }
+  return sq;
+}
+}  // namespace
+
 int VoxelMap::nearest(const Eigen::Vector3d& query, int k, Eigen::Vector3d* points,
                       double* squared_distances) const {
   int count = 0;
   const VoxelKey centre = voxelOf(query, voxel_size_);
   const Eigen::Vector3f q = query.cast<float>();
-  for (int dx = -1; dx <= 1; ++dx) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dz = -1; dz <= 1; ++dz) {
-        const auto it = voxels_.find(centre + VoxelKey(dx, dy, dz));
-        if (it == voxels_.end()) continue;
-        for (const Eigen::Vector3f& v : it->second) {
-          const double sq = double((v - q).squaredNorm());
-          if (count == k && sq >= squared_distances[k - 1]) continue;
-          // Insertion into the sorted list of the best k.
-          int pos = count < k ? count++ : k - 1;
-          while (pos > 0 && squared_distances[pos - 1] > sq) {
-            squared_distances[pos] = squared_distances[pos - 1];
-            points[pos] = points[pos - 1];
-            --pos;
-          }
-          squared_distances[pos] = sq;
-          points[pos] = v.cast<double>();
-        }
+  for (const VoxelKey& offset : neighbourhood()) {
+    const VoxelKey key = centre + offset;
+    // No point of a voxel beyond the k-th best so far can enter the list.
+    if (count == k && boxDistanceSq(query, key, voxel_size_) >= squared_distances[k - 1]) continue;
+    const auto it = voxels_.find(key);
+    if (it == voxels_.end()) continue;
+    for (const Eigen::Vector3f& v : it->second) {
+      const double sq = double((v - q).squaredNorm());
+      if (count == k && sq >= squared_distances[k - 1]) continue;
+      // Insertion into the sorted list of the best k.
+      int pos = count < k ? count++ : k - 1;
+      while (pos > 0 && squared_distances[pos - 1] > sq) {
+        squared_distances[pos] = squared_distances[pos - 1];
+        points[pos] = points[pos - 1];
+        --pos;
       }
+      squared_distances[pos] = sq;
+      points[pos] = v.cast<double>();
     }
+  }
+  return count;
+}
+
+int VoxelMap::nearestNaive(const Eigen::Vector3d& query, int k, Eigen::Vector3d* points,
+                           double* squared_distances) const {
+  // Every point of the 27 voxels, sorted by distance: the plain twin of nearest().
+  std::vector<std::pair<double, Eigen::Vector3d>> all;
+  const VoxelKey centre = voxelOf(query, voxel_size_);
+  const Eigen::Vector3f q = query.cast<float>();
+  for (const VoxelKey& offset : neighbourhood()) {
+    const auto it = voxels_.find(centre + offset);
+    if (it == voxels_.end()) continue;
+    for (const Eigen::Vector3f& v : it->second)
+      all.emplace_back(double((v - q).squaredNorm()), v.cast<double>());
+  }
+  std::stable_sort(all.begin(), all.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  const int count = std::min<int>(k, static_cast<int>(all.size()));
+  for (int i = 0; i < count; ++i) {
+    squared_distances[i] = all[static_cast<std::size_t>(i)].first;
+    points[i] = all[static_cast<std::size_t>(i)].second;
   }
   return count;
 }

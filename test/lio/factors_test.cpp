@@ -3,12 +3,14 @@
 #include <random>
 #include <vector>
 
+#include <ceres/loss_function.h>
 #include <gtest/gtest.h>
 
 #include "lidar_active_slam/lio/factors/ground_factor.hpp"
 #include "lidar_active_slam/lio/factors/imu_factor.hpp"
 #include "lidar_active_slam/lio/factors/point_to_line_factor.hpp"
 #include "lidar_active_slam/lio/factors/point_to_plane_factor.hpp"
+#include "lidar_active_slam/lio/factors/scan_factor.hpp"
 #include "lidar_active_slam/lio/factors/speed_bias_prior_factor.hpp"
 #include "lidar_active_slam/lio/so3.hpp"
 
@@ -97,6 +99,96 @@ TEST(Factors, PointToLineJacobian) {
                                   Eigen::Vector3d(0.2, -0.3, 1.0), 20.0));
     expectJacobiansMatch(*f, {randomPose(&rng)}, {true}, 1e-6);
   }
+}
+
+// Planes and lines near the points of a pose block, half of them offset far enough to fall in
+// Huber's linear region (whitened residual above the scale), half within its quadratic region.
+ScanMatches randomMatches(const std::vector<double>& pose, std::mt19937* rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::Matrix3d r = poseRotation(pose.data()).toRotationMatrix();
+  const Eigen::Vector3d t = posePosition(pose.data());
+  ScanMatches matches;
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Vector3d point(5 * n(*rng), 5 * n(*rng), n(*rng));
+    const Eigen::Vector3d normal = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
+    const double offset = (k % 2 == 0 ? 0.03 : 0.5) * n(*rng);
+    matches.planes.push_back({point, normal, -normal.dot(r * point + t) + offset});
+  }
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector3d point(5 * n(*rng), 5 * n(*rng), n(*rng));
+    const Eigen::Vector3d direction = Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
+    const Eigen::Vector3d offset =
+        (k % 2 == 0 ? 0.03 : 0.5) * Eigen::Vector3d(n(*rng), n(*rng), n(*rng));
+    matches.lines.push_back({point, r * point + t + 2.0 * n(*rng) * direction + offset, direction});
+  }
+  return matches;
+}
+
+TEST(Factors, ScanFactorJacobian) {
+  std::mt19937 rng(6);
+  for (int trial = 0; trial < 10; ++trial) {
+    const std::vector<double> pose = randomPose(&rng);
+    const ScanMatches matches = randomMatches(pose, &rng);
+    // Scale 2 (whitened) with weight 20: quadratic within 0.1 m, as lio.yaml's huber_loss.
+    std::unique_ptr<ceres::CostFunction> f(ScanFactor::Create(matches, 20.0, 2.0));
+    ASSERT_EQ(f->num_residuals(), 12 + 3 * 6);
+    expectJacobiansMatch(*f, {pose}, {true}, 1e-5);
+  }
+}
+
+TEST(Factors, ScanFactorCostIsTheSumOfHuberLossesOfTheSingleFactors) {
+  std::mt19937 rng(7);
+  const double weight = 20.0;
+  const double scale = 2.0;
+  int inliers = 0;
+  int outliers = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<double> pose = randomPose(&rng);
+    const ScanMatches matches = randomMatches(pose, &rng);
+    std::unique_ptr<ceres::CostFunction> f(ScanFactor::Create(matches, weight, scale));
+    const double* params[] = {pose.data()};
+    Eigen::VectorXd r(f->num_residuals());
+    ASSERT_TRUE(f->Evaluate(params, r.data(), nullptr));
+    ceres::HuberLoss huber(scale);
+    double expected = 0.0;
+    for (std::size_t k = 0; k < matches.planes.size(); ++k) {
+      const PlaneMatch& m = matches.planes[k];
+      std::unique_ptr<ceres::CostFunction> single(
+          PointToPlaneFactor::Create(m.point, m.normal, m.d, weight));
+      double e = 0.0;
+      ASSERT_TRUE(single->Evaluate(params, &e, nullptr));
+      double rho[3];
+      huber.Evaluate(e * e, rho);
+      expected += rho[0];
+      (e * e > scale * scale ? outliers : inliers) += 1;
+      // Inside the quadratic region the row is the single factor's residual itself.
+      if (e * e <= scale * scale) EXPECT_NEAR(r(static_cast<int>(k)), e, 1e-12);
+    }
+    for (const LineMatch& m : matches.lines) {
+      std::unique_ptr<ceres::CostFunction> single(
+          PointToLineFactor::Create(m.point, m.anchor, m.direction, weight));
+      Eigen::Vector3d e;
+      ASSERT_TRUE(single->Evaluate(params, e.data(), nullptr));
+      double rho[3];
+      huber.Evaluate(e.squaredNorm(), rho);
+      expected += rho[0];
+    }
+    EXPECT_NEAR(r.squaredNorm(), expected, 1e-9 * std::max(1.0, expected));
+  }
+  EXPECT_GT(inliers, 0);
+  EXPECT_GT(outliers, 0);
+}
+
+TEST(Factors, HuberRowScaleIsContinuousAtTheScale) {
+  double f_in = 0.0, d_in = 0.0, f_out = 0.0, d_out = 0.0;
+  huberRowScale(4.0, 4.0, &f_in, &d_in);
+  huberRowScale(4.0 + 1e-9, 4.0, &f_out, &d_out);
+  EXPECT_DOUBLE_EQ(f_in, 1.0);
+  EXPECT_NEAR(f_out, 1.0, 1e-9);
+  EXPECT_NEAR(d_out, 0.0, 1e-9);
+  // Far out, rho(s) = 2 c sqrt(s) - c^2: the scaled residual grows like sqrt(|r|).
+  huberRowScale(400.0, 4.0, &f_out, &d_out);
+  EXPECT_NEAR(f_out * f_out * 400.0, 2.0 * 2.0 * 20.0 - 4.0, 1e-9);
 }
 
 TEST(Factors, GroundJacobian) {

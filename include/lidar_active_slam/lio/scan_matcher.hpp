@@ -48,7 +48,8 @@ class ScanMatcher {
   ScanMatches associate(const LocalMaps& maps, const std::vector<Eigen::Vector3d>& plane_points,
                         const std::vector<Eigen::Vector3d>& edge_points,
                         const Eigen::Isometry3d& pose) const;
-  /// One residual per match on pose_block (see PoseManifold), each under a Huber loss.
+  /// The matches as residuals on pose_block (see PoseManifold), each under a Huber loss, all in
+  /// one Ceres block (ScanFactor); nothing is added when there are none.
   void addResiduals(const ScanMatches& matches, double* pose_block, ceres::Problem* problem) const;
   /// Eigenvalues (ascending) of J^T J of the unweighted residuals with respect to the pose's
   /// tangent (translation, rotation): small ones mark directions the scan does not constrain.

@@ -25,6 +25,9 @@ class VoxelMap {
   /// Up to k nearest points within the 27 voxels around query, nearest first; returns how many.
   int nearest(const Eigen::Vector3d& query, int k, Eigen::Vector3d* points,
               double* squared_distances) const;
+  /// The same by sorting every candidate (no pruning): the reference nearest() is tested against.
+  int nearestNaive(const Eigen::Vector3d& query, int k, Eigen::Vector3d* points,
+                   double* squared_distances) const;
 
   std::size_t voxelCount() const { return voxels_.size(); }
   std::size_t pointCount() const;
