@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 namespace lidar_active_slam::lio {
 
@@ -31,10 +30,12 @@ ScanFeatures FeatureExtractor::extract(const std::vector<common::LidarPoint>& po
   }
   ScanFeatures features;
   for (std::vector<std::size_t>& ring : rings) {
-    // Firing order within a ring is time order.
-    std::stable_sort(ring.begin(), ring.end(), [&points](std::size_t a, std::size_t b) {
+    // Firing order within a ring is time order (drivers usually deliver it so already).
+    const auto earlier = [&points](std::size_t a, std::size_t b) {
       return points[a].time < points[b].time;
-    });
+    };
+    if (!std::is_sorted(ring.begin(), ring.end(), earlier))
+      std::stable_sort(ring.begin(), ring.end(), earlier);
     extractRing(points, ring, &features);
   }
   return features;
@@ -80,28 +81,33 @@ void FeatureExtractor::extractRing(const std::vector<common::LidarPoint>& points
   }
 
   const int usable = n - 2 * kHalfWindow;
-  std::vector<int> order;
+  // Only the edge candidates of a sector are ordered (sharpest first), not the whole sector: the
+  // same picks as sorting it all, in less time. Planar points are every unblocked point below
+  // plane_curvature, in ring order.
+  const auto sharper = [&curvature](int a, int b) {
+    return curvature[a] > curvature[b] || (curvature[a] == curvature[b] && a < b);
+  };
+  std::vector<int> edge_candidates;
   for (int s = 0; s < config_.sectors; ++s) {
     const int begin = kHalfWindow + usable * s / config_.sectors;
     const int end = kHalfWindow + usable * (s + 1) / config_.sectors;
     if (end <= begin) continue;
-    order.resize(end - begin);
-    std::iota(order.begin(), order.end(), begin);
-    std::sort(order.begin(), order.end(),
-              [&curvature](int a, int b) { return curvature[a] > curvature[b]; });
+    edge_candidates.clear();
+    for (int i = begin; i < end; ++i) {
+      if (curvature[i] >= config_.edge_curvature) edge_candidates.push_back(i);
+    }
+    std::sort(edge_candidates.begin(), edge_candidates.end(), sharper);
     int picked = 0;
-    for (int i : order) {
-      if (picked >= config_.edges_per_sector || curvature[i] < config_.edge_curvature) break;
+    for (int i : edge_candidates) {
+      if (picked >= config_.edges_per_sector) break;
       if (blocked[i]) continue;
       features->edges.push_back(ring[i]);
       ++picked;
       for (int k = -kHalfWindow; k <= kHalfWindow; ++k) blocked[i + k] = 1;
     }
-    for (auto it = order.rbegin(); it != order.rend(); ++it) {
-      const int i = *it;
-      if (curvature[i] >= config_.plane_curvature) break;
-      if (blocked[i]) continue;
-      features->planes.push_back(ring[i]);
+    for (int i = begin; i < end; ++i) {
+      if (curvature[i] < config_.plane_curvature && !blocked[i])
+        features->planes.push_back(ring[i]);
     }
   }
 }

@@ -162,7 +162,9 @@ TEST(Factors, ScanFactorCostIsTheSumOfHuberLossesOfTheSingleFactors) {
       expected += rho[0];
       (e * e > scale * scale ? outliers : inliers) += 1;
       // Inside the quadratic region the row is the single factor's residual itself.
-      if (e * e <= scale * scale) EXPECT_NEAR(r(static_cast<int>(k)), e, 1e-12);
+      if (e * e <= scale * scale) {
+        EXPECT_NEAR(r(static_cast<int>(k)), e, 1e-12);
+      }
     }
     for (const LineMatch& m : matches.lines) {
       std::unique_ptr<ceres::CostFunction> single(

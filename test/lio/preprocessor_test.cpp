@@ -1,5 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -96,6 +99,98 @@ TEST(FeatureExtractor, FindsTheRoomCornersAsEdgesAndTheWallsAsPlanes) {
     if (std::abs(std::abs(x) - 10.0) < 0.3 && std::abs(std::abs(y) - 6.0) < 0.3) ++near_corner;
   }
   EXPECT_GT(near_corner, static_cast<int>(f.edges.size()) / 2);
+}
+
+// The plain twin of FeatureExtractor: every ring time-sorted, every sector sorted whole by
+// curvature (the extractor orders only the edge candidates).
+ScanFeatures naiveFeatures(const LioConfig& config, const std::vector<common::LidarPoint>& pts) {
+  constexpr int h = 5;
+  ScanFeatures out;
+  std::vector<std::vector<std::size_t>> rings;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (pts[i].ring >= rings.size()) rings.resize(pts[i].ring + 1);
+    rings[pts[i].ring].push_back(i);
+  }
+  const auto gap = [&pts](std::size_t a, std::size_t b) {
+    const double dx = double(pts[a].x) - pts[b].x, dy = double(pts[a].y) - pts[b].y,
+                 dz = double(pts[a].z) - pts[b].z;
+    return dx * dx + dy * dy + dz * dz;
+  };
+  const auto range = [&pts](std::size_t a) {
+    return std::sqrt(double(pts[a].x) * pts[a].x + double(pts[a].y) * pts[a].y +
+                     double(pts[a].z) * pts[a].z);
+  };
+  for (std::vector<std::size_t>& ring : rings) {
+    std::stable_sort(ring.begin(), ring.end(),
+                     [&pts](std::size_t a, std::size_t b) { return pts[a].time < pts[b].time; });
+    const int n = static_cast<int>(ring.size());
+    if (n < 2 * h + 2) continue;
+    std::vector<double> c(n, 0.0);
+    std::vector<char> blocked(n, 0);
+    for (int i = h; i < n - h; ++i) {
+      double dx = 0.0, dy = 0.0, dz = 0.0;
+      for (int j = i - h; j <= i + h; ++j) {
+        dx += double(pts[ring[j]].x) - pts[ring[i]].x;
+        dy += double(pts[ring[j]].y) - pts[ring[i]].y;
+        dz += double(pts[ring[j]].z) - pts[ring[i]].z;
+      }
+      c[i] = dx * dx + dy * dy + dz * dz;
+    }
+    for (int i = 0; i < h; ++i) blocked[i] = blocked[n - 1 - i] = 1;
+    for (int i = h; i < n - h - 1; ++i) {
+      const double ra = range(ring[i]), rb = range(ring[i + 1]);
+      if (gap(ring[i], ring[i + 1]) > 0.1) {
+        if (ra > rb + 0.3) {
+          for (int k = 0; k <= h; ++k) blocked[i - k] = 1;
+        } else if (rb > ra + 0.3) {
+          for (int k = 1; k <= h + 1; ++k) blocked[i + k] = 1;
+        }
+      }
+      if (gap(ring[i - 1], ring[i]) > 0.0002 * ra * ra &&
+          gap(ring[i], ring[i + 1]) > 0.0002 * ra * ra)
+        blocked[i] = 1;
+    }
+    const int usable = n - 2 * h;
+    for (int s = 0; s < config.sectors; ++s) {
+      const int begin = h + usable * s / config.sectors,
+                end = h + usable * (s + 1) / config.sectors;
+      if (end <= begin) continue;
+      std::vector<int> order(end - begin);
+      std::iota(order.begin(), order.end(), begin);
+      std::sort(order.begin(), order.end(),
+                [&c](int a, int b) { return c[a] > c[b] || (c[a] == c[b] && a < b); });
+      int picked = 0;
+      for (int i : order) {
+        if (picked >= config.edges_per_sector || c[i] < config.edge_curvature) break;
+        if (blocked[i]) continue;
+        out.edges.push_back(ring[i]);
+        ++picked;
+        for (int k = -h; k <= h; ++k) blocked[i + k] = 1;
+      }
+      for (auto it = order.rbegin(); it != order.rend() && c[*it] < config.plane_curvature; ++it)
+        if (!blocked[*it]) out.planes.push_back(ring[*it]);
+    }
+  }
+  return out;
+}
+
+TEST(FeatureExtractor, MatchesTheNaiveTwin) {
+  LioConfig config;
+  for (int seed = 1; seed <= 3; ++seed) {
+    // A room seen from three places off its centre: corners, walls, floor and ceiling.
+    const common::LidarScan scan =
+        common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.7 * seed,
+                            -0.4 * seed, 1.0 + 0.3 * seed);
+    const PreprocessedScan pre = ScanPreprocessor(config).process(scan);
+    const ScanFeatures fast = FeatureExtractor(config).extract(pre.points);
+    ScanFeatures naive = naiveFeatures(config, pre.points);
+    EXPECT_EQ(fast.edges, naive.edges);
+    std::vector<std::size_t> planes = fast.planes;
+    std::sort(planes.begin(), planes.end());
+    std::sort(naive.planes.begin(), naive.planes.end());
+    EXPECT_EQ(planes, naive.planes);
+    EXPECT_FALSE(fast.edges.empty());
+  }
 }
 
 }  // namespace

@@ -28,7 +28,9 @@ TEST(VoxelMap, NearestMatchesTheNaiveSearch) {
         ASSERT_EQ(n, map.nearestNaive(q, k, naive.data(), naive_sq.data()));
         for (int i = 0; i < n; ++i) {
           EXPECT_NEAR(fast_sq[i], naive_sq[i], 1e-6) << "voxel " << voxel << " k " << k;
-          if (i > 0) EXPECT_LE(fast_sq[i - 1], fast_sq[i]);
+          if (i > 0) {
+            EXPECT_LE(fast_sq[i - 1], fast_sq[i]);
+          }
           EXPECT_NEAR((fast[i] - q).squaredNorm(), fast_sq[i], 1e-5);
         }
       }
