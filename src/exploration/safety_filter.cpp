@@ -16,6 +16,7 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Below this a speed is no motion (m/s or rad/s).
 constexpr double kStill = 1e-3;
+constexpr double kPi = 3.14159265358979323846;
 
 bool positive(double value) { return std::isfinite(value) && value > 0.0; }
 bool nonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
@@ -119,6 +120,8 @@ double SafetyFilter::freeTravel(double linear, double angular, double horizon) c
                  std::max(config_.footprint_left, config_.footprint_right) + margin);
   // Steps along the path: path_step of arc, or the angle that moves the farthest corner that far.
   const double step = turning_on_spot ? config_.path_step / corner : config_.path_step;
+  // A bounded path however far the horizon: a 1e300 m/s command's path did not fit in a vector.
+  horizon = std::min(horizon, turning_on_spot ? 2.0 * kPi + step : kMaxPathHorizon);
   const auto steps = static_cast<int>(std::ceil(horizon / step));
   const double curvature = turning_on_spot ? 0.0 : angular / linear;
   const double direction = linear < 0.0 ? -1.0 : 1.0;
@@ -210,12 +213,28 @@ SafeCommand SafetyFilter::limit(double linear, double angular) const {
   const double reaction = config_.reaction_time;
   const double stopping = reaction * speed + speed * speed / (2.0 * deceleration) +
                           closing * (reaction + speed / deceleration);
+  // Along a path the filter looks no farther than kMaxPathHorizon: free that far is room for
+  // that far only, and a faster command is slowed to what stops within it.
+  const bool beyond_horizon =
+      !turning_on_spot && !(stopping + config_.path_step <= kMaxPathHorizon);
   out.free_travel = freeTravel(linear, angular, stopping + config_.path_step);
+  const bool free_to_horizon = beyond_horizon && !(out.free_travel < kInfinity);
+  if (free_to_horizon) out.free_travel = kMaxPathHorizon;
   const double allowed = maxSpeed(out.free_travel, deceleration, reaction, closing);
   if (speed <= allowed) return out;
 
   const char* unit = turning_on_spot ? "rad" : "m";
   out.limited = true;
+  if (free_to_horizon) {
+    out.scale = allowed / speed;
+    out.linear = linear * out.scale;
+    out.angular = angular * out.scale;
+    out.reason = format(
+        "slowed from %.3g to %.2f m/s: the filter looks no farther than %.0f m "
+        "along the path",
+        speed, allowed, kMaxPathHorizon);
+    return out;
+  }
   out.scale = allowed < kStill ? 0.0 : allowed / speed;
   out.linear = linear * out.scale;
   out.angular = angular * out.scale;

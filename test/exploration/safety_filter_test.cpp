@@ -255,6 +255,62 @@ TEST(SafetyFilter, NonFiniteCommandsStop) {
   EXPECT_EQ(out.angular, 0.0);
 }
 
+// A node input can never crash a node: a huge finite command used to throw std::length_error
+// (its swept path did not fit in a vector). Now it is slowed to what stops within the farthest
+// the filter looks, or within the free travel it finds, and turning on the spot looks one turn.
+TEST(SafetyFilter, HugeFiniteCommandsAreSlowedToWhatStopsInTime) {
+  const SafetyFilterConfig config;  // people walking: obstacle_speed 0.7 m/s
+  SafetyFilter clear(config);
+  clear.setObstacles(wallAhead(60.0));
+  SafetyFilter walled(config);
+  walled.setObstacles(wallAhead(5.0));
+  const double huge[] = {1e300, -1e300, 1e30, 25.0, std::numeric_limits<double>::max()};
+  for (const double v : huge) {
+    for (const double w : {0.0, 0.3, -1e300}) {
+      SCOPED_TRACE(testing::Message() << "command (" << v << ", " << w << ")");
+      SafeCommand out;
+      ASSERT_NO_THROW(out = clear.limit(v, w));
+      ASSERT_TRUE(std::isfinite(out.linear) && std::isfinite(out.angular));
+      EXPECT_TRUE(out.limited);
+      EXPECT_LE(out.free_travel, SafetyFilter::kMaxPathHorizon);
+      // What it lets through stops within what it checked.
+      EXPECT_LE(stoppingDistance(config, std::abs(out.linear)), out.free_travel + 1e-6);
+      EXPECT_EQ(std::signbit(out.linear), std::signbit(v));
+      if (w == 0.3) {
+        EXPECT_NEAR(out.angular / out.linear, w / v, 1e-12 * std::abs(w / v));
+      }
+      ASSERT_NO_THROW(out = walled.limit(v, w));
+      ASSERT_TRUE(std::isfinite(out.linear) && std::isfinite(out.angular));
+      EXPECT_TRUE(out.limited);
+      EXPECT_LE(stoppingDistance(config, std::abs(out.linear)), out.free_travel + 1e-6);
+    }
+  }
+  // Straight at the wall 5 m ahead: the room before it, not the horizon, sets the speed.
+  const SafeCommand at_wall = walled.limit(1e300, 0.0);
+  EXPECT_LT(at_wall.free_travel, 5.0);
+  EXPECT_GT(at_wall.linear, 0.5);
+  // In the open: the speed that stops within kMaxPathHorizon, and the reason says so.
+  const SafeCommand open = clear.limit(1e300, 0.0);
+  EXPECT_NEAR(open.linear,
+              SafetyFilter::maxSpeed(SafetyFilter::kMaxPathHorizon, config.linear_deceleration,
+                                     config.reaction_time, config.obstacle_speed),
+              1e-9);
+  EXPECT_NE(open.reason.find("looks no farther"), std::string::npos) << open.reason;
+  // Turning on the spot, however fast: one turn is checked, and nothing near is free forever.
+  SafeCommand spin;
+  ASSERT_NO_THROW(spin = clear.limit(0.0, 1e300));
+  EXPECT_FALSE(spin.limited);
+  SafetyFilter boxed(config);
+  boxed.setObstacles({0.0F, 0.5F});  // beside the left side, within the corners' circle
+  ASSERT_NO_THROW(spin = boxed.limit(0.0, 1e300));
+  EXPECT_TRUE(std::isfinite(spin.angular));
+  EXPECT_TRUE(spin.limited);
+  // freeTravel itself: a horizon beyond any vector is cut, not allocated.
+  EXPECT_NO_THROW(clear.freeTravel(1.0, 0.0, 1e300));
+  EXPECT_NO_THROW(clear.freeTravel(0.0, 1.0, std::numeric_limits<double>::max()));
+  EXPECT_LT(walled.freeTravel(1.0, 0.0, 1e300), 5.0);
+}
+
 TEST(SafetyFilterConfig, RefusesBadValuesByName) {
   auto refused = [](SafetyFilterConfig config, const std::string& field) {
     const std::string why = config.validate();

@@ -70,8 +70,15 @@ class SafetyFilter {
   /// The command to send instead of (linear, angular). A disabled filter passes it unchanged.
   SafeCommand limit(double linear, double angular) const;
 
+  /// The farthest the filter looks along a path, m of arc: a command whose stopping distance is
+  /// longer (about 6.9 m/s at the default 1 m/s^2 with people walking) is slowed to the speed that
+  /// stops within it, so that a huge finite command costs a bounded path, never an unbounded one.
+  static constexpr double kMaxPathHorizon = 30.0;
+
   /// Arc length (v != 0) or angle (v == 0) along the path of (linear, angular) before the margin
   /// touches an obstacle, looking no farther than `horizon`; infinity when it is free that far.
+  /// The horizon is cut to kMaxPathHorizon along a path, and to a full turn plus a step when
+  /// turning on the spot (the corners only retrace their circle beyond it).
   double freeTravel(double linear, double angular, double horizon) const;
 
   /// The fastest speed along a path with `free` metres (or radians) of room: the stopping distance
