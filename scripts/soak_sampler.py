@@ -33,9 +33,10 @@ def rss_mb(pid):
 
 def node_pids(master):
     pids = {}
-    _, _, state = master.getSystemState()
+    # rosgraph.Master strips the status code: [publishers, subscribers, services], each a list of
+    # [name, [node, ...]].
     nodes = set()
-    for group in state:
+    for group in master.getSystemState():
         for _, members in group:
             nodes.update(members)
     for node in sorted(nodes):
