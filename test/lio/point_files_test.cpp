@@ -37,6 +37,7 @@ std::string refusal(const std::function<void()>& f) {
 }
 
 TEST(PointFiles, RealPairRoundTripsThroughKittiBin) {
+  LAS_SKIP_WITHOUT_SHARED("data/registration/source.ply");
   const std::string dir = common::testing::sharedDataDir() + "/data/registration/";
   const std::vector<common::LidarPoint> source = readPly(dir + "source.ply");
   ASSERT_EQ(source.size(), 69792U);  // the header's vertex count

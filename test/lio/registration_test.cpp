@@ -38,6 +38,7 @@ std::vector<Eigen::Vector3d> readPly(const std::string& path) {
 }
 
 TEST(Registration, RealPairRecoversTheReferenceTransform) {
+  LAS_SKIP_WITHOUT_SHARED("data/registration/source.ply");
   const std::string dir = common::testing::sharedDataDir() + "/data/registration/";
   const std::vector<Eigen::Vector3d> source = readPly(dir + "source.ply");
   const std::vector<Eigen::Vector3d> target = readPly(dir + "target.ply");

@@ -34,6 +34,7 @@ const WorldShape* find(const World& world, const std::string& name) {
 }
 
 TEST(SdfWorldLoader, LoadsTd3WorldAndNamesTheMissingMesh) {
+  LAS_SKIP_WITHOUT_SHARED("worlds/TD3.world");
   const std::string worlds = common::testing::sharedDataDir() + "/worlds";
   const World world = loadSdfWorld(worlds + "/TD3.world", {});
   // 15 walls, 7 bookshelf boards, 1 table top and 4 cardboard boxes; 4 table legs; the ground.
@@ -52,6 +53,7 @@ TEST(SdfWorldLoader, LoadsTd3WorldAndNamesTheMissingMesh) {
 }
 
 TEST(SdfWorldLoader, LoadsTheTurtlebot3HouseThroughTheModelPath) {
+  LAS_SKIP_WITHOUT_SHARED("worlds/turtlebot3_house.world");
   const std::string worlds = common::testing::sharedDataDir() + "/worlds";
   const World world = loadSdfWorld(worlds + "/turtlebot3_house.world", {worlds});
   EXPECT_EQ(world.count(ShapeType::kBox), kHouseBoxes);
