@@ -46,6 +46,7 @@ las_fuzz_target(map_server DEPENDS las_mapping las_sim)
 las_fuzz_target(pedestrians DEPENDS las_sim)
 las_fuzz_target(sdf_world DEPENDS las_sim)
 las_fuzz_target(procedural_world DEPENDS las_sim)
+las_fuzz_target(world_yaml DEPENDS las_sim)
 las_fuzz_target(checkpoint DEPENDS las_nn)
 las_fuzz_target(lio_inputs DEPENDS las_ros_lio)
 las_fuzz_target(config_yaml DEPENDS las_ros_policy las_ros_mapping las_ros_exploration las_ros_sim

@@ -15,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -190,41 +189,16 @@ sim::WorldSource worldSource(const Options& o) {
     return source;
   }
   if (ext != ".yaml" && ext != ".yml") fail("--world " + o.world + ": not .world, .sdf or .yaml");
-  YAML::Node root;
+  // A map_server YAML or a procedural spec (sim::worldSourceFromYaml, fuzzed as world_yaml).
+  sim::WorldSource parsed;
   try {
-    root = YAML::LoadFile(o.world);
+    parsed = sim::worldSourceFromYaml(o.world);
   } catch (const std::exception& error) {
-    fail("--world " + o.world + ": " + error.what());
+    fail(std::string("--") + error.what());
   }
-  if (root["image"]) {
-    source.type = "map";
-    return source;
-  }
-  YAML::Node spec = root["procedural"] ? root["procedural"] : root;
-  source.type = "procedural";
-  sim::ProceduralWorldConfig& p = source.procedural;
-  try {
-    const auto get = [&spec](const char* key, double* v) {
-      if (spec[key]) *v = spec[key].as<double>();
-    };
-    get("size_x", &p.size_x);
-    get("size_y", &p.size_y);
-    get("wall_height", &p.wall_height);
-    get("wall_thickness", &p.wall_thickness);
-    get("block_min", &p.block_min);
-    get("block_max", &p.block_max);
-    get("corridor_width", &p.corridor_width);
-    get("door_width", &p.door_width);
-    get("open_fraction", &p.open_fraction);
-    get("room_clutter", &p.room_clutter);
-    get("open_clutter", &p.open_clutter);
-    if (spec["seed"]) p.seed = spec["seed"].as<std::uint64_t>();
-    if (spec["pedestrians"]) p.pedestrians = spec["pedestrians"].as<int>();
-  } catch (const std::exception& error) {
-    fail("--world " + o.world + ": bad procedural spec: " + error.what());
-  }
-  source.file.clear();  // a procedural world has no file; people come from --pedestrians only
-  return source;
+  parsed.pedestrians_file = source.pedestrians_file;
+  parsed.model_path = source.model_path;
+  return parsed;
 }
 
 }  // namespace

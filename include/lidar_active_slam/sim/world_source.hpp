@@ -23,4 +23,11 @@ struct WorldSource {
 /// Loads or generates the world, with its people. Throws std::invalid_argument saying why not.
 std::shared_ptr<const World> loadWorld(const WorldSource& source);
 
+/// The source a world YAML names (evaluate's --world FILE.yaml): a map_server YAML (it has
+/// `image`) is a map world of that file; anything else is a procedural spec, its fields
+/// (size_x, size_y, seed, pedestrians, wall_height, ...) at the top or under `procedural`, the
+/// rest ProceduralWorldConfig's defaults. Throws std::invalid_argument naming the file and why
+/// (unreadable, not YAML, not a mapping, a field of the wrong type); the source is not validated.
+WorldSource worldSourceFromYaml(const std::string& path);
+
 }  // namespace lidar_active_slam::sim

@@ -1,0 +1,3 @@
+size_x: [1, 2]
+seed: -1
+pedestrians: many

@@ -1,0 +1,1 @@
+procedural: 5
