@@ -22,8 +22,10 @@ roslaunch -p "${ROS_MASTER_URI##*:}" lidar_active_slam sim_explore.launch output
   world_size:="${LAS_SOAK_WORLD_SIZE:-60.0}" >"${out}/roslaunch.log" 2>&1 &
 launch=$!
 trap 'kill ${launch} 2>/dev/null || true' EXIT
+# The sampler ends the launch at the time limit (monitor_node ends itself there, but the other
+# nodes keep running) and on SIGINT/SIGTERM to itself (an early end, with a report).
 /usr/bin/python3 "${LAS_ROOT}/scripts/soak_sampler.py" --out "${out}" --launch-pid "${launch}" \
-  --period "${LAS_SOAK_SAMPLE_PERIOD:-5}"
+  --period "${LAS_SOAK_SAMPLE_PERIOD:-5}" --seconds "${seconds}"
 wait "${launch}" || true
 trap - EXIT
 cat "${out}/summary.txt"

@@ -3,11 +3,17 @@
 
 Every --period wall seconds: the sim time (/clock), each node's resident memory (VmRSS of the pid
 the node reports through its XML-RPC getPid) and, per topic, the messages received per sim second
-since the last sample. Writes soak.csv, soak.png (memory and rates over sim time) and summary.txt.
+since the last sample. Each sample is appended to samples.jsonl as it is taken, so that nothing
+sampled is lost whatever ends the run. At --seconds of sim time it ends the launch (SIGINT), as it
+does on SIGINT or SIGTERM to itself (an early end, with a report of what it sampled) or when the
+master goes away; then it writes soak.csv, soak.png (memory and rates over sim time) and
+summary.txt. --report-only rebuilds those from samples.jsonl.
 """
 import argparse
 import csv
+import json
 import os
+import signal
 import time
 import xmlrpc.client
 
@@ -57,8 +63,23 @@ def main():
     parser.add_argument("--out", required=True)
     parser.add_argument("--launch-pid", type=int, required=True)
     parser.add_argument("--period", type=float, default=5.0)
+    parser.add_argument("--seconds", type=float, default=0.0,
+                        help="sim seconds after which the launch is ended (0: when it ends)")
+    parser.add_argument("--report-only", action="store_true")
     args = parser.parse_args()
+    samples_path = os.path.join(args.out, "samples.jsonl")
+    if args.report_only:
+        rows, nodes = read_samples(samples_path)
+        write_report(args.out, rows, nodes)
+        return
 
+    stop = {"asked": False}
+
+    def on_signal(*_):
+        stop["asked"] = True
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
     master = rosgraph.Master("/soak_sampler")
     while True:  # wait for the master and the clock
         try:
@@ -88,12 +109,26 @@ def main():
     nodes = []
     last_sim = None
     last_counts = dict(counts)
+    samples = open(samples_path, "w")
+    ending = None  # wall time the launch was told to end
     while os.path.exists("/proc/%d" % args.launch_pid):
+        if ending is None and (stop["asked"] or (args.seconds > 0.0 and sim["now"] is not None
+                                                 and sim["now"] >= args.seconds)):
+            ending = time.time()
+            os.kill(args.launch_pid, signal.SIGINT)
+        if ending is not None:
+            if time.time() - ending > 30.0:
+                os.kill(args.launch_pid, signal.SIGKILL)
+            time.sleep(0.5)
+            continue
         time.sleep(args.period)
         now = sim["now"]
         if now is None:
             continue
-        pids = node_pids(master)
+        try:
+            pids = node_pids(master)
+        except Exception:  # the master went away: the launch is ending
+            break
         for node in pids:
             if node not in nodes:
                 nodes.append(node)
@@ -105,7 +140,24 @@ def main():
                 row["hz " + topic] = (counts[topic] - last_counts[topic]) / (now - last_sim)
         last_sim, last_counts = now, dict(counts)
         rows.append(row)
+        samples.write(json.dumps(row) + "\n")
+        samples.flush()
+    samples.close()
     write_report(args.out, rows, nodes)
+
+
+def read_samples(path):
+    rows, nodes = [], []
+    with open(path) as handle:
+        for line in handle:
+            if not line.strip():
+                continue
+            row = json.loads(line)
+            rows.append(row)
+            for key in row:
+                if key.startswith("rss_mb ") and key[7:] not in nodes:
+                    nodes.append(key[7:])
+    return rows, nodes
 
 
 def write_report(out, rows, nodes):
