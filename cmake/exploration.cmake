@@ -3,7 +3,7 @@
 
 include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS})
 add_library(las_exploration src/exploration/run_record.cpp src/exploration/map_picture.cpp
-  src/exploration/safety_filter.cpp
+  src/exploration/safety_filter.cpp src/exploration/action_mask.cpp
   src/exploration/planning_grid.cpp src/exploration/frontier_planner.cpp
   src/exploration/path_follower.cpp src/exploration/moving_obstacles.cpp
   src/exploration/frontier_explorer.cpp
@@ -13,6 +13,8 @@ las_module(las_exploration DEPENDS las_common las_mapping nlohmann_json::nlohman
 las_add_gtest(exploration_run_record_test SOURCES test/exploration/run_record_test.cpp
               DEPENDS las_exploration)
 las_add_gtest(exploration_safety_filter_test SOURCES test/exploration/safety_filter_test.cpp
+              DEPENDS las_exploration)
+las_add_gtest(exploration_action_mask_test SOURCES test/exploration/action_mask_test.cpp
               DEPENDS las_exploration)
 las_add_gtest(exploration_tum_trajectory_test SOURCES test/exploration/tum_trajectory_test.cpp
               DEPENDS las_exploration)

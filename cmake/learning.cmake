@@ -4,7 +4,8 @@ add_library(las_learning
   src/learning/env_batch.cpp
   src/learning/explorable_region.cpp
   src/learning/exploration_env.cpp)
-las_module(las_learning DEPENDS las_sim las_mapping las_encoding las_policy Threads::Threads)
+las_module(las_learning DEPENDS las_sim las_mapping las_encoding las_policy las_exploration
+                        Threads::Threads)
 
 install(TARGETS las_learning
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -37,3 +37,7 @@ safety_sensor_offset_x: 0.0          # m, LiDAR origin in base_link
 safety_sensor_offset_y: 0.0
 safety_sensor_offset_z: 0.3
 safety_path_step: 0.02               # m between checked poses along the path
+# The safety action mask (README "Training the policy"): card | on | off; card: as the model card's
+# action_mask says. Obstacles: the local map's occupied cells and the latest scan on cloud_topic.
+action_mask: card
+action_mask_map_resolution: 0.4      # m per local-map cell (occupancy_node's local map), > 0

@@ -1,5 +1,7 @@
 #include "lidar_active_slam/exploration/policy_agent.hpp"
 
+#include <cmath>
+
 namespace lidar_active_slam::exploration {
 
 namespace {
@@ -12,8 +14,12 @@ policy::PolicyConfig policyConfig(const std::string& card) {
 
 }  // namespace
 
-PolicyAgent::PolicyAgent(const std::string& model_card)
-    : policy_(policyConfig(model_card)), encoder_(encoding::DepthImageConfig{}) {}
+PolicyAgent::PolicyAgent(const std::string& model_card, std::optional<bool> action_mask,
+                         const ActionMaskConfig& mask_config)
+    : policy_(policyConfig(model_card)),
+      encoder_(encoding::DepthImageConfig{}),
+      masked_(action_mask.value_or(policy_.card().action_mask)),
+      masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions) {}
 
 void PolicyAgent::reset(const HeadlessExploration& /*env*/) { policy_.reset(); }
 
@@ -32,7 +38,21 @@ sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const Exploratio
   frame_.width = local_map_.size;
   frame_.values = local_map_.cells;
   policy_.observations().map.push(frame_);
-  const policy::Decision d = policy_.decide();
+  std::vector<std::uint8_t> allowed;
+  if (masked_) {
+    mask_points_.clear();
+    if (step.scan != nullptr) {
+      const Eigen::Vector3d& mount = env.simConfig().lidar.mount_xyz;
+      appendObstaclePoints(step.scan->points, masker_.config().filter, mount.x(), mount.y(),
+                           mount.z(), &mask_points_);
+    }
+    masker_.setObstacles(env.mapper().grid(), step.pose.x, step.pose.y, step.pose.yaw,
+                         mask_points_);
+    allowed = masker_.allowed(std::abs(step.twist.linear));
+  }
+  const policy::Decision d = policy_.decide(allowed);
+  masked_decisions_ += d.masked ? 1 : 0;
+  all_masked_decisions_ += d.all_masked ? 1 : 0;
   if (!d.ok) return sim::Twist2{};  // never drive blind
   return sim::Twist2{d.linear_velocity, d.angular_velocity};
 }

@@ -62,8 +62,11 @@ std::pair<int, int> ReactiveAgent::act(ExplorationEnv& env) {
   return {a1, best};
 }
 
-GreedyPolicyAgent::GreedyPolicyAgent(const std::string& model_card, double beta) : beta_(beta) {
+GreedyPolicyAgent::GreedyPolicyAgent(const std::string& model_card, double beta,
+                                     std::optional<bool> action_mask)
+    : beta_(beta) {
   const nn::ModelCard card = nn::ModelCard::fromFile(model_card);
+  masked_ = action_mask.value_or(card.action_mask);
   network_ = std::make_unique<nn::DualBranchQNetwork>(card);
   network_->loadWeights(nn::cardDirectory(model_card) + "/" + card.weights);
   network_->setNoisy(false);
@@ -71,10 +74,14 @@ GreedyPolicyAgent::GreedyPolicyAgent(const std::string& model_card, double beta)
 
 std::pair<int, int> GreedyPolicyAgent::act(ExplorationEnv& env) {
   const nn::QValues& q = network_->forward(env.depthObservation(), env.mapObservation());
-  const int a1 = policy::argmax(q.linear);
-  const int a2 = policy::selectAngular(q.angular, previous_, beta_).index;
-  previous_ = a2;
-  return {a1, a2};
+  const policy::ActionChoice choice =
+      policy::selectAction(q.linear, q.angular, previous_, beta_,
+                           masked_ ? env.actionMask() : std::vector<std::uint8_t>{},
+                           env.actionMasker().stopLinear(), env.actionMasker().stopAngular());
+  masked_decisions_ += choice.masked ? 1 : 0;
+  all_masked_decisions_ += choice.all_masked ? 1 : 0;
+  previous_ = choice.angular;
+  return {choice.linear, choice.angular};
 }
 
 double nearestObstacleAhead(const encoding::DepthImage& image, double lowest, double highest,

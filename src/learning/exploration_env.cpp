@@ -112,6 +112,8 @@ std::string ExplorationEnvConfig::validate() const {
   if (!why.empty()) return "ground_truth: " + why;
   if (max_steps < 1) return badValue("max_steps", max_steps, "must be >= 1");
   if (start_attempts < 1) return badValue("start_attempts", start_attempts, "must be >= 1");
+  why = action_mask.validate();
+  if (!why.empty()) return "action_mask: " + why;
   if (!std::isfinite(start_clearance) || start_clearance < 0.0 || start_clearance > 10.0) {
     return badValue("start_clearance", start_clearance, "must be in [0, 10] m");
   }
@@ -149,7 +151,30 @@ ExplorationEnv::ExplorationEnv(const ExplorationEnvConfig& config, const nn::Mod
       sim_(config.sim),
       mapper_(std::make_unique<mapping::OccupancyMapper>(mapperFor(config, card))),
       encoder_(encoderFor(config, card)),
-      observations_(card) {}
+      observations_(card),
+      masker_(config.action_mask, card.linear_actions, card.angular_actions) {}
+
+std::vector<std::uint8_t> ExplorationEnv::actionMask() {
+  // The de-skewed scan is in the world frame at the period's end: into base_link.
+  const sim::Pose2& pose = info_.pose;
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  const exploration::SafetyFilterConfig& filter = config_.action_mask.filter;
+  mask_points_.clear();
+  for (const common::LidarPoint& p : deskewed_world_) {
+    const double height = double{p.z} + filter.base_link_height;
+    if (!std::isfinite(height) || height < filter.min_obstacle_height ||
+        height > filter.max_obstacle_height) {
+      continue;
+    }
+    const double dx = double{p.x} - pose.x;
+    const double dy = double{p.y} - pose.y;
+    mask_points_.push_back(static_cast<float>(c * dx + s * dy));
+    mask_points_.push_back(static_cast<float>(-s * dx + c * dy));
+  }
+  masker_.setObstacles(mapper_->grid(), pose.x, pose.y, pose.yaw, mask_points_);
+  return masker_.allowed(std::abs(info_.linear_velocity));
+}
 
 void ExplorationEnv::prepareWorld(const std::shared_ptr<const sim::World>& world,
                                   const sim::Pose2& anchor) {

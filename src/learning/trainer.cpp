@@ -37,8 +37,6 @@ class ScopedTimer {
   Clock::time_point start_;
 };
 
-int argmaxOf(const float* q, int n) { return static_cast<int>(std::max_element(q, q + n) - q); }
-
 void copyQ(const nn::BatchQValues& from, BranchQ* to) {
   to->batch = from.batch;
   to->linear_actions = from.linear.dim(1);
@@ -236,14 +234,17 @@ void Trainer::actorStep(Actor* actor) {
     } else {
       if (config_.noisy_acting) actor_net_->resampleNoise(actor_rng_);
       const nn::QValues& q = actor_net_->forward(env.depthObservation(), env.mapObservation());
-      a1 = argmaxOf(q.linear.data(), static_cast<int>(q.linear.size()));
-      if (config_.beta_consistency) {
-        const double beta = policy::betaSchedule(iteration, config_.beta_start, config_.beta_end,
-                                                 config_.beta_iterations);
-        a2 = policy::selectAngular(q.angular, actor->previous_angular, beta).index;
-      } else {
-        a2 = argmaxOf(q.angular.data(), static_cast<int>(q.angular.size()));
-      }
+      // beta 0 is plain argmax (a kept turn needs a positive margin).
+      const double beta = config_.beta_consistency
+                              ? policy::betaSchedule(iteration, config_.beta_start,
+                                                     config_.beta_end, config_.beta_iterations)
+                              : 0.0;
+      const policy::ActionChoice choice = policy::selectAction(
+          q.linear, q.angular, config_.beta_consistency ? actor->previous_angular : -1, beta,
+          env.card().action_mask ? env.actionMask() : std::vector<std::uint8_t>{},
+          env.actionMasker().stopLinear(), env.actionMasker().stopAngular());
+      a1 = choice.linear;
+      a2 = choice.angular;
     }
   }
   actor->previous_angular = a2;
@@ -431,10 +432,13 @@ std::vector<EpisodeSummary> Trainer::evaluate(int episodes) {
     while (!eval_env_->done()) {
       const nn::QValues& q =
           actor_net_->forward(eval_env_->depthObservation(), eval_env_->mapObservation());
-      const int a1 = argmaxOf(q.linear.data(), static_cast<int>(q.linear.size()));
-      const int a2 = config_.beta_consistency
-                         ? policy::selectAngular(q.angular, previous, config_.beta_end).index
-                         : argmaxOf(q.angular.data(), static_cast<int>(q.angular.size()));
+      const policy::ActionChoice choice = policy::selectAction(
+          q.linear, q.angular, config_.beta_consistency ? previous : -1,
+          config_.beta_consistency ? config_.beta_end : 0.0,
+          eval_env_->card().action_mask ? eval_env_->actionMask() : std::vector<std::uint8_t>{},
+          eval_env_->actionMasker().stopLinear(), eval_env_->actionMasker().stopAngular());
+      const int a1 = choice.linear;
+      const int a2 = choice.angular;
       previous = a2;
       const EnvStep r = eval_env_->step(a1, a2);
       e.extrinsic_return += r.reward;

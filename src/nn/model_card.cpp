@@ -71,6 +71,12 @@ class CardReader {
     n.clamp_max = scalar<double>(child(norm, "clamp_max", npath), npath + "clamp_max", "a number");
     n.non_finite =
         scalar<double>(child(norm, "non_finite", npath), npath + "non_finite", "a number");
+    if (node["pooling"]) {
+      spec.pooling = scalar<std::string>(node["pooling"], path + "pooling", "text");
+      if (spec.pooling != "mean" && spec.pooling != "any_occupied") {
+        throw error(path + "pooling", "'" + spec.pooling + "' is not one of mean, any_occupied");
+      }
+    }
     return spec;
   }
 
@@ -163,6 +169,9 @@ ModelCard ModelCard::fromYaml(const std::string& text, const std::string& source
   const YAML::Node actions = r.child(root, "actions", "");
   card.linear_actions = r.numbers(r.child(actions, "linear", "actions."), "actions.linear");
   card.angular_actions = r.numbers(r.child(actions, "angular", "actions."), "actions.angular");
+  if (root["action_mask"]) {
+    card.action_mask = r.scalar<bool>(root["action_mask"], "action_mask", "true or false");
+  }
   const std::string why = card.validate();
   if (!why.empty()) throw std::invalid_argument(source + ": " + why);
   return card;

@@ -1,10 +1,13 @@
 // policy_node: depth images and local maps in, /cmd_vel and the D3QN decision out (paper Fig. 2).
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdint>
 #include <exception>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
@@ -13,6 +16,7 @@
 
 #include "lidar_active_slam/PolicyDecision.h"
 #include "lidar_active_slam/common/input_watch.hpp"
+#include "lidar_active_slam/exploration/action_mask.hpp"
 #include "lidar_active_slam/exploration/safety_filter.hpp"
 #include "lidar_active_slam/policy/policy_controller.hpp"
 #include "lidar_active_slam/ros/policy_params.hpp"
@@ -28,12 +32,15 @@ class PolicyNode {
         policy_(config.policy),
         controller_(&policy_, config.max_input_age),
         safety_(config.safety),
+        masked_(config.action_mask == "card" ? policy_.card().action_mask
+                                             : config.action_mask == "on"),
+        masker_(config.mask, policy_.card().linear_actions, policy_.card().angular_actions),
         watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
     decision_ = nh.advertise<lidar_active_slam::PolicyDecision>(config_.decision_topic, 5);
     map_sub_ = nh.subscribe(config_.map_topic, 2, &PolicyNode::onMap, this);
     depth_sub_ = nh.subscribe(config_.depth_topic, 2, &PolicyNode::onDepth, this);
-    if (config_.safety.enabled) {
+    if (config_.safety.enabled || masked_) {
       cloud_sub_ = nh.subscribe(config_.cloud_topic, 2, &PolicyNode::onCloud, this);
     }
     const double start = ros::WallTime::now().toSec();
@@ -57,6 +64,8 @@ class PolicyNode {
              config_.policy.noisy ? "noisy" : "mean-weight");
     ROS_INFO("policy_node: safety filter %s",
              config_.safety.enabled ? ("on, scans from " + config_.cloud_topic).c_str() : "off");
+    ROS_INFO("policy_node: safety action mask %s (action_mask: %s)", masked_ ? "on" : "off",
+             config_.action_mask.c_str());
   }
 
  private:
@@ -64,7 +73,9 @@ class PolicyNode {
     watch_.arrived(config_.map_topic, ros::WallTime::now().toSec());
     std::string why;
     try {
-      why = controller_.onLocalMap(ros_conversions::frameFromImageMsg(*msg), now());
+      policy::Frame frame = ros_conversions::frameFromImageMsg(*msg);
+      why = controller_.onLocalMap(frame, now());
+      if (why.empty() && masked_) last_map_ = std::move(frame);
     } catch (const std::invalid_argument& error) {
       why = error.what();
     }
@@ -85,6 +96,12 @@ class PolicyNode {
     }
     safety_.setScan(scan_);
     last_scan_ = ros::Time::now();
+    if (masked_) {
+      scan_xy_.clear();
+      const exploration::SafetyFilterConfig& f = config_.mask.filter;
+      exploration::appendObstaclePoints(scan_.points, f, f.sensor_offset_x, f.sensor_offset_y,
+                                        f.sensor_offset_z, &scan_xy_);
+    }
   }
 
   void onDepth(const sensor_msgs::Image::ConstPtr& msg) {
@@ -92,7 +109,8 @@ class PolicyNode {
     watch_.arrived(config_.depth_topic, received.toSec());
     policy::DriveCommand command;
     try {
-      command = controller_.onDepthImage(ros_conversions::frameFromImageMsg(*msg), now());
+      command =
+          controller_.onDepthImage(ros_conversions::frameFromImageMsg(*msg), now(), actionMask());
     } catch (const std::invalid_argument& error) {
       ++refused_depth_;
       command.publish = true;
@@ -123,6 +141,7 @@ class PolicyNode {
       warn("zero velocity: " + command.stop_reason);
     }
     cmd_vel_.publish(twist);
+    last_linear_ = twist.linear.x;
     const ros::WallTime published = ros::WallTime::now();
     const policy::Decision& d = command.decision;
     if (!d.ok) return;
@@ -166,6 +185,25 @@ class PolicyNode {
     return safety_.limit(linear, angular);
   }
 
+  // The safety action mask for this decision (empty when off): the local map's occupied cells
+  // and the latest scan's returns (a stale scan is left out); the speed is the last command's,
+  // as the node has no odometry.
+  std::vector<std::uint8_t> actionMask() {
+    if (!masked_ || last_map_.values.empty()) return {};
+    const ros::Time time = ros::Time::now();
+    const bool fresh = !last_scan_.isZero() && time >= last_scan_ &&
+                       (time - last_scan_).toSec() <= config_.max_scan_age;
+    try {
+      masker_.setObstaclesFromLocalMap(last_map_.values, last_map_.height,
+                                       config_.action_mask_map_resolution,
+                                       fresh ? scan_xy_ : std::vector<float>{});
+    } catch (const std::invalid_argument& error) {
+      warn(std::string("no action mask: ") + error.what());
+      return {};
+    }
+    return masker_.allowed(std::abs(last_linear_));
+  }
+
   static double now() { return ros::Time::now().toSec(); }
 
   // Throttled per kind of reason (the text before its first number), so that a new reason is
@@ -192,6 +230,11 @@ class PolicyNode {
   ros::Subscriber cloud_sub_;
   ros::Timer watchdog_;
   exploration::SafetyFilter safety_;
+  bool masked_ = false;
+  exploration::ActionMasker masker_;
+  policy::Frame last_map_;
+  std::vector<float> scan_xy_;
+  double last_linear_ = 0.0;
   common::LidarScan scan_;
   ros::Time last_scan_;
   std::size_t refused_depth_ = 0;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace lidar_active_slam::policy {
 
@@ -30,6 +33,53 @@ AngularChoice selectAngular(const std::vector<float>& q2, int previous, double b
     choice.index = previous;
     choice.kept_previous = true;
   }
+  return choice;
+}
+
+ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>& q2,
+                          int previous_angular, double beta,
+                          const std::vector<std::uint8_t>& allowed, int stop_linear,
+                          int stop_angular) {
+  ActionChoice choice;
+  choice.linear = argmax(q1);
+  const AngularChoice turn = selectAngular(q2, previous_angular, beta);
+  choice.angular = turn.index;
+  choice.kept_previous = turn.kept_previous;
+  if (allowed.empty()) return choice;
+  const std::size_t n2 = q2.size();
+  if (allowed.size() != q1.size() * n2) {
+    throw std::invalid_argument("action mask of " + std::to_string(allowed.size()) +
+                                " entries for " + std::to_string(q1.size()) + " x " +
+                                std::to_string(n2) + " actions");
+  }
+  if (allowed[static_cast<std::size_t>(choice.linear) * n2 +
+              static_cast<std::size_t>(choice.angular)] != 0) {
+    return choice;
+  }
+  choice.kept_previous = false;
+  double best = -std::numeric_limits<double>::infinity();
+  int best_i = -1;
+  int best_j = -1;
+  for (std::size_t i = 0; i < q1.size(); ++i) {
+    for (std::size_t j = 0; j < n2; ++j) {
+      if (allowed[i * n2 + j] == 0) continue;
+      const double score = double{q1[i]} + double{q2[j]};
+      if (score > best) {
+        best = score;
+        best_i = static_cast<int>(i);
+        best_j = static_cast<int>(j);
+      }
+    }
+  }
+  if (best_i < 0) {
+    choice.linear = stop_linear;
+    choice.angular = stop_angular;
+    choice.all_masked = true;
+  } else {
+    choice.linear = best_i;
+    choice.angular = best_j;
+  }
+  choice.masked = true;
   return choice;
 }
 

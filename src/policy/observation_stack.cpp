@@ -3,9 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace lidar_active_slam::policy {
+
+namespace {
+
+/// A normalised map value at least this high is an occupied cell ("any_occupied" pooling).
+constexpr float kOccupiedLevel = 0.75F;
+
+}  // namespace
 
 FrameStack::FrameStack(const nn::InputSpec& spec, std::string name)
     : spec_(spec),
@@ -40,15 +48,22 @@ void FrameStack::push(const Frame& frame) {
   std::vector<float>& out = slots_[static_cast<std::size_t>(slot)];
   out.resize(static_cast<std::size_t>(h) * w);
   const float inv_area = 1.0F / static_cast<float>(factor * factor);
+  const bool any_occupied = spec_.pooling == "any_occupied";
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       float sum = 0.0F;
+      float top = -std::numeric_limits<float>::infinity();
       for (int i = 0; i < factor; ++i) {
         const float* row = frame.values.data() +
                            static_cast<std::size_t>(r * factor + i) * frame.width + c * factor;
-        for (int j = 0; j < factor; ++j) sum += normalise(row[j]);
+        for (int j = 0; j < factor; ++j) {
+          const float v = normalise(row[j]);
+          sum += v;
+          top = std::max(top, v);
+        }
       }
-      out[static_cast<std::size_t>(r) * w + c] = sum * inv_area;
+      out[static_cast<std::size_t>(r) * w + c] =
+          any_occupied && top >= kOccupiedLevel ? top : sum * inv_area;
     }
   }
   newest_ = slot;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/policy/beta_consistency.hpp"
@@ -55,6 +56,19 @@ Policy::Policy(const PolicyConfig& config)
   network_.setLinearPrecision(config.linear_precision == "int8" ? nn::WeightPrecision::kInt8
                                                                 : nn::WeightPrecision::kFloat32);
   network_.setNoisy(config.noisy);
+  const nn::ModelCard& card = network_.card();
+  for (std::size_t i = 0; i < card.linear_actions.size(); ++i) {
+    if (std::abs(card.linear_actions[i]) <
+        std::abs(card.linear_actions[static_cast<std::size_t>(stop_linear_)])) {
+      stop_linear_ = static_cast<int>(i);
+    }
+  }
+  for (std::size_t j = 0; j < card.angular_actions.size(); ++j) {
+    if (std::abs(card.angular_actions[j]) <
+        std::abs(card.angular_actions[static_cast<std::size_t>(stop_angular_)])) {
+      stop_angular_ = static_cast<int>(j);
+    }
+  }
 }
 
 void Policy::reset() {
@@ -62,7 +76,7 @@ void Policy::reset() {
   previous_angular_ = -1;
 }
 
-Decision Policy::decide() {
+Decision Policy::decide(const std::vector<std::uint8_t>& allowed) {
   Decision d;
   if (observations_.depth.empty()) {
     d.reason = "no depth image in the observation stack";
@@ -87,10 +101,18 @@ Decision Policy::decide() {
     return d;
   }
   const nn::ModelCard& card = network_.card();
-  d.linear_index = argmax(d.q.linear);
-  const AngularChoice turn = selectAngular(d.q.angular, previous_angular_, config_.beta);
-  d.angular_index = turn.index;
-  d.kept_previous_turn = turn.kept_previous;
+  if (!allowed.empty() && allowed.size() != d.q.linear.size() * d.q.angular.size()) {
+    d.reason = "the action mask has " + std::to_string(allowed.size()) + " entries, not " +
+               std::to_string(d.q.linear.size() * d.q.angular.size());
+    return d;
+  }
+  const ActionChoice choice = selectAction(d.q.linear, d.q.angular, previous_angular_, config_.beta,
+                                           allowed, stop_linear_, stop_angular_);
+  d.linear_index = choice.linear;
+  d.angular_index = choice.angular;
+  d.kept_previous_turn = choice.kept_previous;
+  d.masked = choice.masked;
+  d.all_masked = choice.all_masked;
   d.chosen_linear_velocity = card.linear_actions[d.linear_index];
   d.linear_velocity = d.chosen_linear_velocity;
   if (config_.max_linear_speed > 0.0 && d.linear_velocity > config_.max_linear_speed) {

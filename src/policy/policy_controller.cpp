@@ -73,7 +73,8 @@ std::string PolicyController::onLocalMap(const Frame& map, double now) {
   return "";
 }
 
-DriveCommand PolicyController::onDepthImage(const Frame& depth, double now) {
+DriveCommand PolicyController::onDepthImage(const Frame& depth, double now,
+                                            const std::vector<std::uint8_t>& allowed) {
   const std::string went_back = resetIfTimeWentBack(now);
   last_depth_ = now;  // received: this callback answers it, the timer need not
   if (!went_back.empty()) return stop(went_back);
@@ -95,7 +96,7 @@ DriveCommand PolicyController::onDepthImage(const Frame& depth, double now) {
   }
   DriveCommand command;
   command.publish = true;
-  command.decision = policy_->decide();
+  command.decision = policy_->decide(allowed);
   if (!command.decision.ok) {
     command.stop_reason = command.decision.reason;
     return command;

@@ -31,6 +31,24 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   params.get("cloud_topic", &config.cloud_topic);
   params.get("max_scan_age", &config.max_scan_age);
   loadSafetyFilterConfig(params, "safety_", &config.safety);
+  params.get("action_mask", &config.action_mask);
+  params.get("action_mask_map_resolution", &config.action_mask_map_resolution);
+  if (config.action_mask != "card" && config.action_mask != "on" && config.action_mask != "off") {
+    throw std::invalid_argument("action_mask = '" + config.action_mask +
+                                "': must be card, on or off");
+  }
+  if (!std::isfinite(config.action_mask_map_resolution) ||
+      config.action_mask_map_resolution <= 0.0) {
+    throw std::invalid_argument(common::badValue(
+        "action_mask_map_resolution", config.action_mask_map_resolution, "must be > 0 m"));
+  }
+  exploration::SafetyFilterConfig& f = config.mask.filter;
+  f.sensor_offset_x = config.safety.sensor_offset_x;
+  f.sensor_offset_y = config.safety.sensor_offset_y;
+  f.sensor_offset_z = config.safety.sensor_offset_z;
+  f.base_link_height = config.safety.base_link_height;
+  f.min_obstacle_height = config.safety.min_obstacle_height;
+  f.max_obstacle_height = config.safety.max_obstacle_height;
 
   for (const auto& [name, topic] :
        {std::pair<const char*, const std::string*>{"depth_topic", &config.depth_topic},

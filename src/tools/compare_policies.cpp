@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,7 +24,10 @@ const char* kUsage =
     "usage: compare_policies --model CARD.yaml [--runs N] [--world-size M | --world FILE.world]\n"
     "                        [--time-limit S] [--seed S] [--agents "
     "policy,random,reactive,frontier]\n"
-    "                        [--start X,Y,YAW] [--output FILE.csv]\n"
+    "                        [--start X,Y,YAW] [--output FILE.csv] [--action-mask "
+    "card|on|off]\n"
+    "  --action-mask: the policy with the safety action mask (on), without (off), or as its card\n"
+    "  says (card, the default).\n"
     "  Held-out training-kind worlds of M x M m with seeds S, S+1, ... (default 900000, above\n"
     "  every training seed), or one world file with a new start per run.\n";
 
@@ -59,6 +63,7 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 900000;
     bool have_start = false;
     sim::Pose2 start;
+    std::optional<bool> action_mask;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       const auto next = [&]() -> std::string {
@@ -81,7 +86,15 @@ int main(int argc, char** argv) {
         agents_text = next();
       else if (a == "--output")
         output = next();
-      else if (a == "--start") {
+      else if (a == "--action-mask") {
+        const std::string v = next();
+        if (v == "on")
+          action_mask = true;
+        else if (v == "off")
+          action_mask = false;
+        else if (v != "card")
+          throw std::invalid_argument("--action-mask '" + v + "': must be card, on or off");
+      } else if (a == "--start") {
         const std::vector<std::string> v = split(next());
         if (v.size() != 3) throw std::invalid_argument("--start wants X,Y,YAW");
         start.x = std::stod(v[0]);
@@ -126,7 +139,7 @@ int main(int argc, char** argv) {
         const std::uint64_t s = seed + static_cast<std::uint64_t>(r);
         std::unique_ptr<learning::Teacher> agent;
         if (name == "policy")
-          agent = std::make_unique<learning::GreedyPolicyAgent>(model, 0.05);
+          agent = std::make_unique<learning::GreedyPolicyAgent>(model, 0.05, action_mask);
         else if (name == "random")
           agent = std::make_unique<learning::RandomAgent>(s);
         else if (name == "reactive")

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,7 @@ const char* kUsage =
     "                --pose ground_truth|lio --output DIR [--model FILE] [--pedestrians FILE]\n"
     "                [--start X,Y,YAW] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
     "                [--safety-filter on|off] [--frontier-config FILE.yaml]\n"
+    "                [--action-mask card|on|off]\n"
     "  --model: the policy's model card (default: models/trained_compact.yaml, the trained one)\n"
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
@@ -47,7 +49,8 @@ const char* kUsage =
     "command (off by\n"
     "  default, as in the paper); --frontier-config: frontier_node's parameters "
     "(config/frontier.yaml\n"
-    "  layout) instead of the built-in defaults.\n";
+    "  layout) instead of the built-in defaults. --action-mask: the policy with the safety action\n"
+    "  mask (on), without (off), or as its model card says (card, the default).\n";
 
 struct Options {
   std::string world;
@@ -65,6 +68,7 @@ struct Options {
   std::string model_path;
   std::string frontier_config;
   bool safety_filter = false;
+  std::optional<bool> action_mask;  ///< unset: as the model card says
 };
 
 [[noreturn]] void fail(const std::string& why, int code = 1) {
@@ -137,6 +141,12 @@ Options parse(int argc, char** argv) {
       if (value != "on" && value != "off")
         fail("--safety-filter '" + value + "': must be on or off");
       o.safety_filter = value == "on";
+    } else if (flag == "--action-mask") {
+      if (value == "on" || value == "off") {
+        o.action_mask = value == "on";
+      } else if (value != "card") {
+        fail("--action-mask '" + value + "': must be card, on or off");
+      }
     } else {
       fail("unknown option " + flag + "\n" + kUsage);
     }
@@ -275,7 +285,7 @@ int main(int argc, char** argv) {
     if (o.planner == "frontier") {
       agent = std::make_unique<exploration::FrontierAgent>(frontier_config);
     } else {
-      agent = std::make_unique<exploration::PolicyAgent>(o.model);
+      agent = std::make_unique<exploration::PolicyAgent>(o.model, o.action_mask);
     }
   } catch (const std::exception& error) {
     fail(error.what());

@@ -95,6 +95,34 @@ TEST(ModelCard, ShippedCardsParseWithThePaperActionTables) {
   }
 }
 
+TEST(ModelCard, TheMaskedCardKeepsTheShapeWithAStopActionPoolingAndTheMask) {
+  const ModelCard compact = ModelCard::fromFile(kModels + "compact.yaml");
+  const ModelCard masked = ModelCard::fromFile(kModels + "compact_masked.yaml");
+  EXPECT_FALSE(compact.action_mask);
+  EXPECT_EQ(compact.map_input.pooling, "mean");
+  EXPECT_TRUE(masked.action_mask);
+  EXPECT_EQ(masked.map_input.pooling, "any_occupied");
+  EXPECT_EQ(masked.depth_input.pooling, "mean");
+  EXPECT_DOUBLE_EQ(masked.linear_actions[0], 0.0);
+  // The same network: the compact weights load into it tensor for tensor.
+  DualBranchQNetwork a(compact);
+  DualBranchQNetwork b(masked);
+  EXPECT_EQ(a.parameterCount(), b.parameterCount());
+  EXPECT_NO_THROW(b.loadWeights(kModels + "compact.safetensors"));
+  const std::string good = readAll(kModels + "compact_masked.yaml");
+  const auto error = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    return errorOf([&] { ModelCard::fromYaml(text, "card.yaml"); });
+  };
+  EXPECT_NE(error("pooling: any_occupied", "pooling: median").find("'median' is not one of"),
+            std::string::npos);
+  EXPECT_NE(error("action_mask: true", "action_mask: maybe").find("action_mask: is not true"),
+            std::string::npos);
+}
+
 TEST(ModelCard, BadCardsNameTheKey) {
   const std::string good = readAll(kModels + "compact.yaml");
   const auto error = [&](const std::string& from, const std::string& to) {

@@ -1,5 +1,8 @@
 // Eq. 7 at and around its threshold, and action selection on hand-made Q values.
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -77,6 +80,52 @@ TEST(BetaSchedule, RampsLinearlyFromStartToEnd) {
   EXPECT_DOUBLE_EQ(betaSchedule(200000), 0.05);
   EXPECT_DOUBLE_EQ(betaSchedule(500000), 0.05);
   EXPECT_DOUBLE_EQ(betaSchedule(-5), 0.001);
+}
+
+// 3 linear x 2 angular actions; the mask is linear-major.
+TEST(SelectAction, WithoutAMaskItIsArgmaxAndEq7) {
+  const std::vector<float> q1 = {0.1F, 0.9F, 0.3F};
+  const std::vector<float> q2 = {0.2F, 0.4F};
+  const ActionChoice c = selectAction(q1, q2, -1, 0.05, {}, 0, 0);
+  EXPECT_EQ(c.linear, 1);
+  EXPECT_EQ(c.angular, 1);
+  EXPECT_FALSE(c.masked);
+  // beta-consistency as selectAngular: a large beta keeps the previous turn.
+  const ActionChoice kept = selectAction(q1, q2, 0, 0.9, {}, 0, 0);
+  EXPECT_EQ(kept.angular, 0);
+  EXPECT_TRUE(kept.kept_previous);
+  // An all-allowed mask changes nothing.
+  const ActionChoice same = selectAction(q1, q2, 0, 0.9, std::vector<std::uint8_t>(6, 1), 0, 0);
+  EXPECT_EQ(same.linear, kept.linear);
+  EXPECT_EQ(same.angular, kept.angular);
+  EXPECT_FALSE(same.masked);
+}
+
+TEST(SelectAction, AMaskedChoiceTakesTheBestAllowedPair) {
+  const std::vector<float> q1 = {0.1F, 0.9F, 0.3F};
+  const std::vector<float> q2 = {0.2F, 0.4F};
+  // (1, 1) and (1, 0) masked: the best allowed sum is (2, 1) = 0.7, not (0, 1) = 0.5.
+  const std::vector<std::uint8_t> allowed = {1, 1, 0, 0, 1, 1};
+  const ActionChoice c = selectAction(q1, q2, -1, 0.05, allowed, 0, 0);
+  EXPECT_EQ(c.linear, 2);
+  EXPECT_EQ(c.angular, 1);
+  EXPECT_TRUE(c.masked);
+  EXPECT_FALSE(c.all_masked);
+  // A kept turn that is masked is not kept.
+  const ActionChoice k = selectAction(q1, q2, 0, 0.9, {1, 1, 1, 0, 1, 1}, 0, 0);
+  EXPECT_EQ(k.linear, 1);
+  EXPECT_EQ(k.angular, 1);
+  EXPECT_FALSE(k.kept_previous);
+}
+
+TEST(SelectAction, NothingAllowedTakesTheStopAction) {
+  const ActionChoice c = selectAction({0.1F, 0.9F, 0.3F}, {0.2F, 0.4F}, -1, 0.05,
+                                      std::vector<std::uint8_t>(6, 0), 0, 1);
+  EXPECT_EQ(c.linear, 0);
+  EXPECT_EQ(c.angular, 1);
+  EXPECT_TRUE(c.all_masked);
+  EXPECT_THROW(selectAction({0.1F, 0.9F}, {0.2F, 0.4F}, -1, 0.05, {1, 1, 1}, 0, 0),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -73,6 +73,30 @@ TEST(FrameStack, AveragesALargerMapDownToTheCardSize) {
   EXPECT_FLOAT_EQ(stack.tensor()[1], 0.875F);
 }
 
+TEST(FrameStack, AnyOccupiedPoolingShowsASingleOccupiedCell) {
+  nn::InputSpec spec;
+  spec.channels = 1;
+  spec.height = 1;
+  spec.width = 2;
+  spec.normalisation = {1.0, 0.0, 1.0, 0.5};
+  // 4 x 8 -> 1 x 2: the left 4 x 4 block free but one occupied cell (a table leg), the right one
+  // half free, half unknown.
+  std::vector<float> cells(32, 0.0F);
+  cells[1 * 8 + 2] = 1.0F;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 6; c < 8; ++c) cells[static_cast<std::size_t>(r * 8 + c)] = 0.5F;
+  }
+  FrameStack mean(spec, "local map");
+  mean.push(Frame{4, 8, cells});
+  EXPECT_FLOAT_EQ(mean.tensor()[0], 1.0F / 16.0F);  // the mean hides it: 0.06
+  EXPECT_FLOAT_EQ(mean.tensor()[1], 0.25F);
+  spec.pooling = "any_occupied";
+  FrameStack occupied(spec, "local map");
+  occupied.push(Frame{4, 8, cells});
+  EXPECT_FLOAT_EQ(occupied.tensor()[0], 1.0F);   // occupied
+  EXPECT_FLOAT_EQ(occupied.tensor()[1], 0.25F);  // no occupied cell: still the mean
+}
+
 TEST(FrameStack, RefusesFramesThatCannotBecomeTheInput) {
   nn::InputSpec spec;
   spec.height = 16;

@@ -71,6 +71,23 @@ TEST(PolicyConfig, BadValuesAreNamed) {
   EXPECT_NE(message("safety_enabled: maybe").find("safety_enabled"), std::string::npos);
   EXPECT_NE(message("max_scan_age: 0").find("max_scan_age"), std::string::npos);
   EXPECT_NE(message("cloud_topic: ''").find("cloud_topic is empty"), std::string::npos);
+  EXPECT_NE(message("action_mask: sometimes").find("action_mask = 'sometimes'"), std::string::npos);
+  EXPECT_NE(message("action_mask_map_resolution: 0").find("action_mask_map_resolution"),
+            std::string::npos);
+}
+
+TEST(PolicyConfig, TheActionMaskFollowsTheCardWithTheSafetySensorOffsets) {
+  YAML::Node root = YAML::LoadFile(kConfig);
+  root["model_card"] = "models/compact.yaml";
+  root["safety_sensor_offset_z"] = 0.42;
+  const PolicyNodeConfig config = loadPolicyNodeConfig(YamlParamReader(root));
+  EXPECT_EQ(config.action_mask, "card");
+  EXPECT_DOUBLE_EQ(config.action_mask_map_resolution, 0.4);
+  EXPECT_DOUBLE_EQ(config.mask.filter.sensor_offset_z, 0.42);
+  // Footprint, margin and braking stay the training's.
+  EXPECT_DOUBLE_EQ(config.mask.filter.stop_margin,
+                   exploration::ActionMaskConfig{}.filter.stop_margin);
+  EXPECT_DOUBLE_EQ(config.mask.filter.linear_deceleration, 2.0);
 }
 
 TEST(PolicyConfig, ImagesBecomeFrames) {

@@ -1,8 +1,12 @@
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "lidar_active_slam/encoding/depth_image_encoder.hpp"
+#include "lidar_active_slam/exploration/action_mask.hpp"
 #include "lidar_active_slam/exploration/headless_exploration.hpp"
 #include "lidar_active_slam/mapping/local_map.hpp"
 #include "lidar_active_slam/policy/policy.hpp"
@@ -14,7 +18,14 @@ namespace lidar_active_slam::exploration {
 class PolicyAgent : public ExplorationAgent {
  public:
   /// Throws std::invalid_argument for a model card (and weights beside it) that do not load.
-  explicit PolicyAgent(const std::string& model_card);
+  /// `action_mask`: act with the safety action mask (ActionMasker on the mapper's grid and the
+  /// step's scan, as ExplorationEnv::actionMask); unset: as the card says.
+  explicit PolicyAgent(const std::string& model_card,
+                       std::optional<bool> action_mask = std::nullopt,
+                       const ActionMaskConfig& mask_config = ActionMaskConfig{});
+  /// Decisions the mask changed, and those where it allowed nothing.
+  long maskedDecisions() const { return masked_decisions_; }
+  long allMaskedDecisions() const { return all_masked_decisions_; }
   void reset(const HeadlessExploration& env) override;
   sim::Twist2 decide(const HeadlessExploration& env, const ExplorationStep& step) override;
 
@@ -24,6 +35,11 @@ class PolicyAgent : public ExplorationAgent {
   encoding::DepthImage depth_;
   mapping::LocalMap local_map_;
   policy::Frame frame_;
+  bool masked_ = false;
+  ActionMasker masker_;
+  std::vector<float> mask_points_;
+  long masked_decisions_ = 0;
+  long all_masked_decisions_ = 0;
 };
 
 }  // namespace lidar_active_slam::exploration

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <utility>
@@ -37,15 +38,25 @@ class ReactiveAgent : public Teacher {
 class GreedyPolicyAgent : public Teacher {
  public:
   /// Throws std::invalid_argument / nn::WeightFileError for a card or weights that do not load.
-  GreedyPolicyAgent(const std::string& model_card, double beta);
+  /// `action_mask`: act with the environment's safety action mask (ExplorationEnv::actionMask);
+  /// unset: as the card says (`action_mask`).
+  GreedyPolicyAgent(const std::string& model_card, double beta,
+                    std::optional<bool> action_mask = std::nullopt);
   void reset(const ExplorationEnv&) override { previous_ = -1; }
   std::pair<int, int> act(ExplorationEnv& env) override;
   const nn::ModelCard& card() const { return network_->card(); }
+  bool masked() const { return masked_; }
+  /// Decisions the mask changed, and those where it allowed nothing (the stop action).
+  long maskedDecisions() const { return masked_decisions_; }
+  long allMaskedDecisions() const { return all_masked_decisions_; }
 
  private:
   std::unique_ptr<nn::DualBranchQNetwork> network_;
   double beta_;
+  bool masked_ = false;
   int previous_ = -1;
+  long masked_decisions_ = 0;
+  long all_masked_decisions_ = 0;
 };
 
 /// The horizontal distance (m) of the nearest return within +-half_angle of straight ahead that is

@@ -8,6 +8,7 @@
 
 #include "lidar_active_slam/common/lidar_scan.hpp"
 #include "lidar_active_slam/encoding/depth_image_encoder.hpp"
+#include "lidar_active_slam/exploration/action_mask.hpp"
 #include "lidar_active_slam/mapping/occupancy_mapper.hpp"
 #include "lidar_active_slam/nn/model_card.hpp"
 #include "lidar_active_slam/nn/tensor.hpp"
@@ -38,6 +39,9 @@ struct ExplorationEnvConfig {
   int start_attempts = 200;  ///< random starts tried before reset gives up
   double start_clearance =
       0.45;  ///< m, a random start keeps this from obstacles (body corner 0.42)
+  /// The safety action mask's footprint, margin and braking (actionMask()); whether an agent
+  /// uses the mask is the model card's `action_mask` (or the agent's override).
+  exploration::ActionMaskConfig action_mask;
 
   /// Empty when valid, else a sentence naming the bad field and its value.
   std::string validate() const;
@@ -114,6 +118,12 @@ class ExplorationEnv {
   const nn::Tensor& depthObservation() { return observations_.depth.tensor(); }
   const nn::Tensor& mapObservation() { return observations_.map.tensor(); }
 
+  /// The safety action mask now (linear-major, 1 = allowed): the swept path of every action of
+  /// the card against the occupied cells of the 0.4 m grid near the robot and the latest scan's
+  /// returns at obstacle height, from the speed driven now (exploration::ActionMasker).
+  std::vector<std::uint8_t> actionMask();
+  const exploration::ActionMasker& actionMasker() const { return masker_; }
+
   const StepInfo& info() const { return info_; }
   bool done() const { return end_ != EpisodeEnd::kRunning; }
   const nn::ModelCard& card() const { return card_; }
@@ -145,6 +155,8 @@ class ExplorationEnv {
   std::unique_ptr<mapping::OccupancyMapper> mapper_;
   encoding::DepthImageEncoder encoder_;
   policy::ObservationStack observations_;
+  exploration::ActionMasker masker_;
+  std::vector<float> mask_points_;
   std::shared_ptr<const sim::World> world_;
   std::shared_ptr<const sim::GroundTruthMap> ground_truth_;
   std::shared_ptr<const mapping::ExplorableRegion> region_;

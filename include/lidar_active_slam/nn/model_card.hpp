@@ -32,6 +32,11 @@ struct InputSpec {
   int width = 0;
   std::string encoding;  ///< what the raw pixel values mean, in words
   InputNormalisation normalisation;
+  /// How a frame larger than the input by a whole factor is pooled down (optional key
+  /// `pooling`): "mean" (the default) or "any_occupied": a block holding a normalised value of
+  /// at least 0.75 (an occupied cell of the local map) reads its maximum, any other the mean, so
+  /// that one occupied 0.4 m cell (a table leg) shows in the compact card's 1.6 m cell.
+  std::string pooling = "mean";
 };
 
 /// The YAML model card: architecture, input sizes and normalisation, action tables. The weights
@@ -53,6 +58,9 @@ struct ModelCard {
   std::vector<LayerSpec> angular_advantage_stream;
   std::vector<double> linear_actions;   ///< m/s
   std::vector<double> angular_actions;  ///< rad/s
+  /// Optional key `action_mask`: the model acts (and was trained) with the safety action mask
+  /// (exploration/action_mask.hpp); every actor of this package applies it when true.
+  bool action_mask = false;
 
   /// Throws std::invalid_argument naming the file and the bad key.
   static ModelCard fromFile(const std::string& path);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 namespace lidar_active_slam::policy {
@@ -24,5 +25,24 @@ double betaSchedule(long iteration, double start = 0.001, double end = 0.05,
 
 /// Index of the largest value (the first one on ties).
 int argmax(const std::vector<float>& q);
+
+/// Both actions of one decision.
+struct ActionChoice {
+  int linear = 0;
+  int angular = 0;
+  bool kept_previous = false;  ///< beta-consistency held the previous turn
+  bool masked = false;         ///< the unmasked choice was not allowed and another one was taken
+  bool all_masked = false;     ///< nothing was allowed: the stop action was taken
+};
+
+/// The decision of every actor (trainer, evaluation agents, policy_node): argmax Q1 and eq. 7 on
+/// Q2; where `allowed` (linear-major, allowed[i * |Q2| + j], empty: everything allowed) forbids
+/// that pair, the allowed pair with the largest Q1[i] + Q2[j] (both branches estimate the same
+/// return); where nothing is allowed, (stop_linear, stop_angular). Throws std::invalid_argument
+/// for a mask of the wrong size.
+ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>& q2,
+                          int previous_angular, double beta,
+                          const std::vector<std::uint8_t>& allowed, int stop_linear,
+                          int stop_angular);
 
 }  // namespace lidar_active_slam::policy

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "lidar_active_slam/nn/dual_branch_network.hpp"
 #include "lidar_active_slam/policy/observation_stack.hpp"
@@ -37,6 +39,8 @@ struct Decision {
   double angular_velocity = 0.0;        ///< rad/s (chosen and executed)
   bool speed_capped = false;            ///< the cap lowered the chosen linear velocity
   bool kept_previous_turn = false;
+  bool masked = false;      ///< the safety action mask changed the choice
+  bool all_masked = false;  ///< the mask allowed nothing: the stop action was taken
   double inference_ms = 0.0;
 };
 
@@ -48,8 +52,13 @@ class Policy {
   explicit Policy(const PolicyConfig& config);
 
   ObservationStack& observations() { return observations_; }
-  /// Decides from the current stacks; never throws.
-  Decision decide();
+  /// Decides from the current stacks; never throws. `allowed`: the safety action mask
+  /// (exploration::ActionMasker, linear-major), or empty for none; a mask of the wrong size
+  /// gives no decision.
+  Decision decide(const std::vector<std::uint8_t>& allowed = {});
+  /// The action taken when the mask allows nothing: the slowest linear action, the smallest turn.
+  int stopLinearIndex() const { return stop_linear_; }
+  int stopAngularIndex() const { return stop_angular_; }
   /// Forgets the stacks and the previous turn (after an input gap).
   void reset();
 
@@ -62,6 +71,8 @@ class Policy {
   ObservationStack observations_;
   std::mt19937_64 noise_rng_;
   int previous_angular_ = -1;
+  int stop_linear_ = 0;
+  int stop_angular_ = 0;
 };
 
 }  // namespace lidar_active_slam::policy

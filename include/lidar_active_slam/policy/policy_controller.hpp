@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "lidar_active_slam/policy/policy.hpp"
 
@@ -26,8 +28,10 @@ class PolicyController {
 
   /// Stores the map; a malformed one is refused (the reason returned, "" when accepted).
   std::string onLocalMap(const Frame& map, double now);
-  /// Decides on this depth image.
-  DriveCommand onDepthImage(const Frame& depth, double now);
+  /// Decides on this depth image; `allowed`: the safety action mask (Policy::decide), empty for
+  /// none.
+  DriveCommand onDepthImage(const Frame& depth, double now,
+                            const std::vector<std::uint8_t>& allowed = {});
   /// Called by a timer: a zero command while depth images are missing or stale.
   DriveCommand onTimer(double now);
 

@@ -4,6 +4,7 @@
 
 #include <sensor_msgs/Image.h>
 
+#include "lidar_active_slam/exploration/action_mask.hpp"
 #include "lidar_active_slam/exploration/safety_filter.hpp"
 #include "lidar_active_slam/policy/observation_stack.hpp"
 #include "lidar_active_slam/policy/policy.hpp"
@@ -31,6 +32,15 @@ struct PolicyNodeConfig {
   std::string cloud_topic = "/velodyne_points";
   double max_scan_age = 0.3;
   CloudConversionConfig cloud;
+  /// The safety action mask (exploration/action_mask.hpp) on the policy's decisions: "card" (the
+  /// default: as the model card's action_mask says), "on" or "off". Its obstacles: the occupied
+  /// cells of the local map (map_resolution m each) and the latest scan on cloud_topic; its
+  /// footprint, margin and braking the training's (ActionMaskConfig's defaults), its sensor offset
+  /// and obstacle heights the safety filter's.
+  std::string action_mask = "card";
+  double action_mask_map_resolution = 0.4;  ///< m per local-map cell (occupancy_node's)
+  /// The mask's settings as used (built from the above by loadPolicyNodeConfig).
+  exploration::ActionMaskConfig mask;
 };
 
 /// Reads and validates the node's parameters; throws std::invalid_argument naming the bad one.

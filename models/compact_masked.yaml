@@ -1,0 +1,57 @@
+# The compact card (compact.yaml) with the three fixes of README "Why the policy collides": the
+# same network shape (so that weights trained on compact.yaml fine-tune on it), but the slowest
+# linear action is 0 m/s (stop, or turn on the spot) instead of 0.1, the local map is pooled
+# "any_occupied" (a 1.6 m cell holding one occupied 0.4 m cell reads occupied, not 1/16), and the
+# policy acts with the safety action mask (exploration/action_mask.hpp) in training, evaluate,
+# compare_policies and policy_node.
+name: compact_masked
+action_mask: true
+architecture: dual_branch_d3qn
+weights: compact.safetensors
+noisy_sigma0: 0.5
+inputs:
+  depth:
+    shape: [3, 16, 256]
+    encoding: "range in metres per pixel (16 rings x 256 azimuth bins); no-return pixels hold max_range 80"
+    normalisation: {divide_by: 80.0, clamp_min: 0.0, clamp_max: 1.0, non_finite: 1.0}
+  map:
+    shape: [3, 64, 64]
+    encoding: "occupancy per 1.6 m cell (occupied 1 where any of its 4 x 4 cells of the 0.4 m map is occupied, else their mean), robot-centred, heading-up: free 0, unknown 0.5, occupied 1"
+    normalisation: {divide_by: 1.0, clamp_min: 0.0, clamp_max: 1.0, non_finite: 0.5}
+    pooling: any_occupied
+branches:
+  depth:  # 3x16x256 -> 16x7x63 -> 32x5x30 -> 32x3x14 = 1344 -> 256
+    - {type: conv2d, out: 16, kernel: [4, 8], stride: [2, 4]}
+    - {type: relu}
+    - {type: conv2d, out: 32, kernel: [3, 4], stride: [1, 2]}
+    - {type: relu}
+    - {type: conv2d, out: 32, kernel: [3, 3], stride: [1, 2]}
+    - {type: relu}
+    - {type: linear, out: 256}
+    - {type: relu}
+  map:  # 3x64x64 -> 16x15x15 -> 32x6x6 -> 32x4x4 = 512 -> 256
+    - {type: conv2d, out: 16, kernel: [8, 8], stride: [4, 4]}
+    - {type: relu}
+    - {type: conv2d, out: 32, kernel: [4, 4], stride: [2, 2]}
+    - {type: relu}
+    - {type: conv2d, out: 32, kernel: [3, 3], stride: [1, 1]}
+    - {type: relu}
+    - {type: linear, out: 256}
+    - {type: relu}
+streams:  # on the 512 concatenated features
+  value:
+    - {type: noisy_linear, out: 128}
+    - {type: relu}
+    - {type: noisy_linear, out: 1}
+  linear_advantage:
+    - {type: noisy_linear, out: 128}
+    - {type: relu}
+    - {type: noisy_linear, out: 9}
+  angular_advantage:
+    - {type: noisy_linear, out: 128}
+    - {type: relu}
+    - {type: noisy_linear, out: 9}
+actions:
+  linear: [0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.5, 1.8]  # m/s
+  angular: [-1.0471975511965976, -0.7853981633974483, -0.5235987755982988, -0.2617993877991494, 0.0,
+            0.2617993877991494, 0.5235987755982988, 0.7853981633974483, 1.0471975511965976]

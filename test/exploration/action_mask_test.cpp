@@ -1,0 +1,180 @@
+#include "lidar_active_slam/exploration/action_mask.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace lidar_active_slam::exploration {
+namespace {
+
+// The compact_masked card's tables: linear 0 (stop / turn on the spot) to 1.8 m/s, 9 turns.
+const std::vector<double> kLinear = {0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.5, 1.8};
+const std::vector<double> kAngular = {
+    -1.0471975511965976, -0.7853981633974483, -0.5235987755982988, -0.2617993877991494, 0.0,
+    0.2617993877991494,  0.5235987755982988,  0.7853981633974483,  1.0471975511965976};
+
+/// A wall of points across the path at x = distance (base_link), from y = -3 to 3 m.
+std::vector<float> wallAhead(double distance) {
+  std::vector<float> xy;
+  for (double y = -3.0; y <= 3.0; y += 0.02) {
+    xy.push_back(static_cast<float>(distance));
+    xy.push_back(static_cast<float>(y));
+  }
+  return xy;
+}
+
+bool allowedAt(const std::vector<std::uint8_t>& mask, int i, int j) {
+  return mask[static_cast<std::size_t>(i) * kAngular.size() + static_cast<std::size_t>(j)] != 0;
+}
+
+mapping::OccupancyGridConfig gridConfig() {
+  mapping::OccupancyGridConfig config;
+  config.resolution = 0.4;  // the exploration env's grid
+  return config;
+}
+
+TEST(ActionMask, FreeSpaceMasksNothing) {
+  ActionMasker masker(ActionMaskConfig{}, kLinear, kAngular);
+  masker.setObstacles(std::vector<float>{});
+  for (double speed : {0.0, 0.5, 1.8}) {
+    const std::vector<std::uint8_t> mask = masker.allowed(speed);
+    ASSERT_EQ(mask.size(), kLinear.size() * kAngular.size());
+    for (std::uint8_t a : mask) EXPECT_EQ(a, 1);
+  }
+  // Far obstacles (a wall 5 m ahead) mask nothing either.
+  masker.setObstacles(wallAhead(5.0));
+  for (std::uint8_t a : masker.allowed(1.8)) EXPECT_EQ(a, 1);
+}
+
+TEST(ActionMask, AWallAheadMasksTheForwardActionsThatCannotStop) {
+  const ActionMaskConfig config;
+  ActionMasker masker(config, kLinear, kAngular);
+  // The front is 0.305 m ahead of base_link, the margin 0.05: a wall at 0.8 m leaves 0.445 m.
+  masker.setObstacles(wallAhead(0.8));
+  const std::vector<std::uint8_t> mask = masker.allowed(0.0);
+  const SafetyFilterConfig& f = config.filter;
+  const double free = 0.8 - f.footprint_front - f.stop_margin;
+  for (std::size_t i = 0; i < kLinear.size(); ++i) {
+    const double v = kLinear[i];
+    const double stop = f.reaction_time * v + v * v / (2.0 * f.linear_deceleration);
+    // Straight ahead: allowed exactly while the stopping distance fits into the free travel
+    // (2 cm path steps; actions within a step of the edge are not asserted).
+    if (std::abs(stop - free) < 0.03) continue;
+    EXPECT_EQ(allowedAt(mask, static_cast<int>(i), 4), stop < free) << "v " << v;
+  }
+  // The fastest ones are masked whatever the turn: the wall spans the whole front.
+  for (std::size_t j = 0; j < kAngular.size(); ++j) EXPECT_FALSE(allowedAt(mask, 8, int(j)));
+  // Turning on the spot stays allowed (the wall is beyond the corners' circle, 0.42 m).
+  for (std::size_t j = 0; j < kAngular.size(); ++j) EXPECT_TRUE(allowedAt(mask, 0, int(j)));
+}
+
+TEST(ActionMask, TheSpeedDrivenNowCountsEvenForASlowAction) {
+  ActionMasker masker(ActionMaskConfig{}, kLinear, kAngular);
+  masker.setObstacles(wallAhead(1.0));
+  // Standing: 0.2 m/s straight on is fine; at 1.5 m/s the drive needs 0.15 + 0.5625 m to stop
+  // and has 0.645 m, so every forward action and even the stop action are masked.
+  EXPECT_TRUE(allowedAt(masker.allowed(0.0), 1, 4));
+  const std::vector<std::uint8_t> fast = masker.allowed(1.5);
+  EXPECT_FALSE(allowedAt(fast, 1, 4));
+  EXPECT_FALSE(allowedAt(fast, 0, 4));
+}
+
+TEST(ActionMask, AnObstacleBesideTheFlankMasksTheTurnTowardsIt) {
+  ActionMasker masker(ActionMaskConfig{}, kLinear, kAngular);
+  // A thin table leg 2 cm outside the grown left flank (0.29 + 0.05 m), near the front: a turn
+  // on the spot to the left sweeps the front-left corner into it within 0.08 rad; turning right
+  // would reach it with the rear-left corner only after 1.3 rad, beyond any stopping angle.
+  masker.setObstacles({0.25F, 0.36F});
+  const std::vector<std::uint8_t> mask = masker.allowed(0.0);
+  for (int j = 5; j < 9; ++j) EXPECT_FALSE(allowedAt(mask, 0, j)) << j;  // left on the spot
+  for (int j = 0; j < 4; ++j) EXPECT_TRUE(allowedAt(mask, 0, j)) << j;   // right on the spot
+  EXPECT_TRUE(allowedAt(mask, 0, 4));                                    // standing still
+  EXPECT_TRUE(allowedAt(mask, 1, 4));  // straight on at 0.2 m/s: the leg passes beside
+}
+
+TEST(ActionMask, TheGridRemembersWhatTheBlindZoneHides) {
+  ActionMasker masker(ActionMaskConfig{}, kLinear, kAngular);
+  mapping::OccupancyGrid2D grid(gridConfig());
+  // The robot at (10, 10) facing +y; an occupied 0.4 m cell 0.8 m ahead of it, no scan returns.
+  const mapping::CellIndex cell = grid.cellOf(10.0, 10.8);
+  grid.setLogOdds(cell, 3.0F);
+  masker.setObstacles(grid, 10.0, 10.0, M_PI / 2.0, {});
+  EXPECT_GT(masker.obstacleCount(), 0U);
+  const std::vector<std::uint8_t> mask = masker.allowed(0.0);
+  EXPECT_FALSE(allowedAt(mask, 8, 4));
+  EXPECT_TRUE(allowedAt(mask, 0, 4));
+  // Facing away from it (-y) nothing forward is masked.
+  masker.setObstacles(grid, 10.0, 10.0, -M_PI / 2.0, {});
+  for (std::uint8_t a : masker.allowed(0.0)) EXPECT_EQ(a, 1);
+  // A free or unknown cell masks nothing.
+  grid.setLogOdds(cell, -3.0F);
+  masker.setObstacles(grid, 10.0, 10.0, M_PI / 2.0, {});
+  EXPECT_EQ(masker.obstacleCount(), 0U);
+}
+
+TEST(ActionMask, TheLocalMapOfPolicyNodeGivesTheSameObstacles) {
+  ActionMasker from_map(ActionMaskConfig{}, kLinear, kAngular);
+  ActionMasker from_grid(ActionMaskConfig{}, kLinear, kAngular);
+  // 256 x 256 at 0.4 m, robot-centred, heading-up: row 126, column 127 is the cell 0.4-0.8 m
+  // ahead and 0-0.4 m to the left.
+  std::vector<float> cells(256 * 256, 0.0F);
+  cells[126 * 256 + 127] = 1.0F;
+  cells[10 * 256 + 10] = 1.0F;  // far away (beyond map_radius): ignored
+  from_map.setObstaclesFromLocalMap(cells, 256, 0.4, {});
+  EXPECT_EQ(from_map.obstacleCount(), 4U);
+  // The same cell in a grid, the robot at the origin facing +x.
+  mapping::OccupancyGrid2D grid(gridConfig());
+  grid.setLogOdds(grid.cellOf(0.6, 0.2), 3.0F);
+  from_grid.setObstacles(grid, 0.0, 0.0, 0.0, {});
+  EXPECT_EQ(from_map.allowed(0.0), from_grid.allowed(0.0));
+  EXPECT_FALSE(allowedAt(from_map.allowed(0.0), 8, 4));
+  EXPECT_THROW(from_map.setObstaclesFromLocalMap(cells, 255, 0.4, {}), std::invalid_argument);
+  EXPECT_THROW(from_map.setObstaclesFromLocalMap(cells, 256, 0.0, {}), std::invalid_argument);
+}
+
+TEST(ActionMask, TheStopActionIsTheSlowestAndTheSmallestTurn) {
+  ActionMasker masker(ActionMaskConfig{}, kLinear, kAngular);
+  EXPECT_EQ(masker.stopLinear(), 0);
+  EXPECT_EQ(masker.stopAngular(), 4);
+  ActionMasker paper(ActionMaskConfig{}, {0.1, 0.2, 0.4}, {-1.0, -0.2, 0.1, 1.0});
+  EXPECT_EQ(paper.stopLinear(), 0);
+  EXPECT_EQ(paper.stopAngular(), 2);
+}
+
+TEST(ActionMask, ObstaclePointsKeepOnlyObstacleHeights) {
+  const ActionMaskConfig config;
+  std::vector<common::LidarPoint> points(3);
+  points[0].x = 1.0F;  // a wall point 0.5 m above the ground (sensor 0.32 m up)
+  points[0].z = 0.18F;
+  points[1].x = 2.0F;  // the floor
+  points[1].z = -0.32F;
+  points[2].x = NAN;
+  std::vector<float> xy;
+  appendObstaclePoints(points, config.filter, 0.1, 0.0, 0.32, &xy);
+  ASSERT_EQ(xy.size(), 2U);
+  EXPECT_FLOAT_EQ(xy[0], 1.1F);
+  EXPECT_FLOAT_EQ(xy[1], 0.0F);
+}
+
+TEST(ActionMask, BadConfigsAreRefusedWithTheField) {
+  ActionMaskConfig config;
+  config.map_radius = 0.0;
+  EXPECT_NE(config.validate().find("map_radius"), std::string::npos);
+  EXPECT_THROW(ActionMasker(config, kLinear, kAngular), std::invalid_argument);
+  config = ActionMaskConfig{};
+  config.cell_samples = 0;
+  EXPECT_NE(config.validate().find("cell_samples"), std::string::npos);
+  config = ActionMaskConfig{};
+  config.min_lookahead = NAN;
+  EXPECT_NE(config.validate().find("min_lookahead"), std::string::npos);
+  config = ActionMaskConfig{};
+  config.filter.linear_deceleration = -1.0;
+  EXPECT_NE(config.validate().find("linear_deceleration"), std::string::npos);
+  EXPECT_TRUE(ActionMaskConfig{}.validate().empty());
+  EXPECT_THROW(ActionMasker(ActionMaskConfig{}, {}, kAngular), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lidar_active_slam::exploration
