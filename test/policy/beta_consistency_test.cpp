@@ -111,8 +111,8 @@ TEST(SelectAction, AMaskedChoiceTakesTheBestAllowedPair) {
   EXPECT_EQ(c.angular, 1);
   EXPECT_TRUE(c.masked);
   EXPECT_FALSE(c.all_masked);
-  // A kept turn that is masked is not kept.
-  const ActionChoice k = selectAction(q1, q2, 0, 0.9, {1, 1, 1, 0, 1, 1}, 0, 0);
+  // A kept turn that is masked is not kept: (1, 0) masked, (1, 1) is the best allowed pair.
+  const ActionChoice k = selectAction(q1, q2, 0, 0.9, {1, 1, 0, 1, 1, 1}, 0, 0);
   EXPECT_EQ(k.linear, 1);
   EXPECT_EQ(k.angular, 1);
   EXPECT_FALSE(k.kept_previous);
