@@ -36,6 +36,12 @@ std::string ActionMaskConfig::validate() const {
   if (cell_samples < 1 || cell_samples > 8) {
     return badValue("cell_samples", cell_samples, "must be in [1, 8]");
   }
+  if (recent_scans < 1 || recent_scans > 100) {
+    return badValue("recent_scans", recent_scans, "must be in [1, 100]");
+  }
+  if (!std::isfinite(memory_resolution) || memory_resolution < 0.005 || memory_resolution > 0.5) {
+    return badValue("memory_resolution", memory_resolution, "must be in [0.005, 0.5] m");
+  }
   return "";
 }
 
@@ -107,7 +113,47 @@ void ActionMasker::setObstacles(const mapping::OccupancyGrid2D& grid, double x, 
       addCell((cx + 0.5) * res - x, (cy + 0.5) * res - y, res, c, s);
     }
   }
+  // The remembered returns near the robot, merged on memory_resolution cells (a point per cell).
+  const double q = config_.memory_resolution;
+  keys_.clear();
+  for (const std::vector<float>& scan : memory_) {
+    for (std::size_t i = 0; i + 1 < scan.size(); i += 2) {
+      const double dx = scan[i] - x;
+      const double dy = scan[i + 1] - y;
+      if (dx * dx + dy * dy > radius * radius) continue;
+      const auto kx =
+          static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(scan[i] / q)));
+      const auto ky =
+          static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(scan[i + 1] / q)));
+      keys_.push_back((std::uint64_t{kx} << 32U) | ky);
+    }
+  }
+  std::sort(keys_.begin(), keys_.end());
+  keys_.erase(std::unique(keys_.begin(), keys_.end()), keys_.end());
+  for (const std::uint64_t key : keys_) {
+    const auto kx = static_cast<std::int32_t>(static_cast<std::uint32_t>(key >> 32U));
+    const auto ky = static_cast<std::int32_t>(static_cast<std::uint32_t>(key & 0xFFFFFFFFU));
+    const double dx = (kx + 0.5) * q - x;
+    const double dy = (ky + 0.5) * q - y;
+    points_.push_back(static_cast<float>(c * dx + s * dy));
+    points_.push_back(static_cast<float>(-s * dx + c * dy));
+  }
   filter_.setObstacles(points_);
+}
+
+void ActionMasker::rememberReturns(const std::vector<float>& world_xy) {
+  const auto capacity = static_cast<std::size_t>(config_.recent_scans);
+  if (memory_.size() < capacity) {
+    memory_.push_back(world_xy);
+    return;
+  }
+  memory_[memory_next_] = world_xy;
+  memory_next_ = (memory_next_ + 1) % capacity;
+}
+
+void ActionMasker::forgetReturns() {
+  memory_.clear();
+  memory_next_ = 0;
 }
 
 void ActionMasker::setObstaclesFromLocalMap(const std::vector<float>& cells, int size,

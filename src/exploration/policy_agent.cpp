@@ -21,7 +21,10 @@ PolicyAgent::PolicyAgent(const std::string& model_card, std::optional<bool> acti
       masked_(action_mask.value_or(policy_.card().action_mask)),
       masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions) {}
 
-void PolicyAgent::reset(const HeadlessExploration& /*env*/) { policy_.reset(); }
+void PolicyAgent::reset(const HeadlessExploration& /*env*/) {
+  policy_.reset();
+  masker_.forgetReturns();
+}
 
 sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const ExplorationStep& step) {
   encoder_.encode(*step.scan, &depth_);
@@ -46,8 +49,17 @@ sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const Exploratio
       appendObstaclePoints(step.scan->points, masker_.config().filter, mount.x(), mount.y(),
                            mount.z(), &mask_points_);
     }
-    masker_.setObstacles(env.mapper().grid(), step.pose.x, step.pose.y, step.pose.yaw,
-                         mask_points_);
+    // Into the world frame, remembered as ExplorationEnv does.
+    const double c = std::cos(step.pose.yaw);
+    const double s = std::sin(step.pose.yaw);
+    for (std::size_t i = 0; i + 1 < mask_points_.size(); i += 2) {
+      const double bx = mask_points_[i];
+      const double by = mask_points_[i + 1];
+      mask_points_[i] = static_cast<float>(step.pose.x + c * bx - s * by);
+      mask_points_[i + 1] = static_cast<float>(step.pose.y + s * bx + c * by);
+    }
+    masker_.rememberReturns(mask_points_);
+    masker_.setObstacles(env.mapper().grid(), step.pose.x, step.pose.y, step.pose.yaw, {});
     allowed = masker_.allowed(std::abs(step.twist.linear));
   }
   const policy::Decision d = policy_.decide(allowed);

@@ -155,25 +155,26 @@ ExplorationEnv::ExplorationEnv(const ExplorationEnvConfig& config, const nn::Mod
       masker_(config.action_mask, card.linear_actions, card.angular_actions) {}
 
 std::vector<std::uint8_t> ExplorationEnv::actionMask() {
-  // The de-skewed scan is in the world frame at the period's end: into base_link.
+  // The latest scan's returns are among the remembered ones (observe()), in the world frame.
   const sim::Pose2& pose = info_.pose;
-  const double c = std::cos(pose.yaw);
-  const double s = std::sin(pose.yaw);
+  masker_.setObstacles(mapper_->grid(), pose.x, pose.y, pose.yaw, {});
+  return masker_.allowed(std::abs(info_.linear_velocity));
+}
+
+void ExplorationEnv::rememberReturns() {
+  // The de-skewed scan is in the world frame at the period's end, z above the ground.
   const exploration::SafetyFilterConfig& filter = config_.action_mask.filter;
   mask_points_.clear();
   for (const common::LidarPoint& p : deskewed_world_) {
     const double height = double{p.z} + filter.base_link_height;
-    if (!std::isfinite(height) || height < filter.min_obstacle_height ||
-        height > filter.max_obstacle_height) {
+    if (!std::isfinite(height) || !std::isfinite(p.x) || !std::isfinite(p.y) ||
+        height < filter.min_obstacle_height || height > filter.max_obstacle_height) {
       continue;
     }
-    const double dx = double{p.x} - pose.x;
-    const double dy = double{p.y} - pose.y;
-    mask_points_.push_back(static_cast<float>(c * dx + s * dy));
-    mask_points_.push_back(static_cast<float>(-s * dx + c * dy));
+    mask_points_.push_back(p.x);
+    mask_points_.push_back(p.y);
   }
-  masker_.setObstacles(mapper_->grid(), pose.x, pose.y, pose.yaw, mask_points_);
-  return masker_.allowed(std::abs(info_.linear_velocity));
+  masker_.rememberReturns(mask_points_);
 }
 
 void ExplorationEnv::prepareWorld(const std::shared_ptr<const sim::World>& world,
@@ -252,6 +253,7 @@ void ExplorationEnv::startEpisode() {
   mapper_->reset();
   mapper_->grid().setExplorableRegion(region_);
   observations_.clear();
+  masker_.forgetReturns();
   info_ = StepInfo{};
   end_ = EpisodeEnd::kRunning;
   // The robot looks around once, standing, before its first decision: the first observation.
@@ -378,6 +380,7 @@ void ExplorationEnv::observe(const common::LidarScan& scan) {
   map_frame_.width = local_map_.size;
   map_frame_.values.assign(local_map_.cells.begin(), local_map_.cells.end());
   observations_.map.push(map_frame_);
+  rememberReturns();
 }
 
 EnvStep ExplorationEnv::step(int linear_index, int angular_index) {

@@ -26,8 +26,10 @@ const char* kUsage =
     "policy,random,reactive,frontier]\n"
     "                        [--start X,Y,YAW] [--output FILE.csv] [--action-mask "
     "card|on|off]\n"
+    "                        [--mask-memory N]\n"
     "  --action-mask: the policy with the safety action mask (on), without (off), or as its card\n"
-    "  says (card, the default).\n"
+    "  says (card, the default). --mask-memory N: scans whose returns the mask remembers\n"
+    "  (default 10, the last second; 1: the latest scan only).\n"
     "  Held-out training-kind worlds of M x M m with seeds S, S+1, ... (default 900000, above\n"
     "  every training seed), or one world file with a new start per run.\n";
 
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
     bool have_start = false;
     sim::Pose2 start;
     std::optional<bool> action_mask;
+    int mask_memory = learning::ExplorationEnvConfig{}.action_mask.recent_scans;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       const auto next = [&]() -> std::string {
@@ -86,6 +89,8 @@ int main(int argc, char** argv) {
         agents_text = next();
       else if (a == "--output")
         output = next();
+      else if (a == "--mask-memory")
+        mask_memory = std::stoi(next());
       else if (a == "--action-mask") {
         const std::string v = next();
         if (v == "on")
@@ -115,6 +120,7 @@ int main(int argc, char** argv) {
     const nn::ModelCard card = nn::ModelCard::fromFile(model);
     learning::ExplorationEnvConfig env_config;
     env_config.max_steps = static_cast<int>(std::lround(time_limit * 10.0));
+    env_config.action_mask.recent_scans = mask_memory;
     learning::ExplorationEnv env(env_config, card);
     std::shared_ptr<const sim::World> file_world;
     if (!world_file.empty()) {

@@ -114,6 +114,35 @@ TEST(ActionMask, TheGridRemembersWhatTheBlindZoneHides) {
   EXPECT_EQ(masker.obstacleCount(), 0U);
 }
 
+TEST(ActionMask, RecentReturnsAreRememberedForASecond) {
+  ActionMaskConfig config;
+  config.recent_scans = 3;
+  ActionMasker masker(config, kLinear, kAngular);
+  mapping::OccupancyGrid2D grid(gridConfig());  // empty: the leg never made it into the grid
+  // A table leg seen once, 2 cm outside the grown left flank of the robot at (5, 5) facing +x.
+  masker.rememberReturns({5.25F, 5.36F});
+  masker.setObstacles(grid, 5.0, 5.0, 0.0, {});
+  EXPECT_EQ(masker.obstacleCount(), 1U);
+  EXPECT_FALSE(allowedAt(masker.allowed(0.0), 0, 8));  // turning left on the spot sweeps into it
+  // Two more scans without it: still remembered; a third pushes it out.
+  masker.rememberReturns({});
+  masker.rememberReturns({});
+  masker.setObstacles(grid, 5.0, 5.0, 0.0, {});
+  EXPECT_FALSE(allowedAt(masker.allowed(0.0), 0, 8));
+  masker.rememberReturns({});
+  masker.setObstacles(grid, 5.0, 5.0, 0.0, {});
+  EXPECT_EQ(masker.obstacleCount(), 0U);
+  // Returns closer together than memory_resolution merge into one point; forgetReturns clears.
+  masker.rememberReturns({5.251F, 5.361F, 5.252F, 5.362F, 7.0F, 5.0F});
+  masker.setObstacles(grid, 5.0, 5.0, 0.0, {});
+  EXPECT_EQ(masker.obstacleCount(), 2U);
+  masker.forgetReturns();
+  masker.setObstacles(grid, 5.0, 5.0, 0.0, {});
+  EXPECT_EQ(masker.obstacleCount(), 0U);
+  config.recent_scans = 0;
+  EXPECT_NE(config.validate().find("recent_scans"), std::string::npos);
+}
+
 TEST(ActionMask, TheLocalMapOfPolicyNodeGivesTheSameObstacles) {
   ActionMasker from_map(ActionMaskConfig{}, kLinear, kAngular);
   ActionMasker from_grid(ActionMaskConfig{}, kLinear, kAngular);

@@ -35,6 +35,13 @@ struct ActionMaskConfig {
   /// An occupied cell enters as n x n points spread over it (1: its centre only; 2: the centres
   /// of its four quarters, at most a quarter-cell diagonal from anything inside it).
   int cell_samples = 2;
+  /// Scans whose obstacle returns count, the latest included, remembered in the world frame
+  /// beside the grid: a thin table leg that rays past it erase from the grid, and that the blind
+  /// zone hides once the robot is beside it, still masks the turn that would sweep into it.
+  /// 10 = the last second; 1 = the latest scan only.
+  int recent_scans = 10;
+  /// m: remembered returns are merged on a grid this fine (fewer points to sweep).
+  double memory_resolution = 0.05;
 
   /// Empty when usable, otherwise a sentence naming the bad field and its value.
   std::string validate() const;
@@ -48,7 +55,8 @@ class ActionMasker {
                std::vector<double> angular_actions);
 
   /// The obstacles of this decision: the occupied cells of `grid` within map_radius of the robot
-  /// at (x, y, yaw) in the grid's frame, and `scan_xy` (points already in base_link, x0 y0 x1 ...,
+  /// at (x, y, yaw) in the grid's frame, the remembered returns (rememberReturns) within
+  /// map_radius, and `scan_xy` (points already in base_link, x0 y0 x1 ...,
   /// filtered to obstacle heights by the caller, those beyond map_radius left out; may be empty).
   void setObstacles(const mapping::OccupancyGrid2D& grid, double x, double y, double yaw,
                     const std::vector<float>& scan_xy);
@@ -57,6 +65,11 @@ class ActionMasker {
   /// occupied cells (values >= 0.75) within map_radius, for policy_node, which has no grid.
   void setObstaclesFromLocalMap(const std::vector<float>& cells, int size, double resolution,
                                 const std::vector<float>& scan_xy);
+  /// Remembers one scan's obstacle returns, world frame (x0 y0 x1 y1 ..., the grid's frame), for
+  /// the next setObstacles(grid, ...) calls; the oldest of recent_scans scans is forgotten.
+  void rememberReturns(const std::vector<float>& world_xy);
+  /// Forgets the remembered returns (a new episode).
+  void forgetReturns();
   /// Obstacle points directly (base_link), for tests and callers without a grid.
   void setObstacles(std::vector<float> xy);
 
@@ -87,6 +100,9 @@ class ActionMasker {
   void addCell(double x, double y, double side, double c, double s);
 
   std::vector<float> points_;
+  std::vector<std::vector<float>> memory_;  // a ring of recent_scans scans, world frame
+  std::size_t memory_next_ = 0;
+  std::vector<std::uint64_t> keys_;
 };
 
 /// Scan points (sensor frame, the sensor at `sensor_x, sensor_y, sensor_z` in base_link) between

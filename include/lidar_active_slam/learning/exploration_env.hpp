@@ -119,8 +119,9 @@ class ExplorationEnv {
   const nn::Tensor& mapObservation() { return observations_.map.tensor(); }
 
   /// The safety action mask now (linear-major, 1 = allowed): the swept path of every action of
-  /// the card against the occupied cells of the 0.4 m grid near the robot and the latest scan's
-  /// returns at obstacle height, from the speed driven now (exploration::ActionMasker).
+  /// the card against the occupied cells of the grid near the robot and the returns at obstacle
+  /// height of the last recent_scans scans, from the speed driven now
+  /// (exploration::ActionMasker).
   std::vector<std::uint8_t> actionMask();
   const exploration::ActionMasker& actionMasker() const { return masker_; }
 
@@ -147,6 +148,8 @@ class ExplorationEnv {
   /// every tick for the de-skew.
   common::LidarScan runPeriod(const sim::Twist2& command);
   void observe(const common::LidarScan& scan);
+  /// The scan's returns at obstacle height into the action mask's memory.
+  void rememberReturns();
   sim::Pose2 poseAt(double time) const;
 
   ExplorationEnvConfig config_;
