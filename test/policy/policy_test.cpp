@@ -1,9 +1,11 @@
 // The policy on the compact card: observation stacks, dueling action selection on hand-made
 // values, the speed cap, and every reason the controller stops the robot.
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -154,6 +156,44 @@ TEST(Policy, DuelingAndSelectionOnHandMadeValues) {
   EXPECT_DOUBLE_EQ(d.linear_velocity, 0.8);  // the 0.8 m/s action
   EXPECT_EQ(d.angular_index, 8);
   EXPECT_NEAR(d.angular_velocity, M_PI / 3.0, 1e-12);
+}
+
+TEST(Policy, TheSafetyMaskReplacesAForbiddenChoice) {
+  // As above: linear 4 (0.8 m/s) and angular 8 score highest.
+  Policy policy(compactConfig());
+  nn::DualBranchQNetwork& net = policy.network();
+  const auto set_output = [](nn::Sequential& stream, const std::vector<float>& values) {
+    auto& last = dynamic_cast<nn::NoisyLinear&>(*stream.layers().back());
+    last.weight_mu.fill(0.0F);
+    for (std::size_t i = 0; i < values.size(); ++i) last.bias_mu[i] = values[i];
+  };
+  set_output(net.valueStream(), {2.0F});
+  set_output(net.linearAdvantageStream(), {0, 1, 2, 3, 9, 3, 2, 1, 0});
+  set_output(net.angularAdvantageStream(), {0, 0, 0, 0, 0, 0, 0, 0, 4.5F});
+  policy.observations().depth.push(constantFrame(16, 256, 10.0F));
+  policy.observations().map.push(constantFrame(64, 64, 0.0F));
+  // Every action with linear index >= 4 forbidden: the best allowed pair is (3, 8).
+  std::vector<std::uint8_t> allowed(81, 1);
+  for (int i = 4; i < 9; ++i) {
+    for (int j = 0; j < 9; ++j) allowed[static_cast<std::size_t>(i * 9 + j)] = 0;
+  }
+  const Decision d = policy.decide(allowed);
+  ASSERT_TRUE(d.ok) << d.reason;
+  EXPECT_EQ(d.linear_index, 3);
+  EXPECT_EQ(d.angular_index, 8);
+  EXPECT_TRUE(d.masked);
+  EXPECT_DOUBLE_EQ(d.linear_velocity, policy.card().linear_actions[3]);
+  // Nothing allowed: the stop action (slowest linear, smallest turn).
+  const Decision stop = policy.decide(std::vector<std::uint8_t>(81, 0));
+  ASSERT_TRUE(stop.ok);
+  EXPECT_TRUE(stop.all_masked);
+  EXPECT_EQ(stop.linear_index, policy.stopLinearIndex());
+  EXPECT_EQ(stop.linear_index, 0);
+  EXPECT_EQ(stop.angular_index, 4);
+  // A mask of the wrong size is no decision.
+  const Decision bad = policy.decide(std::vector<std::uint8_t>(80, 1));
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.reason.find("action mask"), std::string::npos);
 }
 
 // Review defect: the default cap of 0.8 m/s folded five of the nine linear actions into one, and
