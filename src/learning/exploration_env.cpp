@@ -112,6 +112,8 @@ std::string ExplorationEnvConfig::validate() const {
   if (!why.empty()) return "ground_truth: " + why;
   if (max_steps < 1) return badValue("max_steps", max_steps, "must be >= 1");
   if (start_attempts < 1) return badValue("start_attempts", start_attempts, "must be >= 1");
+  why = action_mask.validate();
+  if (!why.empty()) return "action_mask: " + why;
   if (!std::isfinite(start_clearance) || start_clearance < 0.0 || start_clearance > 10.0) {
     return badValue("start_clearance", start_clearance, "must be in [0, 10] m");
   }
@@ -149,7 +151,31 @@ ExplorationEnv::ExplorationEnv(const ExplorationEnvConfig& config, const nn::Mod
       sim_(config.sim),
       mapper_(std::make_unique<mapping::OccupancyMapper>(mapperFor(config, card))),
       encoder_(encoderFor(config, card)),
-      observations_(card) {}
+      observations_(card),
+      masker_(config.action_mask, card.linear_actions, card.angular_actions) {}
+
+std::vector<std::uint8_t> ExplorationEnv::actionMask() {
+  // The latest scan's returns are among the remembered ones (observe()), in the world frame.
+  const sim::Pose2& pose = info_.pose;
+  masker_.setObstacles(mapper_->grid(), pose.x, pose.y, pose.yaw, {});
+  return masker_.allowed(std::abs(info_.linear_velocity));
+}
+
+void ExplorationEnv::rememberReturns() {
+  // The de-skewed scan is in the world frame at the period's end, z above the ground.
+  const exploration::SafetyFilterConfig& filter = config_.action_mask.filter;
+  mask_points_.clear();
+  for (const common::LidarPoint& p : deskewed_world_) {
+    const double height = double{p.z} + filter.base_link_height;
+    if (!std::isfinite(height) || !std::isfinite(p.x) || !std::isfinite(p.y) ||
+        height < filter.min_obstacle_height || height > filter.max_obstacle_height) {
+      continue;
+    }
+    mask_points_.push_back(p.x);
+    mask_points_.push_back(p.y);
+  }
+  masker_.rememberReturns(mask_points_);
+}
 
 void ExplorationEnv::prepareWorld(const std::shared_ptr<const sim::World>& world,
                                   const sim::Pose2& anchor) {
@@ -227,6 +253,7 @@ void ExplorationEnv::startEpisode() {
   mapper_->reset();
   mapper_->grid().setExplorableRegion(region_);
   observations_.clear();
+  masker_.forgetReturns();
   info_ = StepInfo{};
   end_ = EpisodeEnd::kRunning;
   // The robot looks around once, standing, before its first decision: the first observation.
@@ -353,6 +380,7 @@ void ExplorationEnv::observe(const common::LidarScan& scan) {
   map_frame_.width = local_map_.size;
   map_frame_.values.assign(local_map_.cells.begin(), local_map_.cells.end());
   observations_.map.push(map_frame_);
+  rememberReturns();
 }
 
 EnvStep ExplorationEnv::step(int linear_index, int angular_index) {

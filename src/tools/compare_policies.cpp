@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,7 +24,12 @@ const char* kUsage =
     "usage: compare_policies --model CARD.yaml [--runs N] [--world-size M | --world FILE.world]\n"
     "                        [--time-limit S] [--seed S] [--agents "
     "policy,random,reactive,frontier]\n"
-    "                        [--start X,Y,YAW] [--output FILE.csv]\n"
+    "                        [--start X,Y,YAW] [--output FILE.csv] [--action-mask "
+    "card|on|off]\n"
+    "                        [--mask-memory N]\n"
+    "  --action-mask: the policy with the safety action mask (on), without (off), or as its card\n"
+    "  says (card, the default). --mask-memory N: scans whose returns the mask remembers\n"
+    "  (default 10, the last second; 1: the latest scan only).\n"
     "  Held-out training-kind worlds of M x M m with seeds S, S+1, ... (default 900000, above\n"
     "  every training seed), or one world file with a new start per run.\n";
 
@@ -59,6 +65,8 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 900000;
     bool have_start = false;
     sim::Pose2 start;
+    std::optional<bool> action_mask;
+    int mask_memory = learning::ExplorationEnvConfig{}.action_mask.recent_scans;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       const auto next = [&]() -> std::string {
@@ -81,7 +89,17 @@ int main(int argc, char** argv) {
         agents_text = next();
       else if (a == "--output")
         output = next();
-      else if (a == "--start") {
+      else if (a == "--mask-memory")
+        mask_memory = std::stoi(next());
+      else if (a == "--action-mask") {
+        const std::string v = next();
+        if (v == "on")
+          action_mask = true;
+        else if (v == "off")
+          action_mask = false;
+        else if (v != "card")
+          throw std::invalid_argument("--action-mask '" + v + "': must be card, on or off");
+      } else if (a == "--start") {
         const std::vector<std::string> v = split(next());
         if (v.size() != 3) throw std::invalid_argument("--start wants X,Y,YAW");
         start.x = std::stod(v[0]);
@@ -102,6 +120,7 @@ int main(int argc, char** argv) {
     const nn::ModelCard card = nn::ModelCard::fromFile(model);
     learning::ExplorationEnvConfig env_config;
     env_config.max_steps = static_cast<int>(std::lround(time_limit * 10.0));
+    env_config.action_mask.recent_scans = mask_memory;
     learning::ExplorationEnv env(env_config, card);
     std::shared_ptr<const sim::World> file_world;
     if (!world_file.empty()) {
@@ -126,7 +145,7 @@ int main(int argc, char** argv) {
         const std::uint64_t s = seed + static_cast<std::uint64_t>(r);
         std::unique_ptr<learning::Teacher> agent;
         if (name == "policy")
-          agent = std::make_unique<learning::GreedyPolicyAgent>(model, 0.05);
+          agent = std::make_unique<learning::GreedyPolicyAgent>(model, 0.05, action_mask);
         else if (name == "random")
           agent = std::make_unique<learning::RandomAgent>(s);
         else if (name == "reactive")
