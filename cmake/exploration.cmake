@@ -26,7 +26,8 @@ endforeach()
 # The headless evaluation (simulator + mapper + explorer) and the evaluate tool.
 add_library(las_evaluation src/exploration/headless_exploration.cpp
                            src/exploration/policy_agent.cpp)
-las_module(las_evaluation DEPENDS las_exploration las_sim las_mapping las_policy las_encoding)
+las_module(las_evaluation DEPENDS las_exploration las_sim las_mapping las_policy las_encoding
+           las_lio)
 
 if(benchmark_FOUND)
   add_executable(exploration_bench bench/exploration_bench.cpp)

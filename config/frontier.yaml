@@ -19,11 +19,14 @@ planner_frequency: 2.0             # Hz of replanning, and whenever the goal sto
 min_frontier_size: 0.6             # m of frontier; smaller clusters are ignored
 potential_scale: 1.0               # weight of the path length (m)
 gain_scale: 0.0                    # weight of the frontier size (m); 0: plain nearest frontier
-progress_timeout: 20.0             # s without getting progress_distance nearer: blacklist the goal
-progress_distance: 0.5
+progress_timeout: 20.0             # s without progress: blacklist the goal (progress: progress_distance
+progress_distance: 0.5             #   nearer the goal's region than ever, or progress_area m^2 more map;
+progress_area: 2.0                 #   a goal switch alone is none)
 unknown_cost: 2.0                  # a step through unknown space costs this many free steps; 0: never
 min_goal_distance: 0.6             # m of path; nearer frontier cells are not goals
 blacklist_radius: 1.0              # m around a blacklisted goal
+goal_hysteresis: 2.0               # a frontier away from the current goal must be this many times nearer (1: none)
+goal_commit_radius: 3.0            # m around the current goal that counts as its region
 
 # Costmap from the Scout-mini's footprint
 robot_radius: 0.40                 # cells nearer an obstacle are lethal (half width 0.29, half diagonal 0.42)

@@ -52,6 +52,9 @@ std::string FrontierExplorerConfig::validate() const {
   if (!positive(progress_distance)) {
     return common::badValue("progress_distance", progress_distance, "must be > 0 m");
   }
+  if (!positive(progress_area)) {
+    return common::badValue("progress_area", progress_area, "must be > 0 m^2");
+  }
   if (!positive(stuck_timeout)) {
     return common::badValue("stuck_timeout", stuck_timeout, "must be > 0 s");
   }
@@ -134,6 +137,9 @@ void FrontierExplorer::reset() {
   blocked_since_ = -1.0;
   failed_plans_ = 0;
   started_ = false;
+  progress_known_ = 0;
+  goal_regions_.clear();
+  region_ = 0;
   tracker_.reset();
   dodging_ = false;
 }
@@ -182,6 +188,7 @@ void FrontierExplorer::blacklistGoal(const std::string& why, ExplorerDecision* o
     blacklist_.push_back(plan_.goal);
     out->note = "blacklisted the goal (" + why + ")";
   }
+  progress_time_ = last_decision_;  // the next goal gets a whole progress_timeout
   follower_.clear();
   plan_ = PlannedPath{};
   force_plan_ = true;
@@ -222,6 +229,27 @@ void FrontierExplorer::recover(double now, ExplorerDecision* out) {
   anchor_time_ = now;
 }
 
+void FrontierExplorer::trackGoal(const Pose2D& pose, bool new_goal) {
+  const double d = distance(plan_.goal, pose.x, pose.y);
+  if (!new_goal && region_ < goal_regions_.size()) return;
+  // The region of a goal seen before keeps the nearest the robot got to it: returning to it is
+  // no progress.
+  const double r = std::max(1.0, config_.planner.goal_commit_radius);
+  for (std::size_t i = 0; i < goal_regions_.size(); ++i) {
+    if (distance(goal_regions_[i].goal, plan_.goal.x, plan_.goal.y) <= r) {
+      goal_regions_[i].best = std::min(goal_regions_[i].best, d);
+      region_ = i;
+      progress_best_ = goal_regions_[i].best;
+      return;
+    }
+  }
+  constexpr std::size_t kRegions = 32;
+  if (goal_regions_.size() >= kRegions) goal_regions_.erase(goal_regions_.begin());
+  goal_regions_.push_back({plan_.goal, d});
+  region_ = goal_regions_.size() - 1;
+  progress_best_ = d;
+}
+
 void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid& grid,
                               ExplorerDecision* out) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -229,11 +257,18 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
   // at nearly the same distance) and only renews the path to it.
   PlannedPath next;
   if (!force_plan_ && plan_.found && goalStillFrontier(grid)) {
-    next = planPath(grid, Point2{pose.x, pose.y}, plan_.goal, config_.planner, &workspace_);
+    // Bounded by what the path cost when it was planned (the robot has come nearer since): a
+    // goal cut off by a new obstacle would otherwise flood the whole map with A*.
+    next = planPath(grid, Point2{pose.x, pose.y}, plan_.goal, config_.planner, &workspace_,
+                    1.5 * plan_.path_cost + 5.0);
     next.goal_cells = plan_.goal_cells;
     next.clusters = plan_.clusters;
   }
-  if (!next.found) next = planToFrontier(grid, pose, config_.planner, blacklist_, &workspace_);
+  if (!next.found) {
+    // Committed to the current goal's region: a frontier elsewhere must be clearly nearer.
+    next = planToFrontier(grid, pose, config_.planner, blacklist_, &workspace_,
+                          plan_.found ? &plan_.goal : nullptr);
+  }
   out->plan_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out->replanned = true;
@@ -256,14 +291,13 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
   failed_plans_ = 0;
   const bool new_goal = !plan_.found || distance(plan_.goal, next.goal.x, next.goal.y) > 1.0;
   if (new_goal) {
-    // blocked_since_ stays: a robot blocked between two goals that take turns would otherwise
-    // never reach blocked_timeout.
-    progress_best_ = distance(next.goal, pose.x, pose.y);
-    progress_time_ = now;
+    // blocked_since_ and progress_time_ stay: a robot blocked or stuck between two goals that
+    // take turns would otherwise never reach blocked_timeout or progress_timeout.
     out->note = "goal (" + std::to_string(next.goal.x) + ", " + std::to_string(next.goal.y) +
                 "), " + std::to_string(next.length) + " m away";
   }
   plan_ = next;
+  trackGoal(pose, new_goal);
   follower_.setPath(plan_.points);
   if (state_ == ExplorerState::kDone || state_ == ExplorerState::kIdle) {
     state_ = ExplorerState::kFollowing;
@@ -354,10 +388,13 @@ ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const
       }
     }
   }
+  last_decision_ = now;
   if (!started_) {
     started_ = true;
     anchor_ = pose;
     anchor_time_ = now;
+    progress_time_ = now;
+    progress_known_ = grid.knownCells();
   }
   if (state_ == ExplorerState::kRecovering) {
     recover(now, &out);
@@ -375,9 +412,16 @@ ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const
   }
   // No progress towards the goal, or not moving at all: give it up / recover.
   const double to_goal = distance(plan_.goal, pose.x, pose.y);
-  if (to_goal < progress_best_ - config_.progress_distance) {
-    progress_best_ = to_goal;
+  const auto area_cells = static_cast<std::size_t>(
+      std::ceil(config_.progress_area / (grid.resolution() * grid.resolution())));
+  if (to_goal < progress_best_ - config_.progress_distance ||
+      grid.knownCells() >= progress_known_ + area_cells) {
+    progress_best_ = std::min(progress_best_, to_goal);
     progress_time_ = now;
+    progress_known_ = std::max(progress_known_, grid.knownCells());
+  }
+  if (region_ < goal_regions_.size()) {
+    goal_regions_[region_].best = std::min(goal_regions_[region_].best, to_goal);
   }
   if (std::hypot(pose.x - anchor_.x, pose.y - anchor_.y) > config_.stuck_distance) {
     anchor_ = pose;

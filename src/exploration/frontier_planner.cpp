@@ -162,6 +162,12 @@ std::string FrontierPlannerConfig::validate() const {
   if (!std::isfinite(blacklist_radius) || blacklist_radius < 0.0) {
     return common::badValue("blacklist_radius", blacklist_radius, "must be >= 0 m");
   }
+  if (!std::isfinite(goal_hysteresis) || goal_hysteresis < 1.0 || goal_hysteresis > 100.0) {
+    return common::badValue("goal_hysteresis", goal_hysteresis, "must be in [1, 100]");
+  }
+  if (!std::isfinite(goal_commit_radius) || goal_commit_radius < 0.0) {
+    return common::badValue("goal_commit_radius", goal_commit_radius, "must be >= 0 m");
+  }
   return "";
 }
 
@@ -241,7 +247,8 @@ std::vector<FrontierCluster> findFrontierClusters(const PlanningGrid& grid, int 
 
 PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
                            const FrontierPlannerConfig& config,
-                           const std::vector<Point2>& blacklist, SearchWorkspace* ws) {
+                           const std::vector<Point2>& blacklist, SearchWorkspace* ws,
+                           const Point2* current_goal) {
   PlannedPath none;
   const int start = startIndex(grid, robot.x, robot.y, &none.reason);
   if (start < 0) return none;
@@ -269,22 +276,37 @@ PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
   int best_cell = -1;
   int best_cells = 0;
   const std::uint32_t g = ws->generation;
+  // Committed cells (near the current goal) pay their path cost, others goal_hysteresis times it.
+  const bool committed_search = current_goal != nullptr && config.goal_hysteresis > 1.0;
+  const double commit_r2 = config.goal_commit_radius * config.goal_commit_radius;
   const auto accept = [&](int u, std::uint32_t cost) {
     const double potential = config.potential_scale * cost * metres_per_unit;
-    // No cluster reached from here on can beat the best one found.
+    // No cluster reached from here on can beat the best one found (committed cells pay the
+    // least, so they bound what is left).
     if (best_cell >= 0 && potential - config.gain_scale * largest >= best) return true;
     if (cost < min_goal_units || !grid.frontier(u)) return false;
     const auto ui = static_cast<std::size_t>(u);
     if (ws->label_visit[ui] != g || ws->label[ui] < 0) return false;
     const FrontierCluster& c = clusters[static_cast<std::size_t>(ws->label[ui])];
     if (c.blacklisted) return false;
-    const double objective = potential - config.gain_scale * c.cells * grid.resolution();
+    bool committed = true;
+    if (committed_search) {
+      const int w = grid.width();
+      const Point2 p = grid.centreOf(grid.originX() + u % w, grid.originY() + u / w);
+      const double dx = p.x - current_goal->x;
+      const double dy = p.y - current_goal->y;
+      committed = dx * dx + dy * dy <= commit_r2;
+    }
+    const double weight = committed ? 1.0 : config.goal_hysteresis;
+    const double objective = weight * potential - config.gain_scale * c.cells * grid.resolution();
     if (objective < best) {
       best = objective;
       best_cell = u;
       best_cells = c.cells;
     }
-    return config.gain_scale == 0.0;
+    // The plain nearest frontier: the first one reached wins, unless a committed one farther on
+    // may still beat it.
+    return config.gain_scale == 0.0 && committed;
   };
   std::size_t expanded = 0;
   search(
@@ -296,6 +318,7 @@ PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
   }
   PlannedPath out = tracePath(grid, *ws, start, best_cell);
   out.cost = best;
+  out.path_cost = ws->cost[static_cast<std::size_t>(best_cell)] * metres_per_unit;
   out.goal_cells = best_cells;
   out.clusters = usable;
   out.expanded = expanded;
@@ -303,7 +326,7 @@ PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
 }
 
 PlannedPath planPath(const PlanningGrid& grid, const Point2& start, const Point2& goal,
-                     const FrontierPlannerConfig& config, SearchWorkspace* ws) {
+                     const FrontierPlannerConfig& config, SearchWorkspace* ws, double max_cost) {
   PlannedPath none;
   ws->prepare(static_cast<std::size_t>(grid.width()) * grid.height());
   const int s = startIndex(grid, start.x, start.y, &none.reason);
@@ -322,16 +345,27 @@ PlannedPath planPath(const PlanningGrid& grid, const Point2& start, const Point2
     const auto dy = static_cast<std::uint32_t>(std::abs(v / w - ty));
     return kStraight * std::max(dx, dy) + 4 * std::min(dx, dy);
   };
+  if (t != s &&
+      (grid.state(t) == PlanningGrid::kOccupied || grid.cost(t) == PlanningGrid::kLethal)) {
+    none.reason = "the goal is not reachable (in the lethal zone)";
+    return none;
+  }
+  // Cost units per metre of path cost: a free straight step of one cell costs kStraight.
+  const double units = max_cost * kStraight / grid.resolution();
+  const std::uint32_t limit = !(units < 4.0e9) ? std::numeric_limits<std::uint32_t>::max()
+                                               : static_cast<std::uint32_t>(std::max(0.0, units));
   std::size_t expanded = 0;
   const int reached = search(
-      grid, s, config, ws, [t](int u, std::uint32_t) { return u == t; }, octile, &expanded);
-  if (reached < 0) {
-    none.reason = "the goal is not reachable";
+      grid, s, config, ws, [t, limit](int u, std::uint32_t cost) { return u == t || cost > limit; },
+      octile, &expanded);
+  if (reached != t) {
+    none.reason = reached < 0 ? "the goal is not reachable" : "the goal costs more than the bound";
     none.expanded = expanded;
     return none;
   }
   PlannedPath out = tracePath(grid, *ws, s, t);
   out.cost = ws->cost[static_cast<std::size_t>(t)] * grid.resolution() / kStraight;
+  out.path_cost = out.cost;
   out.expanded = expanded;
   return out;
 }

@@ -24,10 +24,12 @@ double median(std::vector<double> values) {
 }  // namespace
 
 HeadlessExploration::HeadlessExploration(const sim::SimConfig& sim,
-                                         const mapping::OccupancyMapperConfig& mapper)
+                                         const mapping::OccupancyMapperConfig& mapper,
+                                         const std::optional<lio::LioConfig>& lio)
     : sim_config_(sim), mapper_config_(mapper), sim_(sim) {
   const std::string why = mapper_config_.finalise();
   if (!why.empty()) throw std::invalid_argument(why);
+  if (lio) lio_ = std::make_unique<lio::LioEstimator>(*lio);  // throws for a bad config
 }
 
 void HeadlessExploration::reset(std::shared_ptr<const sim::World> world, const sim::Pose2& start,
@@ -65,12 +67,45 @@ void HeadlessExploration::reset(std::shared_ptr<const sim::World> world, const s
   explorable_area_ = given ? explorable_area : truth_.explorableArea();
   mapper_->setExplorableArea(explorable_area_);
   previous_pose_ = start;
+  start_ = start;
+  if (lio_) lio_->reset();
+  localised_ = lio_ == nullptr;
+  pose_error_ = 0.0;
+  pose_error_max_ = 0.0;
+  lio_tracked_ = 0;
   last_ = ExplorationStep{};
   last_.pose = start;
+  last_.estimate = start;
 }
 
 const ExplorationStep& HeadlessExploration::step(const sim::Twist2& command) {
-  sim::StepResult result = sim_.step(command);
+  // The LIO initialises at rest: no motion until it has a pose.
+  sim::StepResult result = sim_.step(localised_ ? command : sim::Twist2{});
+  sim::Pose2 mapped = result.pose;
+  bool insert = true;
+  if (lio_) {
+    for (const sim::ImuSample& s : result.imu) {
+      lio_->addImu(lio::ImuSample{s.stamp, s.specific_force, s.angular_velocity});
+    }
+    const lio::ScanResult r = lio_->processScan(result.scan);
+    if (r.status == lio::ScanStatus::kTracked || r.status == lio::ScanStatus::kRecovered) {
+      // The odom frame starts at the start pose, yaw 0 (base_link at the origin).
+      const Eigen::Vector3d t = r.base_pose.translation();
+      const Eigen::Matrix3d R = r.base_pose.rotation();
+      const double c = std::cos(start_.yaw);
+      const double sn = std::sin(start_.yaw);
+      mapped = sim::Pose2{start_.x + c * t.x() - sn * t.y(), start_.y + sn * t.x() + c * t.y(),
+                          wrap(start_.yaw + std::atan2(R(1, 0), R(0, 0)))};
+      localised_ = true;
+      ++lio_tracked_;
+    } else {
+      // Not placed (initialising, or refused): the scan is not mapped, the pose stays.
+      mapped = previous_pose_;
+      insert = false;
+    }
+    pose_error_ = std::hypot(mapped.x - result.pose.x, mapped.y - result.pose.y);
+    pose_error_max_ = std::max(pose_error_max_, pose_error_);
+  }
   const sim::LidarConfig& lidar = sim_config_.lidar;
   const double period = 1.0 / lidar.rate;
   // Each point in the world frame at the pose of its firing time (a straight interpolation of
@@ -80,14 +115,14 @@ const ExplorationStep& HeadlessExploration::step(const sim::Twist2& command) {
   double sn[kSlices + 1];
   double tx[kSlices + 1];
   double ty[kSlices + 1];
-  const double dyaw = wrap(result.pose.yaw - previous_pose_.yaw);
+  const double dyaw = wrap(mapped.yaw - previous_pose_.yaw);
   for (int i = 0; i <= kSlices; ++i) {
     const double a = static_cast<double>(i) / kSlices;
     const double yaw = previous_pose_.yaw + a * dyaw;
     cs[i] = std::cos(yaw);
     sn[i] = std::sin(yaw);
-    tx[i] = previous_pose_.x + a * (result.pose.x - previous_pose_.x);
-    ty[i] = previous_pose_.y + a * (result.pose.y - previous_pose_.y);
+    tx[i] = previous_pose_.x + a * (mapped.x - previous_pose_.x);
+    ty[i] = previous_pose_.y + a * (mapped.y - previous_pose_.y);
   }
   const auto& mount = lidar.mount_xyz;
   world_points_.resize(result.scan.points.size());
@@ -135,13 +170,18 @@ const ExplorationStep& HeadlessExploration::step(const sim::Twist2& command) {
   changed.include(static_cast<std::int32_t>(std::floor(hi_x / r)),
                   static_cast<std::int32_t>(std::floor(hi_y / r)));
   mapping::RobotPose robot;
-  robot.x = result.pose.x;
-  robot.y = result.pose.y;
-  robot.yaw = result.pose.yaw;
-  mapper_->insertScan(world_points_, sx, sy, mount.z(), robot);
-  previous_pose_ = result.pose;
+  robot.x = mapped.x;
+  robot.y = mapped.y;
+  robot.yaw = mapped.yaw;
+  if (insert) {
+    mapper_->insertScan(world_points_, sx, sy, mount.z(), robot);
+  } else {
+    changed = CellRect{};
+  }
+  previous_pose_ = mapped;
   last_.time = result.time;
   last_.pose = result.pose;
+  last_.estimate = mapped;
   last_.twist = result.twist;
   scan_ = std::move(result.scan);
   last_.scan = &scan_;
@@ -187,12 +227,12 @@ sim::Twist2 FrontierAgent::decide(const HeadlessExploration& env, const Explorat
   const std::vector<Point2> obstacles =
       scanObstacles(step.scan->points, mount.x(), mount.y(), mount.z(), config_);
   const ExplorerDecision d = explorer_.decide(
-      step.time, Pose2D{step.pose.x, step.pose.y, step.pose.yaw}, *grid_, obstacles);
+      step.time, Pose2D{step.estimate.x, step.estimate.y, step.estimate.yaw}, *grid_, obstacles);
   if ((debug_ || log_ != nullptr) && (!d.note.empty() || d.state != last_state_)) {
     for (std::FILE* out : {debug_ ? stderr : nullptr, log_}) {
       if (out == nullptr) continue;
-      std::fprintf(out, "[%7.1f] (%.1f, %.1f) %s %s plan %.2f ms\n", step.time, step.pose.x,
-                   step.pose.y, toString(d.state), d.note.c_str(), d.plan_ms);
+      std::fprintf(out, "[%7.1f] (%.1f, %.1f) %s %s plan %.2f ms\n", step.time, step.estimate.x,
+                   step.estimate.y, toString(d.state), d.note.c_str(), d.plan_ms);
     }
   }
   last_state_ = d.state;
@@ -266,6 +306,9 @@ EpisodeResult runEpisode(HeadlessExploration* env, ExplorationAgent* agent,
   out.collisions = summary.collisions;
   out.decision_ms_median = median(decision_ms);
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  out.lio = env->usesLio();
+  out.pose_error_final = env->poseError();
+  out.pose_error_max = env->poseErrorMax();
   return out;
 }
 

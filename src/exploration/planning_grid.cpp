@@ -181,6 +181,7 @@ void PlanningGrid::refresh(const mapping::OccupancyGrid2D& grid, const CellRect&
           }
           std::uint8_t& cell = state_[static_cast<std::size_t>(indexOf(x, y))];
           if (cell != s) {
+            countKnown(cell, s);
             cell = s;
             changed.include(x, y);
           }
@@ -225,6 +226,7 @@ CellRect PlanningGrid::updateFromPicture(const GridPicture& picture, int occupie
       const int v = row[c];
       const std::uint8_t s = v < 0 ? kUnknown : (v >= occupied_percent ? kOccupied : kFree);
       if (out[c] != s) {
+        countKnown(out[c], s);
         out[c] = s;
         changed.include(ox + c, oy + r);
       }
@@ -236,7 +238,9 @@ CellRect PlanningGrid::updateFromPicture(const GridPicture& picture, int occupie
 
 void PlanningGrid::setState(std::int32_t x, std::int32_t y, State state) {
   ensure(CellRect{x, y, x, y});
-  state_[static_cast<std::size_t>(indexOf(x, y))] = state;
+  std::uint8_t& cell = state_[static_cast<std::size_t>(indexOf(x, y))];
+  countKnown(cell, state);
+  cell = state;
   pending_.include(x, y);
 }
 

@@ -24,9 +24,9 @@ sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const Exploratio
   frame_.values = depth_.range;
   policy_.observations().depth.push(frame_);
   mapping::RobotPose robot;
-  robot.x = step.pose.x;
-  robot.y = step.pose.y;
-  robot.yaw = step.pose.yaw;
+  robot.x = step.estimate.x;
+  robot.y = step.estimate.y;
+  robot.yaw = step.estimate.yaw;
   env.mapper().localMap(robot, &local_map_);
   frame_.height = local_map_.size;
   frame_.width = local_map_.size;

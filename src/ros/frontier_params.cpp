@@ -27,6 +27,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("planner_frequency", &e.planner_frequency);
   params.get("progress_timeout", &e.progress_timeout);
   params.get("progress_distance", &e.progress_distance);
+  params.get("progress_area", &e.progress_area);
   params.get("stuck_timeout", &e.stuck_timeout);
   params.get("stuck_distance", &e.stuck_distance);
   params.get("blocked_timeout", &e.blocked_timeout);
@@ -45,6 +46,8 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("unknown_cost", &e.planner.unknown_cost);
   params.get("min_goal_distance", &e.planner.min_goal_distance);
   params.get("blacklist_radius", &e.planner.blacklist_radius);
+  params.get("goal_hysteresis", &e.planner.goal_hysteresis);
+  params.get("goal_commit_radius", &e.planner.goal_commit_radius);
   exploration::FollowerConfig& f = e.follower;
   params.get("max_linear_speed", &f.max_linear_speed);
   params.get("max_angular_speed", &f.max_angular_speed);

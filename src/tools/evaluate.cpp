@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -37,8 +38,10 @@ const char* kUsage =
     "usage: evaluate --world FILE --planner policy|frontier --runs N --seed S --time-limit "
     "SECONDS\n"
     "                --pose ground_truth|lio --output DIR [--model FILE] [--pedestrians FILE]\n"
-    "                [--start X,Y,YAW] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
+    "                [--start X,Y,YAW|random] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
     "                [--safety-filter on|off] [--frontier-config FILE.yaml]\n"
+    "  --start random: a seeded random collision-free start per run (seed + run), even when the\n"
+    "  world has a start of its own.\n"
     "  --model: the policy's model card (default: models/trained_compact.yaml, the trained one)\n"
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
@@ -60,6 +63,7 @@ struct Options {
   std::string model;
   std::string pedestrians;
   bool have_start = false;
+  bool random_start = false;  ///< --start random: a seeded random start per run
   sim::Pose2 start;
   double explorable_area = 0.0;
   std::string model_path;
@@ -118,6 +122,8 @@ Options parse(int argc, char** argv) {
       o.model = value;
     } else if (flag == "--pedestrians") {
       o.pedestrians = value;
+    } else if (flag == "--start" && value == "random") {
+      o.random_start = true;
     } else if (flag == "--start") {
       std::stringstream in(value);
       std::string part;
@@ -148,10 +154,8 @@ Options parse(int argc, char** argv) {
   if (o.planner != "policy" && o.planner != "frontier") {
     fail("--planner '" + o.planner + "': must be policy or frontier");
   }
-  if (o.pose == "lio") {
-    fail("--pose lio: the LiDAR-inertial odometry has not landed yet; use --pose ground_truth", 2);
-  }
-  if (o.pose != "ground_truth") fail("--pose '" + o.pose + "': must be ground_truth or lio");
+  if (o.pose != "ground_truth" && o.pose != "lio")
+    fail("--pose '" + o.pose + "': must be ground_truth or lio");
   // The shipped trained policy by default (README "Training the policy").
   if (o.planner == "policy" && o.model.empty()) {
     o.model = std::string(LAS_SOURCE_DIR) + "/models/trained_compact.yaml";
@@ -271,7 +275,12 @@ int main(int argc, char** argv) {
   std::unique_ptr<exploration::HeadlessExploration> env;
   std::unique_ptr<exploration::ExplorationAgent> agent;
   try {
-    env = std::make_unique<exploration::HeadlessExploration>(sim_config, mapper_config);
+    // --pose lio: the mapper and the planner get the LiDAR-inertial odometry's pose (the lio
+    // module's defaults, which are the simulated Scout-mini's VLP-16 and IMU); the ground truth
+    // still scores the run.
+    std::optional<lio::LioConfig> lio_config;
+    if (o.pose == "lio") lio_config = lio::LioConfig{};
+    env = std::make_unique<exploration::HeadlessExploration>(sim_config, mapper_config, lio_config);
     if (o.planner == "frontier") {
       agent = std::make_unique<exploration::FrontierAgent>(frontier_config);
     } else {
@@ -283,7 +292,9 @@ int main(int argc, char** argv) {
   // Starts: the given one, the world's, or a seeded random free pose per run.
   sim::GroundTruthMap occupancy;
   double free_area = 0.0;
-  if (!o.have_start && !world->start) {
+  // A random start per run: when asked for, or when neither --start nor the world gives one.
+  const bool random_starts = o.random_start || (!o.have_start && !world->start);
+  if (random_starts) {
     sim::GroundTruthMapConfig c;
     c.sensor_range = 1.0;
     c.visibility_rays = 8;
@@ -301,15 +312,13 @@ int main(int argc, char** argv) {
     bool started = false;
     for (int attempt = 0; attempt < 50 && !started; ++attempt) {
       try {
-        if (!o.have_start && !world->start) {
-          start = exploration::randomStart(occupancy, 0.6, seed * 1000 + attempt);
-        }
+        if (random_starts) start = exploration::randomStart(occupancy, 0.6, seed * 1000 + attempt);
         env->reset(world, start, seed, o.explorable_area);
         // A random start in a closed-off corner would explore almost nothing: draw again.
-        started = o.have_start || world->start || env->explorableArea() > 0.3 * free_area ||
-                  o.explorable_area > 0.0;
+        started =
+            !random_starts || env->explorableArea() > 0.3 * free_area || o.explorable_area > 0.0;
       } catch (const std::exception& error) {
-        if (o.have_start || world->start) fail(std::string("bad start: ") + error.what());
+        if (!random_starts) fail(std::string("bad start: ") + error.what());
       }
     }
     if (!started) fail("no usable start found");
@@ -362,6 +371,13 @@ int main(int argc, char** argv) {
     line["collisions"] = r.collisions;
     line["hit"] = r.hit;
     line["safety_filter"] = o.safety_filter;
+    line["pose"] = o.pose;
+    if (r.lio) {
+      // How far the estimate the run was driven by had drifted from the ground truth (m).
+      line["lio_drift_m"] = r.pose_error_final;
+      line["lio_drift_max_m"] = r.pose_error_max;
+      line["lio_tracked_sweeps"] = env->lioTracked();
+    }
     line["decision_ms_median"] = r.decision_ms_median;
     line["wall_s"] = r.wall_s;
     line["real_time_factor"] = r.wall_s > 0.0 ? r.time / r.wall_s : 0.0;
@@ -382,6 +398,7 @@ int main(int argc, char** argv) {
   summary["planner"] = o.planner;
   summary.update(exploration::tableSummary(outcomes));
   summary["safety_filter"] = o.safety_filter;
+  summary["pose"] = o.pose;
   summary["collisions"] = collisions;
   std::cout << summary.dump() << std::endl;
   std::ofstream(o.output + "/summary.json") << summary.dump(2) << "\n";

@@ -100,6 +100,72 @@ TEST(FrontierExplorer, BlacklistsAGoalItCannotGetNearerToAndRecovers) {
   EXPECT_TRUE(recovered);
 }
 
+// A known 8 x 3 m room with a door in each end wall; `open_west` says which one is open (the
+// other is wall), so the only frontier, and the goal, changes ends when it flips.
+PlanningGrid twoDoors(bool open_west) {
+  PlanningGrid g(0.2, CostmapConfig{});
+  for (int x = -1; x <= 40; ++x) {
+    for (int y = -1; y <= 15; ++y) {
+      const bool wall = x == -1 || x == 40 || y == -1 || y == 15;
+      const bool door = y >= 5 && y <= 9 && (open_west ? x == -1 : x == 40);
+      g.setState(
+          x, y,
+          door ? PlanningGrid::kUnknown : (wall ? PlanningGrid::kOccupied : PlanningGrid::kFree));
+    }
+  }
+  g.settle();
+  return g;
+}
+
+TEST(FrontierExplorer, TwoGoalsTakingTurnsWithoutProgressAreStillGivenUp) {
+  // The env-1 stall: the robot cannot move (a wheel in a ditch) while two goals take turns; each
+  // switch used to restart progress_timeout, so nothing was ever blacklisted.
+  FrontierExplorerConfig config;
+  config.progress_timeout = 3.0;
+  config.stuck_timeout = 100.0;
+  FrontierExplorer explorer(config);
+  const PlanningGrid west = twoDoors(true);
+  const PlanningGrid east = twoDoors(false);
+  const Pose2D pose{4.0, 1.5, 0.0};
+  double blacklisted_at = -1.0;
+  int switches = 0;
+  Point2 last_goal{1e9, 1e9};
+  for (int i = 0; i <= 100 && blacklisted_at < 0.0; ++i) {
+    const double t = 0.1 * i;
+    // The open door flips every 1.5 s, well inside the timeout.
+    const bool open_west = static_cast<int>(t / 1.5) % 2 == 0;
+    explorer.decide(t, pose, open_west ? west : east, {});
+    if (explorer.plan().found && std::fabs(explorer.plan().goal.x - last_goal.x) > 1.0) {
+      ++switches;
+      last_goal = explorer.plan().goal;
+    }
+    if (!explorer.blacklist().empty()) blacklisted_at = t;
+  }
+  EXPECT_GE(switches, 2);  // the goals did take turns
+  ASSERT_GT(blacklisted_at, 0.0) << "never given up";
+  EXPECT_LE(blacklisted_at, config.progress_timeout + 0.2);
+}
+
+TEST(FrontierExplorer, NewlyKnownMapCountsAsProgress) {
+  // The robot does not come nearer its goal, but every second it sees 4 m^2 more of the map
+  // (as when it drives along a wall): that is progress, and nothing is blacklisted.
+  FrontierExplorerConfig config;
+  config.progress_timeout = 3.0;
+  config.stuck_timeout = 100.0;
+  FrontierExplorer explorer(config);
+  PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  for (int i = 0; i <= 100; ++i) {
+    if (i % 10 == 0) {
+      // 100 cells (4 m^2) of a far field, south of the room, become known.
+      for (int k = 0; k < 100; ++k) g.setState(k, -40 - i / 10, PlanningGrid::kOccupied);
+      g.settle();
+    }
+    explorer.decide(0.1 * i, pose, g, {});
+  }
+  EXPECT_TRUE(explorer.blacklist().empty());
+}
+
 // The returns a scan gets of a person (a 0.3 m disc at (px, py) in the map frame): the half that
 // faces the robot, in the robot frame, in angular order as scanObstacles() gives them.
 std::vector<Point2> personSeenFrom(const Pose2D& robot, double px, double py) {

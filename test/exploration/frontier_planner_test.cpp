@@ -250,6 +250,69 @@ TEST_F(NearestFrontier, UnreachableFrontiersAreNotGoals) {
   EXPECT_EQ(p.reason, "no frontier is reachable");
 }
 
+TEST_F(NearestFrontier, KeepsTheCurrentGoalUnlessAnotherIsClearlyNearer) {
+  // From x = 20 the wide cluster (x >= 30) is 2.16 m away by path, the narrow one (x = 8, 9)
+  // 2.36 m: the plain nearest is the wide one.
+  robot = Pose2D{20 * 0.2 + 0.1, 0.1, 0.0};
+  const Point2 narrow_goal = g.centreOf(9, 2);
+  PlannedPath p = planToFrontier(g, robot, config, {}, &ws);
+  ASSERT_TRUE(p.found);
+  EXPECT_EQ(p.goal_cells, 8);
+  // Committed to the narrow one, the wide one would have to be twice as near: keep the goal.
+  p = planToFrontier(g, robot, config, {}, &ws, &narrow_goal);
+  ASSERT_TRUE(p.found);
+  EXPECT_EQ(p.goal_cells, 2);
+  EXPECT_NEAR(p.path_cost, (9 + 2 * 1.4) * 0.2, 1e-9);
+  // No hysteresis: the plain nearest again.
+  config.goal_hysteresis = 1.0;
+  p = planToFrontier(g, robot, config, {}, &ws, &narrow_goal);
+  ASSERT_TRUE(p.found);
+  EXPECT_EQ(p.goal_cells, 8);
+  // From x = 25 the wide cluster is 1.16 m away, the narrow one 3.36 m: more than twice as near,
+  // so it wins over the commitment.
+  config.goal_hysteresis = 2.0;
+  robot = Pose2D{25 * 0.2 + 0.1, 0.1, 0.0};
+  p = planToFrontier(g, robot, config, {}, &ws, &narrow_goal);
+  ASSERT_TRUE(p.found);
+  EXPECT_EQ(p.goal_cells, 8);
+  // A current goal whose region holds no frontier any more commits to nothing.
+  const Point2 gone = g.centreOf(20, 0);
+  config.goal_commit_radius = 1.0;
+  robot = Pose2D{20 * 0.2 + 0.1, 0.1, 0.0};
+  p = planToFrontier(g, robot, config, {}, &ws, &gone);
+  ASSERT_TRUE(p.found);
+  EXPECT_EQ(p.goal_cells, 8);
+}
+
+TEST(AStar, AnUnreachableGoalIsGivenUpWithinTheBound) {
+  // A 60 x 60 free square; the goal is walled in by a ring of occupied cells.
+  PlanningGrid g = freeSquare(60);
+  for (int d = -2; d <= 2; ++d) {
+    g.setState(50 + d, 48, PlanningGrid::kOccupied);
+    g.setState(50 + d, 52, PlanningGrid::kOccupied);
+    g.setState(48, 50 + d, PlanningGrid::kOccupied);
+    g.setState(52, 50 + d, PlanningGrid::kOccupied);
+  }
+  g.settle();
+  FrontierPlannerConfig config;
+  config.unknown_cost = 0.0;  // the unknown outside the square is never entered
+  SearchWorkspace ws;
+  const PlannedPath flood = planPath(g, centre(g, 0, 0), centre(g, 50, 50), config, &ws);
+  EXPECT_FALSE(flood.found);
+  EXPECT_GT(flood.expanded, 3000U);  // the whole square but the ring
+  const PlannedPath bounded = planPath(g, centre(g, 0, 0), centre(g, 50, 50), config, &ws, 3.0);
+  EXPECT_FALSE(bounded.found);
+  EXPECT_LT(bounded.expanded, flood.expanded / 4);
+  // A bound the path fits in changes nothing.
+  const PlannedPath fits = planPath(g, centre(g, 0, 0), centre(g, 40, 0), config, &ws, 8.1);
+  ASSERT_TRUE(fits.found) << fits.reason;
+  EXPECT_NEAR(fits.path_cost, 40 * 0.2, 1e-9);
+  // A goal on an occupied cell is refused without searching.
+  const PlannedPath wall = planPath(g, centre(g, 0, 0), centre(g, 48, 50), config, &ws);
+  EXPECT_FALSE(wall.found);
+  EXPECT_EQ(wall.expanded, 0U);
+}
+
 TEST(FrontierPlannerConfig, BadValuesAreNamed) {
   FrontierPlannerConfig c;
   c.unknown_cost = 0.5;
@@ -259,6 +322,12 @@ TEST(FrontierPlannerConfig, BadValuesAreNamed) {
   EXPECT_NE(c.validate().find("potential_scale"), std::string::npos);
   c.potential_scale = -1.0;
   EXPECT_NE(c.validate().find("potential_scale = -1"), std::string::npos);
+  c = FrontierPlannerConfig{};
+  c.goal_hysteresis = 0.5;
+  EXPECT_NE(c.validate().find("goal_hysteresis"), std::string::npos);
+  c = FrontierPlannerConfig{};
+  c.goal_commit_radius = std::nan("");
+  EXPECT_NE(c.validate().find("goal_commit_radius"), std::string::npos);
   EXPECT_EQ(FrontierPlannerConfig{}.validate(), "");
 }
 

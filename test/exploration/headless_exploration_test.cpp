@@ -36,6 +36,42 @@ TEST(HeadlessExploration, TheFrontierAgentExploresASmallWorldWithoutTouchingAnyt
   }
 }
 
+TEST(HeadlessExploration, TheLioEstimateDrivesAShortRunAndItsDriftIsReported) {
+  // evaluate --pose lio: the mapper and the explorer get the LIO's pose from the simulated VLP-16
+  // and IMU; the ground truth scores the run and measures the estimate's drift.
+  sim::ProceduralWorldConfig procedural;
+  procedural.size_x = 20.0;
+  procedural.size_y = 20.0;
+  procedural.seed = 5;
+  auto world = std::make_shared<sim::World>(sim::generateProceduralWorld(procedural));
+  mapping::OccupancyMapperConfig mapper;
+  mapper.octomap.enabled = false;
+  HeadlessExploration env(sim::SimConfig{}, mapper, lio::LioConfig{});
+  ASSERT_TRUE(env.usesLio());
+  env.reset(world, *world->start, 1, 0.0);
+  FrontierAgent agent{FrontierExplorerConfig{}};
+  RunRecord record;
+  EpisodeOptions options;
+  options.time_limit = 12.0;
+  const EpisodeResult r = runEpisode(&env, &agent, options, &record);
+  EXPECT_TRUE(r.lio);
+  EXPECT_NE(r.ended, "collision") << r.hit;
+  EXPECT_GT(env.lioTracked(), 80U);     // of 120 sweeps, the rest spent initialising at rest
+  EXPECT_GT(r.trajectory_length, 3.0);  // it drove on the estimate
+  EXPECT_GT(r.rho, 0.1);
+  // The drift is the estimate against the ground truth: measured, and small on a short run.
+  EXPECT_GT(r.pose_error_max, 0.0);
+  EXPECT_LE(r.pose_error_final, r.pose_error_max);
+  EXPECT_LT(r.pose_error_max, 0.5);
+  // Without the LIO the estimate is the ground truth.
+  HeadlessExploration truth(sim::SimConfig{}, mapper);
+  truth.reset(world, *world->start, 1, 0.0);
+  const ExplorationStep& step = truth.step(sim::Twist2{0.5, 0.0});
+  EXPECT_EQ(step.estimate.x, step.pose.x);
+  EXPECT_EQ(step.estimate.yaw, step.pose.yaw);
+  EXPECT_FALSE(truth.usesLio());
+}
+
 TEST(HeadlessExploration, RandomStartsAreFreeAndSeeded) {
   sim::GroundTruthMap truth;
   truth.width = 100;

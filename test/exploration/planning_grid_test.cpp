@@ -45,15 +45,18 @@ bool naiveFrontier(const PlanningGrid& g, std::int32_t x, std::int32_t y) {
 
 void expectMatchesNaive(const PlanningGrid& g) {
   std::size_t frontiers = 0;
+  std::size_t known = 0;
   for (std::int32_t y = g.originY(); y < g.originY() + g.height(); ++y) {
     for (std::int32_t x = g.originX(); x < g.originX() + g.width(); ++x) {
       const int i = g.indexOf(x, y);
       ASSERT_EQ(g.cost(i), naiveCost(g, x, y)) << x << ", " << y;
       ASSERT_EQ(g.frontier(i), naiveFrontier(g, x, y)) << x << ", " << y;
       frontiers += g.frontier(i) ? 1 : 0;
+      known += g.state(i) != PlanningGrid::kUnknown ? 1 : 0;
     }
   }
   EXPECT_EQ(g.frontierCells(), frontiers);
+  EXPECT_EQ(g.knownCells(), known);
   std::int64_t blocks = 0;
   for (const auto b : g.frontierBlocks()) blocks += b;
   EXPECT_EQ(static_cast<std::size_t>(blocks), frontiers);

@@ -19,9 +19,13 @@ struct FrontierExplorerConfig {
   CostmapConfig costmap;
   FrontierPlannerConfig planner;
   FollowerConfig follower;
-  double planner_frequency = 2.0;       ///< Hz of replanning (and whenever the goal disappears)
-  double progress_timeout = 20.0;       ///< s without getting progress_distance nearer: blacklist
+  double planner_frequency = 2.0;  ///< Hz of replanning (and whenever the goal disappears)
+  /// s without progress: blacklist the goal. Progress is getting progress_distance nearer the
+  /// goal than ever before (per goal region, so two goals that take turns do not reset it) or
+  /// progress_area more known map; a goal switch alone is none.
+  double progress_timeout = 20.0;
   double progress_distance = 0.5;       ///< m
+  double progress_area = 2.0;           ///< m^2 of newly known map
   double stuck_timeout = 5.0;           ///< s without moving stuck_distance: recover
   double stuck_distance = 0.25;         ///< m
   double blocked_timeout = 6.0;         ///< s blocked on the same goal: blacklist it
@@ -113,8 +117,18 @@ class FrontierExplorer {
   ExplorerState state_ = ExplorerState::kIdle;
   double last_plan_ = -1e18;
   bool force_plan_ = true;
+  /// Updates the progress bookkeeping for the goal of plan_ (call after a goal change).
+  void trackGoal(const Pose2D& pose, bool new_goal);
   double progress_best_ = 0.0;
   double progress_time_ = 0.0;
+  std::size_t progress_known_ = 0;  ///< known cells at the last progress
+  double last_decision_ = 0.0;      ///< time of the current decision
+  struct GoalRegion {
+    Point2 goal;
+    double best = 0.0;  ///< nearest the robot got to it, m
+  };
+  std::vector<GoalRegion> goal_regions_;  ///< the recent goals, oldest first
+  std::size_t region_ = 0;                ///< of plan_'s goal in goal_regions_
   Pose2D anchor_;
   double anchor_time_ = 0.0;
   double blocked_since_ = -1.0;

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,12 @@ struct FrontierPlannerConfig {
                                    ///< 0: unknown space is never entered
   double min_goal_distance = 0.6;  ///< m of path; nearer frontier cells are not goals
   double blacklist_radius = 1.0;   ///< m around a blacklisted goal where frontiers are ignored
+  /// Goal commitment: with a current goal, a frontier farther than goal_commit_radius from it is
+  /// taken only when its path cost times goal_hysteresis still beats the current goal's region
+  /// (1: none). Keeps the robot from dithering between frontiers in opposite directions when the
+  /// nearest frontier cell flickers in clutter.
+  double goal_hysteresis = 2.0;
+  double goal_commit_radius = 3.0;  ///< m around the current goal that counts as its region
   /// Empty when usable, else "field = value: rule".
   std::string validate() const;
 };
@@ -60,21 +67,28 @@ struct PlannedPath {
   Point2 goal;
   double length = 0.0;       ///< m along the points
   double cost = 0.0;         ///< the objective (potential_scale * path cost - gain_scale * size)
+  double path_cost = 0.0;    ///< m: the path's cost (a free step costs its length)
   int goal_cells = 0;        ///< cells of the goal's cluster
   int clusters = 0;          ///< clusters large enough and not blacklisted
   std::size_t expanded = 0;  ///< cells the search settled
 };
 
 /// Dijkstra from the robot over the inflated grid to the best frontier cell; a pure function of
-/// the grid, the pose, the config and the blacklist (the workspace is scratch memory). A robot
-/// inside the inflated zone may leave it (through non-occupied cells); no path crosses an
-/// occupied cell or cuts the corner of a lethal one.
+/// the grid, the pose, the config, the blacklist and the current goal (the workspace is scratch
+/// memory). A robot inside the inflated zone may leave it (through non-occupied cells); no path
+/// crosses an occupied cell or cuts the corner of a lethal one. With `current_goal`, frontier
+/// cells outside its goal_commit_radius pay goal_hysteresis times their path cost.
 PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
                            const FrontierPlannerConfig& config,
-                           const std::vector<Point2>& blacklist, SearchWorkspace* workspace);
+                           const std::vector<Point2>& blacklist, SearchWorkspace* workspace,
+                           const Point2* current_goal = nullptr);
 
-/// A* between two points on the same grid and costs (octile heuristic).
+/// A* between two points on the same grid and costs (octile heuristic). `max_cost` (m of path
+/// cost) bounds the search: a goal that would cost more is reported unreachable without flooding
+/// the whole map (which is what an unreachable goal costs otherwise). A goal inside the lethal
+/// zone is unreachable at once.
 PlannedPath planPath(const PlanningGrid& grid, const Point2& start, const Point2& goal,
-                     const FrontierPlannerConfig& config, SearchWorkspace* workspace);
+                     const FrontierPlannerConfig& config, SearchWorkspace* workspace,
+                     double max_cost = std::numeric_limits<double>::infinity());
 
 }  // namespace lidar_active_slam::exploration

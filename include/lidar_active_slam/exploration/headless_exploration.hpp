@@ -4,12 +4,14 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "lidar_active_slam/exploration/frontier_explorer.hpp"
 #include "lidar_active_slam/exploration/planning_grid.hpp"
 #include "lidar_active_slam/exploration/run_record.hpp"
+#include "lidar_active_slam/lio/lio_estimator.hpp"
 #include "lidar_active_slam/mapping/occupancy_mapper.hpp"
 #include "lidar_active_slam/sim/environment.hpp"
 #include "lidar_active_slam/sim/ground_truth_map.hpp"
@@ -19,7 +21,10 @@ namespace lidar_active_slam::exploration {
 /// What a planner sees after one step (one LiDAR revolution) of the headless run.
 struct ExplorationStep {
   double time = 0.0;  ///< s since the episode start
-  sim::Pose2 pose;    ///< ground truth (the --pose ground_truth source)
+  sim::Pose2 pose;    ///< ground truth (what the run is scored by)
+  /// The pose the mapper and the planner use: the ground truth, or with the LIO its estimate
+  /// (start composed with odom -> base_link; the start until it has one).
+  sim::Pose2 estimate;
   sim::Twist2 twist;
   const common::LidarScan* scan = nullptr;  ///< sensor frame
   CellRect changed;                         ///< grid cells this scan may have changed
@@ -27,12 +32,17 @@ struct ExplorationStep {
   std::string collided_with;
 };
 
-/// The simulator, the mapper fed with ground-truth poses and the explored-area bookkeeping of the
-/// paper's evaluation (rho over the explorable area). It stands in for the learning module's
-/// ExplorationEnv until that lands, behind the same reset/step shape.
+/// The simulator, the mapper fed with ground-truth poses (or, with a LioConfig, with the
+/// LiDAR-inertial odometry's estimate from the simulated VLP-16 and IMU) and the explored-area
+/// bookkeeping of the paper's evaluation (rho over the explorable area, always against the
+/// ground truth), behind a reset/step shape.
 class HeadlessExploration {
  public:
-  HeadlessExploration(const sim::SimConfig& sim, const mapping::OccupancyMapperConfig& mapper);
+  /// With `lio`, every sweep and the IMU readings before it go through a lio::LioEstimator,
+  /// whose pose places the scans in the map and drives the planner; the robot is held still
+  /// until the estimator has initialised (it needs init_duration s of rest).
+  HeadlessExploration(const sim::SimConfig& sim, const mapping::OccupancyMapperConfig& mapper,
+                      const std::optional<lio::LioConfig>& lio = std::nullopt);
 
   /// Starts an episode. explorable_area > 0 replaces the ground truth's (the explored area then
   /// counts inside the world's bounds). Throws std::invalid_argument for a start in an obstacle.
@@ -47,6 +57,14 @@ class HeadlessExploration {
   const sim::SimEnvironment& sim() const { return sim_; }
   const sim::GroundTruthMap& groundTruth() const { return truth_; }
   const sim::SimConfig& simConfig() const { return sim_config_; }
+  bool usesLio() const { return lio_ != nullptr; }
+  /// The estimator (nullptr without the LIO).
+  const lio::LioEstimator* lio() const { return lio_.get(); }
+  /// m between the estimate and the ground truth in the plane: now, and the largest this episode.
+  double poseError() const { return pose_error_; }
+  double poseErrorMax() const { return pose_error_max_; }
+  /// Sweeps the LIO tracked (or recovered) this episode.
+  std::size_t lioTracked() const { return lio_tracked_; }
 
  private:
   sim::SimConfig sim_config_;
@@ -58,7 +76,13 @@ class HeadlessExploration {
   std::int32_t weight_x0_ = 0, weight_y0_ = 0;
   int weight_w_ = 0, weight_h_ = 0;
   double explorable_area_ = 0.0;
-  sim::Pose2 previous_pose_;
+  sim::Pose2 previous_pose_;  ///< the mapped pose (ground truth or estimate) of the last sweep
+  std::unique_ptr<lio::LioEstimator> lio_;
+  sim::Pose2 start_;
+  bool localised_ = true;
+  double pose_error_ = 0.0;
+  double pose_error_max_ = 0.0;
+  std::size_t lio_tracked_ = 0;
   ExplorationStep last_;
   common::LidarScan scan_;
   std::vector<common::LidarPoint> world_points_;
@@ -110,6 +134,9 @@ struct EpisodeResult {
   double decision_ms_median = 0.0;
   double wall_s = 0.0;
   sim::Pose2 start;
+  bool lio = false;               ///< the run was driven by the LIO's estimate
+  double pose_error_final = 0.0;  ///< m, LIO estimate against the ground truth at the end
+  double pose_error_max = 0.0;    ///< m, the largest over the run
 };
 
 struct EpisodeOptions {

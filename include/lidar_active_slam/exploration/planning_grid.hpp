@@ -99,6 +99,8 @@ class PlanningGrid {
     return contains(x, y) ? state(indexOf(x, y)) : kUnknown;
   }
   std::size_t frontierCells() const { return frontier_count_; }
+  /// Cells of the window that are known (free or occupied): what exploration has gained.
+  std::size_t knownCells() const { return known_count_; }
   /// Frontier cells per 64 x 64 block of the window (row-major, width()/64 blocks a row), so a
   /// search for frontier cells skips blocks without any.
   const std::vector<std::int32_t>& frontierBlocks() const { return frontier_blocks_; }
@@ -107,6 +109,11 @@ class PlanningGrid {
   void ensure(const CellRect& rect);
   void recompute(const CellRect& changed);
   void setFrontier(int index, bool value);
+  /// Keeps known_count_ as a cell goes from state `from` to `to`.
+  void countKnown(std::uint8_t from, std::uint8_t to) {
+    known_count_ += static_cast<std::size_t>(to != kUnknown);
+    known_count_ -= static_cast<std::size_t>(from != kUnknown);
+  }
 
   double resolution_;
   CostmapConfig config_;
@@ -119,6 +126,7 @@ class PlanningGrid {
   std::vector<std::uint8_t> frontier_;
   std::vector<std::int32_t> frontier_blocks_;
   std::size_t frontier_count_ = 0;
+  std::size_t known_count_ = 0;
   struct KernelCell {
     int dx;
     int dy;
