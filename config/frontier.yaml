@@ -68,6 +68,7 @@ recovery_backoff_speed: 0.2
 avoid_people: true
 person_radius: 0.35                # m around a tracked cluster's centre
 moving_speed: 0.25                 # m/s above which a tracked cluster is moving
+moving_distance: 1.5               # m a cluster the map explains (a person's old trail) must walk to be moving
 avoid_horizon: 3.0                 # s of constant-velocity prediction
 avoid_clearance: 0.5               # m wanted between the body and a person
 

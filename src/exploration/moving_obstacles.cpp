@@ -33,6 +33,9 @@ std::string PersonAvoidanceConfig::validate() const {
   if (!std::isfinite(moving_speed) || moving_speed < 0.0) {
     return common::badValue("moving_speed", moving_speed, "must be >= 0 m/s");
   }
+  if (!positive(moving_distance)) {
+    return common::badValue("moving_distance", moving_distance, "must be > 0 m");
+  }
   if (!std::isfinite(person_radius) || person_radius < 0.0) {
     return common::badValue("person_radius", person_radius, "must be >= 0 m");
   }
@@ -140,6 +143,7 @@ void MovingObstacleTracker::update(double time, const Pose2D& pose,
       MovingObstacle track;
       track.id = next_id_++;
       track.position = cluster.centroid;
+      track.first_position = cluster.centroid;
       track.extent = cluster.extent;
       track.unmapped_fraction = cluster.unmapped_fraction;
       track.hits = 1;
@@ -178,22 +182,24 @@ void MovingObstacleTracker::update(double time, const Pose2D& pose,
     const int t = renumber[static_cast<std::size_t>(track_of[k])];
     if (t < 0) continue;
     const MovingObstacle& track = tracks_[static_cast<std::size_t>(t)];
-    const bool moving = track.hits >= config_.confirm_scans &&
-                        std::hypot(track.velocity.x, track.velocity.y) > config_.moving_speed &&
-                        track.unmapped_fraction >= 1.0 / 3.0;
-    if (!moving) continue;
+    if (!isMoving(track)) continue;
     for (const int i : clusters[k].points) point_moving_[static_cast<std::size_t>(i)] = 1;
   }
+}
+
+bool MovingObstacleTracker::isMoving(const MovingObstacle& track) const {
+  if (track.hits < config_.confirm_scans) return false;
+  if (std::hypot(track.velocity.x, track.velocity.y) <= config_.moving_speed) return false;
+  // Mostly unexplained by the map, or mapped but walked far (the map keeps a person's trail).
+  return track.unmapped_fraction >= 1.0 / 3.0 ||
+         std::hypot(track.position.x - track.first_position.x,
+                    track.position.y - track.first_position.y) >= config_.moving_distance;
 }
 
 std::vector<MovingObstacle> MovingObstacleTracker::moving() const {
   std::vector<MovingObstacle> out;
   for (const MovingObstacle& track : tracks_) {
-    if (track.hits >= config_.confirm_scans && track.last_seen >= last_time_ - 1e-9 &&
-        std::hypot(track.velocity.x, track.velocity.y) > config_.moving_speed &&
-        track.unmapped_fraction >= 1.0 / 3.0) {
-      out.push_back(track);
-    }
+    if (track.last_seen >= last_time_ - 1e-9 && isMoving(track)) out.push_back(track);
   }
   return out;
 }

@@ -69,6 +69,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("avoid_people", &a.enabled);
   params.get("person_radius", &a.person_radius);
   params.get("moving_speed", &a.moving_speed);
+  params.get("moving_distance", &a.moving_distance);
   params.get("avoid_horizon", &a.horizon);
   params.get("avoid_clearance", &a.clearance);
   // On the robot the safety filter is on unless switched off (evaluate leaves it off).

@@ -59,6 +59,26 @@ TEST(MovingObstacleTracker, EstimatesAWalkingPersonsVelocityAndIgnoresWalls) {
   for (std::size_t k = 0; k < flags.size(); ++k) EXPECT_EQ(flags[k] != 0, k < 13) << k;
 }
 
+TEST(MovingObstacleTracker, APersonWalkingTheirOwnMappedTrailIsStillMoving) {
+  // env-4: a person walks the same corridor line again and again, and the map has the earlier
+  // passes as obstacles, so their returns are all "explained"; walked far enough, they move.
+  PersonAvoidanceConfig config;
+  MovingObstacleTracker tracker(config);
+  const Pose2D pose{0.0, 0.0, 0.0};
+  bool moving_early = false;
+  for (int i = 0; i < 30; ++i) {
+    const double t = 0.1 * i;
+    const std::vector<Point2> points = personReturns(4.0 - 0.7 * t, 0.7);
+    tracker.update(t, pose, points, std::vector<std::uint8_t>(points.size(), 0), 4.5);
+    // Before it has walked moving_distance (1.5 m at 0.7 m/s: 2.1 s) it is not a moving obstacle.
+    if (t < 1.9) moving_early = moving_early || !tracker.moving().empty();
+  }
+  EXPECT_FALSE(moving_early);
+  const std::vector<MovingObstacle> moving = tracker.moving();
+  ASSERT_EQ(moving.size(), 1U);
+  EXPECT_NEAR(moving[0].velocity.x, -0.7, 0.1);
+}
+
 TEST(MovingObstacleTracker, AStandingObjectAndAMappedOneDoNotMove) {
   MovingObstacleTracker tracker{PersonAvoidanceConfig{}};
   for (int i = 0; i < 10; ++i) {
@@ -93,6 +113,9 @@ TEST(MovingObstacleTracker, DropsTracksNotSeenAndRefusesBadConfigs) {
   bad = PersonAvoidanceConfig{};
   bad.velocity_smoothing = 1.5;
   EXPECT_NE(bad.validate().find("velocity_smoothing"), std::string::npos);
+  bad = PersonAvoidanceConfig{};
+  bad.moving_distance = 0.0;
+  EXPECT_NE(bad.validate().find("moving_distance"), std::string::npos);
 }
 
 TEST(PersonAvoidance, PredictedClearanceMatchesAHandComputedEncounter) {

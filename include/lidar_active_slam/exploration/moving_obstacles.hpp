@@ -12,12 +12,15 @@ namespace lidar_active_slam::exploration {
 /// Tracking the small things that move (people) in the scan, and stepping out of their way.
 struct PersonAvoidanceConfig {
   bool enabled = true;
-  double cluster_gap = 0.35;        ///< m between neighbouring returns of one object
-  double max_extent = 1.0;          ///< m; wider clusters are walls, not people
-  double gate = 0.6;                ///< m a track may move between two scans
-  double track_timeout = 0.6;       ///< s unseen before a track is dropped
-  int confirm_scans = 3;            ///< associations before a track's velocity is trusted
-  double moving_speed = 0.25;       ///< m/s above which a track is a moving obstacle
+  double cluster_gap = 0.35;   ///< m between neighbouring returns of one object
+  double max_extent = 1.0;     ///< m; wider clusters are walls, not people
+  double gate = 0.6;           ///< m a track may move between two scans
+  double track_timeout = 0.6;  ///< s unseen before a track is dropped
+  int confirm_scans = 3;       ///< associations before a track's velocity is trusted
+  double moving_speed = 0.25;  ///< m/s above which a track is a moving obstacle
+  /// m a track must have travelled to count as moving when the map explains most of its returns
+  /// (a person walking the same line again, whose earlier passes the map has as obstacles).
+  double moving_distance = 1.5;
   double person_radius = 0.35;      ///< m around a track's (visible surface) centre
   double horizon = 3.0;             ///< s of constant-velocity prediction
   double clearance = 0.5;           ///< m wanted between the body and a moving obstacle
@@ -33,6 +36,7 @@ struct MovingObstacle {
   Point2 velocity;                 ///< m/s
   double extent = 0.0;             ///< m, the cluster's largest distance from its centroid
   double unmapped_fraction = 0.0;  ///< of its points in the last scan
+  Point2 first_position;           ///< where the track began
   int hits = 0;
   double last_seen = 0.0;
 };
@@ -59,6 +63,9 @@ class MovingObstacleTracker {
   const std::vector<std::uint8_t>& pointIsMoving() const { return point_moving_; }
 
  private:
+  /// Confirmed, faster than moving_speed, and unexplained by the map or travelled far.
+  bool isMoving(const MovingObstacle& track) const;
+
   PersonAvoidanceConfig config_;
   std::vector<MovingObstacle> tracks_;
   std::vector<std::uint8_t> point_moving_;
