@@ -229,6 +229,21 @@ void FrontierExplorer::recover(double now, ExplorerDecision* out) {
   anchor_time_ = now;
 }
 
+std::size_t FrontierExplorer::knownNear(const PlanningGrid& grid, const Point2& goal) const {
+  const double r = std::max(2.0, config_.planner.goal_commit_radius);
+  const mapping::CellIndex lo = grid.cellOf(goal.x - r, goal.y - r);
+  const mapping::CellIndex hi = grid.cellOf(goal.x + r, goal.y + r);
+  std::size_t known = 0;
+  for (std::int32_t y = std::max(lo.y, grid.originY());
+       y <= std::min(hi.y, grid.originY() + grid.height() - 1); ++y) {
+    for (std::int32_t x = std::max(lo.x, grid.originX());
+         x <= std::min(hi.x, grid.originX() + grid.width() - 1); ++x) {
+      known += grid.state(grid.indexOf(x, y)) != PlanningGrid::kUnknown ? 1 : 0;
+    }
+  }
+  return known;
+}
+
 void FrontierExplorer::trackGoal(const Pose2D& pose, bool new_goal) {
   const double d = distance(plan_.goal, pose.x, pose.y);
   if (!new_goal && region_ < goal_regions_.size()) return;
@@ -394,7 +409,6 @@ ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const
     anchor_ = pose;
     anchor_time_ = now;
     progress_time_ = now;
-    progress_known_ = grid.knownCells();
   }
   if (state_ == ExplorerState::kRecovering) {
     recover(now, &out);
@@ -414,11 +428,18 @@ ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const
   const double to_goal = distance(plan_.goal, pose.x, pose.y);
   const auto area_cells = static_cast<std::size_t>(
       std::ceil(config_.progress_area / (grid.resolution() * grid.resolution())));
+  // Map gained near the goal only: far returns (through windows, over low walls) keep adding
+  // known cells while a stuck robot turns, which is no progress towards this goal.
+  const std::size_t known = knownNear(grid, plan_.goal);
+  if (std::hypot(plan_.goal.x - progress_goal_.x, plan_.goal.y - progress_goal_.y) > 1e-9) {
+    progress_goal_ = plan_.goal;  // a new goal: what is known around it now is the baseline
+    progress_known_ = known;
+  }
   if (to_goal < progress_best_ - config_.progress_distance ||
-      grid.knownCells() >= progress_known_ + area_cells) {
+      known >= progress_known_ + area_cells) {
     progress_best_ = std::min(progress_best_, to_goal);
     progress_time_ = now;
-    progress_known_ = std::max(progress_known_, grid.knownCells());
+    progress_known_ = std::max(progress_known_, known);
   }
   if (region_ < goal_regions_.size()) {
     goal_regions_[region_].best = std::min(goal_regions_[region_].best, to_goal);

@@ -146,24 +146,34 @@ TEST(FrontierExplorer, TwoGoalsTakingTurnsWithoutProgressAreStillGivenUp) {
   EXPECT_LE(blacklisted_at, config.progress_timeout + 0.2);
 }
 
-TEST(FrontierExplorer, NewlyKnownMapCountsAsProgress) {
-  // The robot does not come nearer its goal, but every second it sees 4 m^2 more of the map
-  // (as when it drives along a wall): that is progress, and nothing is blacklisted.
+// Drives a robot that never moves for 6 s towards room(true)'s door while, every second, a row
+// of 31 cells (1.24 m^2) south of the room at `row_x0` .. + 30 becomes known; returns the
+// blacklist's size.
+std::size_t blacklistedWhileTheMapGrows(int row_x0) {
   FrontierExplorerConfig config;
   config.progress_timeout = 3.0;
+  config.progress_area = 1.0;
   config.stuck_timeout = 100.0;
   FrontierExplorer explorer(config);
   PlanningGrid g = room(true);
   const Pose2D pose{1.0, 1.5, 0.0};
-  for (int i = 0; i <= 100; ++i) {
+  for (int i = 0; i <= 60; ++i) {
     if (i % 10 == 0) {
-      // 100 cells (4 m^2) of a far field, south of the room, become known.
-      for (int k = 0; k < 100; ++k) g.setState(k, -40 - i / 10, PlanningGrid::kOccupied);
+      for (int k = 0; k <= 30; ++k) g.setState(row_x0 + k, -2 - i / 10, PlanningGrid::kOccupied);
       g.settle();
     }
     explorer.decide(0.1 * i, pose, g, {});
   }
-  EXPECT_TRUE(explorer.blacklist().empty());
+  return explorer.blacklist().size();
+}
+
+TEST(FrontierExplorer, NewlyKnownMapNearTheGoalCountsAsProgress) {
+  // The robot does not come nearer its goal (the door, x = 7.9 m), but it sees more of the map
+  // around it (as when it drives along a wall towards it): progress, nothing is blacklisted.
+  EXPECT_EQ(blacklistedWhileTheMapGrows(25), 0U);
+  // The same gain far from the goal (returns through a window while the robot turns on the spot)
+  // is none: the goal is given up.
+  EXPECT_EQ(blacklistedWhileTheMapGrows(-80), 1U);
 }
 
 // The returns a scan gets of a person (a 0.3 m disc at (px, py) in the map frame): the half that

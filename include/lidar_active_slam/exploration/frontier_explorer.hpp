@@ -22,7 +22,7 @@ struct FrontierExplorerConfig {
   double planner_frequency = 2.0;  ///< Hz of replanning (and whenever the goal disappears)
   /// s without progress: blacklist the goal. Progress is getting progress_distance nearer the
   /// goal than ever before (per goal region, so two goals that take turns do not reset it) or
-  /// progress_area more known map; a goal switch alone is none.
+  /// progress_area more known map around the goal; a goal switch alone is none.
   double progress_timeout = 20.0;
   double progress_distance = 0.5;       ///< m
   double progress_area = 2.0;           ///< m^2 of newly known map
@@ -121,8 +121,11 @@ class FrontierExplorer {
   void trackGoal(const Pose2D& pose, bool new_goal);
   double progress_best_ = 0.0;
   double progress_time_ = 0.0;
-  std::size_t progress_known_ = 0;  ///< known cells at the last progress
-  double last_decision_ = 0.0;      ///< time of the current decision
+  /// Known cells within max(2 m, goal_commit_radius) of the goal (a square).
+  std::size_t knownNear(const PlanningGrid& grid, const Point2& goal) const;
+  std::size_t progress_known_ = 0;  ///< known cells near progress_goal_ at the last progress
+  Point2 progress_goal_{1e18, 1e18};
+  double last_decision_ = 0.0;  ///< time of the current decision
   struct GoalRegion {
     Point2 goal;
     double best = 0.0;  ///< nearest the robot got to it, m
