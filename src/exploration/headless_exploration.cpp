@@ -288,12 +288,14 @@ EpisodeResult runEpisode(HeadlessExploration* env, ExplorationAgent* agent,
       out.ended = "time limit";
       break;
     }
-    if (options.stop_when_finished && agent->finished()) {
+    if (options.stop_when_finished && env->localised() && agent->finished()) {
       out.ended = "done";
       break;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const sim::Twist2 command = agent->decide(*env, *step);
+    // Without a pose yet (the LIO initialising at rest) the planner is not asked: it would see
+    // an empty map and give up.
+    const sim::Twist2 command = env->localised() ? agent->decide(*env, *step) : sim::Twist2{};
     decision_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     step = &env->step(command);

@@ -58,6 +58,8 @@ class HeadlessExploration {
   const sim::GroundTruthMap& groundTruth() const { return truth_; }
   const sim::SimConfig& simConfig() const { return sim_config_; }
   bool usesLio() const { return lio_ != nullptr; }
+  /// False while the LIO has no pose yet (the robot is held still; the planner is not asked).
+  bool localised() const { return localised_; }
   /// The estimator (nullptr without the LIO).
   const lio::LioEstimator* lio() const { return lio_.get(); }
   /// m between the estimate and the ground truth in the plane: now, and the largest this episode.
