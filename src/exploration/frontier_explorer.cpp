@@ -137,7 +137,6 @@ void FrontierExplorer::reset() {
   blocked_since_ = -1.0;
   failed_plans_ = 0;
   started_ = false;
-  progress_known_ = 0;
   goal_regions_.clear();
   region_ = 0;
   tracker_.reset();
@@ -244,7 +243,7 @@ std::size_t FrontierExplorer::knownNear(const PlanningGrid& grid, const Point2& 
   return known;
 }
 
-void FrontierExplorer::trackGoal(const Pose2D& pose, bool new_goal) {
+void FrontierExplorer::trackGoal(const PlanningGrid& grid, const Pose2D& pose, bool new_goal) {
   const double d = distance(plan_.goal, pose.x, pose.y);
   if (!new_goal && region_ < goal_regions_.size()) return;
   // The region of a goal seen before keeps the nearest the robot got to it: returning to it is
@@ -260,7 +259,7 @@ void FrontierExplorer::trackGoal(const Pose2D& pose, bool new_goal) {
   }
   constexpr std::size_t kRegions = 32;
   if (goal_regions_.size() >= kRegions) goal_regions_.erase(goal_regions_.begin());
-  goal_regions_.push_back({plan_.goal, d});
+  goal_regions_.push_back({plan_.goal, d, knownNear(grid, plan_.goal)});
   region_ = goal_regions_.size() - 1;
   progress_best_ = d;
 }
@@ -312,7 +311,7 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
                 "), " + std::to_string(next.length) + " m away";
   }
   plan_ = next;
-  trackGoal(pose, new_goal);
+  trackGoal(grid, pose, new_goal);
   follower_.setPath(plan_.points);
   if (state_ == ExplorerState::kDone || state_ == ExplorerState::kIdle) {
     state_ = ExplorerState::kFollowing;
@@ -428,21 +427,20 @@ ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const
   const double to_goal = distance(plan_.goal, pose.x, pose.y);
   const auto area_cells = static_cast<std::size_t>(
       std::ceil(config_.progress_area / (grid.resolution() * grid.resolution())));
-  // Map gained near the goal only: far returns (through windows, over low walls) keep adding
-  // known cells while a stuck robot turns, which is no progress towards this goal.
-  const std::size_t known = knownNear(grid, plan_.goal);
-  if (std::hypot(plan_.goal.x - progress_goal_.x, plan_.goal.y - progress_goal_.y) > 1e-9) {
-    progress_goal_ = plan_.goal;  // a new goal: what is known around it now is the baseline
-    progress_known_ = known;
-  }
-  if (to_goal < progress_best_ - config_.progress_distance ||
-      known >= progress_known_ + area_cells) {
-    progress_best_ = std::min(progress_best_, to_goal);
-    progress_time_ = now;
-    progress_known_ = std::max(progress_known_, known);
-  }
+  // Map gained around the goal's region only (far returns through windows or over low walls
+  // keep adding known cells while a stuck robot turns), against a baseline kept per region and
+  // never lowered, so that cells flickering between known and unknown give no credit and goals
+  // taking turns do not restart it.
   if (region_ < goal_regions_.size()) {
-    goal_regions_[region_].best = std::min(goal_regions_[region_].best, to_goal);
+    GoalRegion& region = goal_regions_[region_];
+    const std::size_t known = knownNear(grid, region.goal);
+    if (to_goal < progress_best_ - config_.progress_distance ||
+        known >= region.known + area_cells) {
+      progress_best_ = std::min(progress_best_, to_goal);
+      progress_time_ = now;
+      region.known = std::max(region.known, known);
+    }
+    region.best = std::min(region.best, to_goal);
   }
   if (std::hypot(pose.x - anchor_.x, pose.y - anchor_.y) > config_.stuck_distance) {
     anchor_ = pose;

@@ -146,6 +146,37 @@ TEST(FrontierExplorer, TwoGoalsTakingTurnsWithoutProgressAreStillGivenUp) {
   EXPECT_LE(blacklisted_at, config.progress_timeout + 0.2);
 }
 
+TEST(FrontierExplorer, CellsFlickeringAroundTakingTurnsGoalsAreNoProgress) {
+  // env-1's second stall: as above, and beyond both doors 60 cells flicker between unknown and
+  // known every 0.7 s (noisy returns). Measured against a baseline restarted at each switch they
+  // looked like map gained; against one kept per goal region they give at most one credit.
+  FrontierExplorerConfig config;
+  config.progress_timeout = 3.0;
+  config.stuck_timeout = 100.0;
+  FrontierExplorer explorer(config);
+  PlanningGrid g[2][2] = {{twoDoors(false), twoDoors(false)}, {twoDoors(true), twoDoors(true)}};
+  for (int w = 0; w < 2; ++w) {
+    for (int x = 0; x < 4; ++x) {
+      for (int y = 0; y < 15; ++y) {
+        g[w][1].setState(-5 + x, y, PlanningGrid::kOccupied);
+        g[w][1].setState(42 + x, y, PlanningGrid::kOccupied);
+      }
+    }
+    g[w][1].settle();
+  }
+  const Pose2D pose{4.0, 1.5, 0.0};
+  double blacklisted_at = -1.0;
+  for (int i = 0; i <= 150 && blacklisted_at < 0.0; ++i) {
+    const double t = 0.1 * i;
+    const int open_west = static_cast<int>(t / 1.5) % 2 == 0 ? 1 : 0;
+    const int flicker = static_cast<int>(t / 0.7) % 2;
+    explorer.decide(t, pose, g[open_west][flicker], {});
+    if (!explorer.blacklist().empty()) blacklisted_at = t;
+  }
+  ASSERT_GT(blacklisted_at, 0.0) << "never given up";
+  EXPECT_LE(blacklisted_at, config.progress_timeout + 1.5);
+}
+
 // Drives a robot that never moves for 6 s towards room(true)'s door while, every second, a row
 // of 31 cells (1.24 m^2) south of the room at `row_x0` .. + 30 becomes known; returns the
 // blacklist's size.

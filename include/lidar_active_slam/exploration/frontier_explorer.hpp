@@ -118,17 +118,16 @@ class FrontierExplorer {
   double last_plan_ = -1e18;
   bool force_plan_ = true;
   /// Updates the progress bookkeeping for the goal of plan_ (call after a goal change).
-  void trackGoal(const Pose2D& pose, bool new_goal);
+  void trackGoal(const PlanningGrid& grid, const Pose2D& pose, bool new_goal);
   double progress_best_ = 0.0;
   double progress_time_ = 0.0;
   /// Known cells within max(2 m, goal_commit_radius) of the goal (a square).
   std::size_t knownNear(const PlanningGrid& grid, const Point2& goal) const;
-  std::size_t progress_known_ = 0;  ///< known cells near progress_goal_ at the last progress
-  Point2 progress_goal_{1e18, 1e18};
   double last_decision_ = 0.0;  ///< time of the current decision
   struct GoalRegion {
     Point2 goal;
-    double best = 0.0;  ///< nearest the robot got to it, m
+    double best = 0.0;      ///< nearest the robot got to it, m
+    std::size_t known = 0;  ///< known cells around it at the last progress (never lowered)
   };
   std::vector<GoalRegion> goal_regions_;  ///< the recent goals, oldest first
   std::size_t region_ = 0;                ///< of plan_'s goal in goal_regions_
