@@ -174,7 +174,8 @@ TEST(FrontierExplorer, CellsFlickeringAroundTakingTurnsGoalsAreNoProgress) {
     if (!explorer.blacklist().empty()) blacklisted_at = t;
   }
   ASSERT_GT(blacklisted_at, 0.0) << "never given up";
-  EXPECT_LE(blacklisted_at, config.progress_timeout + 1.5);
+  // At most one credit (the first flicker up, within 2.1 s), then the whole timeout.
+  EXPECT_LE(blacklisted_at, config.progress_timeout + 2.2);
 }
 
 // Drives a robot that never moves for 6 s towards room(true)'s door while, every second, a row
