@@ -100,6 +100,114 @@ TEST(FrontierExplorer, BlacklistsAGoalItCannotGetNearerToAndRecovers) {
   EXPECT_TRUE(recovered);
 }
 
+// A known 8 x 3 m room with a door in each end wall; `open_west` says which one is open (the
+// other is wall), so the only frontier, and the goal, changes ends when it flips.
+PlanningGrid twoDoors(bool open_west) {
+  PlanningGrid g(0.2, CostmapConfig{});
+  for (int x = -1; x <= 40; ++x) {
+    for (int y = -1; y <= 15; ++y) {
+      const bool wall = x == -1 || x == 40 || y == -1 || y == 15;
+      const bool door = y >= 5 && y <= 9 && (open_west ? x == -1 : x == 40);
+      g.setState(
+          x, y,
+          door ? PlanningGrid::kUnknown : (wall ? PlanningGrid::kOccupied : PlanningGrid::kFree));
+    }
+  }
+  g.settle();
+  return g;
+}
+
+TEST(FrontierExplorer, TwoGoalsTakingTurnsWithoutProgressAreStillGivenUp) {
+  // The env-1 stall: the robot cannot move (a wheel in a ditch) while two goals take turns; each
+  // switch used to restart progress_timeout, so nothing was ever blacklisted.
+  FrontierExplorerConfig config;
+  config.progress_timeout = 3.0;
+  config.stuck_timeout = 100.0;
+  FrontierExplorer explorer(config);
+  const PlanningGrid west = twoDoors(true);
+  const PlanningGrid east = twoDoors(false);
+  const Pose2D pose{4.0, 1.5, 0.0};
+  double blacklisted_at = -1.0;
+  int switches = 0;
+  Point2 last_goal{1e9, 1e9};
+  for (int i = 0; i <= 100 && blacklisted_at < 0.0; ++i) {
+    const double t = 0.1 * i;
+    // The open door flips every 1.5 s, well inside the timeout.
+    const bool open_west = static_cast<int>(t / 1.5) % 2 == 0;
+    explorer.decide(t, pose, open_west ? west : east, {});
+    if (explorer.plan().found && std::fabs(explorer.plan().goal.x - last_goal.x) > 1.0) {
+      ++switches;
+      last_goal = explorer.plan().goal;
+    }
+    if (!explorer.blacklist().empty()) blacklisted_at = t;
+  }
+  EXPECT_GE(switches, 2);  // the goals did take turns
+  ASSERT_GT(blacklisted_at, 0.0) << "never given up";
+  EXPECT_LE(blacklisted_at, config.progress_timeout + 0.2);
+}
+
+TEST(FrontierExplorer, CellsFlickeringAroundTakingTurnsGoalsAreNoProgress) {
+  // env-1's second stall: as above, and beyond both doors 60 cells flicker between unknown and
+  // known every 0.7 s (noisy returns). Measured against a baseline restarted at each switch they
+  // looked like map gained; against one kept per goal region they give at most one credit.
+  FrontierExplorerConfig config;
+  config.progress_timeout = 3.0;
+  config.stuck_timeout = 100.0;
+  FrontierExplorer explorer(config);
+  PlanningGrid g[2][2] = {{twoDoors(false), twoDoors(false)}, {twoDoors(true), twoDoors(true)}};
+  for (int w = 0; w < 2; ++w) {
+    for (int x = 0; x < 4; ++x) {
+      for (int y = 0; y < 15; ++y) {
+        g[w][1].setState(-5 + x, y, PlanningGrid::kOccupied);
+        g[w][1].setState(42 + x, y, PlanningGrid::kOccupied);
+      }
+    }
+    g[w][1].settle();
+  }
+  const Pose2D pose{4.0, 1.5, 0.0};
+  double blacklisted_at = -1.0;
+  for (int i = 0; i <= 150 && blacklisted_at < 0.0; ++i) {
+    const double t = 0.1 * i;
+    const int open_west = static_cast<int>(t / 1.5) % 2 == 0 ? 1 : 0;
+    const int flicker = static_cast<int>(t / 0.7) % 2;
+    explorer.decide(t, pose, g[open_west][flicker], {});
+    if (!explorer.blacklist().empty()) blacklisted_at = t;
+  }
+  ASSERT_GT(blacklisted_at, 0.0) << "never given up";
+  // At most one credit (the first flicker up, within 2.1 s), then the whole timeout.
+  EXPECT_LE(blacklisted_at, config.progress_timeout + 2.2);
+}
+
+// Drives a robot that never moves for 6 s towards room(true)'s door while, every second, a row
+// of 31 cells (1.24 m^2) south of the room at `row_x0` .. + 30 becomes known; returns the
+// blacklist's size.
+std::size_t blacklistedWhileTheMapGrows(int row_x0) {
+  FrontierExplorerConfig config;
+  config.progress_timeout = 3.0;
+  config.progress_area = 1.0;
+  config.stuck_timeout = 100.0;
+  FrontierExplorer explorer(config);
+  PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  for (int i = 0; i <= 60; ++i) {
+    if (i % 10 == 0) {
+      for (int k = 0; k <= 30; ++k) g.setState(row_x0 + k, -2 - i / 10, PlanningGrid::kOccupied);
+      g.settle();
+    }
+    explorer.decide(0.1 * i, pose, g, {});
+  }
+  return explorer.blacklist().size();
+}
+
+TEST(FrontierExplorer, NewlyKnownMapNearTheGoalCountsAsProgress) {
+  // The robot does not come nearer its goal (the door, x = 7.9 m), but it sees more of the map
+  // around it (as when it drives along a wall towards it): progress, nothing is blacklisted.
+  EXPECT_EQ(blacklistedWhileTheMapGrows(25), 0U);
+  // The same gain far from the goal (returns through a window while the robot turns on the spot)
+  // is none: the goal is given up.
+  EXPECT_EQ(blacklistedWhileTheMapGrows(-80), 1U);
+}
+
 // The returns a scan gets of a person (a 0.3 m disc at (px, py) in the map frame): the half that
 // faces the robot, in the robot frame, in angular order as scanObstacles() gives them.
 std::vector<Point2> personSeenFrom(const Pose2D& robot, double px, double py) {
