@@ -1,9 +1,15 @@
 #include "lidar_active_slam/mapping/local_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "lidar_active_slam/common/config_error.hpp"
+#include "lidar_active_slam/mapping/ray_line.hpp"
 
 namespace lidar_active_slam::mapping {
 
@@ -72,6 +78,30 @@ BlockRange blockRange(const RobotPose& pose, const LocalMapConfig& config, doubl
 
 double blockSize(const OccupancyGrid2D& grid) { return grid.resolution() * grid.config().pooling; }
 
+/// out[k] = floor((base + (first + k) step) inverse) for k < count: PixelGeometry's arithmetic
+/// (no fused multiply-add), so the same value as the per-pixel expression, two pixels at a time.
+void blockCoordinates(double base, double step, double inverse, int first, int count,
+                      std::int32_t* out) {
+  int k = 0;
+#if defined(__SSE2__)
+  const __m128d base2 = _mm_set1_pd(base);
+  const __m128d step2 = _mm_set1_pd(step);
+  const __m128d inverse2 = _mm_set1_pd(inverse);
+  const __m128d two = _mm_set1_pd(2.0);
+  __m128d column = _mm_set_pd(first + 1.0, static_cast<double>(first));
+  for (; k + 1 < count; k += 2) {
+    const __m128d value = _mm_mul_pd(_mm_add_pd(base2, _mm_mul_pd(column, step2)), inverse2);
+    const __m128i truncated = _mm_cvttpd_epi32(value);  // in the low two lanes
+    // All ones (-1) in a lane whose value lies below its truncation: floor = truncation - 1.
+    const __m128i below = _mm_shuffle_epi32(
+        _mm_castpd_si128(_mm_cmplt_pd(value, _mm_cvtepi32_pd(truncated))), _MM_SHUFFLE(3, 3, 2, 0));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + k), _mm_add_epi32(truncated, below));
+    column = _mm_add_pd(column, two);
+  }
+#endif
+  for (; k < count; ++k) out[k] = floorToInt((base + (first + k) * step) * inverse);
+}
+
 }  // namespace
 
 float localMapValue(CellState state) { return kValues[static_cast<int>(state)]; }
@@ -97,28 +127,38 @@ void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
   int shift = 0;
   while ((1 << shift) < blocks_per_tile) ++shift;
   const std::int32_t mask = blocks_per_tile - 1;
-  std::int32_t cached_x = 0;
-  std::int32_t cached_y = 0;
-  bool cached = false;
-  const OccupancyGrid2D::Tile* tile = nullptr;
+  // Per row, the block coordinates of a chunk of pixels first (blockCoordinates), then the run of
+  // pixels in one tile at a time: one tile lookup per run, the pixels of a run without a branch.
+  constexpr int kChunk = 64;
+  std::int32_t block_x[kChunk];
+  std::int32_t block_y[kChunk];
   float* cell = out->cells.data();
   for (int row = 0; row < config.size; ++row) {
-    for (int col = 0; col < config.size; ++col) {
-      const auto bx = static_cast<std::int32_t>(std::floor(geometry.x(row, col) * inverse_block));
-      const auto by = static_cast<std::int32_t>(std::floor(geometry.y(row, col) * inverse_block));
-      const std::int32_t tx = bx >> shift;
-      const std::int32_t ty = by >> shift;
-      if (!cached || tx != cached_x || ty != cached_y) {
-        tile = grid.findTile(tx, ty);
-        cached_x = tx;
-        cached_y = ty;
-        cached = true;
+    const double row_x = geometry.x0 + row * geometry.row_dx;
+    const double row_y = geometry.y0 + row * geometry.row_dy;
+    for (int first = 0; first < config.size; first += kChunk) {
+      const int count = std::min(kChunk, config.size - first);
+      blockCoordinates(row_x, geometry.col_dx, inverse_block, first, count, block_x);
+      blockCoordinates(row_y, geometry.col_dy, inverse_block, first, count, block_y);
+      int k = 0;
+      while (k < count) {
+        const std::int32_t tx = block_x[k] >> shift;
+        const std::int32_t ty = block_y[k] >> shift;
+        int end = k + 1;
+        while (end < count && (block_x[end] >> shift) == tx && (block_y[end] >> shift) == ty) ++end;
+        const OccupancyGrid2D::Tile* tile = grid.findTile(tx, ty);
+        if (tile == nullptr) {
+          std::fill(cell, cell + (end - k), kLocalMapUnknown);
+          cell += end - k;
+        } else {
+          const CellState* pooled = tile->pooled.data();
+          for (int i = k; i < end; ++i) {
+            *cell++ = kValues[static_cast<int>(
+                pooled[((block_y[i] & mask) << shift) | (block_x[i] & mask)])];
+          }
+        }
+        k = end;
       }
-      *cell++ =
-          tile == nullptr
-              ? kLocalMapUnknown
-              : kValues[static_cast<int>(
-                    tile->pooled[static_cast<std::size_t>(((by & mask) << shift) | (bx & mask))])];
     }
   }
   // Area sampling of what matters most: every occupied block inside the map marks the pixel under

@@ -1,5 +1,6 @@
 #include "lidar_active_slam/mapping/scan_inserter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -97,10 +98,24 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
   // Ray geometry in cells relative to the sensor's cell, exactly as insertScanReference does it.
   const double start_x = origin.x / resolution_ - sensor_x;
   const double start_y = origin.y / resolution_ - sensor_y;
+  // Cells written, relative to the sensor's cell: the window is applied only inside this box.
+  std::int32_t touched_x0 = 0;
+  std::int32_t touched_y0 = 0;
+  std::int32_t touched_x1 = 0;
+  std::int32_t touched_y1 = 0;
+  const auto touch = [&](std::int32_t x, std::int32_t y) {
+    touched_x0 = std::min(touched_x0, x);
+    touched_y0 = std::min(touched_y0, y);
+    touched_x1 = std::max(touched_x1, x);
+    touched_y1 = std::max(touched_y1, y);
+  };
   const auto trace = [&](const ClassifiedPoint& c) {
-    traceFree(RayLine(start_x, start_y, (origin.x + c.free_dx) / resolution_ - sensor_x,
-                      (origin.y + c.free_dy) / resolution_ - sensor_y),
-              start, window);
+    const RayLine line(start_x, start_y, (origin.x + c.free_dx) / resolution_ - sensor_x,
+                       (origin.y + c.free_dy) / resolution_ - sensor_y);
+    // A line stays in the box of its end cells (the start is the sensor's cell), give or take the
+    // one cell its fixed-point minor coordinate can round across: the box is widened by one below.
+    touch(line.end_x, line.end_y);
+    traceFree(line, start, window);
   };
   const bool merge = config_.ray_merge_angle > 0.0;
   const auto merge_angle = static_cast<float>(config_.ray_merge_angle);
@@ -110,8 +125,10 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
   for (std::size_t i = 0; i < classified_.size(); ++i) {
     const ClassifiedPoint& c = classified_[i];
     if (c.kind == PointKind::kObstacle) {
-      window[window_index(cellOf(origin.x + c.dx, resolution_),
-                          cellOf(origin.y + c.dy, resolution_))] |= kReturn;
+      const std::int32_t x = cellOf(origin.x + c.dx, resolution_);
+      const std::int32_t y = cellOf(origin.y + c.dy, resolution_);
+      touch(x - sensor_x, y - sensor_y);
+      window[window_index(x, y)] |= kReturn;
     }
     if (!merge) {
       trace(c);
@@ -133,12 +150,23 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
   }
   if (run_reach >= 0.0) trace(classified_[run_point]);
 
-  // Apply the window tile by tile, one hash lookup per touched tile, eight flags at a time.
+  // Apply the window tile by tile, one hash lookup per touched tile, eight flags at a time, over
+  // the tiles of the touched box only (in the same order as over the whole window, so tiles are
+  // allocated in the same order): the rest of the window is all zero.
+  const auto window_tile = [&](std::int32_t relative_cell, std::int32_t sensor_cell,
+                               std::int32_t window_origin) {
+    const std::int32_t tile = (sensor_cell + relative_cell - window_origin) >> kTileBits;
+    return std::clamp(tile, 0, window_tiles_ - 1);
+  };
+  const int tile_x0 = window_tile(touched_x0 - 1, sensor_x, origin_x);
+  const int tile_x1 = window_tile(touched_x1 + 1, sensor_x, origin_x);
+  const int tile_y0 = window_tile(touched_y0 - 1, sensor_y, origin_y);
+  const int tile_y1 = window_tile(touched_y1 + 1, sensor_y, origin_y);
   std::size_t occupied_cells = 0;
   std::size_t updated_cells = 0;
   constexpr std::uint64_t kLowBits = 0x0101010101010101ULL;
-  for (int ty = 0; ty < window_tiles_; ++ty) {
-    for (int tx = 0; tx < window_tiles_; ++tx) {
+  for (int ty = tile_y0; ty <= tile_y1; ++ty) {
+    for (int tx = tile_x0; tx <= tile_x1; ++tx) {
       OccupancyGrid2D::Tile* tile = nullptr;
       for (int row = 0; row < kTile; ++row) {
         std::uint8_t* flags =
