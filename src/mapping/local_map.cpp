@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #if defined(__SSE2__)
@@ -78,28 +79,76 @@ BlockRange blockRange(const RobotPose& pose, const LocalMapConfig& config, doubl
 
 double blockSize(const OccupancyGrid2D& grid) { return grid.resolution() * grid.config().pooling; }
 
-/// out[k] = floor((base + (first + k) step) inverse) for k < count: PixelGeometry's arithmetic
-/// (no fused multiply-add), so the same value as the per-pixel expression, two pixels at a time.
-void blockCoordinates(double base, double step, double inverse, int first, int count,
-                      std::int32_t* out) {
+/// The block coordinates of pixels first .. first + count - 1 of a row that starts at (x, y):
+/// floor((x + col step_x) inverse) and the same in y, PixelGeometry's arithmetic (no fused
+/// multiply-add) two pixels at a time, so the values of the per-pixel expression.
+void blockCoordinates(double x, double y, double step_x, double step_y, double inverse, int first,
+                      int count, std::int32_t* block_x, std::int32_t* block_y) {
   int k = 0;
 #if defined(__SSE2__)
-  const __m128d base2 = _mm_set1_pd(base);
-  const __m128d step2 = _mm_set1_pd(step);
+  const __m128d x2 = _mm_set1_pd(x);
+  const __m128d y2 = _mm_set1_pd(y);
+  const __m128d step_x2 = _mm_set1_pd(step_x);
+  const __m128d step_y2 = _mm_set1_pd(step_y);
   const __m128d inverse2 = _mm_set1_pd(inverse);
   const __m128d two = _mm_set1_pd(2.0);
-  __m128d column = _mm_set_pd(first + 1.0, static_cast<double>(first));
-  for (; k + 1 < count; k += 2) {
-    const __m128d value = _mm_mul_pd(_mm_add_pd(base2, _mm_mul_pd(column, step2)), inverse2);
+  const auto floor2 = [](__m128d value) {
     const __m128i truncated = _mm_cvttpd_epi32(value);  // in the low two lanes
     // All ones (-1) in a lane whose value lies below its truncation: floor = truncation - 1.
     const __m128i below = _mm_shuffle_epi32(
         _mm_castpd_si128(_mm_cmplt_pd(value, _mm_cvtepi32_pd(truncated))), _MM_SHUFFLE(3, 3, 2, 0));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + k), _mm_add_epi32(truncated, below));
+    return _mm_add_epi32(truncated, below);
+  };
+  __m128d column = _mm_set_pd(first + 1.0, static_cast<double>(first));
+  for (; k + 1 < count; k += 2) {
+    const __m128i bx = floor2(_mm_mul_pd(_mm_add_pd(x2, _mm_mul_pd(column, step_x2)), inverse2));
+    const __m128i by = floor2(_mm_mul_pd(_mm_add_pd(y2, _mm_mul_pd(column, step_y2)), inverse2));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(block_x + k), bx);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(block_y + k), by);
     column = _mm_add_pd(column, two);
   }
 #endif
-  for (; k < count; ++k) out[k] = floorToInt((base + (first + k) * step) * inverse);
+  for (; k < count; ++k) {
+    block_x[k] = floorToInt((x + (first + k) * step_x) * inverse);
+    block_y[k] = floorToInt((y + (first + k) * step_y) * inverse);
+  }
+}
+
+/// Marks the pixel under the centre of every occupied block of `tile` occupied (when inside the
+/// map). The pooled bytes are read eight at a time: a CellState is 0, 1 or 2, so a byte is
+/// occupied exactly when its bit 1 is set.
+void markOccupiedBlocks(const OccupancyGrid2D::Tile& tile, int shift, double block,
+                        const PixelLocator& locator, LocalMap* out) {
+  const CellState* pooled = tile.pooled.data();
+  const int total = 1 << (2 * shift);
+  const std::int32_t mask = (1 << shift) - 1;
+  const auto mark = [&](int n) {
+    int row = 0;
+    int col = 0;
+    const double x = ((tile.tile_x << shift) + (n & mask) + 0.5) * block;
+    const double y = ((tile.tile_y << shift) + (n >> shift) + 0.5) * block;
+    if (locator.locate(x, y, &row, &col)) {
+      out->cells[static_cast<std::size_t>(row * out->size + col)] = kLocalMapOccupied;
+    }
+  };
+  static_assert(static_cast<int>(CellState::kOccupied) == 2 &&
+                    static_cast<int>(CellState::kUnknown) == 1 &&
+                    static_cast<int>(CellState::kFree) == 0,
+                "the word test reads bit 1 as occupied");
+  constexpr std::uint64_t kBit1 = 0x0202020202020202ULL;
+  int n = 0;
+  for (; n + 8 <= total; n += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, pooled + n, sizeof(word));
+    word &= kBit1;
+    while (word != 0) {
+      mark(n + __builtin_ctzll(word) / 8);
+      word &= word - 1;
+    }
+  }
+  for (; n < total; ++n) {
+    if (pooled[n] == CellState::kOccupied) mark(n);
+  }
 }
 
 }  // namespace
@@ -129,33 +178,44 @@ void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
   const std::int32_t mask = blocks_per_tile - 1;
   // Per row, the block coordinates of a chunk of pixels first (blockCoordinates), then the run of
   // pixels in one tile at a time: one tile lookup per run, the pixels of a run without a branch.
+  // Along a row the tile coordinates are monotone (every step of the arithmetic is), so the
+  // pixels in the first pixel's tile are a prefix of the chunk and its end is found by bisection.
   constexpr int kChunk = 64;
   std::int32_t block_x[kChunk];
   std::int32_t block_y[kChunk];
+  std::int32_t index[kChunk];
   float* cell = out->cells.data();
   for (int row = 0; row < config.size; ++row) {
     const double row_x = geometry.x0 + row * geometry.row_dx;
     const double row_y = geometry.y0 + row * geometry.row_dy;
     for (int first = 0; first < config.size; first += kChunk) {
       const int count = std::min(kChunk, config.size - first);
-      blockCoordinates(row_x, geometry.col_dx, inverse_block, first, count, block_x);
-      blockCoordinates(row_y, geometry.col_dy, inverse_block, first, count, block_y);
+      blockCoordinates(row_x, row_y, geometry.col_dx, geometry.col_dy, inverse_block, first, count,
+                       block_x, block_y);
+      for (int k = 0; k < count; ++k) {
+        index[k] = ((block_y[k] & mask) << shift) | (block_x[k] & mask);
+      }
       int k = 0;
       while (k < count) {
         const std::int32_t tx = block_x[k] >> shift;
         const std::int32_t ty = block_y[k] >> shift;
-        int end = k + 1;
-        while (end < count && (block_x[end] >> shift) == tx && (block_y[end] >> shift) == ty) ++end;
+        int end = count;  // the first pixel of another tile: in (k, count]
+        if ((block_x[count - 1] >> shift) != tx || (block_y[count - 1] >> shift) != ty) {
+          int inside = k;
+          end = count - 1;
+          while (end - inside > 1) {
+            const int middle = (inside + end) / 2;
+            const bool same = (block_x[middle] >> shift) == tx && (block_y[middle] >> shift) == ty;
+            (same ? inside : end) = middle;
+          }
+        }
         const OccupancyGrid2D::Tile* tile = grid.findTile(tx, ty);
         if (tile == nullptr) {
           std::fill(cell, cell + (end - k), kLocalMapUnknown);
           cell += end - k;
         } else {
           const CellState* pooled = tile->pooled.data();
-          for (int i = k; i < end; ++i) {
-            *cell++ = kValues[static_cast<int>(
-                pooled[((block_y[i] & mask) << shift) | (block_x[i] & mask)])];
-          }
+          for (int i = k; i < end; ++i) *cell++ = kValues[static_cast<int>(pooled[index[i]])];
         }
         k = end;
       }
@@ -170,20 +230,7 @@ void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
   for (std::int32_t ty = range.y0 >> shift; ty <= range.y1 >> shift; ++ty) {
     for (std::int32_t tx = range.x0 >> shift; tx <= range.x1 >> shift; ++tx) {
       const OccupancyGrid2D::Tile* t = grid.findTile(tx, ty);
-      if (t == nullptr) continue;
-      const CellState* pooled = t->pooled.data();
-      for (int j = 0; j < blocks_per_tile; ++j) {
-        for (int i = 0; i < blocks_per_tile; ++i) {
-          if (pooled[(j << shift) | i] != CellState::kOccupied) continue;
-          int row = 0;
-          int col = 0;
-          const double x = ((tx << shift) + i + 0.5) * block;
-          const double y = ((ty << shift) + j + 0.5) * block;
-          if (locator.locate(x, y, &row, &col)) {
-            out->cells[static_cast<std::size_t>(row * config.size + col)] = kLocalMapOccupied;
-          }
-        }
-      }
+      if (t != nullptr) markOccupiedBlocks(*t, shift, block, locator, out);
     }
   }
 }

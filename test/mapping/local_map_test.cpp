@@ -66,6 +66,39 @@ TEST(LocalMap, FastExtractionEqualsTheReference) {
   }
 }
 
+TEST(LocalMap, FastExtractionEqualsTheReferenceForEveryPoolingSizeAndHeading) {
+  // The fast path's chunks (64 pixels), its bisection of tile runs and its word-wise scan of the
+  // pooled bytes against the plain twin: poolings 1 to 8, sizes that are not a multiple of the
+  // chunk, pixels smaller and larger than a block, axis-aligned and oblique headings.
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<int> coordinate(-300, 300);
+  std::bernoulli_distribution hit(0.25);
+  std::uniform_real_distribution<double> position(-40.0, 40.0);
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI);
+  for (const int pooling : {1, 2, 4, 8}) {
+    OccupancyGridConfig grid_config;
+    grid_config.pooling = pooling;
+    OccupancyGrid2D grid(grid_config);
+    for (int i = 0; i < 120000; ++i) grid.update({coordinate(rng), coordinate(rng)}, hit(rng));
+    for (const int size : {2, 64, 100, 256}) {
+      for (const double resolution : {0.25, 0.4, 1.6}) {
+        LocalMapConfig config;
+        config.size = size;
+        config.resolution = resolution;
+        for (const double yaw : {0.0, M_PI / 2.0, -M_PI, heading(rng), heading(rng)}) {
+          const RobotPose robot{position(rng), position(rng), 0.0, yaw};
+          LocalMap fast;
+          LocalMap reference;
+          extractLocalMap(grid, robot, config, &fast);
+          extractLocalMapReference(grid, robot, config, &reference);
+          ASSERT_EQ(fast.cells, reference.cells) << "pooling " << pooling << " size " << size
+                                                 << " resolution " << resolution << " yaw " << yaw;
+        }
+      }
+    }
+  }
+}
+
 TEST(LocalMap, EverySingleBlockObstacleShowsAtObliqueHeadings) {
   // One occupied 0.2 m cell (one 0.4 m block) at a time, on free ground, at 20-45 deg: sampling
   // pixel centres alone lost 8-17 % of them.
