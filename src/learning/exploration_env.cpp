@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/learning/explorable_region.hpp"
@@ -22,6 +23,23 @@ std::uint64_t splitMix(std::uint64_t x) {
   x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
   return x ^ (x >> 31U);
 }
+
+/// Lends an image's buffer to a frame for the stack to read (no copy of the 256 x 256 map) and
+/// gives it back when the scope ends, also when the push throws.
+class BufferLoan {
+ public:
+  BufferLoan(std::vector<float>* owner, std::vector<float>* borrower)
+      : owner_(owner), borrower_(borrower) {
+    owner_->swap(*borrower_);
+  }
+  ~BufferLoan() { owner_->swap(*borrower_); }
+  BufferLoan(const BufferLoan&) = delete;
+  BufferLoan& operator=(const BufferLoan&) = delete;
+
+ private:
+  std::vector<float>* owner_;
+  std::vector<float>* borrower_;
+};
 
 const ExplorationEnvConfig& validated(const ExplorationEnvConfig& config) {
   const std::string why = config.validate();
@@ -345,14 +363,18 @@ void ExplorationEnv::observe(const common::LidarScan& scan) {
   encoder_.encode(deskewed_sensor_, &depth_image_);
   depth_frame_.height = depth_image_.height;
   depth_frame_.width = depth_image_.width;
-  depth_frame_.values.assign(depth_image_.range.begin(), depth_image_.range.end());
-  observations_.depth.push(depth_frame_);
+  {
+    const BufferLoan loan(&depth_image_.range, &depth_frame_.values);
+    observations_.depth.push(depth_frame_);
+  }
 
   mapper_->localMap(robot, &local_map_);
   map_frame_.height = local_map_.size;
   map_frame_.width = local_map_.size;
-  map_frame_.values.assign(local_map_.cells.begin(), local_map_.cells.end());
-  observations_.map.push(map_frame_);
+  {
+    const BufferLoan loan(&local_map_.cells, &map_frame_.values);
+    observations_.map.push(map_frame_);
+  }
 }
 
 EnvStep ExplorationEnv::step(int linear_index, int angular_index) {
