@@ -21,6 +21,7 @@ install(TARGETS las_policy las_ros_policy policy_node
 las_add_gtest(policy_beta_consistency_test SOURCES test/policy/beta_consistency_test.cpp
               DEPENDS las_policy)
 las_add_gtest(policy_policy_test SOURCES test/policy/policy_test.cpp DEPENDS las_policy)
+las_add_gtest(policy_frame_stack_test SOURCES test/policy/frame_stack_test.cpp DEPENDS las_policy)
 las_add_gtest(policy_frame_stack_allocation_test
               SOURCES test/policy/frame_stack_allocation_test.cpp DEPENDS las_policy)
 if(CATKIN_ENABLE_TESTING)

@@ -7,6 +7,26 @@
 
 namespace lidar_active_slam::policy {
 
+namespace {
+
+/// x / divide_by clamped, NaN and inf -> non_finite (in double, then to float). A power-of-two
+/// divisor is a multiplication by its exact inverse: the same real quotient, so the same result.
+void normaliseRow(const nn::InputNormalisation& n, const float* in, int count, float* out) {
+  const auto finish = [&n](float x, double scaled) {
+    return std::isfinite(x) ? static_cast<float>(std::clamp(scaled, n.clamp_min, n.clamp_max))
+                            : static_cast<float>(n.non_finite);
+  };
+  int exponent = 0;
+  if (std::fabs(std::frexp(n.divide_by, &exponent)) == 0.5) {
+    const double inverse = 1.0 / n.divide_by;
+    for (int k = 0; k < count; ++k) out[k] = finish(in[k], static_cast<double>(in[k]) * inverse);
+  } else {
+    for (int k = 0; k < count; ++k) out[k] = finish(in[k], in[k] / n.divide_by);
+  }
+}
+
+}  // namespace
+
 FrameStack::FrameStack(const nn::InputSpec& spec, std::string name)
     : spec_(spec),
       name_(std::move(name)),
@@ -30,25 +50,31 @@ void FrameStack::push(const Frame& frame) {
                                 " (or a whole multiple of it)");
   }
   const int factor = frame.height / h;
-  const nn::InputNormalisation& n = spec_.normalisation;
-  const auto normalise = [&n](float x) {
-    if (!std::isfinite(x)) return static_cast<float>(n.non_finite);
-    return static_cast<float>(std::clamp(x / n.divide_by, n.clamp_min, n.clamp_max));
-  };
   const int channels = static_cast<int>(slots_.size());
   const int slot = count_ == 0 ? 0 : (newest_ + 1) % channels;
   std::vector<float>& out = slots_[static_cast<std::size_t>(slot)];
   out.resize(static_cast<std::size_t>(h) * w);
+  normalised_.resize(static_cast<std::size_t>(frame.width));
+  sums_.resize(static_cast<std::size_t>(w));
   const float inv_area = 1.0F / static_cast<float>(factor * factor);
   for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      float sum = 0.0F;
-      for (int i = 0; i < factor; ++i) {
-        const float* row = frame.values.data() +
-                           static_cast<std::size_t>(r * factor + i) * frame.width + c * factor;
-        for (int j = 0; j < factor; ++j) sum += normalise(row[j]);
+    std::fill(sums_.begin(), sums_.end(), 0.0F);
+    for (int i = 0; i < factor; ++i) {
+      normaliseRow(spec_.normalisation,
+                   frame.values.data() + static_cast<std::size_t>(r * factor + i) * frame.width,
+                   frame.width, normalised_.data());
+      // Every block's sum runs over its rows, and within a row over its columns, as in the plain
+      // per-block loop (pushReference in the test): the same additions in the same order, with the
+      // blocks of a row side by side instead of one after the other.
+      for (int c = 0; c < w; ++c) {
+        float sum = sums_[static_cast<std::size_t>(c)];
+        const float* v = normalised_.data() + static_cast<std::size_t>(c) * factor;
+        for (int j = 0; j < factor; ++j) sum += v[j];
+        sums_[static_cast<std::size_t>(c)] = sum;
       }
-      out[static_cast<std::size_t>(r) * w + c] = sum * inv_area;
+    }
+    for (int c = 0; c < w; ++c) {
+      out[static_cast<std::size_t>(r) * w + c] = sums_[static_cast<std::size_t>(c)] * inv_area;
     }
   }
   newest_ = slot;
