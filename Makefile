@@ -18,7 +18,7 @@ soak:
 	@bash scripts/soak.sh
 
 # make demo PLANNER=frontier|policy (frontier by default until a trained policy explores),
-# POSE_SOURCE=ground_truth|lio.
+# POSE_SOURCE=lio|ground_truth (lio by default: lio_node gives the pose the stack maps and plans with).
 demo:
 	@PLANNER=$(PLANNER) POSE_SOURCE=$(POSE_SOURCE) bash scripts/demo.sh
 

@@ -4,7 +4,8 @@
 # (PGM + PNG with the path), the OctoMap, the trajectory (TUM), the explored-area curve and the
 # metrics in build/demo/. The default world is the 30 x 30 m procedural world of seed 3 (845 m^2
 # explorable), which the frontier planner explores to rho 0.9 in about 70 s of sim time.
-# PLANNER=policy|frontier, POSE_SOURCE=ground_truth|lio (the pose the stack maps with),
+# PLANNER=policy|frontier, POSE_SOURCE=lio|ground_truth (the pose the stack maps and plans with;
+# lio, lio_node's estimate, by default),
 # LAS_DEMO_TIME (s of sim time), LAS_DEMO_WORLD (a world file instead).
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
@@ -22,7 +23,7 @@ rm -rf "${out}" && mkdir -p "${out}"
 echo "demo: planner ${planner}, ${time_limit} s of sim time (stops early at rho >= 0.9); log ${out}/roslaunch.log"
 stdbuf -oL -eL roslaunch lidar_active_slam sim_explore.launch output_dir:="${out}" planner:="${planner}" \
   time_limit:="${time_limit}" stop_at_success:=true world_size:=30 world_seed:=3 \
-  pose_source:="${POSE_SOURCE:-ground_truth}" \
+  pose_source:="${POSE_SOURCE:-lio}" \
   ${LAS_DEMO_WORLD:+world:="${LAS_DEMO_WORLD}"} \
   >"${out}/roslaunch.log" 2>&1 &
 launch=$!
