@@ -44,6 +44,16 @@ ScanMatches subsample(const ScanMatches& all, int count) {
   }
   return out;
 }
+// Where the plane factors may come from: every de-skewed point (FAST-LIO, all_points_planar) or
+// only the LOAM planar features of the sweep.
+std::vector<Eigen::Vector3d> planeCandidates(const std::vector<Eigen::Vector3d>& points,
+                                             const ScanFeatures& features, bool all_points) {
+  if (all_points) return points;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(features.planes.size());
+  for (std::size_t i : features.planes) out.push_back(points[i]);
+  return out;
+}
 constexpr double kImuKeep = 2.0;     // s of readings kept behind the newest
 constexpr double kNoImuWait = 2.0;   // s of sweeps without any reading before LiDAR-only start
 constexpr double kNoRestWait = 3.0;  // s of motion before initialising without a rest
@@ -188,7 +198,8 @@ ScanResult LioEstimator::processScan(const common::LidarScan& scan) {
     Frame& first = window_.frames.back();
     for (std::size_t i : features.edges) first.edge_points.push_back(points[i]);
     first.edge_points = voxelDownsample(first.edge_points, config_.edge_voxel_size);
-    first.plane_points = voxelDownsample(points, config_.plane_voxel_size);
+    first.plane_points = voxelDownsample(
+        planeCandidates(points, features, config_.all_points_planar), config_.plane_voxel_size);
     updateMaps(first, points, pre, &result);
     result.status = ScanStatus::kTracked;
     return result;
@@ -230,7 +241,8 @@ ScanResult LioEstimator::processScan(const common::LidarScan& scan) {
   std::vector<Eigen::Vector3d> points = deskew(pre, *motion, lidar_in_imu_);
   for (std::size_t i : features.edges) frame.edge_points.push_back(points[i]);
   frame.edge_points = voxelDownsample(frame.edge_points, config_.edge_voxel_size);
-  frame.plane_points = voxelDownsample(points, config_.plane_voxel_size);
+  frame.plane_points = voxelDownsample(planeCandidates(points, features, config_.all_points_planar),
+                                       config_.plane_voxel_size);
   result.times.deskew = msSince(t);
 
   const Frame good = last;  // parameter blocks and correspondences only matter as a fallback

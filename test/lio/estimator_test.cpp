@@ -25,6 +25,7 @@ struct DriveOutcome {
   double position_error = 0.0;
   double yaw_error_deg = 0.0;
   int tracked = 0;
+  std::size_t matches = 0;  ///< over every tracked sweep
 };
 
 DriveOutcome drive(const LioConfig& config, double duration) {
@@ -40,6 +41,7 @@ DriveOutcome drive(const LioConfig& config, double duration) {
     EXPECT_TRUE(r.base_pose.matrix().allFinite());
     if (r.status == ScanStatus::kTracked) {
       ++out.tracked;
+      out.matches += r.matches;
       last = r;
     }
   }
@@ -55,6 +57,18 @@ TEST(LioEstimator, TracksASyntheticDriveWithTheImu) {
   EXPECT_GT(out.tracked, 25);
   EXPECT_LT(out.position_error, 0.05);
   EXPECT_LT(out.yaw_error_deg, 0.5);
+}
+
+TEST(LioEstimator, PlanesFromTheLoamFeaturesOnlyWhenNotAllPointsArePlanar) {
+  const DriveOutcome all = drive(roomConfig(), 4.0);
+  LioConfig config = roomConfig();
+  config.all_points_planar = false;
+  const DriveOutcome loam = drive(config, 4.0);
+  EXPECT_GT(loam.tracked, 25);
+  EXPECT_LT(loam.position_error, 0.05);
+  EXPECT_LT(loam.yaw_error_deg, 0.5);
+  // Fewer candidates, fewer matches: the setting is not ignored.
+  EXPECT_LT(loam.matches, all.matches);
 }
 
 TEST(LioEstimator, TracksASyntheticDriveLidarOnly) {
