@@ -49,7 +49,7 @@
 
   <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node">
     <rosparam command="load" file="$(find lidar_active_slam)/config/depth_image.yaml"/>
-    <param name="input_topic" value="$(arg cloud_topic)"/>
+    <param name="input_topic" value="$(eval '/lio/cloud_deskewed' if lio else cloud_topic)"/>
   </node>
 
   <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node">

@@ -21,9 +21,10 @@
   <arg name="planner" default="policy"/>   <!-- policy | frontier -->
   <arg name="model" default="trained_compact"/>
   <arg name="weights" default=""/>
-  <!-- lio: lio_node; tf: another odometry already publishes odom -> base_link and nav_msgs/Odometry
-       on odometry_topic (e.g. the base's wheel odometry), mapping uses the raw scan through tf -->
-  <arg name="pose_source" default="tf"/>
+  <!-- lio: lio_node (the depth image then comes from its de-skewed sweep, /lio/cloud_deskewed);
+       tf: another odometry already publishes odom -> base_link and nav_msgs/Odometry on
+       odometry_topic (e.g. the base's wheel odometry), mapping and the depth image use the raw scan -->
+  <arg name="pose_source" default="lio"/>
   <arg name="odometry_topic" default="$(eval '/lio/odometry' if pose_source == 'lio' else '/odom')"/>
   <arg name="output_dir" default="$(env HOME)/.ros/active_slam_robot"/>
   <arg name="rviz" default="false"/>
@@ -58,7 +59,7 @@
 
   <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node">
     <rosparam command="load" file="$(find lidar_active_slam)/config/depth_image.yaml"/>
-    <param name="input_topic" value="$(arg cloud_topic)"/>
+    <param name="input_topic" value="$(eval '/lio/cloud_deskewed' if lio else cloud_topic)"/>
   </node>
 
   <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node">

@@ -27,7 +27,7 @@
   <arg name="model" default="trained_compact"/> <!-- a card in models/ -->
   <arg name="weights" default=""/>              <!-- "" = the card's weights -->
   <arg name="noisy" default="false"/>           <!-- act with NoisyNet noise -->
-  <arg name="pose_source" default="ground_truth"/>  <!-- lio | ground_truth -->
+  <arg name="pose_source" default="lio"/>  <!-- lio | ground_truth (a stand-in for a loaded machine) -->
   <arg name="time_limit" default="0.0"/>        <!-- s of sim time; 0 = until Ctrl-C -->
   <arg name="stop_at_success" default="false"/> <!-- end the run at rho >= 0.9 -->
   <arg name="output_dir" default="$(env HOME)/.ros/active_slam_run"/>
@@ -37,9 +37,10 @@
   <arg name="world_type" value="$(eval 'procedural' if world == '' else ('map' if world.endswith('.yaml') else 'sdf'))"/>
   <arg name="gt" value="$(eval pose_source == 'ground_truth')"/>
   <arg name="odometry_topic" value="$(eval '/ground_truth/odom_local' if pose_source == 'ground_truth' else '/lio/odometry')"/>
-  <!-- lio_node publishes its de-skewed scan only in odom (/lio/cloud_registered); the depth
-       image needs the LiDAR frame, so it reads the raw scan (0.1 s sweep, <= 0.18 m smear at 1.8 m/s). -->
-  <arg name="depth_cloud_topic" value="/velodyne_points"/>
+  <!-- The depth image is made from lio_node's de-skewed sweep in the LiDAR frame
+       (/lio/cloud_deskewed, stamped at the sweep's end); with ground-truth poses from the raw scan
+       (0.1 s sweep, <= 0.18 m smear at 1.8 m/s). -->
+  <arg name="depth_cloud_topic" value="$(eval '/velodyne_points' if pose_source == 'ground_truth' else '/lio/cloud_deskewed')"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find lidar_active_slam)/urdf/scout_mini.urdf"/>
@@ -116,6 +117,8 @@
   <node pkg="lidar_active_slam" type="latency_probe_node" name="latency_probe_node" output="log"
         if="$(eval latency_probe and planner == 'policy')">
     <param name="output_file" value="$(arg output_dir)/latency.txt"/>
+    <rosparam param="cloud_stage_topics" subst_value="true" unless="$(arg gt)">[$(arg depth_cloud_topic)]</rosparam>
+    <rosparam param="restamping_stage_topics" subst_value="true" unless="$(arg gt)">[$(arg depth_cloud_topic)]</rosparam>
   </node>
 
   <node pkg="lidar_active_slam" type="decision_marker_node" name="decision_marker_node"

@@ -27,6 +27,30 @@ void LatencyBreakdown::arrived(std::size_t stage, std::int64_t stamp_ns, double 
   if (std::isnan(found->second[stage])) found->second[stage] = wall;  // the first sighting counts
 }
 
+bool LatencyBreakdown::restamped(std::size_t stage, std::int64_t stamp_ns, double wall,
+                                 std::int64_t max_shift_ns) {
+  if (stage == 0 || stage + 1 >= stages_.size() || !std::isfinite(wall) || max_shift_ns < 0) {
+    return false;
+  }
+  auto it = pending_.upper_bound(stamp_ns);
+  while (it != pending_.begin()) {
+    --it;
+    if (it->first < stamp_ns - max_shift_ns) return false;
+    if (!std::isnan(it->second[stage])) continue;  // this stage saw that scan already
+    std::vector<double> times = std::move(it->second);
+    pending_.erase(it);
+    times[stage] = wall;
+    auto [slot, inserted] = pending_.emplace(stamp_ns, times);
+    if (!inserted) {  // a scan stamped exactly stamp_ns is open too: keep the earlier sightings
+      for (std::size_t i = 0; i < times.size(); ++i) {
+        if (std::isnan(slot->second[i])) slot->second[i] = times[i];
+      }
+    }
+    return true;
+  }
+  return false;
+}
+
 bool LatencyBreakdown::complete(std::int64_t stamp_ns, double wall) {
   const auto found = pending_.find(stamp_ns);
   if (found == pending_.end()) return false;

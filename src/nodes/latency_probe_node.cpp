@@ -3,6 +3,7 @@
 // depth image -> PolicyDecision header), so the probe joins the wall times at which the scan, each
 // intermediate topic and the policy (input received, /cmd_vel published) saw that stamp. It needs
 // the same host as policy_node, or clocks synchronised far better than the latencies (chrony).
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -23,13 +24,29 @@ class LatencyProbe {
  public:
   LatencyProbe(ros::NodeHandle& nh, const ros::NodeHandle& private_nh) {
     std::string scan_topic = "/velodyne_points";
-    std::vector<std::string> cloud_stages;  // e.g. /lio/cloud_registered, between scan and image
+    std::vector<std::string> cloud_stages;  // e.g. /lio/cloud_deskewed, between scan and image
+    // Cloud stages that re-stamp the sweep (lio_node stamps its de-skewed cloud with the sweep's
+    // end): matched to the newest open scan up to restamp_max_shift s before their stamp.
+    std::vector<std::string> restamping;
+    double max_shift = 0.15;
     std::vector<std::string> image_stages = {"/active_slam/depth_image"};
     std::string decision_topic = "/active_slam/decision";
     private_nh.param("scan_topic", scan_topic, scan_topic);
     private_nh.param("cloud_stage_topics", cloud_stages, cloud_stages);
     private_nh.param("image_stage_topics", image_stages, image_stages);
     private_nh.param("decision_topic", decision_topic, decision_topic);
+    private_nh.param("restamping_stage_topics", restamping, restamping);
+    private_nh.param("restamp_max_shift", max_shift, max_shift);
+    if (!(max_shift >= 0.0 && max_shift < 10.0)) {
+      throw std::invalid_argument("restamp_max_shift must be in [0, 10) s");
+    }
+    restamp_max_shift_ns_ = static_cast<std::int64_t>(max_shift * 1e9);
+    for (const std::string& topic : restamping) {
+      if (std::find(cloud_stages.begin(), cloud_stages.end(), topic) == cloud_stages.end()) {
+        throw std::invalid_argument("restamping_stage_topics: " + topic +
+                                    " is not one of cloud_stage_topics");
+      }
+    }
     private_nh.param("output_file", output_file_, output_file_);
     double report_period = 10.0;
     private_nh.param("report_period", report_period, report_period);
@@ -47,9 +64,13 @@ class LatencyProbe {
     names.push_back("/cmd_vel published");
     chain_ = std::make_unique<common::LatencyBreakdown>(names);
     for (std::size_t i = 0; i < clouds.size(); ++i) {
+      const bool restamps =
+          i > 0 && std::find(restamping.begin(), restamping.end(), clouds[i]) != restamping.end();
       subscribers_.push_back(nh.subscribe<sensor_msgs::PointCloud2>(
           clouds[i], 10,
-          [this, i](const sensor_msgs::PointCloud2::ConstPtr& msg) { onStage(i, msg->header); },
+          [this, i, restamps](const sensor_msgs::PointCloud2::ConstPtr& msg) {
+            onStage(i, msg->header, restamps);
+          },
           ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     }
     for (std::size_t i = 0; i < image_stages.size(); ++i) {
@@ -84,9 +105,14 @@ class LatencyProbe {
   }
 
  private:
-  void onStage(std::size_t stage, const std_msgs::Header& header) {
-    chain_->arrived(stage, static_cast<std::int64_t>(header.stamp.toNSec()),
-                    ros::WallTime::now().toSec());
+  void onStage(std::size_t stage, const std_msgs::Header& header, bool restamps = false) {
+    const auto stamp = static_cast<std::int64_t>(header.stamp.toNSec());
+    const double wall = ros::WallTime::now().toSec();
+    if (restamps) {
+      chain_->restamped(stage, stamp, wall, restamp_max_shift_ns_);
+    } else {
+      chain_->arrived(stage, stamp, wall);
+    }
   }
 
   void onDecision(const PolicyDecision::ConstPtr& msg) {
@@ -99,6 +125,7 @@ class LatencyProbe {
 
   std::unique_ptr<common::LatencyBreakdown> chain_;
   std::size_t policy_stage_ = 0;
+  std::int64_t restamp_max_shift_ns_ = 0;
   std::string output_file_;
   std::vector<double> inference_ms_;
   std::vector<ros::Subscriber> subscribers_;

@@ -46,6 +46,7 @@ class LioOdometryServer {
     odometry_pub_ = nh.advertise<nav_msgs::Odometry>("/lio/odometry", 20);
     path_pub_ = nh.advertise<nav_msgs::Path>("/lio/path", 2);
     cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/lio/cloud_registered", 5);
+    deskewed_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/lio/cloud_deskewed", 5);
     map_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/lio/map", 1);
     // A short cloud queue: a sweep that waited long is stale (skip_when_behind drops it anyway).
     cloud_sub_ = nh.subscribe(config_.cloud_topic, config_.skip_when_behind ? 2 : 50,
@@ -181,10 +182,10 @@ class LioOdometryServer {
       ROS_ERROR_THROTTLE(1.0, "lio_node: non-finite pose withheld");
       return;
     }
-    publish(result);
+    publish(result, scan.frame_id);
   }
 
-  void publish(const lio::ScanResult& result) {
+  void publish(const lio::ScanResult& result, const std::string& sensor_frame) {
     ros::Time stamp;
     stamp.fromSec(result.stamp);
     nav_msgs::Odometry odom;
@@ -226,6 +227,18 @@ class LioOdometryServer {
     registered.has_time = true;
     registered.points = result.registered;
     cloud_pub_.publish(ros_conversions::toPointCloud2(registered));
+
+    // The sweep in the LiDAR's frame at its end time (the stamp), motion removed: every point's
+    // time is 0, so a consumer that de-skews does nothing more.
+    if (deskewed_pub_.getNumSubscribers() > 0) {
+      common::LidarScan deskewed;
+      deskewed.stamp = result.stamp;
+      deskewed.frame_id = sensor_frame;
+      deskewed.has_ring = true;
+      deskewed.has_time = true;
+      deskewed.points = result.deskewed;
+      deskewed_pub_.publish(ros_conversions::toPointCloud2(deskewed));
+    }
 
     if (map_pub_.getNumSubscribers() > 0 &&
         result.stamp - last_map_publish_ > config_.map_publish_period) {
@@ -277,7 +290,7 @@ class LioOdometryServer {
   std::size_t skipped_sweeps_ = 0;
   nav_msgs::Path path_;
   lio::Trajectory trajectory_;
-  ros::Publisher odometry_pub_, path_pub_, cloud_pub_, map_pub_;
+  ros::Publisher odometry_pub_, path_pub_, cloud_pub_, deskewed_pub_, map_pub_;
   ros::Subscriber cloud_sub_, imu_sub_, reset_sub_;
   ros::ServiceServer save_srv_;
   tf2_ros::TransformBroadcaster broadcaster_;

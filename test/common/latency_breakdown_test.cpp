@@ -36,6 +36,36 @@ TEST(LatencyBreakdown, SplitsEachChainIntoItsStages) {
   EXPECT_NE(LatencyBreakdown::describe(s).find("median 9.0 ms"), std::string::npos);
 }
 
+TEST(LatencyBreakdown, FollowsAScanThroughAStageThatRestampsIt) {
+  // scan -> de-skewed cloud (stamped at the sweep's end, 99.5 ms later) -> image -> cmd_vel.
+  LatencyBreakdown chain({"scan", "de-skewed", "depth image", "cmd_vel"});
+  const std::int64_t shift = 99500000LL;
+  const std::int64_t max_shift = 150000000LL;
+  for (int k = 0; k < 3; ++k) {
+    const std::int64_t stamp = 100000000LL * k;  // 10 Hz sweeps
+    chain.arrived(0, stamp, 0.1 * k + 0.100);
+  }
+  // The de-skewed cloud of sweep 1 (stamp 0.1 s, end 0.1995 s): the newest open scan at or before
+  // its end is sweep 1, not sweep 2 (stamped 0.2 s, after it).
+  EXPECT_TRUE(chain.restamped(1, 100000000LL + shift, 0.215, max_shift));
+  chain.arrived(2, 100000000LL + shift, 0.218);
+  EXPECT_TRUE(chain.complete(100000000LL + shift, 0.223));
+  // Sweep 0's cloud after sweep 1's: sweep 1 is closed, so it goes to sweep 0.
+  EXPECT_TRUE(chain.restamped(1, shift, 0.230, max_shift));
+  chain.arrived(2, shift, 0.231);
+  EXPECT_TRUE(chain.complete(shift, 0.232));
+  // Nothing open within max_shift before it: refused.
+  EXPECT_FALSE(chain.restamped(1, 900000000LL, 0.3, max_shift));
+  // Stage 0 cannot be restamped; a stage sees a scan once.
+  EXPECT_FALSE(chain.restamped(0, 200000000LL, 0.3, max_shift));
+  EXPECT_TRUE(chain.restamped(1, 200000000LL + shift, 0.31, max_shift));
+  EXPECT_FALSE(chain.restamped(1, 200000000LL + shift + 1, 0.32, max_shift));
+  const auto s = chain.summary();
+  ASSERT_EQ(s.samples, 2u);
+  EXPECT_NEAR(s.max_ms, 132.0, 1e-6);  // sweep 0: 0.232 - 0.100 s
+  EXPECT_NEAR(s.median_ms, 0.5 * (23.0 + 132.0), 1e-6);
+}
+
 TEST(LatencyBreakdown, DropsIncompleteAndDisorderedChains) {
   LatencyBreakdown chain({"scan", "depth image", "cmd_vel"});
   EXPECT_FALSE(chain.complete(7, 1.0)) << "never seen";

@@ -1,7 +1,9 @@
 // The estimator end to end on a synthetic drive in the box room, with and without the IMU, and on
 // every kind of bad input.
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -69,6 +71,60 @@ TEST(LioEstimator, PlanesFromTheLoamFeaturesOnlyWhenNotAllPointsArePlanar) {
   EXPECT_LT(loam.yaw_error_deg, 0.5);
   // Fewer candidates, fewer matches: the setting is not ignored.
   EXPECT_LT(loam.matches, all.matches);
+}
+
+// How far a world point is from the nearest face of the box room.
+double roomResidual(const Eigen::Vector3d& w) {
+  const common::BoxRoom room;
+  return std::min({std::abs(w.x() - room.min_x), std::abs(w.x() - room.max_x),
+                   std::abs(w.y() - room.min_y), std::abs(w.y() - room.max_y), std::abs(w.z()),
+                   std::abs(w.z() - room.height)});
+}
+
+double medianOf(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+TEST(LioEstimator, DeskewedSweepIsTheRegisteredOneInTheLidarFrameWithoutTheSmear) {
+  const testing::SyntheticDrive truth(4.2, 1.5, 2.5);
+  LioEstimator estimator(roomConfig());
+  double imu_t = 0.0;
+  int checked = 0;
+  for (double t0 = 0.0; t0 + 0.1 <= 4.0; t0 += 0.1) {
+    const common::LidarScan scan = truth.sweep(t0);
+    for (; imu_t <= t0 + 0.1 + 1e-9; imu_t += 0.005) estimator.addImu(truth.imu(imu_t));
+    const ScanResult r = estimator.processScan(scan);
+    if (r.status != ScanStatus::kTracked || t0 < 2.0) continue;  // driving at speed by 2 s
+    ASSERT_EQ(r.deskewed.size(), r.registered.size());
+    ASSERT_GT(r.deskewed.size(), 10000U);
+    // The extrinsics are identity here: registered = base pose * deskewed, point for point.
+    for (std::size_t i = 0; i < r.deskewed.size(); i += 97) {
+      const common::LidarPoint& d = r.deskewed[i];
+      const common::LidarPoint& g = r.registered[i];
+      const Eigen::Vector3d expected = r.base_pose * Eigen::Vector3d(d.x, d.y, d.z);
+      EXPECT_NEAR(expected.x(), g.x, 1e-3);
+      EXPECT_NEAR(expected.y(), g.y, 1e-3);
+      EXPECT_NEAR(expected.z(), g.z, 1e-3);
+      EXPECT_EQ(d.time, 0.0F);
+      EXPECT_EQ(d.ring, g.ring);
+    }
+    // Placed with the true pose at the sweep's end, the de-skewed points lie on the room's faces;
+    // the raw sweep, placed the same way, is smeared by the motion.
+    const Eigen::Isometry3d end = truth.pose(r.stamp);
+    std::vector<double> deskewed_residuals;
+    for (const common::LidarPoint& d : r.deskewed) {
+      deskewed_residuals.push_back(roomResidual(end * Eigen::Vector3d(d.x, d.y, d.z)));
+    }
+    std::vector<double> raw_residuals;
+    for (const common::LidarPoint& p : scan.points) {
+      raw_residuals.push_back(roomResidual(end * Eigen::Vector3d(p.x, p.y, p.z)));
+    }
+    EXPECT_LT(medianOf(deskewed_residuals), 0.01);
+    EXPECT_LT(medianOf(deskewed_residuals), 0.2 * medianOf(raw_residuals));
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
 }
 
 TEST(LioEstimator, TracksASyntheticDriveLidarOnly) {

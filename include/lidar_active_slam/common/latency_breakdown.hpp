@@ -19,6 +19,12 @@ class LatencyBreakdown {
   /// Stage `stage` (not the last) saw the scan stamped `stamp_ns` at wall time `wall` (s).
   void arrived(std::size_t stage, std::int64_t stamp_ns, double wall);
 
+  /// Stage `stage` saw a scan under a new stamp (a LiDAR odometry that moves each sweep to its end
+  /// time): it belongs to the newest open scan stamped in [stamp_ns - max_shift_ns, stamp_ns] that
+  /// this stage has not seen, whose chain goes on under stamp_ns. False (nothing recorded) when no
+  /// such scan is open.
+  bool restamped(std::size_t stage, std::int64_t stamp_ns, double wall, std::int64_t max_shift_ns);
+
   /// The last stage saw `stamp_ns` at `wall`: when every stage saw it, the chain's latencies are
   /// stored and true is returned. A chain with a stage missing or out of order is dropped (false).
   bool complete(std::int64_t stamp_ns, double wall);

@@ -46,6 +46,9 @@ struct ScanResult {
   bool imu_used = false;
   std::size_t matches = 0;
   std::vector<common::LidarPoint> registered;  ///< the de-skewed sweep in odom (base_link-free)
+  /// The same points in the LiDAR's own frame at `stamp` (the sweep's end): what a depth image or
+  /// any other sensor-frame consumer wants, free of the sweep's motion smear.
+  std::vector<common::LidarPoint> deskewed;
   StageTimes times;
 };
 
