@@ -127,15 +127,45 @@ int Conv2d::chunkSamples() const {
   return std::clamp((kWideColumns + pixels - 1) / pixels, 1, kChunkSamples);
 }
 
+int Conv2d::prepareParts(int chunks, bool backward, bool grad_input) {
+  const ConvGeometry& g = geometry_;
+  const int per_chunk = chunkSamples();
+  const std::size_t wide = static_cast<std::size_t>(per_chunk) * g.outHeight() * g.outWidth();
+  const int parts = workers_ != nullptr ? std::max(1, std::min(workers_->threads(), chunks)) : 1;
+  if (parts_.size() < static_cast<std::size_t>(parts)) parts_.resize(parts);
+  // Sized for a whole chunk whatever the batch, so that batch-1 and batch passes do not resize.
+  for (int p = 0; p < parts; ++p) {
+    PartScratch& part = parts_[p];
+    if (part.columns.size() != static_cast<std::size_t>(g.patchSize()) * wide) {
+      part.columns.reshape({g.patchSize(), static_cast<int>(wide)});
+    }
+    if (per_chunk > 1 && part.product.size() != static_cast<std::size_t>(g.out_channels) * wide) {
+      part.product.reshape({g.out_channels, static_cast<int>(wide)});
+    }
+    if (backward && grad_input &&
+        part.grad_columns.size() != static_cast<std::size_t>(g.patchSize()) * wide) {
+      part.grad_columns.reshape({g.patchSize(), static_cast<int>(wide)});
+    }
+  }
+  return parts;
+}
+
+void Conv2d::chunkColumns(const float* input, int n0, int count, PartScratch* part) const {
+  const ConvGeometry& g = geometry_;
+  const int pixels = g.outHeight() * g.outWidth();
+  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
+  const std::size_t wide = static_cast<std::size_t>(count) * pixels;
+  for (int s = 0; s < count; ++s) {
+    const PatchSource source = preparePatches(input + (n0 + s) * in_size, g, &part->phases);
+    im2colRange(source, g, 0, pixels, part->columns.data() + static_cast<std::size_t>(s) * pixels,
+                wide);
+  }
+}
+
 void Conv2d::run(const float* input, int batch, float* output) {
   const ConvGeometry& g = geometry_;
   const int pixels = g.outHeight() * g.outWidth();
-  const std::size_t patch = static_cast<std::size_t>(g.patchSize()) * pixels;
-  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
   const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
-  if (columns_.size() != patch * batch) {
-    columns_.reshape({batch, g.patchSize(), pixels});
-  }
   // Packed again only when the weights changed since the last pass (a bitwise compare with the
   // copy packed last costs a fraction of the packing, which was 8 % of a batch-1 forward).
   if (packed_from_.size() != weight.size() ||
@@ -147,50 +177,36 @@ void Conv2d::run(const float* input, int batch, float* output) {
       packed_from_ = weight;
     }
   }
-  if (batch == 1) {
-    const PatchSource source = preparePatches(input, g, &phases_);
-    im2colRange(source, g, 0, pixels, columns_.data());
-    gemmPacked(packed_weight_, pixels, columns_.data(), pixels, bias.data(), output, pixels, false,
-               &gemm_, workers_);
-    return;
-  }
   // Chunks of samples side by side: the patch matrices of a chunk's samples form one wide matrix
   // (C*kh*kw x samples * OH*OW), so that the small late layers (16 to 42 output pixels a sample)
-  // fill whole GEMM tiles and their weight gradients are long dot products; a chunk stays in L2
-  // while the product reads it. The chunks go to the worker threads (each with its own scratch).
+  // fill whole GEMM tiles; it is built in its thread's buffer, which stays in L2 while the
+  // product reads it. The threads take contiguous runs of chunks.
   const int per_chunk = chunkSamples();
   const int chunks = (batch + per_chunk - 1) / per_chunk;
-  if (chunks_.size() < static_cast<std::size_t>(chunks)) chunks_.resize(chunks);
-  for (int c = 0; c < chunks; ++c) {  // sized here, on the calling thread
-    Tensor& product = chunks_[c].product;
-    if (per_chunk > 1 && product.size() != out_size * per_chunk) {
-      product.reshape({g.out_channels, per_chunk * pixels});
-    }
-  }
-  runParts(workers_, chunks, [&](int chunk) {
-    ChunkScratch& scratch = chunks_[chunk];
-    const int n0 = chunk * per_chunk;
-    const int count = std::min(batch, n0 + per_chunk) - n0;
-    const std::size_t wide = static_cast<std::size_t>(count) * pixels;
-    float* columns = columns_.data() + n0 * patch;  // (C*kh*kw) x wide, row stride wide
-    for (int s = 0; s < count; ++s) {
-      const PatchSource source = preparePatches(input + (n0 + s) * in_size, g, &scratch.phases);
-      im2colRange(source, g, 0, pixels, columns + static_cast<std::size_t>(s) * pixels, wide);
-    }
-    if (count == 1) {  // the product lands in place
-      gemmPacked(packed_weight_, pixels, columns, pixels, bias.data(), output + n0 * out_size,
-                 pixels, false, &scratch.gemm, nullptr);
-      return;
-    }
-    const int n = static_cast<int>(wide);
-    gemmPacked(packed_weight_, n, columns, n, bias.data(), scratch.product.data(), n, false,
-               &scratch.gemm, nullptr);
-    // (out, samples * pixels) -> each sample's (out, pixels)
-    for (int s = 0; s < count; ++s) {
-      for (int o = 0; o < g.out_channels; ++o) {
-        const float* src = scratch.product.data() + o * wide + static_cast<std::size_t>(s) * pixels;
-        std::copy(src, src + pixels,
-                  output + (n0 + s) * out_size + static_cast<std::size_t>(o) * pixels);
+  const int parts = prepareParts(chunks, false, false);
+  WorkerPool* inner = chunks == 1 ? workers_ : nullptr;  // one chunk: the GEMM splits instead
+  runParts(workers_, parts, [&](int p) {
+    PartScratch& part = parts_[p];
+    for (int chunk = chunks * p / parts; chunk < chunks * (p + 1) / parts; ++chunk) {
+      const int n0 = chunk * per_chunk;
+      const int count = std::min(batch, n0 + per_chunk) - n0;
+      const std::size_t wide = static_cast<std::size_t>(count) * pixels;
+      chunkColumns(input, n0, count, &part);
+      if (count == 1) {  // the product lands in place
+        gemmPacked(packed_weight_, pixels, part.columns.data(), pixels, bias.data(),
+                   output + n0 * out_size, pixels, false, &part.gemm, inner);
+        continue;
+      }
+      const int n = static_cast<int>(wide);
+      gemmPacked(packed_weight_, n, part.columns.data(), n, bias.data(), part.product.data(), n,
+                 false, &part.gemm, inner);
+      // (out, samples * pixels) -> each sample's (out, pixels)
+      for (int s = 0; s < count; ++s) {
+        for (int o = 0; o < g.out_channels; ++o) {
+          const float* src = part.product.data() + o * wide + static_cast<std::size_t>(s) * pixels;
+          std::copy(src, src + pixels,
+                    output + (n0 + s) * out_size + static_cast<std::size_t>(o) * pixels);
+        }
       }
     }
   });
@@ -220,13 +236,13 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
   (void)output;
   const ConvGeometry& g = geometry_;
   const int pixels = g.outHeight() * g.outWidth();
-  const std::size_t patch = static_cast<std::size_t>(g.patchSize()) * pixels;
   const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
   const int batch = static_cast<int>(grad_output.size() / out_size);
-  if (batch == 0 || grad_output.size() != out_size * batch || columns_.size() != patch * batch) {
+  if (batch == 0 || grad_output.size() != out_size * batch || input.size() != in_size * batch) {
     throw std::invalid_argument("conv2d backward: grad_output " +
-                                shapeToString(grad_output.shape()) +
-                                " does not match the last forward pass");
+                                shapeToString(grad_output.shape()) + " and input " +
+                                shapeToString(input.shape()) + " do not fit the layer");
   }
   if (grad_input != nullptr) {
     if (!sameShape(*grad_input, input)) grad_input->reshape(input.shape());
@@ -235,61 +251,59 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
   }
   const int per_chunk = chunkSamples();
   const int chunks = (batch + per_chunk - 1) / per_chunk;
-  if (chunks_.size() < static_cast<std::size_t>(chunks)) chunks_.resize(chunks);
+  if (chunk_grads_.size() < static_cast<std::size_t>(chunks)) chunk_grads_.resize(chunks);
   for (int c = 0; c < chunks; ++c) {  // sized here, on the calling thread
-    ChunkScratch& scratch = chunks_[c];
-    if (!sameShape(scratch.weight_grad, weight)) scratch.weight_grad.reshape(weight.shape());
-    if (!sameShape(scratch.bias_grad, bias)) scratch.bias_grad.reshape(bias.shape());
-    if (grad_input != nullptr && scratch.grad_columns.size() != patch * per_chunk) {
-      scratch.grad_columns.reshape({g.patchSize(), per_chunk * pixels});
-    }
-    if (per_chunk > 1 && scratch.product.size() != out_size * per_chunk) {
-      scratch.product.reshape({g.out_channels, per_chunk * pixels});
-    }
+    ChunkGradient& partial = chunk_grads_[c];
+    if (!sameShape(partial.weight_grad, weight)) partial.weight_grad.reshape(weight.shape());
+    if (!sameShape(partial.bias_grad, bias)) partial.bias_grad.reshape(bias.shape());
   }
-  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
-  runParts(workers_, chunks, [&](int chunk) {
-    ChunkScratch& scratch = chunks_[chunk];
-    const int n0 = chunk * per_chunk;
-    const int count = std::min(batch, n0 + per_chunk) - n0;
-    const std::size_t wide = static_cast<std::size_t>(count) * pixels;
-    const int n = static_cast<int>(wide);
-    // dY of the chunk as (out_channels, samples * pixels), the layout of its patch matrix.
-    const float* dy = grad_output.data() + n0 * out_size;
-    if (count > 1) {
-      for (int s = 0; s < count; ++s) {
-        for (int o = 0; o < g.out_channels; ++o) {
-          const float* src = dy + s * out_size + static_cast<std::size_t>(o) * pixels;
-          std::copy(src, src + pixels,
-                    scratch.product.data() + o * wide + static_cast<std::size_t>(s) * pixels);
+  const int parts = prepareParts(chunks, true, grad_input != nullptr);
+  runParts(workers_, parts, [&](int p) {
+    PartScratch& part = parts_[p];
+    for (int chunk = chunks * p / parts; chunk < chunks * (p + 1) / parts; ++chunk) {
+      ChunkGradient& partial = chunk_grads_[chunk];
+      const int n0 = chunk * per_chunk;
+      const int count = std::min(batch, n0 + per_chunk) - n0;
+      const std::size_t wide = static_cast<std::size_t>(count) * pixels;
+      const int n = static_cast<int>(wide);
+      // dY of the chunk as (out_channels, samples * pixels), the layout of its patch matrix.
+      const float* dy = grad_output.data() + n0 * out_size;
+      if (count > 1) {
+        for (int s = 0; s < count; ++s) {
+          for (int o = 0; o < g.out_channels; ++o) {
+            const float* src = dy + s * out_size + static_cast<std::size_t>(o) * pixels;
+            std::copy(src, src + pixels,
+                      part.product.data() + o * wide + static_cast<std::size_t>(s) * pixels);
+          }
         }
+        dy = part.product.data();
       }
-      dy = scratch.product.data();
-    }
-    const float* columns = columns_.data() + n0 * patch;
-    for (int o = 0; o < g.out_channels; ++o) {
-      const float* row = dy + static_cast<std::size_t>(o) * wide;
-      float sum = 0.0F;
-      for (int j = 0; j < n; ++j) sum += row[j];
-      scratch.bias_grad[o] = sum;
-    }
-    // dW = dY cols^T over the chunk's samples at once (dot products of samples * pixels).
-    gemmNT(g.out_channels, g.patchSize(), n, dy, n, columns, n, scratch.weight_grad.data(),
-           g.patchSize(), false, nullptr);
-    if (grad_input == nullptr) return;
-    // dcols = W^T dY, then col2im back onto each input (the columns are still in cache).
-    gemmPacked(packed_weight_t_, n, dy, n, nullptr, scratch.grad_columns.data(), n, false,
-               &scratch.gemm, nullptr);
-    for (int s = 0; s < count; ++s) {
-      col2im(scratch.grad_columns.data() + static_cast<std::size_t>(s) * pixels, g,
-             grad_input->data() + (n0 + s) * in_size, &scratch.phases, wide);
+      // The chunk's patch matrix again, from the input (cheaper than keeping a batch of them).
+      chunkColumns(input.data(), n0, count, &part);
+      for (int o = 0; o < g.out_channels; ++o) {
+        const float* row = dy + static_cast<std::size_t>(o) * wide;
+        float sum = 0.0F;
+        for (int j = 0; j < n; ++j) sum += row[j];
+        partial.bias_grad[o] = sum;
+      }
+      // dW = dY cols^T over the chunk's samples at once (dot products of samples * pixels).
+      gemmNT(g.out_channels, g.patchSize(), n, dy, n, part.columns.data(), n,
+             partial.weight_grad.data(), g.patchSize(), false, nullptr);
+      if (grad_input == nullptr) continue;
+      // dcols = W^T dY, then col2im back onto each input.
+      gemmPacked(packed_weight_t_, n, dy, n, nullptr, part.grad_columns.data(), n, false,
+                 &part.gemm, nullptr);
+      for (int s = 0; s < count; ++s) {
+        col2im(part.grad_columns.data() + static_cast<std::size_t>(s) * pixels, g,
+               grad_input->data() + (n0 + s) * in_size, &part.phases, wide);
+      }
     }
   });
   // The partial sums in chunk order: the same bits for any number of threads.
   for (int c = 0; c < chunks; ++c) {
-    const Tensor& dw = chunks_[c].weight_grad;
+    const Tensor& dw = chunk_grads_[c].weight_grad;
     for (std::size_t i = 0; i < dw.size(); ++i) weight_grad[i] += dw[i];
-    const Tensor& db = chunks_[c].bias_grad;
+    const Tensor& db = chunk_grads_[c].bias_grad;
     for (std::size_t i = 0; i < db.size(); ++i) bias_grad[i] += db[i];
   }
 }

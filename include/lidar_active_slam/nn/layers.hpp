@@ -57,9 +57,11 @@ int batchOf(const Tensor& input, std::size_t per_sample, const char* layer);
 /// 2-D convolution over a (C, H, W) input: im2col + blocked GEMM. Weight [out, in, kh, kw].
 /// Batches run in chunks of samples whose patch matrices lie side by side (one wide matrix per
 /// chunk, multiplied while it is in cache; the small weights stay in cache), so the late layers'
-/// few output pixels still fill whole GEMM tiles; backward: dW += dY cols^T (dot products over
-/// the chunk's samples at once), dcols = W^T dY, col2im undoes the im2col layout and the
-/// stride-phase split.
+/// few output pixels still fill whole GEMM tiles. A chunk's patch matrix lives in a buffer of its
+/// thread that stays in L2; the backward pass builds it again from its input rather than keeping
+/// a batch of them (tens of MB written and read back through memory): dW += dY cols^T (dot
+/// products over the chunk's samples at once), dcols = W^T dY, col2im undoes the im2col layout and
+/// the stride-phase split.
 class Conv2d : public Layer {
  public:
   explicit Conv2d(const ConvGeometry& geometry);
@@ -74,10 +76,6 @@ class Conv2d : public Layer {
   }
   std::unique_ptr<Layer> clone() const override;
   const ConvGeometry& geometry() const { return geometry_; }
-  /// The patch matrices of the last forward pass, N * C*kh*kw * OH*OW floats: for a batch, chunk
-  /// after chunk of chunkSamples() samples (the last one may be shorter), each chunk one
-  /// (C*kh*kw) x (samples * OH*OW) matrix with the samples' columns side by side.
-  const Tensor& columns() const { return columns_; }
   /// Samples per chunk of a batch: enough that a chunk has kWideColumns output pixels, at most
   /// kChunkSamples.
   int chunkSamples() const;
@@ -89,29 +87,35 @@ class Conv2d : public Layer {
 
  private:
   void run(const float* input, int batch, float* output);
+  struct PartScratch;
+  /// The patch matrix of samples [n0, n0 + count) of `input` into part.columns, side by side.
+  void chunkColumns(const float* input, int n0, int count, PartScratch* part) const;
+  /// Sizes parts_ (on the calling thread) for `parts` threads; returns the number of parts.
+  int prepareParts(int chunks, bool backward, bool grad_input);
 
-  /// Samples per chunk of a batch: the chunks run on the worker threads, each with its own
-  /// scratch, and their weight-gradient partial sums are added in chunk order, so the result does
+  /// Samples per chunk of a batch: the chunks run on the worker threads (each thread with its own
+  /// scratch), and their weight-gradient partial sums are added in chunk order, so the result does
   /// not depend on the number of threads.
   static constexpr int kChunkSamples = 8;
   static constexpr int kWideColumns = 256;
-  struct ChunkScratch {
+  struct PartScratch {
     std::vector<float> phases;
     GemmWorkspace gemm;
+    Tensor columns;       // the chunk's patch matrix, (C*kh*kw, samples * pixels)
     Tensor product;       // the chunk's (out, samples * pixels) output or dY
     Tensor grad_columns;  // dcols of the chunk
-    Tensor weight_grad;   // this chunk's partial sums
+  };
+  struct ChunkGradient {
+    Tensor weight_grad;  // this chunk's partial sums
     Tensor bias_grad;
   };
 
   ConvGeometry geometry_;
-  Tensor columns_;
-  std::vector<float> phases_;
   PackedRows packed_weight_;    // W in GEMM panels (forward)
   Tensor packed_from_;          // the weights packed_weight_ was packed from
   PackedRows packed_weight_t_;  // W^T in GEMM panels (backward)
-  GemmWorkspace gemm_;
-  std::vector<ChunkScratch> chunks_;
+  std::vector<PartScratch> parts_;
+  std::vector<ChunkGradient> chunk_grads_;
 };
 
 /// How a Linear layer stores its weights for the single-sample forward pass.
