@@ -329,13 +329,8 @@ void gemmPacked(const PackedRows& a, int n, const float* b, int ldb, const float
         for (int r = 0; r < rows; ++r) {
           const int row = blk * tile_rows + r;
           const float add = bias != nullptr ? bias[row] : 0.0F;
-          float* dst = c + static_cast<std::size_t>(row) * ldc + j0;
-          const float* src = tile + r * tile_width;
-          if (accumulate) {
-            for (int j = 0; j < cols; ++j) dst[j] += src[j] + add;
-          } else {
-            for (int j = 0; j < cols; ++j) dst[j] = src[j] + add;
-          }
+          kern.bias_row(cols, tile + r * tile_width, add,
+                        c + static_cast<std::size_t>(row) * ldc + j0, accumulate);
         }
       }
     }

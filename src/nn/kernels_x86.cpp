@@ -125,6 +125,23 @@ double sumSquaresGeneric(std::size_t n, const float* x) {
   return sum;
 }
 
+void reluGeneric(std::size_t n, const float* in, float* out) {
+  // (x < 0) ? 0 : x keeps NaN, unlike a comparison the other way round.
+  for (std::size_t i = 0; i < n; ++i) out[i] = in[i] < 0.0F ? 0.0F : in[i];
+}
+
+void reluGradGeneric(std::size_t n, const float* y, const float* dy, float* dx) {
+  for (std::size_t i = 0; i < n; ++i) dx[i] = y[i] > 0.0F ? dy[i] : 0.0F;
+}
+
+void biasRowGeneric(int n, const float* src, float add, float* dst, bool accumulate) {
+  if (accumulate) {
+    for (int j = 0; j < n; ++j) dst[j] += src[j] + add;
+  } else {
+    for (int j = 0; j < n; ++j) dst[j] = src[j] + add;
+  }
+}
+
 // ---- AVX2 + FMA --------------------------------------------------------------------------------
 
 // 6 x 8: the half tile, one vector per row.
@@ -463,27 +480,38 @@ __attribute__((target("avx512f"))) void copyRowsAvx512(int rows, int n, const fl
 }
 
 // Strides 2 and 4 (every strided layer of both cards) with two-source permutes, 16 outputs of
-// each phase per step; other strides and the tail of the row take the portable loop.
+// each phase per step, the tail of the row with masked loads and stores (the late layers' rows
+// of 15 to 63 columns are mostly tail); other strides take the portable loop.
+__attribute__((target("avx512f"))) __mmask16 firstLanes(int count) {
+  return count >= 16 ? static_cast<__mmask16>(0xffff)
+                     : static_cast<__mmask16>((1U << std::max(count, 0)) - 1);
+}
+
 __attribute__((target("avx512f"))) void splitPhasesAvx512(int stride, int width, const float* src,
                                                           float* dst, int phase_len) {
-  int done = 0;  // input columns handled by the vector loop (a multiple of 16 * stride)
   if (stride == 2) {
     const __m512i even =
         _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
     const __m512i odd =
         _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
-    for (; done + 32 <= width; done += 32) {
-      const __m512 v0 = _mm512_loadu_ps(src + done);
-      const __m512 v1 = _mm512_loadu_ps(src + done + 16);
-      _mm512_storeu_ps(dst + done / 2, _mm512_permutex2var_ps(v0, even, v1));
-      _mm512_storeu_ps(dst + phase_len + done / 2, _mm512_permutex2var_ps(v0, odd, v1));
+    for (int done = 0; done < width; done += 32) {
+      const int left = width - done;
+      const __m512 v0 = _mm512_maskz_loadu_ps(firstLanes(left), src + done);
+      const __m512 v1 = _mm512_maskz_loadu_ps(firstLanes(left - 16), src + done + 16);
+      _mm512_mask_storeu_ps(dst + done / 2, firstLanes((left + 1) / 2),
+                            _mm512_permutex2var_ps(v0, even, v1));
+      _mm512_mask_storeu_ps(dst + phase_len + done / 2, firstLanes(left / 2),
+                            _mm512_permutex2var_ps(v0, odd, v1));
     }
-  } else if (stride == 4) {
-    for (; done + 64 <= width; done += 64) {
-      const __m512 v0 = _mm512_loadu_ps(src + done);
-      const __m512 v1 = _mm512_loadu_ps(src + done + 16);
-      const __m512 v2 = _mm512_loadu_ps(src + done + 32);
-      const __m512 v3 = _mm512_loadu_ps(src + done + 48);
+    return;
+  }
+  if (stride == 4) {
+    for (int done = 0; done < width; done += 64) {
+      const int left = width - done;
+      const __m512 v0 = _mm512_maskz_loadu_ps(firstLanes(left), src + done);
+      const __m512 v1 = _mm512_maskz_loadu_ps(firstLanes(left - 16), src + done + 16);
+      const __m512 v2 = _mm512_maskz_loadu_ps(firstLanes(left - 32), src + done + 32);
+      const __m512 v3 = _mm512_maskz_loadu_ps(firstLanes(left - 48), src + done + 48);
       for (int p = 0; p < 4; ++p) {
         // lanes 0-7: columns p, p + 4, ..., p + 28 of the pair (lanes 8-15 unused)
         const __m512i idx = _mm512_add_epi32(
@@ -491,17 +519,14 @@ __attribute__((target("avx512f"))) void splitPhasesAvx512(int stride, int width,
             _mm512_set1_epi32(p));
         const __m512 lo = _mm512_permutex2var_ps(v0, idx, v1);
         const __m512 hi = _mm512_permutex2var_ps(v2, idx, v3);
-        _mm512_storeu_ps(dst + static_cast<std::size_t>(p) * phase_len + done / 4,
-                         _mm512_shuffle_f32x4(lo, hi, 0x44));
+        const int count = left > p ? (left - p + 3) / 4 : 0;  // columns of phase p left
+        _mm512_mask_storeu_ps(dst + static_cast<std::size_t>(p) * phase_len + done / 4,
+                              firstLanes(count), _mm512_shuffle_f32x4(lo, hi, 0x44));
       }
     }
+    return;
   }
-  // The tail (done is a multiple of stride): a running index, not a division per column.
-  for (int p = 0; p < stride; ++p) {
-    float* phase = dst + static_cast<std::size_t>(p) * phase_len + done / stride;
-    int j = 0;
-    for (int x = done + p; x < width; x += stride) phase[j++] = src[x];
-  }
+  splitPhasesGeneric(stride, width, src, dst, phase_len);
 }
 
 // Adam over 16 values per step, the same operations in the same order as the portable loop
@@ -550,6 +575,46 @@ __attribute__((target("avx512f"))) double sumSquaresAvx512(std::size_t n, const 
   return _mm512_reduce_add_pd(_mm512_add_pd(s0, s1));
 }
 
+__attribute__((target("avx512f"))) __mmask16 tailMask(std::size_t left) {
+  return left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1U << left) - 1);
+}
+
+// max(0, x) returns its second operand when either is NaN, and -0 for -0: the bits of x < 0 ? 0 :
+// x.
+__attribute__((target("avx512f"))) void reluAvx512(std::size_t n, const float* in, float* out) {
+  const __m512 zero = _mm512_setzero_ps();
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16)
+    _mm512_storeu_ps(out + i, _mm512_max_ps(zero, _mm512_loadu_ps(in + i)));
+  if (i < n) {
+    const __mmask16 m = tailMask(n - i);
+    _mm512_mask_storeu_ps(out + i, m, _mm512_max_ps(zero, _mm512_maskz_loadu_ps(m, in + i)));
+  }
+}
+
+__attribute__((target("avx512f"))) void reluGradAvx512(std::size_t n, const float* y,
+                                                       const float* dy, float* dx) {
+  const __m512 zero = _mm512_setzero_ps();
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 m = tailMask(n - i);
+    // ordered greater-than: NaN compares false, as in the portable loop
+    const __mmask16 pass =
+        _mm512_mask_cmp_ps_mask(m, _mm512_maskz_loadu_ps(m, y + i), zero, _CMP_GT_OQ);
+    _mm512_mask_storeu_ps(dx + i, m, _mm512_maskz_loadu_ps(pass, dy + i));
+  }
+}
+
+__attribute__((target("avx512f"))) void biasRowAvx512(int n, const float* src, float add,
+                                                      float* dst, bool accumulate) {
+  const __m512 a = _mm512_set1_ps(add);
+  for (int j = 0; j < n; j += 16) {
+    const __mmask16 m = tailMask(static_cast<std::size_t>(n - j));
+    __m512 v = _mm512_add_ps(_mm512_maskz_loadu_ps(m, src + j), a);
+    if (accumulate) v = _mm512_add_ps(_mm512_maskz_loadu_ps(m, dst + j), v);
+    _mm512_mask_storeu_ps(dst + j, m, v);
+  }
+}
+
 bool cpuHasAvx512() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
@@ -576,7 +641,10 @@ const Kernels kAvx512{"avx512",
                       splitPhasesAvx512,
                       copyRowsAvx512,
                       adamStepAvx512,
-                      sumSquaresAvx512};
+                      sumSquaresAvx512,
+                      reluAvx512,
+                      reluGradAvx512,
+                      biasRowAvx512};
 const Kernels kAvx2{"avx2",
                     kTileRows,
                     16,
@@ -593,7 +661,10 @@ const Kernels kAvx2{"avx2",
                     splitPhasesGeneric,
                     copyRowsGeneric,
                     adamStepGeneric,
-                    sumSquaresGeneric};
+                    sumSquaresGeneric,
+                    reluGeneric,
+                    reluGradGeneric,
+                    biasRowGeneric};
 
 }  // namespace
 
@@ -614,7 +685,10 @@ const Kernels& genericKernels() {
                                splitPhasesGeneric,
                                copyRowsGeneric,
                                adamStepGeneric,
-                               sumSquaresGeneric};
+                               sumSquaresGeneric,
+                               reluGeneric,
+                               reluGradGeneric,
+                               biasRowGeneric};
   return generic;
 }
 

@@ -51,6 +51,14 @@ using CopyRows = void (*)(int rows, int n, const float* src, std::size_t src_str
 /// ...) at dst + p * phase_len: the layout that makes every strided kernel tap a contiguous copy.
 using SplitPhases = void (*)(int stride, int width, const float* src, float* dst, int phase_len);
 
+/// out[i] = max(in[i], 0) over n floats, NaN kept (the ReLU forward).
+using ReluRow = void (*)(std::size_t n, const float* in, float* out);
+/// dx[i] = y[i] > 0 ? dy[i] : 0 over n floats (the ReLU backward from its output).
+using ReluGradRow = void (*)(std::size_t n, const float* y, const float* dy, float* dx);
+/// dst[i] = src[i] + add (accumulate: dst[i] += src[i] + add) for i < n (a GEMM tile's row into C
+/// with its bias).
+using BiasRow = void (*)(int n, const float* src, float add, float* dst, bool accumulate);
+
 /// The constants of one Adam step (adam.cpp): gradient scale (clipping), the moments' decay
 /// rates, the learning rate and the bias corrections 1 / (1 - beta^t), epsilon.
 struct AdamConstants {
@@ -87,6 +95,9 @@ struct Kernels {
   CopyRows copy_rows;
   AdamStep adam_step;
   SumSquares sum_squares;
+  ReluRow relu;
+  ReluGradRow relu_grad;
+  BiasRow bias_row;
 };
 
 /// The largest register tiles of any set (stack buffers are sized by them).

@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <stdexcept>
 
+#include "kernels_x86.hpp"
 #include "lidar_active_slam/nn/worker_pool.hpp"
 
 namespace lidar_active_slam::nn {
@@ -589,10 +590,8 @@ void NoisyLinear::backward(const Tensor& input, const Tensor& output, const Tens
 
 void Relu::forward(const Tensor& input, Tensor* output) {
   if (output->shape() != input.shape()) output->reshape(input.shape());
-  const float* in = input.data();
-  float* out = output->data();
-  // (x < 0) ? 0 : x keeps NaN, unlike a comparison the other way round.
-  for (std::size_t i = 0; i < input.size(); ++i) out[i] = in[i] < 0.0F ? 0.0F : in[i];
+  // (x < 0) ? 0 : x, NaN kept (the dispatched kernel, tested against the portable loop).
+  x86::kernels().relu(input.size(), input.data(), output->data());
 }
 
 void Relu::forwardBatch(const Tensor& input, Tensor* output) { forward(input, output); }
@@ -602,10 +601,7 @@ void Relu::backward(const Tensor& input, const Tensor& output, const Tensor& gra
   (void)input;
   if (grad_input == nullptr) return;
   if (!sameShape(*grad_input, output)) grad_input->reshape(output.shape());
-  const float* y = output.data();
-  const float* dy = grad_output.data();
-  float* dx = grad_input->data();
-  for (std::size_t i = 0; i < output.size(); ++i) dx[i] = y[i] > 0.0F ? dy[i] : 0.0F;
+  x86::kernels().relu_grad(output.size(), output.data(), grad_output.data(), grad_input->data());
 }
 
 // ---- Sequential ------------------------------------------------------------------------------

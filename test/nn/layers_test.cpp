@@ -1,6 +1,7 @@
 // Every fast layer and kernel against its plain reference twin on seeded random tensors.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <tuple>
@@ -295,6 +296,36 @@ void checkKernels(const x86::Kernels& fast) {
         ASSERT_EQ(a[static_cast<std::size_t>(x % stride) * phase_len + x / stride], src[x]) << k;
       }
       ASSERT_EQ(a, b) << "stride " << stride << " width " << k;
+    }
+    // ReLU forward and backward and the GEMM's bias row, bit for bit against the portable loops,
+    // with NaN, +-0 and negative values, nothing written past the row.
+    std::vector<float> x(k), grad(k);
+    for (int i = 0; i < k; ++i) {
+      x[i] = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      grad[i] = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+    }
+    x[0] = std::numeric_limits<float>::quiet_NaN();
+    if (k > 2) {
+      x[1] = -0.0F;
+      x[2] = 0.0F;
+    }
+    std::vector<float> r1(k + 1, -2.0F), r2 = r1;
+    fast.relu(k, x.data(), r1.data());
+    plain.relu(k, x.data(), r2.data());
+    ASSERT_TRUE(std::isnan(r1[0])) << "relu dropped NaN";
+    ASSERT_EQ(0, std::memcmp(r1.data(), r2.data(), r1.size() * sizeof(float))) << k;
+    ASSERT_EQ(r1[k], -2.0F) << "relu wrote past the row";
+    fast.relu_grad(k, x.data(), grad.data(), r1.data());
+    plain.relu_grad(k, x.data(), grad.data(), r2.data());
+    ASSERT_EQ(0, std::memcmp(r1.data(), r2.data(), r1.size() * sizeof(float))) << k;
+    ASSERT_EQ(r1[k], -2.0F) << "relu_grad wrote past the row";
+    for (const bool accumulate : {false, true}) {
+      std::vector<float> b1(k + 1, 0.25F), b2 = b1;
+      fast.bias_row(k, grad.data(), 0.125F, b1.data(), accumulate);
+      plain.bias_row(k, grad.data(), 0.125F, b2.data(), accumulate);
+      ASSERT_EQ(b1, b2) << k;
+      ASSERT_EQ(b1[k], 0.25F) << "bias_row wrote past the row";
+      ASSERT_EQ(b2[0], (accumulate ? 0.25F : 0.0F) + (grad[0] + 0.125F));
     }
   }
   // Adam's update and the squared norm of the gradients, against the portable loops (the same
