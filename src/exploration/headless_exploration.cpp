@@ -214,7 +214,10 @@ double HeadlessExploration::exploredArea() const {
 }
 
 FrontierAgent::FrontierAgent(const FrontierExplorerConfig& config)
-    : config_(config), explorer_(config), debug_(std::getenv("LAS_EXPLORER_DEBUG") != nullptr) {}
+    : config_(config),
+      explorer_(config),
+      debug_(std::getenv("LAS_EXPLORER_DEBUG") != nullptr),
+      track_debug_(std::getenv("LAS_TRACK_DEBUG") != nullptr) {}
 
 void FrontierAgent::reset(const HeadlessExploration& env) {
   explorer_.reset();
@@ -234,6 +237,21 @@ sim::Twist2 FrontierAgent::decide(const HeadlessExploration& env, const Explorat
       std::fprintf(out, "[%7.1f] (%.1f, %.1f) %s %s plan %.2f ms\n", step.time, step.estimate.x,
                    step.estimate.y, toString(d.state), d.note.c_str(), d.plan_ms);
     }
+  }
+  if (track_debug_) {
+    std::fprintf(stderr, "[%7.2f] (%.2f, %.2f, %.2f) %s cmd %.2f %.2f%s |", step.time,
+                 step.estimate.x, step.estimate.y, step.estimate.yaw, toString(d.state), d.linear,
+                 d.angular, d.dodged ? " dodged" : "");
+    for (const Eigen::Vector2d& p : env.sim().pedestrians().positions()) {
+      std::fprintf(stderr, " person (%.2f, %.2f)", p.x(), p.y());
+    }
+    std::fprintf(stderr, " |");
+    for (const MovingObstacle& t : explorer_.tracker().tracks()) {
+      std::fprintf(stderr, " #%d (%.2f, %.2f) v (%.2f, %.2f) hits %d ext %.2f unm %.2f seen %.2f",
+                   t.id, t.position.x, t.position.y, t.velocity.x, t.velocity.y, t.hits, t.extent,
+                   t.unmapped_fraction, t.last_seen);
+    }
+    std::fprintf(stderr, " | moving %zu\n", explorer_.tracker().moving().size());
   }
   last_state_ = d.state;
   return sim::Twist2{d.linear, d.angular};

@@ -16,8 +16,24 @@ struct Cluster {
   Point2 centroid;
   double extent = 0.0;
   double unmapped_fraction = 0.0;
+  bool foreground = false;
   std::vector<int> points;
 };
+
+/// Angle (rad) within which a neighbouring return borders a cluster: 3 of scanObstacles()'s
+/// half-degree bins.
+constexpr double kBorderAngle = 3.0 * 3.14159265358979323846 / 360.0;
+/// m nearer than the cluster's end that a bordering return must be to occlude it.
+constexpr double kOccluderStep = 0.1;
+
+/// Whether return `other` (robot frame) borders `end` in angle and is nearer: `end` is then the
+/// edge of a surface seen past an occluder.
+bool occludes(const Point2& other, const Point2& end) {
+  const double da = std::remainder(std::atan2(other.y, other.x) - std::atan2(end.y, end.x),
+                                   2.0 * 3.14159265358979323846);
+  return std::fabs(da) <= kBorderAngle &&
+         std::hypot(other.x, other.y) < std::hypot(end.x, end.y) - kOccluderStep;
+}
 
 }  // namespace
 
@@ -113,11 +129,29 @@ void MovingObstacleTracker::update(double time, const Pose2D& pose,
     }
     if (2.0 * cluster.extent > config_.max_extent) continue;
     cluster.unmapped_fraction = static_cast<double>(free) / static_cast<double>(group.size());
+    // The returns just outside the cluster (in angular order): a nearer one bordering it is an
+    // occluder, and the cluster may be the visible piece of something behind.
+    if (group.size() < points.size()) {
+      const std::size_t n = points.size();
+      auto first = static_cast<std::size_t>(group.front());
+      auto last = static_cast<std::size_t>(group.back());
+      for (std::size_t k = 0; k + 1 < group.size(); ++k) {  // a group across the seam
+        if (group[k + 1] != group[k] + 1) {
+          first = static_cast<std::size_t>(group[k + 1]);
+          last = static_cast<std::size_t>(group[k]);
+        }
+      }
+      cluster.foreground = !occludes(points[(first + n - 1) % n], points[first]) &&
+                           !occludes(points[(last + 1) % n], points[last]);
+    } else {
+      cluster.foreground = true;
+    }
     cluster.points = group;
     clusters.push_back(std::move(cluster));
   }
   const double dt = last_time_ < 0.0 ? 0.0 : time - last_time_;
   last_time_ = time;
+  pose_ = pose;
   // Greedy nearest-neighbour association against each track's prediction.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
@@ -146,6 +180,7 @@ void MovingObstacleTracker::update(double time, const Pose2D& pose,
       track.first_position = cluster.centroid;
       track.extent = cluster.extent;
       track.unmapped_fraction = cluster.unmapped_fraction;
+      track.foreground = cluster.foreground;
       track.hits = 1;
       track.last_seen = time;
       track_of[k] = static_cast<int>(tracks_.size());
@@ -165,6 +200,7 @@ void MovingObstacleTracker::update(double time, const Pose2D& pose,
     track.position = cluster.centroid;
     track.extent = cluster.extent;
     track.unmapped_fraction = cluster.unmapped_fraction;
+    track.foreground = cluster.foreground;
     ++track.hits;
     track.last_seen = time;
   }
@@ -191,9 +227,20 @@ bool MovingObstacleTracker::isMoving(const MovingObstacle& track) const {
   if (track.hits < config_.confirm_scans) return false;
   if (std::hypot(track.velocity.x, track.velocity.y) <= config_.moving_speed) return false;
   // Mostly unexplained by the map, or mapped but walked far (the map keeps a person's trail).
-  return track.unmapped_fraction >= 1.0 / 3.0 ||
-         std::hypot(track.position.x - track.first_position.x,
-                    track.position.y - track.first_position.y) >= config_.moving_distance;
+  if (track.unmapped_fraction >= 1.0 / 3.0 ||
+      std::hypot(track.position.x - track.first_position.x,
+                 track.position.y - track.first_position.y) >= config_.moving_distance) {
+    return true;
+  }
+  // Mapped, but in front of everything around it and coming at the robot: a person on their
+  // own trail walking towards it (env-4: tracked from 4 m, they hit it before walking 1.5 m).
+  // A farther surface's piece that seems to slide is bordered by its occluder, so it is not
+  // in the foreground.
+  const double dx = pose_.x - track.position.x;
+  const double dy = pose_.y - track.position.y;
+  const double d = std::hypot(dx, dy);
+  const double closing = d > 1e-6 ? (track.velocity.x * dx + track.velocity.y * dy) / d : 0.0;
+  return track.foreground && closing > config_.moving_speed;
 }
 
 std::vector<MovingObstacle> MovingObstacleTracker::moving() const {

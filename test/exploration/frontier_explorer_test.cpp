@@ -285,6 +285,74 @@ TEST(FrontierExplorer, StepsOutOfTheWayOfAPersonWalkingAtIt) {
   EXPECT_GT(personEncounter(true), 0.1);
 }
 
+// A known corridor 2.8 m wide and 20 m long (walls along it), open to the unknown at its east
+// end, as env-4's west corridor.
+PlanningGrid corridor() {
+  PlanningGrid g(0.2, CostmapConfig{});
+  for (int x = -1; x <= 100; ++x) {
+    for (int y = -1; y <= 14; ++y) {
+      const bool wall = x == -1 || y == -1 || y == 14;
+      g.setState(x, y,
+                 x == 100 ? PlanningGrid::kUnknown
+                          : (wall ? PlanningGrid::kOccupied : PlanningGrid::kFree));
+    }
+  }
+  g.settle();
+  return g;
+}
+
+// env-4's collisions: a person walks down the corridor's centre line straight at the robot,
+// which drives the other way to the frontier, and the map gets every pass of his as obstacle
+// cells (the mapper's trail), so his returns are all "explained" by the map. Returns the
+// smallest gap between the body and the person over 8 s, and whether the robot left his line.
+double corridorEncounter(bool avoid, double* offset) {
+  FrontierExplorerConfig config;
+  config.avoidance.enabled = avoid;
+  FrontierExplorer explorer(config);
+  PlanningGrid g = corridor();
+  Pose2D pose{6.0, 1.4, 0.0};
+  double gap = 1e9;
+  *offset = 0.0;
+  for (int i = 0; i < 140; ++i) {
+    const double t = 0.1 * i;
+    const double px = 13.0 - 0.7 * t;
+    const double py = 1.4;
+    // His trail: the cells his body covered are occupied in the map from now on.
+    for (int y = 6; y <= 7; ++y) {
+      for (int x = static_cast<int>(std::floor((px - 0.35) / 0.2));
+           x <= static_cast<int>(std::floor((px + 0.35) / 0.2)); ++x) {
+        g.setState(x, y, PlanningGrid::kOccupied);
+      }
+    }
+    g.settle();
+    const ExplorerDecision d = explorer.decide(t, pose, g, personSeenFrom(pose, px, py));
+    pose.x += d.linear * 0.1 * std::cos(pose.yaw);
+    pose.y += d.linear * 0.1 * std::sin(pose.yaw);
+    pose.yaw += d.angular * 0.1;
+    const double c = std::cos(pose.yaw);
+    const double s = std::sin(pose.yaw);
+    const double bx = c * (px - pose.x) + s * (py - pose.y);
+    const double by = -s * (px - pose.x) + c * (py - pose.y);
+    const double dx = std::max(std::fabs(bx) - 0.306, 0.0);
+    const double dy = std::max(std::fabs(by) - 0.29, 0.0);
+    gap = std::min(gap, std::hypot(dx, dy) - 0.3);
+    *offset = std::max(*offset, std::fabs(pose.y - py));
+    // Inside the corridor, never through a wall.
+    EXPECT_GT(pose.y, 0.25);
+    EXPECT_LT(pose.y, 2.8 - 0.25);
+  }
+  return gap;
+}
+
+TEST(FrontierExplorer, YieldsToAPersonWalkingHeadOnDownACorridorOnHisMappedTrail) {
+  double offset = 0.0;
+  // Without the avoidance he walks into it.
+  EXPECT_LE(corridorEncounter(false, &offset), 0.0);
+  // With it, the robot steps aside out of his line (the corridor leaves room beside him).
+  EXPECT_GT(corridorEncounter(true, &offset), 0.05);
+  EXPECT_GT(offset, 0.5);
+}
+
 TEST(FrontierExplorer, TheSafetyFilterLimitsItsCommandsWhenOn) {
   FrontierExplorerConfig config;
   EXPECT_FALSE(config.safety.enabled);  // off by default: evaluations stay the paper's

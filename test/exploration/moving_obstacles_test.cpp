@@ -61,14 +61,15 @@ TEST(MovingObstacleTracker, EstimatesAWalkingPersonsVelocityAndIgnoresWalls) {
 
 TEST(MovingObstacleTracker, APersonWalkingTheirOwnMappedTrailIsStillMoving) {
   // env-4: a person walks the same corridor line again and again, and the map has the earlier
-  // passes as obstacles, so their returns are all "explained"; walked far enough, they move.
+  // passes as obstacles, so their returns are all "explained"; walking across the robot's view
+  // (never coming nearer faster than moving_speed), they move once they have walked far enough.
   PersonAvoidanceConfig config;
   MovingObstacleTracker tracker(config);
   const Pose2D pose{0.0, 0.0, 0.0};
   bool moving_early = false;
   for (int i = 0; i < 30; ++i) {
     const double t = 0.1 * i;
-    const std::vector<Point2> points = personReturns(4.0 - 0.7 * t, 0.7);
+    const std::vector<Point2> points = personReturns(3.0, -0.5 + 0.7 * t);
     tracker.update(t, pose, points, std::vector<std::uint8_t>(points.size(), 0), 4.5);
     // Before it has walked moving_distance (1.5 m at 0.7 m/s: 2.1 s) it is not a moving obstacle.
     if (t < 1.9) moving_early = moving_early || !tracker.moving().empty();
@@ -76,7 +77,59 @@ TEST(MovingObstacleTracker, APersonWalkingTheirOwnMappedTrailIsStillMoving) {
   EXPECT_FALSE(moving_early);
   const std::vector<MovingObstacle> moving = tracker.moving();
   ASSERT_EQ(moving.size(), 1U);
-  EXPECT_NEAR(moving[0].velocity.x, -0.7, 0.1);
+  EXPECT_NEAR(moving[0].velocity.y, 0.7, 0.1);
+}
+
+TEST(MovingObstacleTracker, APersonWalkingHeadOnAlongTheirMappedTrailMovesAtOnce) {
+  // env-4's collisions: pedestrian_0 walked his mapped trail straight at the robot down the
+  // corridor; first tracked at 3.75 m, he reached it after 1.5 m, before moving_distance made
+  // him a moving obstacle. Coming nearer in front of everything around him, he is one within a
+  // few scans, the robot driving towards him or not.
+  for (const double robot_speed : {0.0, 1.0}) {
+    MovingObstacleTracker tracker{PersonAvoidanceConfig{}};
+    double moving_at = -1.0;
+    for (int i = 0; i < 20 && moving_at < 0.0; ++i) {
+      const double t = 0.1 * i;
+      const Pose2D pose{robot_speed * t, 0.0, 0.0};
+      // Returns in the robot frame: the person at 3.6 m - closing, on the corridor's centre line.
+      const std::vector<Point2> points = personReturns(3.6 - (0.7 + robot_speed) * t, 0.0);
+      tracker.update(t, pose, points, std::vector<std::uint8_t>(points.size(), 0), 4.0);
+      if (!tracker.moving().empty()) moving_at = t;
+    }
+    EXPECT_GE(moving_at, 0.0) << robot_speed;
+    EXPECT_LE(moving_at, 0.5) << robot_speed;
+    ASSERT_EQ(tracker.moving().size(), 1U);
+    EXPECT_NEAR(tracker.moving()[0].velocity.x, -0.7, 0.15);
+    EXPECT_TRUE(tracker.moving()[0].foreground);
+  }
+}
+
+TEST(MovingObstacleTracker, AMappedPieceSeenPastAnOccluderIsNotMovingAsItSlidesNearer) {
+  // A farther surface's visible piece next to a nearer occluder seems to slide as the robot
+  // moves; even coming nearer, it is not a moving obstacle while the occluder borders it. The
+  // same piece with nothing nearer beside it would be one (the check can fail).
+  for (const bool occluder : {true, false}) {
+    MovingObstacleTracker tracker{PersonAvoidanceConfig{}};
+    bool moving = false;
+    for (int i = 0; i < 15; ++i) {
+      const double t = 0.1 * i;
+      const double r = 3.5 - 0.6 * t;
+      std::vector<Point2> points;
+      for (int k = 20; k >= 1; --k) {  // -10 .. -0.5 degrees at range r
+        const double a = -k * kPi / 360.0;
+        points.push_back({r * std::cos(a), r * std::sin(a)});
+      }
+      if (occluder) {
+        for (int k = 0; k <= 10; ++k) {  // a short object at 1.5 m from 0 to 5 degrees
+          const double a = k * kPi / 360.0;
+          points.push_back({1.5 * std::cos(a), 1.5 * std::sin(a)});
+        }
+      }
+      tracker.update(t, Pose2D{}, points, std::vector<std::uint8_t>(points.size(), 0), 4.0);
+      moving = moving || !tracker.moving().empty();
+    }
+    EXPECT_EQ(moving, !occluder);
+  }
 }
 
 TEST(MovingObstacleTracker, AStandingObjectAndAMappedOneDoNotMove) {

@@ -118,6 +118,8 @@ class FrontierAgent : public ExplorationAgent {
   FrontierExplorer explorer_;
   std::unique_ptr<PlanningGrid> grid_;
   bool debug_ = false;  ///< LAS_EXPLORER_DEBUG set: every change of state on stderr
+  /// LAS_TRACK_DEBUG set: every decision's tracks and the people's true positions on stderr.
+  bool track_debug_ = false;
   std::FILE* log_ = nullptr;
   ExplorerState last_state_ = ExplorerState::kIdle;
 };

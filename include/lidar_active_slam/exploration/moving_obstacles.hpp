@@ -36,7 +36,10 @@ struct MovingObstacle {
   Point2 velocity;                 ///< m/s
   double extent = 0.0;             ///< m, the cluster's largest distance from its centroid
   double unmapped_fraction = 0.0;  ///< of its points in the last scan
-  Point2 first_position;           ///< where the track began
+  /// In the last scan nothing nearer bordered it in angle: it is in front of what lies behind,
+  /// not a piece of a farther surface seen past an occluder (whose visible part slides).
+  bool foreground = false;
+  Point2 first_position;  ///< where the track began
   int hits = 0;
   double last_seen = 0.0;
 };
@@ -50,8 +53,11 @@ class MovingObstacleTracker {
 
   /// One scan: `points` in the robot frame in angular order (scanObstacles()'s output), with
   /// `unmapped` flags (1: no occupied map cell explains the point). Clusters reaching beyond
-  /// `range` (m from the robot) may be cut by it and are not tracked; a track counts as moving
-  /// only while at least a third of its points are unmapped (a wall's sliding end is mapped).
+  /// `range` (m from the robot) may be cut by it and are not tracked. A fast confirmed track
+  /// counts as moving while at least a third of its points are unmapped (a wall's sliding end
+  /// is mapped), once it has walked moving_distance, or while it is in the foreground and comes
+  /// nearer the robot faster than moving_speed (a person walking their own mapped trail
+  /// head-on: the map explains them and they would reach the robot before moving_distance).
   void update(double time, const Pose2D& pose, const std::vector<Point2>& points,
               const std::vector<std::uint8_t>& unmapped, double range);
   void reset();
@@ -70,6 +76,7 @@ class MovingObstacleTracker {
   std::vector<MovingObstacle> tracks_;
   std::vector<std::uint8_t> point_moving_;
   double last_time_ = -1.0;
+  Pose2D pose_;  ///< of the last update
   int next_id_ = 1;
 };
 
