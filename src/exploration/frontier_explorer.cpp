@@ -17,6 +17,11 @@ constexpr double kPi = 3.14159265358979323846;
 
 double distance(const Point2& a, double x, double y) { return std::hypot(a.x - x, a.y - y); }
 
+/// Appends to a decision's note: a blacklisting and the replan after it both get logged.
+void addNote(ExplorerDecision* out, const std::string& text) {
+  out->note += out->note.empty() ? text : "; " + text;
+}
+
 }  // namespace
 
 const char* toString(ExplorerState state) {
@@ -185,7 +190,9 @@ void FrontierExplorer::collectMapObstacles(const Pose2D& pose, const PlanningGri
 void FrontierExplorer::blacklistGoal(const std::string& why, ExplorerDecision* out) {
   if (plan_.found) {
     blacklist_.push_back(plan_.goal);
-    out->note = "blacklisted the goal (" + why + ")";
+    char where[64];
+    std::snprintf(where, sizeof(where), "(%.1f, %.1f)", plan_.goal.x, plan_.goal.y);
+    addNote(out, "blacklisted the goal " + std::string(where) + " (" + why + ")");
   }
   progress_time_ = last_decision_;  // the next goal gets a whole progress_timeout
   follower_.clear();
@@ -293,12 +300,12 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
     const bool nothing_left = next.clusters == 0;
     plan_ = next;
     if (nothing_left || failed_plans_ >= 2) {
-      if (state_ != ExplorerState::kDone) out->note = "done: " + next.reason;
+      if (state_ != ExplorerState::kDone) addNote(out, "done: " + next.reason);
       state_ = ExplorerState::kDone;
       return;
     }
     ++failed_plans_;
-    out->note = next.reason;
+    addNote(out, next.reason);
     startRecovery(now, out);
     return;
   }
@@ -307,8 +314,8 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
   if (new_goal) {
     // blocked_since_ and progress_time_ stay: a robot blocked or stuck between two goals that
     // take turns would otherwise never reach blocked_timeout or progress_timeout.
-    out->note = "goal (" + std::to_string(next.goal.x) + ", " + std::to_string(next.goal.y) +
-                "), " + std::to_string(next.length) + " m away";
+    addNote(out, "goal (" + std::to_string(next.goal.x) + ", " + std::to_string(next.goal.y) +
+                     "), " + std::to_string(next.length) + " m away");
   }
   plan_ = next;
   trackGoal(grid, pose, new_goal);
