@@ -118,16 +118,19 @@ void PlanningGrid::ensure(const CellRect& rect) {
   std::vector<std::uint8_t> state(static_cast<std::size_t>(w) * h, kUnknown);
   std::vector<std::uint8_t> cost(state.size(), 0);
   std::vector<std::uint8_t> frontier(state.size(), 0);
+  std::vector<std::uint8_t> seen(state.size(), 0);
   for (int y = 0; y < height_; ++y) {
     const std::size_t from = static_cast<std::size_t>(y) * width_;
     const std::size_t to = static_cast<std::size_t>(y + origin_y_ - oy) * w + (origin_x_ - ox);
     std::copy_n(state_.begin() + from, width_, state.begin() + to);
     std::copy_n(cost_.begin() + from, width_, cost.begin() + to);
     std::copy_n(frontier_.begin() + from, width_, frontier.begin() + to);
+    std::copy_n(seen_.begin() + from, width_, seen.begin() + to);
   }
   state_.swap(state);
   cost_.swap(cost);
   frontier_.swap(frontier);
+  seen_.swap(seen);
   origin_x_ = ox;
   origin_y_ = oy;
   width_ = w;
@@ -179,10 +182,12 @@ void PlanningGrid::refresh(const mapping::OccupancyGrid2D& grid, const CellRect&
                     ? kFree
                     : (cs == mapping::CellState::kOccupied ? kOccupied : kUnknown);
           }
-          std::uint8_t& cell = state_[static_cast<std::size_t>(indexOf(x, y))];
+          const auto i = static_cast<std::size_t>(indexOf(x, y));
+          std::uint8_t& cell = state_[i];
           if (cell != s) {
             countKnown(cell, s);
             cell = s;
+            seen_[i] |= static_cast<std::uint8_t>(s != kUnknown);
             changed.include(x, y);
           }
         }
@@ -222,12 +227,14 @@ CellRect PlanningGrid::updateFromPicture(const GridPicture& picture, int occupie
   for (int r = 0; r < picture.height; ++r) {
     const std::int8_t* row = picture.cells.data() + static_cast<std::size_t>(r) * picture.width;
     std::uint8_t* out = state_.data() + indexOf(ox, oy + r);
+    std::uint8_t* seen = seen_.data() + indexOf(ox, oy + r);
     for (int c = 0; c < picture.width; ++c) {
       const int v = row[c];
       const std::uint8_t s = v < 0 ? kUnknown : (v >= occupied_percent ? kOccupied : kFree);
       if (out[c] != s) {
         countKnown(out[c], s);
         out[c] = s;
+        seen[c] |= static_cast<std::uint8_t>(s != kUnknown);
         changed.include(ox + c, oy + r);
       }
     }
@@ -238,9 +245,11 @@ CellRect PlanningGrid::updateFromPicture(const GridPicture& picture, int occupie
 
 void PlanningGrid::setState(std::int32_t x, std::int32_t y, State state) {
   ensure(CellRect{x, y, x, y});
-  std::uint8_t& cell = state_[static_cast<std::size_t>(indexOf(x, y))];
+  const auto i = static_cast<std::size_t>(indexOf(x, y));
+  std::uint8_t& cell = state_[i];
   countKnown(cell, state);
   cell = state;
+  seen_[i] |= static_cast<std::uint8_t>(state != kUnknown);
   pending_.include(x, y);
 }
 
@@ -287,8 +296,7 @@ void PlanningGrid::recompute(const CellRect& changed) {
       const int i = indexOf(x, y);
       bool f = false;
       if (state_[static_cast<std::size_t>(i)] == kFree) {
-        f = stateAt(x - 1, y) == kUnknown || stateAt(x + 1, y) == kUnknown ||
-            stateAt(x, y - 1) == kUnknown || stateAt(x, y + 1) == kUnknown;
+        f = unseenAt(x - 1, y) || unseenAt(x + 1, y) || unseenAt(x, y - 1) || unseenAt(x, y + 1);
       }
       setFrontier(i, f);
     }

@@ -35,12 +35,16 @@ std::uint8_t naiveCost(const PlanningGrid& g, std::int32_t x, std::int32_t y) {
   return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 254L));
 }
 
+// A neighbour that is unknown and was never known (outside the window: never known).
+bool naiveUnseen(const PlanningGrid& g, std::int32_t x, std::int32_t y) {
+  if (!g.contains(x, y)) return true;
+  return g.stateAt(x, y) == PlanningGrid::kUnknown && !g.seen(g.indexOf(x, y));
+}
+
 bool naiveFrontier(const PlanningGrid& g, std::int32_t x, std::int32_t y) {
   if (g.stateAt(x, y) != PlanningGrid::kFree) return false;
-  return g.stateAt(x + 1, y) == PlanningGrid::kUnknown ||
-         g.stateAt(x - 1, y) == PlanningGrid::kUnknown ||
-         g.stateAt(x, y + 1) == PlanningGrid::kUnknown ||
-         g.stateAt(x, y - 1) == PlanningGrid::kUnknown;
+  return naiveUnseen(g, x + 1, y) || naiveUnseen(g, x - 1, y) || naiveUnseen(g, x, y + 1) ||
+         naiveUnseen(g, x, y - 1);
 }
 
 void expectMatchesNaive(const PlanningGrid& g) {
@@ -77,6 +81,39 @@ TEST(PlanningGrid, FrontierIsTheRimOfTheKnownFreeSpace) {
   g.settle();
   EXPECT_FALSE(g.frontier(g.indexOf(0, 5)));
   EXPECT_FALSE(g.frontier(g.indexOf(-1, 5)));
+  expectMatchesNaive(g);
+}
+
+TEST(PlanningGrid, CellsKnownOnceAndUnknownAgainBorderNoFrontier) {
+  // env-4: a person's trail (occupied, then cleared to unknown by the rays through it) and cells
+  // flickering in clutter made frontiers that sent the robot back and forth; what was known once
+  // hides nothing new.
+  PlanningGrid g(0.2, costmap());
+  for (int y = 0; y < 10; ++y) {
+    for (int x = 0; x < 10; ++x) g.setState(x, y, PlanningGrid::kFree);
+  }
+  for (int y = -1; y <= 10; ++y) {  // a known rim around it
+    for (const int x : {-1, 10}) g.setState(x, y, PlanningGrid::kOccupied);
+  }
+  for (int x = 0; x < 10; ++x) {
+    g.setState(x, -1, PlanningGrid::kOccupied);
+    g.setState(x, 10, PlanningGrid::kOccupied);
+  }
+  g.settle();
+  EXPECT_EQ(g.frontierCells(), 0U);
+  // The cell in the middle falls back to unknown (and a rim cell too): still no frontier.
+  g.setState(5, 5, PlanningGrid::kUnknown);
+  g.setState(10, 5, PlanningGrid::kUnknown);
+  g.settle();
+  EXPECT_TRUE(g.seen(g.indexOf(5, 5)));
+  EXPECT_EQ(g.frontierCells(), 0U);
+  expectMatchesNaive(g);
+  // A cell never known next to the free space is a frontier.
+  g.setState(10, 5, PlanningGrid::kFree);
+  g.setState(11, 5, PlanningGrid::kFree);
+  g.settle();
+  EXPECT_TRUE(g.frontier(g.indexOf(11, 5)));  // its east neighbour was never known
+  EXPECT_FALSE(g.frontier(g.indexOf(4, 5)));  // beside the cell known once
   expectMatchesNaive(g);
 }
 

@@ -93,7 +93,12 @@ class PlanningGrid {
   }
   /// 0 far from obstacles, up to inflation_cost near them, kLethal within robot_radius.
   std::uint8_t cost(int index) const { return cost_[static_cast<std::size_t>(index)]; }
+  /// A free cell with a 4-neighbour that is unknown and has never been known: cells that were
+  /// known once and fell back to unknown (a person's trail cleared again, returns flickering
+  /// in clutter) hide nothing new, and frontiers beside them sent the robot back and forth.
   bool frontier(int index) const { return frontier_[static_cast<std::size_t>(index)] != 0; }
+  /// Whether the cell has ever been known (free or occupied).
+  bool seen(int index) const { return seen_[static_cast<std::size_t>(index)] != 0; }
   /// State of any cell; outside the window it is unknown.
   State stateAt(std::int32_t x, std::int32_t y) const {
     return contains(x, y) ? state(indexOf(x, y)) : kUnknown;
@@ -109,6 +114,10 @@ class PlanningGrid {
   void ensure(const CellRect& rect);
   void recompute(const CellRect& changed);
   void setFrontier(int index, bool value);
+  /// Unknown and never known (outside the window too): what a frontier borders.
+  bool unseenAt(std::int32_t x, std::int32_t y) const {
+    return !contains(x, y) || seen_[static_cast<std::size_t>(indexOf(x, y))] == 0;
+  }
   /// Keeps known_count_ as a cell goes from state `from` to `to`.
   void countKnown(std::uint8_t from, std::uint8_t to) {
     known_count_ += static_cast<std::size_t>(to != kUnknown);
@@ -124,6 +133,7 @@ class PlanningGrid {
   std::vector<std::uint8_t> state_;
   std::vector<std::uint8_t> cost_;
   std::vector<std::uint8_t> frontier_;
+  std::vector<std::uint8_t> seen_;  ///< 1: the cell has been free or occupied
   std::vector<std::int32_t> frontier_blocks_;
   std::size_t frontier_count_ = 0;
   std::size_t known_count_ = 0;
