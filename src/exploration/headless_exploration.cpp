@@ -247,9 +247,10 @@ sim::Twist2 FrontierAgent::decide(const HeadlessExploration& env, const Explorat
     }
     std::fprintf(stderr, " |");
     for (const MovingObstacle& t : explorer_.tracker().tracks()) {
-      std::fprintf(stderr, " #%d (%.2f, %.2f) v (%.2f, %.2f) hits %d ext %.2f unm %.2f seen %.2f",
+      std::fprintf(stderr,
+                   " #%d (%.2f, %.2f) v (%.2f, %.2f) hits %d ext %.2f unm %.2f fg %d seen %.2f",
                    t.id, t.position.x, t.position.y, t.velocity.x, t.velocity.y, t.hits, t.extent,
-                   t.unmapped_fraction, t.last_seen);
+                   t.unmapped_fraction, t.foreground ? 1 : 0, t.last_seen);
     }
     std::fprintf(stderr, " | moving %zu\n", explorer_.tracker().moving().size());
   }
