@@ -148,6 +148,17 @@ void FrontierExplorer::reset() {
   dodging_ = false;
 }
 
+void FrontierExplorer::setBounds(double min_x, double min_y, double max_x, double max_y) {
+  FrontierPlannerConfig planner = config_.planner;
+  planner.bounds_min_x = min_x;
+  planner.bounds_min_y = min_y;
+  planner.bounds_max_x = max_x;
+  planner.bounds_max_y = max_y;
+  const std::string why = planner.validate();
+  if (!why.empty()) throw std::invalid_argument(why);
+  config_.planner = planner;
+}
+
 bool FrontierExplorer::planDue(double now) const {
   if (state_ == ExplorerState::kRecovering) return false;
   return force_plan_ || now - last_plan_ >= 1.0 / config_.planner_frequency;

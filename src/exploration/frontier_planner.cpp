@@ -156,6 +156,12 @@ std::string FrontierPlannerConfig::validate() const {
       (unknown_cost > 0.0 && unknown_cost < 1.0)) {
     return common::badValue("unknown_cost", unknown_cost, "must be 0 (never) or in [1, 20]");
   }
+  if (std::isnan(bounds_min_x) || std::isnan(bounds_max_x) || !(bounds_min_x < bounds_max_x)) {
+    return common::badValue("bounds_max_x", bounds_max_x, "must be above bounds_min_x");
+  }
+  if (std::isnan(bounds_min_y) || std::isnan(bounds_max_y) || !(bounds_min_y < bounds_max_y)) {
+    return common::badValue("bounds_max_y", bounds_max_y, "must be above bounds_min_y");
+  }
   if (!std::isfinite(min_goal_distance) || min_goal_distance < 0.0) {
     return common::badValue("min_goal_distance", min_goal_distance, "must be >= 0 m");
   }
@@ -254,18 +260,22 @@ PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
   if (start < 0) return none;
   const int min_cells =
       std::max(1, static_cast<int>(std::ceil(config.min_frontier_size / grid.resolution() - 1e-9)));
-  const std::vector<FrontierCluster> clusters =
+  std::vector<FrontierCluster> clusters =
       findFrontierClusters(grid, min_cells, blacklist, config.blacklist_radius, ws);
   int usable = 0;
   double largest = 0.0;
-  for (const FrontierCluster& c : clusters) {
-    if (c.blacklisted) continue;
+  for (FrontierCluster& c : clusters) {
+    c.outside = !(c.centroid.x >= config.bounds_min_x && c.centroid.x <= config.bounds_max_x &&
+                  c.centroid.y >= config.bounds_min_y && c.centroid.y <= config.bounds_max_y);
+    if (c.blacklisted || c.outside) continue;
     ++usable;
     largest = std::max(largest, c.cells * grid.resolution());
   }
   none.clusters = usable;
   if (usable == 0) {
-    none.reason = clusters.empty() ? "no frontier left" : "every frontier is blacklisted";
+    const bool all_outside = std::all_of(clusters.begin(), clusters.end(),
+                                         [](const FrontierCluster& c) { return c.outside; });
+    none.reason = all_outside ? "no frontier left" : "every frontier is blacklisted";
     return none;
   }
   // Path cost in metres: cost units / 10 per cell.
@@ -288,7 +298,7 @@ PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
     const auto ui = static_cast<std::size_t>(u);
     if (ws->label_visit[ui] != g || ws->label[ui] < 0) return false;
     const FrontierCluster& c = clusters[static_cast<std::size_t>(ws->label[ui])];
-    if (c.blacklisted) return false;
+    if (c.blacklisted || c.outside) return false;
     bool committed = true;
     if (committed_search) {
       const int w = grid.width();

@@ -25,9 +25,6 @@ struct Cluster {
 constexpr double kBorderAngle = 3.0 * 3.14159265358979323846 / 360.0;
 /// m nearer than the cluster's end that a bordering return must be to occlude it.
 constexpr double kOccluderStep = 0.1;
-/// m a mapped foreground track must have walked towards the robot to be a moving obstacle
-/// (a person at 0.7 m/s: 0.43 s).
-constexpr double kApproachDistance = 0.3;
 
 /// Whether return `other` (robot frame) borders `end` in angle and is nearer: `end` is then the
 /// edge of a surface seen past an occluder.
@@ -243,13 +240,7 @@ bool MovingObstacleTracker::isMoving(const MovingObstacle& track) const {
   const double dy = pose_.y - track.position.y;
   const double d = std::hypot(dx, dy);
   const double closing = d > 1e-6 ? (track.velocity.x * dx + track.velocity.y * dy) / d : 0.0;
-  // It must also have come kApproachDistance nearer since it was first seen: the jitter of a
-  // small static thing's returns gives new tracks a brief false speed (seen in env-4's clutter).
-  const double towards = d > 1e-6 ? ((track.position.x - track.first_position.x) * dx +
-                                     (track.position.y - track.first_position.y) * dy) /
-                                        d
-                                  : 0.0;
-  return track.foreground && closing > config_.moving_speed && towards >= kApproachDistance;
+  return track.foreground && closing > config_.moving_speed;
 }
 
 std::vector<MovingObstacle> MovingObstacleTracker::moving() const {

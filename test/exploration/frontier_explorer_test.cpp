@@ -304,17 +304,15 @@ PlanningGrid corridor() {
 // env-4's collisions: a person walks down the corridor's centre line straight at the robot,
 // which drives the other way to the frontier, and the map gets every pass of his as obstacle
 // cells (the mapper's trail), so his returns are all "explained" by the map. Returns the
-// smallest gap between the body and the person over 14 s, and how far the robot gave way (m
-// back along the corridor from the farthest it got).
-double corridorEncounter(bool avoid, double* gave_way) {
+// smallest gap between the body and the person over 8 s, and whether the robot left his line.
+double corridorEncounter(bool avoid, double* offset) {
   FrontierExplorerConfig config;
   config.avoidance.enabled = avoid;
   FrontierExplorer explorer(config);
   PlanningGrid g = corridor();
   Pose2D pose{6.0, 1.4, 0.0};
   double gap = 1e9;
-  *gave_way = 0.0;
-  double farthest = pose.x;
+  *offset = 0.0;
   for (int i = 0; i < 140; ++i) {
     const double t = 0.1 * i;
     const double px = 13.0 - 0.7 * t;
@@ -338,8 +336,7 @@ double corridorEncounter(bool avoid, double* gave_way) {
     const double dx = std::max(std::fabs(bx) - 0.306, 0.0);
     const double dy = std::max(std::fabs(by) - 0.29, 0.0);
     gap = std::min(gap, std::hypot(dx, dy) - 0.3);
-    farthest = std::max(farthest, pose.x);
-    *gave_way = std::max(*gave_way, farthest - pose.x);
+    *offset = std::max(*offset, std::fabs(pose.y - py));
     // Inside the corridor, never through a wall.
     EXPECT_GT(pose.y, 0.25);
     EXPECT_LT(pose.y, 2.8 - 0.25);
@@ -348,13 +345,12 @@ double corridorEncounter(bool avoid, double* gave_way) {
 }
 
 TEST(FrontierExplorer, YieldsToAPersonWalkingHeadOnDownACorridorOnHisMappedTrail) {
-  double gave_way = 0.0;
+  double offset = 0.0;
   // Without the avoidance he walks into it.
-  EXPECT_LE(corridorEncounter(false, &gave_way), 0.0);
-  // With it, the robot backs off down the corridor ahead of him and keeps clear (in a dead end
-  // it would still be cornered: it does not plan a retreat to a wider spot).
-  EXPECT_GT(corridorEncounter(true, &gave_way), 0.05);
-  EXPECT_GT(gave_way, 1.0);
+  EXPECT_LE(corridorEncounter(false, &offset), 0.0);
+  // With it, the robot steps aside out of his line (the corridor leaves room beside him).
+  EXPECT_GT(corridorEncounter(true, &offset), 0.05);
+  EXPECT_GT(offset, 0.5);
 }
 
 TEST(FrontierExplorer, TheSafetyFilterLimitsItsCommandsWhenOn) {

@@ -215,6 +215,21 @@ TEST_F(NearestFrontier, PicksTheNearestByPath) {
   EXPECT_NEAR(p.points.front().x, 0.1, 1e-9);
 }
 
+TEST_F(NearestFrontier, FrontiersOutsideTheBoundsAreNoGoals) {
+  // Bounds that leave out the near opening (x = 8..9, 1.6-2.0 m): the far one is the goal; bounds
+  // around neither: nothing is left to explore (turtlebot3_house's open door to the outside).
+  config.bounds_min_x = 3.0;
+  PlannedPath p = planToFrontier(g, robot, config, {}, &ws);
+  ASSERT_TRUE(p.found) << p.reason;
+  EXPECT_EQ(p.clusters, 1);
+  EXPECT_EQ(p.goal_cells, 8);
+  config.bounds_max_x = 5.0;
+  p = planToFrontier(g, robot, config, {}, &ws);
+  EXPECT_FALSE(p.found);
+  EXPECT_EQ(p.clusters, 0);
+  EXPECT_EQ(p.reason, "no frontier left");
+}
+
 TEST_F(NearestFrontier, GainScaleTradesDistanceForSize) {
   // The far cluster is 4.4 m further and 1.2 m larger: gain 2 gives it 2.4 m (still the near
   // one), gain 5 gives it 6 m (now the far one).
@@ -328,6 +343,10 @@ TEST(FrontierPlannerConfig, BadValuesAreNamed) {
   c = FrontierPlannerConfig{};
   c.goal_commit_radius = std::nan("");
   EXPECT_NE(c.validate().find("goal_commit_radius"), std::string::npos);
+  c = FrontierPlannerConfig{};
+  c.bounds_min_y = 2.0;
+  c.bounds_max_y = 1.0;
+  EXPECT_NE(c.validate().find("bounds_max_y"), std::string::npos);
   EXPECT_EQ(FrontierPlannerConfig{}.validate(), "");
 }
 

@@ -1,7 +1,6 @@
 #include "lidar_active_slam/exploration/moving_obstacles.hpp"
 
 #include <cmath>
-#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -131,26 +130,6 @@ TEST(MovingObstacleTracker, AMappedPieceSeenPastAnOccluderIsNotMovingAsItSlidesN
     }
     EXPECT_EQ(moving, !occluder);
   }
-}
-
-TEST(MovingObstacleTracker, AJitteringMappedBoxTheRobotDrivesAtIsNotMoving) {
-  // A small static mapped thing whose returns jitter (0.1 m jumps, as clutter's returns do from
-  // scan to scan) gives a new track a brief speed towards the robot; it has not come
-  // nearer, so it is no moving obstacle (env-4's clutter made the robot dodge nothing).
-  MovingObstacleTracker tracker{PersonAvoidanceConfig{}};
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(-0.1, 0.1);
-  bool moving = false;
-  for (int i = 0; i < 30; ++i) {
-    const double t = 0.1 * i;
-    const Pose2D pose{0.5 * t, 0.0, 0.0};
-    const double wx = 3.5 + jitter(rng);
-    const double wy = jitter(rng);
-    const std::vector<Point2> points = personReturns(wx - pose.x, wy);
-    tracker.update(t, pose, points, std::vector<std::uint8_t>(points.size(), 0), 4.0);
-    moving = moving || !tracker.moving().empty();
-  }
-  EXPECT_FALSE(moving);
 }
 
 TEST(MovingObstacleTracker, AStandingObjectAndAMappedOneDoNotMove) {

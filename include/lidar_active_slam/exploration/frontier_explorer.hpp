@@ -82,6 +82,9 @@ class FrontierExplorer {
   ExplorerDecision decide(double now, const Pose2D& pose, const PlanningGrid& grid,
                           const std::vector<Point2>& scan_obstacles);
   void reset();
+  /// The area to explore (FrontierPlannerConfig's bounds; evaluate gives the world's extent).
+  /// Throws std::invalid_argument for an empty rectangle.
+  void setBounds(double min_x, double min_y, double max_x, double max_y);
 
   const PlannedPath& plan() const { return plan_; }
   const std::vector<Point2>& blacklist() const { return blacklist_; }

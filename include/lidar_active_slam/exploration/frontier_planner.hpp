@@ -26,6 +26,13 @@ struct FrontierPlannerConfig {
   /// nearest frontier cell flickers in clutter.
   double goal_hysteresis = 2.0;
   double goal_commit_radius = 3.0;  ///< m around the current goal that counts as its region
+  /// The area to explore (m, map frame): frontier clusters whose centroid lies outside are not
+  /// goals (evaluate: the world's extent; turtlebot3_house's robot left the house through a door
+  /// and explored the open ground around it). Unbounded by default.
+  double bounds_min_x = -std::numeric_limits<double>::infinity();
+  double bounds_min_y = -std::numeric_limits<double>::infinity();
+  double bounds_max_x = std::numeric_limits<double>::infinity();
+  double bounds_max_y = std::numeric_limits<double>::infinity();
   /// Empty when usable, else "field = value: rule".
   std::string validate() const;
 };
@@ -35,6 +42,7 @@ struct FrontierCluster {
   int cells = 0;
   Point2 centroid;
   bool blacklisted = false;
+  bool outside = false;  ///< centroid outside the planner's bounds: not a goal
 };
 
 /// Scratch memory of the searches, kept between calls so that planning allocates nothing; it holds
