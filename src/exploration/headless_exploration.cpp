@@ -221,13 +221,6 @@ FrontierAgent::FrontierAgent(const FrontierExplorerConfig& config)
 
 void FrontierAgent::reset(const HeadlessExploration& env) {
   explorer_.reset();
-  // Only the world is explored: not the open ground around a building with an open door.
-  const sim::GroundTruthMap& truth = env.groundTruth();
-  if (truth.width > 0 && truth.height > 0) {
-    explorer_.setBounds(truth.origin_x, truth.origin_y,
-                        truth.origin_x + truth.width * truth.resolution,
-                        truth.origin_y + truth.height * truth.resolution);
-  }
   grid_ = std::make_unique<PlanningGrid>(env.mapper().grid().resolution(), config_.costmap);
 }
 
