@@ -7,7 +7,8 @@ add_library(las_exploration src/exploration/run_record.cpp src/exploration/map_p
   src/exploration/planning_grid.cpp src/exploration/frontier_planner.cpp
   src/exploration/path_follower.cpp src/exploration/moving_obstacles.cpp
   src/exploration/frontier_explorer.cpp
-  src/exploration/run_plot.cpp src/exploration/tum_trajectory.cpp)
+  src/exploration/run_plot.cpp src/exploration/tum_trajectory.cpp
+  src/exploration/tum_stream.cpp)
 las_module(las_exploration DEPENDS las_common las_mapping nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 
 las_add_gtest(exploration_run_record_test SOURCES test/exploration/run_record_test.cpp
@@ -17,6 +18,8 @@ las_add_gtest(exploration_safety_filter_test SOURCES test/exploration/safety_fil
 las_add_gtest(exploration_action_mask_test SOURCES test/exploration/action_mask_test.cpp
               DEPENDS las_exploration)
 las_add_gtest(exploration_tum_trajectory_test SOURCES test/exploration/tum_trajectory_test.cpp
+              DEPENDS las_exploration)
+las_add_gtest(exploration_tum_stream_test SOURCES test/exploration/tum_stream_test.cpp
               DEPENDS las_exploration)
 las_add_gtest(exploration_map_picture_test SOURCES test/exploration/map_picture_test.cpp
               DEPENDS las_exploration)
@@ -89,8 +92,8 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(monitor_node_rostest test/exploration/monitor_node.test
                     test/exploration/monitor_node_rostest.cpp)
-  target_link_libraries(monitor_node_rostest ${catkin_LIBRARIES} nlohmann_json::nlohmann_json
-                        ${GTEST_LIBRARIES})
+  target_link_libraries(monitor_node_rostest las_exploration ${catkin_LIBRARIES}
+                        nlohmann_json::nlohmann_json ${GTEST_LIBRARIES})
   add_dependencies(monitor_node_rostest monitor_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
   las_strict_warnings(monitor_node_rostest)
 

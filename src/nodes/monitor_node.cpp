@@ -19,7 +19,7 @@
 #include "lidar_active_slam/exploration/map_picture.hpp"
 #include "lidar_active_slam/exploration/run_plot.hpp"
 #include "lidar_active_slam/exploration/run_record.hpp"
-#include "lidar_active_slam/exploration/tum_trajectory.hpp"
+#include "lidar_active_slam/exploration/tum_stream.hpp"
 #include "lidar_active_slam/mapping/map_server_io.hpp"
 #include "lidar_active_slam/ros/monitor_params.hpp"
 
@@ -31,6 +31,10 @@ class RunMonitor {
   RunMonitor(ros::NodeHandle& nh, const ros_conversions::MonitorNodeConfig& config)
       : config_(config),
         record_(config.record),
+        trajectory_(makeStream(config.output_dir, "trajectory.tum")),
+        ground_truth_(config.ground_truth_topic.empty()
+                          ? nullptr
+                          : makeStream(config.output_dir, "ground_truth.tum")),
         watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
     std::filesystem::create_directories(config_.output_dir);
     const double start = ros::WallTime::now().toSec();
@@ -44,7 +48,7 @@ class RunMonitor {
           config_.ground_truth_topic, 50, [this](const nav_msgs::Odometry::ConstPtr& msg) {
             std::lock_guard<std::mutex> lock(mutex_);
             watch_.arrived(config_.ground_truth_topic, ros::WallTime::now().toSec());
-            addTum(*msg, &ground_truth_);
+            addTum(*msg, ground_truth_.get());
           }));
     }
     watch_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
@@ -71,8 +75,8 @@ class RunMonitor {
     try {
       std::filesystem::create_directories(config_.output_dir);
       record_.writeCsv(dir + "run.csv");
-      trajectory_.write(dir + "trajectory.tum");
-      if (!config_.ground_truth_topic.empty()) ground_truth_.write(dir + "ground_truth.tum");
+      trajectory_->publish();
+      if (ground_truth_) ground_truth_->publish();
       // Fig. 6: explored area against trajectory length, the same picture as the evaluate tool's.
       const exploration::RunSummary run = record_.summary();
       exploration::writePng(exploration::drawExplorationCurves(
@@ -150,7 +154,15 @@ class RunMonitor {
     }
   }
 
-  static void addTum(const nav_msgs::Odometry& msg, exploration::TumTrajectory* trajectory) {
+  /// The trajectories go to disk as they come (a run of any length in bounded memory; the soak's
+  /// hour grew monitor_node by 27 % when they were kept), published whole at the end.
+  static std::unique_ptr<exploration::TumStream> makeStream(const std::string& dir,
+                                                            const std::string& name) {
+    std::filesystem::create_directories(dir);
+    return std::make_unique<exploration::TumStream>(dir + "/" + name);
+  }
+
+  static void addTum(const nav_msgs::Odometry& msg, exploration::TumStream* trajectory) {
     exploration::TumPose pose;
     pose.time = msg.header.stamp.toSec();
     pose.x = msg.pose.pose.position.x;
@@ -166,7 +178,7 @@ class RunMonitor {
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     watch_.arrived(config_.odometry_topic, ros::WallTime::now().toSec());
-    addTum(*msg, &trajectory_);
+    addTum(*msg, trajectory_.get());
     const double time =
         sinceStart(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp);
     if (!record_.addPose(time, msg->pose.pose.position.x, msg->pose.pose.position.y)) {
@@ -227,8 +239,8 @@ class RunMonitor {
   ros_conversions::MonitorNodeConfig config_;
   std::mutex mutex_;
   exploration::RunRecord record_;
-  exploration::TumTrajectory trajectory_;
-  exploration::TumTrajectory ground_truth_;
+  std::unique_ptr<exploration::TumStream> trajectory_;
+  std::unique_ptr<exploration::TumStream> ground_truth_;  // null without a ground-truth topic
   common::InputWatch watch_;
   ros::WallTimer watch_timer_;
   exploration::GridPicture map_;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -16,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lidar_active_slam/ExplorationStatus.h"
+#include "lidar_active_slam/exploration/tum_trajectory.hpp"
 
 namespace lidar_active_slam {
 namespace {
@@ -98,6 +100,18 @@ TEST(MonitorNode, WritesTheRunWithoutTheBadReadings) {
   EXPECT_FALSE(run["success"].get<bool>());  // rho 1 but a collision
   EXPECT_TRUE(std::filesystem::exists(kOutput + "/run.csv"));
   EXPECT_TRUE(std::filesystem::exists(kOutput + "/map.png"));
+  // The trajectory, streamed to disk as it came (exploration::TumStream) and published whole:
+  // the 11 poses in order, the non-finite one left out.
+  const std::vector<exploration::TumPose> poses = exploration::readTum(kOutput + "/trajectory.tum");
+  ASSERT_EQ(poses.size(), 11U);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_NEAR(poses[i].x, 0.3 * static_cast<double>(i), 1e-6);
+    EXPECT_EQ(poses[i].y, 0.0);
+    if (i > 0) {
+      EXPECT_GT(poses[i].time, poses[i - 1].time);
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(kOutput + "/ground_truth.tum")) << "no ground-truth topic";
 }
 
 }  // namespace
@@ -105,7 +119,15 @@ TEST(MonitorNode, WritesTheRunWithoutTheBadReadings) {
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
-  std::filesystem::remove_all(lidar_active_slam::kOutput);
+  // The files of an earlier run go; not the folder: monitor_node, started beside this test, may
+  // have opened its trajectories' hidden working files in it already.
+  std::error_code ignored;
+  std::vector<std::filesystem::path> earlier;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(lidar_active_slam::kOutput, ignored)) {
+    if (entry.path().filename().string().rfind('.', 0) != 0) earlier.push_back(entry.path());
+  }
+  for (const auto& path : earlier) std::filesystem::remove_all(path);
   ros::init(argc, argv, "monitor_node_rostest");
   ros::NodeHandle nh;
   return RUN_ALL_TESTS();
