@@ -122,11 +122,15 @@ void markOccupiedBlocks(const OccupancyGrid2D::Tile& tile, int shift, double blo
   const CellState* pooled = tile.pooled.data();
   const int total = 1 << (2 * shift);
   const std::int32_t mask = (1 << shift) - 1;
+  // The tile's first block, by multiplication: tile coordinates are negative left of and below the
+  // origin, and a left shift of a negative number is undefined (UBSan, node_faults_occupancy).
+  const int first_x = tile.tile_x * (1 << shift);
+  const int first_y = tile.tile_y * (1 << shift);
   const auto mark = [&](int n) {
     int row = 0;
     int col = 0;
-    const double x = ((tile.tile_x << shift) + (n & mask) + 0.5) * block;
-    const double y = ((tile.tile_y << shift) + (n >> shift) + 0.5) * block;
+    const double x = (first_x + (n & mask) + 0.5) * block;
+    const double y = (first_y + (n >> shift) + 0.5) * block;
     if (locator.locate(x, y, &row, &col)) {
       out->cells[static_cast<std::size_t>(row * out->size + col)] = kLocalMapOccupied;
     }
