@@ -40,6 +40,14 @@ if [ "${LAS_SANITIZE}" = 1 ]; then
   for report in "${reports}"/*; do
     [ -f "${report}" ] && { echo "== ${report}"; cat "${report}"; } >>"${report_log}"
   done
+  # GCC's UBSan, linked beside ASan, ignores log_path and writes to stderr (checked 2026-12-18,
+  # GCC 12): a node's report reaches only the rostest output in the test log, so that is searched
+  # too, for the first line of every sanitizer's report.
+  if grep -nE ': runtime error: |ERROR: (Address|Leak)Sanitizer|SUMMARY: (Address|Leak|UndefinedBehavior)Sanitizer' \
+      "${test_log}" >"${report_log}.stderr"; then
+    { echo "== reports printed in ${test_log#"${LAS_ROOT}/"}"; cat "${report_log}.stderr"; } >>"${report_log}"
+  fi
+  rm -f "${report_log}.stderr"
   sanitizer_ok=1
   if [ -s "${report_log}" ]; then
     sanitizer_ok=0
