@@ -60,6 +60,7 @@ TEST(MonitorNode, WritesTheRunWithoutTheBadReadings) {
     nav_msgs::Odometry pose;
     pose.header.stamp = ros::Time::now();
     pose.pose.pose.position.x = 0.3 * i;  // 3 m in all
+    pose.pose.pose.orientation.w = 1.0;   // a zero quaternion is no pose for trajectory.tum
     odom.publish(pose);
     ExplorationStatus s;
     s.header.stamp = pose.header.stamp;
