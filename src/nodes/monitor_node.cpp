@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
@@ -15,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "lidar_active_slam/ExplorationStatus.h"
+#include "lidar_active_slam/common/atomic_file.hpp"
 #include "lidar_active_slam/common/input_watch.hpp"
 #include "lidar_active_slam/exploration/map_picture.hpp"
 #include "lidar_active_slam/exploration/run_plot.hpp"
@@ -102,7 +104,11 @@ class RunMonitor {
       summary["explored_area"] = run.explored_area;
       summary["rho"] = run.explored_ratio;
       summary["collisions"] = run.collisions;
-      std::ofstream(dir + "summary.json") << summary.dump(2) << "\n";
+      common::writeAtomically(dir + "summary.json", [&summary](const std::string& temporary) {
+        std::ofstream out(temporary);
+        out << summary.dump(2) << "\n";
+        if (!out) throw std::runtime_error("cannot write " + temporary);
+      });
       record_.writeJson(dir + "run.json");  // last: its presence says every file is written
     } catch (const std::exception& error) {
       ROS_ERROR("monitor_node: %s", error.what());
