@@ -74,14 +74,33 @@ GreedyPolicyAgent::GreedyPolicyAgent(const std::string& model_card, double beta,
 
 std::pair<int, int> GreedyPolicyAgent::act(ExplorationEnv& env) {
   const nn::QValues& q = network_->forward(env.depthObservation(), env.mapObservation());
-  const policy::ActionChoice choice =
-      policy::selectAction(q.linear, q.angular, previous_, beta_,
-                           masked_ ? env.actionMask() : std::vector<std::uint8_t>{},
-                           env.actionMasker().stopLinear(), env.actionMasker().stopAngular());
+  const policy::ActionChoice choice = policy::selectAction(
+      q.linear, q.angular, previous_, beta_,
+      masked_ ? env.actionMask() : std::vector<std::uint8_t>{}, env.actionMasker().stopLinear(),
+      env.actionMasker().stopAngular(), env.card().forbid_standing_still);
   masked_decisions_ += choice.masked ? 1 : 0;
   all_masked_decisions_ += choice.all_masked ? 1 : 0;
+  if (trace_ != nullptr) {
+    const StepInfo& info = env.info();
+    int allowed_count = 0;
+    if (masked_) {
+      for (const std::uint8_t a : env.actionMask()) allowed_count += a != 0 ? 1 : 0;
+    } else {
+      allowed_count = static_cast<int>(q.linear.size() * q.angular.size());
+    }
+    *trace_ << trace_run_ << ',' << info.step << ',' << info.time << ',' << info.pose.x << ','
+            << info.pose.y << ',' << info.pose.yaw << ',' << info.linear_velocity << ','
+            << policy::argmax(q.linear) << ',' << policy::argmax(q.angular) << ',' << choice.linear
+            << ',' << choice.angular << ',' << choice.masked << ',' << choice.all_masked << ','
+            << choice.stop_avoided << ',' << allowed_count << ',' << info.explored_ratio << '\n';
+  }
   previous_ = choice.angular;
   return {choice.linear, choice.angular};
+}
+
+void GreedyPolicyAgent::writeTraceHeader(std::ostream& out) {
+  out << "run,step,time,x,y,yaw,speed,best_linear,best_angular,linear,angular,masked,all_masked,"
+         "stop_avoided,allowed,explored_ratio\n";
 }
 
 double nearestObstacleAhead(const encoding::DepthImage& image, double lowest, double highest,

@@ -171,18 +171,20 @@ void Trainer::setTeacherFactory(std::function<std::unique_ptr<Teacher>()> factor
   for (auto& actor : actors_) actor->teacher = teacher_factory_ ? teacher_factory_() : nullptr;
 }
 
-std::shared_ptr<const sim::World> Trainer::trainingWorld(std::uint64_t seed, double size) {
+std::shared_ptr<const sim::World> Trainer::trainingWorld(std::uint64_t seed, double size,
+                                                         int people) {
   // The paper's kind of training place (Fig. 3) at the curriculum's size, both sides.
-  return std::make_shared<const sim::World>(
-      sim::generateTrainingWorld(sim::trainingWorldConfig(seed, size, size)));
+  sim::TrainingWorldConfig world = sim::trainingWorldConfig(seed, size, size);
+  world.pedestrians = people;
+  return std::make_shared<const sim::World>(sim::generateTrainingWorld(world));
 }
 
 void Trainer::startEpisode(Actor* actor) {
   ScopedTimer timer(&profile_.world_reset);
   const long iteration = iteration_ + phase_steps_;
   if (!actor->world || actor->world_episodes >= config_.episodes_per_world) {
-    actor->world =
-        trainingWorld(trainingSeed(config_, world_counter_++), config_.worldSize(iteration));
+    const std::uint64_t seed = trainingSeed(config_, world_counter_++);
+    actor->world = trainingWorld(seed, config_.worldSize(iteration), config_.peopleInWorld(seed));
     actor->world_episodes = 0;
   }
   ++actor->world_episodes;
@@ -242,7 +244,8 @@ void Trainer::actorStep(Actor* actor) {
       const policy::ActionChoice choice = policy::selectAction(
           q.linear, q.angular, config_.beta_consistency ? actor->previous_angular : -1, beta,
           env.card().action_mask ? env.actionMask() : std::vector<std::uint8_t>{},
-          env.actionMasker().stopLinear(), env.actionMasker().stopAngular());
+          env.actionMasker().stopLinear(), env.actionMasker().stopAngular(),
+          env.card().forbid_standing_still);
       a1 = choice.linear;
       a2 = choice.angular;
     }
@@ -436,7 +439,8 @@ std::vector<EpisodeSummary> Trainer::evaluate(int episodes) {
           q.linear, q.angular, config_.beta_consistency ? previous : -1,
           config_.beta_consistency ? config_.beta_end : 0.0,
           eval_env_->card().action_mask ? eval_env_->actionMask() : std::vector<std::uint8_t>{},
-          eval_env_->actionMasker().stopLinear(), eval_env_->actionMasker().stopAngular());
+          eval_env_->actionMasker().stopLinear(), eval_env_->actionMasker().stopAngular(),
+          eval_env_->card().forbid_standing_still);
       const int a1 = choice.linear;
       const int a2 = choice.angular;
       previous = a2;

@@ -50,6 +50,7 @@ void visitFields(Config& c, Visitor&& v) {
   v("threads", c.threads);
   v("phase_updates", c.phase_updates);
   v("episodes_per_world", c.episodes_per_world);
+  v("pedestrians", c.pedestrians);
   v("rnd", c.rnd);
   v("rnd_weight", c.rnd_weight);
   v("rnd_learning_rate", c.rnd_learning_rate);
@@ -157,6 +158,9 @@ std::string TrainerConfig::validate() const {
   if (phase_updates < 1 || phase_updates > 1000) {
     return badValue("phase_updates", phase_updates, "must be in [1, 1000]");
   }
+  if (pedestrians < 0 || pedestrians > 20) {
+    return badValue("pedestrians", pedestrians, "must be in [0, 20]");
+  }
   if (episodes_per_world < 1) {
     return badValue("episodes_per_world", episodes_per_world, "must be >= 1");
   }
@@ -207,6 +211,11 @@ std::string TrainerConfig::validate() const {
   }
   if (log_interval < 1) return badValue("log_interval", log_interval, "must be >= 1");
   return {};
+}
+
+int TrainerConfig::peopleInWorld(std::uint64_t world_seed) const {
+  if (pedestrians <= 0) return 0;
+  return static_cast<int>(world_seed % static_cast<std::uint64_t>(pedestrians + 1));
 }
 
 double TrainerConfig::worldSize(long iteration) const {

@@ -1,6 +1,8 @@
 #include "lidar_active_slam/nn/model_card.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -172,6 +174,10 @@ ModelCard ModelCard::fromYaml(const std::string& text, const std::string& source
   if (root["action_mask"]) {
     card.action_mask = r.scalar<bool>(root["action_mask"], "action_mask", "true or false");
   }
+  if (root["forbid_standing_still"]) {
+    card.forbid_standing_still =
+        r.scalar<bool>(root["forbid_standing_still"], "forbid_standing_still", "true or false");
+  }
   const std::string why = card.validate();
   if (!why.empty()) throw std::invalid_argument(source + ": " + why);
   return card;
@@ -210,6 +216,17 @@ std::string ModelCard::validate() const {
   }
   for (const double w : angular_actions) {
     if (!std::isfinite(w)) return "actions.angular holds a non-finite value";
+  }
+  if (forbid_standing_still) {
+    // The stop pair (slowest linear, smallest turn) must stand still for the key to mean it.
+    double slowest = std::numeric_limits<double>::infinity();
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const double v : linear_actions) slowest = std::min(slowest, std::abs(v));
+    for (const double w : angular_actions) smallest = std::min(smallest, std::abs(w));
+    if (!(slowest < 1e-3) || !(smallest < 1e-3)) {
+      return "forbid_standing_still is true but the slowest action (" + std::to_string(slowest) +
+             " m/s, " + std::to_string(smallest) + " rad/s) does not stand still";
+    }
   }
   return "";
 }

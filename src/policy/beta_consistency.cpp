@@ -39,30 +39,50 @@ AngularChoice selectAngular(const std::vector<float>& q2, int previous, double b
 ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>& q2,
                           int previous_angular, double beta,
                           const std::vector<std::uint8_t>& allowed, int stop_linear,
-                          int stop_angular) {
+                          int stop_angular, bool forbid_stop) {
   ActionChoice choice;
   choice.linear = argmax(q1);
   const AngularChoice turn = selectAngular(q2, previous_angular, beta);
   choice.angular = turn.index;
   choice.kept_previous = turn.kept_previous;
-  if (allowed.empty()) return choice;
+  const std::size_t n1 = q1.size();
   const std::size_t n2 = q2.size();
-  if (allowed.size() != q1.size() * n2) {
+  if (!allowed.empty() && allowed.size() != n1 * n2) {
     throw std::invalid_argument("action mask of " + std::to_string(allowed.size()) +
-                                " entries for " + std::to_string(q1.size()) + " x " +
-                                std::to_string(n2) + " actions");
+                                " entries for " + std::to_string(n1) + " x " + std::to_string(n2) +
+                                " actions");
   }
-  if (allowed[static_cast<std::size_t>(choice.linear) * n2 +
-              static_cast<std::size_t>(choice.angular)] != 0) {
+  const auto is_allowed = [&](std::size_t i, std::size_t j) {
+    return allowed.empty() || allowed[i * n2 + j] != 0;
+  };
+  const bool stop_in_table = stop_linear >= 0 && stop_angular >= 0 &&
+                             static_cast<std::size_t>(stop_linear) < n1 &&
+                             static_cast<std::size_t>(stop_angular) < n2;
+  const bool stop_forbidden = forbid_stop && stop_in_table;
+  const auto is_stop = [&](std::size_t i, std::size_t j) {
+    return stop_forbidden && i == static_cast<std::size_t>(stop_linear) &&
+           j == static_cast<std::size_t>(stop_angular);
+  };
+  const auto chosen_i = static_cast<std::size_t>(choice.linear);
+  const auto chosen_j = static_cast<std::size_t>(choice.angular);
+  const bool chose_stop = is_stop(chosen_i, chosen_j);
+  if (is_allowed(chosen_i, chosen_j) && !chose_stop) return choice;
+  choice.kept_previous = false;
+  if (chose_stop && previous_angular >= 0 && static_cast<std::size_t>(previous_angular) < n2 &&
+      previous_angular != stop_angular &&
+      is_allowed(static_cast<std::size_t>(stop_linear),
+                 static_cast<std::size_t>(previous_angular))) {
+    choice.angular = previous_angular;
+    choice.stop_avoided = true;
+    choice.masked = !is_allowed(chosen_i, chosen_j);
     return choice;
   }
-  choice.kept_previous = false;
   double best = -std::numeric_limits<double>::infinity();
   int best_i = -1;
   int best_j = -1;
-  for (std::size_t i = 0; i < q1.size(); ++i) {
+  for (std::size_t i = 0; i < n1; ++i) {
     for (std::size_t j = 0; j < n2; ++j) {
-      if (allowed[i * n2 + j] == 0) continue;
+      if (!is_allowed(i, j) || is_stop(i, j)) continue;
       const double score = double{q1[i]} + double{q2[j]};
       if (score > best) {
         best = score;
@@ -72,14 +92,19 @@ ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>
     }
   }
   if (best_i < 0) {
+    // Nothing else is allowed: a forbidden stop that was chosen and is allowed stays, otherwise
+    // the stop pair replaces the choice.
+    if (chose_stop && is_allowed(chosen_i, chosen_j)) return choice;
     choice.linear = stop_linear;
     choice.angular = stop_angular;
+    choice.masked = true;
     choice.all_masked = true;
-  } else {
-    choice.linear = best_i;
-    choice.angular = best_j;
+    return choice;
   }
-  choice.masked = true;
+  choice.masked = !is_allowed(chosen_i, chosen_j);
+  choice.linear = best_i;
+  choice.angular = best_j;
+  choice.stop_avoided = chose_stop;
   return choice;
 }
 

@@ -26,7 +26,9 @@ const char* kUsage =
     "policy,random,reactive,frontier]\n"
     "                        [--start X,Y,YAW] [--output FILE.csv] [--action-mask "
     "card|on|off]\n"
-    "                        [--mask-memory N]\n"
+    "                        [--mask-memory N] [--trace FILE.csv]\n"
+    "  --trace: the policy's decisions, a CSV row each (pose, speed, action indices before and\n"
+    "  after the mask, how many actions the mask allowed), for diagnosing stalls.\n"
     "  --action-mask: the policy with the safety action mask (on), without (off), or as its card\n"
     "  says (card, the default). --mask-memory N: scans whose returns the mask remembers\n"
     "  (default 10, the last second; 1: the latest scan only).\n"
@@ -59,7 +61,8 @@ double stddev(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   try {
-    std::string model, world_file, output, agents_text = "policy,random,reactive,frontier";
+    std::string model, world_file, output, trace_file,
+        agents_text = "policy,random,reactive,frontier";
     int runs = 5;
     double size = 22.0, time_limit = 300.0;
     std::uint64_t seed = 900000;
@@ -89,6 +92,8 @@ int main(int argc, char** argv) {
         agents_text = next();
       else if (a == "--output")
         output = next();
+      else if (a == "--trace")
+        trace_file = next();
       else if (a == "--mask-memory")
         mask_memory = std::stoi(next());
       else if (a == "--action-mask") {
@@ -136,6 +141,12 @@ int main(int argc, char** argv) {
              "return,steps,collided_with,collision_command,collision_speed,collision_turn,"
              "nearest_ahead,nearest_ahead_1s,nearest_around\n";
     }
+    std::ofstream trace;
+    if (!trace_file.empty()) {
+      trace.open(trace_file);
+      if (!trace) throw std::invalid_argument("--trace: cannot write " + trace_file);
+      learning::GreedyPolicyAgent::writeTraceHeader(trace);
+    }
     std::cout << "agent     runs  success  collisions  time to rho>0.9 s (mean sd)  path m (mean "
                  "sd)  explored ratio  return\n";
     for (const std::string& name : agents) {
@@ -144,9 +155,11 @@ int main(int argc, char** argv) {
       for (int r = 0; r < runs; ++r) {
         const std::uint64_t s = seed + static_cast<std::uint64_t>(r);
         std::unique_ptr<learning::Teacher> agent;
-        if (name == "policy")
-          agent = std::make_unique<learning::GreedyPolicyAgent>(model, 0.05, action_mask);
-        else if (name == "random")
+        if (name == "policy") {
+          auto policy = std::make_unique<learning::GreedyPolicyAgent>(model, 0.05, action_mask);
+          if (trace) policy->setTrace(&trace, r);
+          agent = std::move(policy);
+        } else if (name == "random")
           agent = std::make_unique<learning::RandomAgent>(s);
         else if (name == "reactive")
           agent = std::make_unique<learning::ReactiveAgent>();

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 namespace lidar_active_slam::learning {
 namespace {
@@ -75,6 +77,23 @@ TEST(TrainerConfig, RejectsBadFilesWithTheKey) {
   EXPECT_NE(message("learning_starts: 10").find("learning_starts"), std::string::npos);
   EXPECT_THROW(loadTrainerConfig("/nonexistent/train.yaml"), std::invalid_argument);
   EXPECT_EQ(message(""), "accepted");
+  EXPECT_NE(message("pedestrians: -1").find("pedestrians = -1"), std::string::npos);
+  EXPECT_NE(message("pedestrians: 21").find("pedestrians = 21"), std::string::npos);
+}
+
+TEST(TrainerConfig, PeopleGoIntoTrainingWorldsInTurn) {
+  TrainerConfig c;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) EXPECT_EQ(c.peopleInWorld(seed), 0);
+  c = parseTrainerConfig("pedestrians: 2", "test.yaml");
+  EXPECT_EQ(c.pedestrians, 2);
+  std::vector<int> seen(3, 0);
+  for (std::uint64_t seed = 1000; seed < 1030; ++seed) {
+    const int people = c.peopleInWorld(seed);
+    ASSERT_GE(people, 0);
+    ASSERT_LE(people, 2);
+    ++seen[static_cast<std::size_t>(people)];
+  }
+  EXPECT_EQ(seen, std::vector<int>({10, 10, 10}));
 }
 
 }  // namespace

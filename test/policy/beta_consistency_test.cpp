@@ -128,5 +128,78 @@ TEST(SelectAction, NothingAllowedTakesTheStopAction) {
                std::invalid_argument);
 }
 
+// 3 linear x 3 angular actions, the stop pair (0, 1): linear 0 stands, angular 1 goes straight.
+TEST(SelectAction, AForbiddenStopIsReplacedByTheBestOtherPair) {
+  const std::vector<float> q1 = {0.9F, 0.5F, 0.1F};
+  const std::vector<float> q2 = {0.3F, 0.8F, 0.2F};
+  // Allowed, the stop pair is the choice; forbidden, the best other sum: (1, 1) = 1.3 beats
+  // (0, 0) = 1.2 and (0, 2) = 1.1.
+  const ActionChoice plain = selectAction(q1, q2, -1, 0.05, {}, 0, 1);
+  EXPECT_EQ(plain.linear, 0);
+  EXPECT_EQ(plain.angular, 1);
+  const ActionChoice c = selectAction(q1, q2, -1, 0.05, {}, 0, 1, true);
+  EXPECT_EQ(c.linear, 1);
+  EXPECT_EQ(c.angular, 1);
+  EXPECT_TRUE(c.stop_avoided);
+  EXPECT_FALSE(c.masked);
+  EXPECT_FALSE(c.all_masked);
+  // Driving forward masked (a wall ahead): a turn on the spot, (0, 0) = 1.2.
+  const std::vector<std::uint8_t> wall = {1, 1, 1, 0, 0, 0, 0, 0, 0};
+  const ActionChoice t = selectAction(q1, q2, -1, 0.05, wall, 0, 1, true);
+  EXPECT_EQ(t.linear, 0);
+  EXPECT_EQ(t.angular, 0);
+  EXPECT_TRUE(t.stop_avoided);
+  // A choice other than the stop pair is not touched.
+  const ActionChoice go = selectAction({0.1F, 0.9F, 0.3F}, q2, -1, 0.05, {}, 0, 1, true);
+  EXPECT_EQ(go.linear, 1);
+  EXPECT_EQ(go.angular, 1);
+  EXPECT_FALSE(go.stop_avoided);
+}
+
+TEST(SelectAction, AForbiddenStopKeepsThePreviousTurnOnTheSpot) {
+  const std::vector<float> q1 = {0.9F, 0.5F, 0.1F};
+  const std::vector<float> q2 = {0.3F, 0.8F, 0.2F};
+  // The previous turn was angular 2 (lower Q2 than angular 0): the robot keeps turning that way.
+  const ActionChoice c = selectAction(q1, q2, 2, 0.0, {}, 0, 1, true);
+  EXPECT_EQ(c.linear, 0);
+  EXPECT_EQ(c.angular, 2);
+  EXPECT_TRUE(c.stop_avoided);
+  EXPECT_FALSE(c.kept_previous);
+  // Unless that turn is masked (an obstacle on that side): the best other allowed pair.
+  const std::vector<std::uint8_t> side = {1, 1, 0, 1, 1, 1, 1, 1, 1};
+  const ActionChoice m = selectAction(q1, q2, 2, 0.0, side, 0, 1, true);
+  EXPECT_EQ(m.linear, 1);
+  EXPECT_EQ(m.angular, 1);
+  // A previous straight decision (the stop pair's angular) is no turn to keep.
+  const ActionChoice s = selectAction(q1, q2, 1, 0.0, {}, 0, 1, true);
+  EXPECT_EQ(s.linear, 1);
+  EXPECT_EQ(s.angular, 1);
+}
+
+TEST(SelectAction, AForbiddenStopStaysWhenNothingElseIsAllowed) {
+  const std::vector<float> q1 = {0.9F, 0.5F, 0.1F};
+  const std::vector<float> q2 = {0.3F, 0.8F, 0.2F};
+  std::vector<std::uint8_t> only_stop(9, 0);
+  only_stop[1] = 1;
+  const ActionChoice c = selectAction(q1, q2, 0, 0.05, only_stop, 0, 1, true);
+  EXPECT_EQ(c.linear, 0);
+  EXPECT_EQ(c.angular, 1);
+  EXPECT_FALSE(c.masked);
+  EXPECT_FALSE(c.all_masked);
+  EXPECT_FALSE(c.stop_avoided);
+  // Another choice masked, only the stop pair left: the stop pair, as everything masked.
+  const ActionChoice d = selectAction({0.1F, 0.9F, 0.3F}, q2, -1, 0.05, only_stop, 0, 1, true);
+  EXPECT_EQ(d.linear, 0);
+  EXPECT_EQ(d.angular, 1);
+  EXPECT_TRUE(d.masked);
+  EXPECT_TRUE(d.all_masked);
+  const ActionChoice e =
+      selectAction(q1, q2, -1, 0.05, std::vector<std::uint8_t>(9, 0), 0, 1, true);
+  EXPECT_EQ(e.linear, 0);
+  EXPECT_EQ(e.angular, 1);
+  EXPECT_TRUE(e.all_masked);
+  EXPECT_THROW(selectAction(q1, q2, -1, 0.05, {1, 1}, 0, 1, true), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace lidar_active_slam::policy

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <random>
 #include <string>
 #include <utility>
@@ -49,8 +50,18 @@ class GreedyPolicyAgent : public Teacher {
   /// Decisions the mask changed, and those where it allowed nothing (the stop action).
   long maskedDecisions() const { return masked_decisions_; }
   long allMaskedDecisions() const { return all_masked_decisions_; }
+  /// Writes a CSV row per decision to `out` (nullptr: none): the header once with
+  /// writeTraceHeader, then step, time, pose, speed, unmasked and taken action indices, how the
+  /// choice was changed, and how many actions the mask allowed. For diagnosing stalls.
+  void setTrace(std::ostream* out, int run) {
+    trace_ = out;
+    trace_run_ = run;
+  }
+  static void writeTraceHeader(std::ostream& out);
 
  private:
+  std::ostream* trace_ = nullptr;
+  int trace_run_ = 0;
   std::unique_ptr<nn::DualBranchQNetwork> network_;
   double beta_;
   bool masked_ = false;

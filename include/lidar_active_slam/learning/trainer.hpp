@@ -124,7 +124,8 @@ class Trainer {
   void flushPending();
   void writeLogRow();
   void maybeEvaluate();
-  std::shared_ptr<const sim::World> trainingWorld(std::uint64_t seed, double size);
+  /// `people`: walking people in its corridors (0 for the held-out evaluation worlds).
+  std::shared_ptr<const sim::World> trainingWorld(std::uint64_t seed, double size, int people = 0);
 
   TrainerConfig config_;
   std::string output_;

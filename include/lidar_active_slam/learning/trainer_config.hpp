@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,10 @@ struct TrainerConfig {
   int phase_updates =
       1;  ///< updates per act/learn phase; acting weights lag by up to this (paper: 1)
   int episodes_per_world = 4;  ///< episodes (new random starts) in one world before a new one
+  /// [this project] People walking loops in the corridors of a training world (sim::Pedestrians):
+  /// each world gets seed % (pedestrians + 1) of them, so 0 .. pedestrians in turn; 0: none
+  /// (paper). The held-out evaluation worlds stay without people.
+  int pedestrians = 0;
 
   // RND (eq. 6).
   bool rnd = false;                   ///< intrinsic reward (Table II "-RND")
@@ -79,6 +84,8 @@ struct TrainerConfig {
   std::string validate() const;
   /// The world size for an iteration.
   double worldSize(long iteration) const;
+  /// The people of the training world with this seed: seed % (pedestrians + 1).
+  int peopleInWorld(std::uint64_t world_seed) const;
 };
 
 /// Reads a YAML file of overrides into a default TrainerConfig; throws std::invalid_argument naming

@@ -33,6 +33,7 @@ struct ActionChoice {
   bool kept_previous = false;  ///< beta-consistency held the previous turn
   bool masked = false;         ///< the unmasked choice was not allowed and another one was taken
   bool all_masked = false;     ///< nothing was allowed: the stop action was taken
+  bool stop_avoided = false;   ///< the stop pair was chosen, forbidden, and replaced (forbid_stop)
 };
 
 /// The decision of every actor (trainer, evaluation agents, policy_node): argmax Q1 and eq. 7 on
@@ -40,9 +41,17 @@ struct ActionChoice {
 /// that pair, the allowed pair with the largest Q1[i] + Q2[j] (both branches estimate the same
 /// return); where nothing is allowed, (stop_linear, stop_angular). Throws std::invalid_argument
 /// for a mask of the wrong size.
+///
+/// `forbid_stop` (a card whose stop pair stands still, v = 0 and w = 0: `forbid_standing_still`):
+/// the stop pair is taken only when no other pair is allowed. A robot standing still in a static
+/// world sees the same inputs and, greedy, decides the same again until the time limit (run
+/// masked_seed1f); standing still never explores. When the choice was the stop pair it is
+/// replaced by the previous turn on the spot, (stop_linear, previous_angular), where that is a
+/// turn and allowed (a robot looking for a way out keeps turning one way instead of swinging
+/// back to the views it has just seen), otherwise by the best allowed other pair as above.
 ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>& q2,
                           int previous_angular, double beta,
                           const std::vector<std::uint8_t>& allowed, int stop_linear,
-                          int stop_angular);
+                          int stop_angular, bool forbid_stop = false);
 
 }  // namespace lidar_active_slam::policy
