@@ -6,9 +6,10 @@
 # compare_policies and policy_node.
 name: compact_masked
 action_mask: true
-# The stop pair (0 m/s, 0 rad/s) only when nothing else is allowed (policy::selectAction): a robot
-# standing still in a static world decides the same again forever (run masked_seed1f).
-forbid_standing_still: true
+# Anti-stall rules (policy::selectAction): the stop pair (0 m/s, 0 rad/s) only when nothing else
+# is allowed, and a choice the mask replaces keeps the previous turn (no left-right swinging on
+# the spot): a greedy policy in a static world otherwise decides the same again forever.
+anti_stall: true
 architecture: dual_branch_d3qn
 weights: compact.safetensors
 noisy_sigma0: 0.5

@@ -77,7 +77,7 @@ std::pair<int, int> GreedyPolicyAgent::act(ExplorationEnv& env) {
   const policy::ActionChoice choice = policy::selectAction(
       q.linear, q.angular, previous_, beta_,
       masked_ ? env.actionMask() : std::vector<std::uint8_t>{}, env.actionMasker().stopLinear(),
-      env.actionMasker().stopAngular(), env.card().forbid_standing_still);
+      env.actionMasker().stopAngular(), env.card().anti_stall);
   masked_decisions_ += choice.masked ? 1 : 0;
   all_masked_decisions_ += choice.all_masked ? 1 : 0;
   if (trace_ != nullptr) {
@@ -92,7 +92,8 @@ std::pair<int, int> GreedyPolicyAgent::act(ExplorationEnv& env) {
             << info.pose.y << ',' << info.pose.yaw << ',' << info.linear_velocity << ','
             << policy::argmax(q.linear) << ',' << policy::argmax(q.angular) << ',' << choice.linear
             << ',' << choice.angular << ',' << choice.masked << ',' << choice.all_masked << ','
-            << choice.stop_avoided << ',' << allowed_count << ',' << info.explored_ratio << '\n';
+            << choice.stop_avoided << ',' << choice.kept_turn << ',' << allowed_count << ','
+            << info.explored_ratio << '\n';
   }
   previous_ = choice.angular;
   return {choice.linear, choice.angular};
@@ -100,7 +101,7 @@ std::pair<int, int> GreedyPolicyAgent::act(ExplorationEnv& env) {
 
 void GreedyPolicyAgent::writeTraceHeader(std::ostream& out) {
   out << "run,step,time,x,y,yaw,speed,best_linear,best_angular,linear,angular,masked,all_masked,"
-         "stop_avoided,allowed,explored_ratio\n";
+         "stop_avoided,kept_turn,allowed,explored_ratio\n";
 }
 
 double nearestObstacleAhead(const encoding::DepthImage& image, double lowest, double highest,

@@ -244,8 +244,7 @@ void Trainer::actorStep(Actor* actor) {
       const policy::ActionChoice choice = policy::selectAction(
           q.linear, q.angular, config_.beta_consistency ? actor->previous_angular : -1, beta,
           env.card().action_mask ? env.actionMask() : std::vector<std::uint8_t>{},
-          env.actionMasker().stopLinear(), env.actionMasker().stopAngular(),
-          env.card().forbid_standing_still);
+          env.actionMasker().stopLinear(), env.actionMasker().stopAngular(), env.card().anti_stall);
       a1 = choice.linear;
       a2 = choice.angular;
     }
@@ -440,7 +439,7 @@ std::vector<EpisodeSummary> Trainer::evaluate(int episodes) {
           config_.beta_consistency ? config_.beta_end : 0.0,
           eval_env_->card().action_mask ? eval_env_->actionMask() : std::vector<std::uint8_t>{},
           eval_env_->actionMasker().stopLinear(), eval_env_->actionMasker().stopAngular(),
-          eval_env_->card().forbid_standing_still);
+          eval_env_->card().anti_stall);
       const int a1 = choice.linear;
       const int a2 = choice.angular;
       previous = a2;

@@ -174,9 +174,8 @@ ModelCard ModelCard::fromYaml(const std::string& text, const std::string& source
   if (root["action_mask"]) {
     card.action_mask = r.scalar<bool>(root["action_mask"], "action_mask", "true or false");
   }
-  if (root["forbid_standing_still"]) {
-    card.forbid_standing_still =
-        r.scalar<bool>(root["forbid_standing_still"], "forbid_standing_still", "true or false");
+  if (root["anti_stall"]) {
+    card.anti_stall = r.scalar<bool>(root["anti_stall"], "anti_stall", "true or false");
   }
   const std::string why = card.validate();
   if (!why.empty()) throw std::invalid_argument(source + ": " + why);
@@ -217,15 +216,15 @@ std::string ModelCard::validate() const {
   for (const double w : angular_actions) {
     if (!std::isfinite(w)) return "actions.angular holds a non-finite value";
   }
-  if (forbid_standing_still) {
+  if (anti_stall) {
     // The stop pair (slowest linear, smallest turn) must stand still for the key to mean it.
     double slowest = std::numeric_limits<double>::infinity();
     double smallest = std::numeric_limits<double>::infinity();
     for (const double v : linear_actions) slowest = std::min(slowest, std::abs(v));
     for (const double w : angular_actions) smallest = std::min(smallest, std::abs(w));
     if (!(slowest < 1e-3) || !(smallest < 1e-3)) {
-      return "forbid_standing_still is true but the slowest action (" + std::to_string(slowest) +
-             " m/s, " + std::to_string(smallest) + " rad/s) does not stand still";
+      return "anti_stall is true but the slowest action (" + std::to_string(slowest) + " m/s, " +
+             std::to_string(smallest) + " rad/s) does not stand still";
     }
   }
   return "";

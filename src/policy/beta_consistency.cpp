@@ -39,7 +39,7 @@ AngularChoice selectAngular(const std::vector<float>& q2, int previous, double b
 ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>& q2,
                           int previous_angular, double beta,
                           const std::vector<std::uint8_t>& allowed, int stop_linear,
-                          int stop_angular, bool forbid_stop) {
+                          int stop_angular, bool anti_stall) {
   ActionChoice choice;
   choice.linear = argmax(q1);
   const AngularChoice turn = selectAngular(q2, previous_angular, beta);
@@ -58,7 +58,7 @@ ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>
   const bool stop_in_table = stop_linear >= 0 && stop_angular >= 0 &&
                              static_cast<std::size_t>(stop_linear) < n1 &&
                              static_cast<std::size_t>(stop_angular) < n2;
-  const bool stop_forbidden = forbid_stop && stop_in_table;
+  const bool stop_forbidden = anti_stall && stop_in_table;
   const auto is_stop = [&](std::size_t i, std::size_t j) {
     return stop_forbidden && i == static_cast<std::size_t>(stop_linear) &&
            j == static_cast<std::size_t>(stop_angular);
@@ -68,14 +68,23 @@ ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>
   const bool chose_stop = is_stop(chosen_i, chosen_j);
   if (is_allowed(chosen_i, chosen_j) && !chose_stop) return choice;
   choice.kept_previous = false;
-  if (chose_stop && previous_angular >= 0 && static_cast<std::size_t>(previous_angular) < n2 &&
-      previous_angular != stop_angular &&
-      is_allowed(static_cast<std::size_t>(stop_linear),
-                 static_cast<std::size_t>(previous_angular))) {
-    choice.angular = previous_angular;
-    choice.stop_avoided = true;
-    choice.masked = !is_allowed(chosen_i, chosen_j);
-    return choice;
+  if (anti_stall && stop_in_table && previous_angular >= 0 &&
+      static_cast<std::size_t>(previous_angular) < n2 && previous_angular != stop_angular) {
+    // Keep turning the way the robot turned: the best allowed speed with the previous turn.
+    const auto j = static_cast<std::size_t>(previous_angular);
+    int keep_i = -1;
+    for (std::size_t i = 0; i < n1; ++i) {
+      if (!is_allowed(i, j) || is_stop(i, j)) continue;
+      if (keep_i < 0 || q1[i] > q1[static_cast<std::size_t>(keep_i)]) keep_i = static_cast<int>(i);
+    }
+    if (keep_i >= 0) {
+      choice.masked = !is_allowed(chosen_i, chosen_j);
+      choice.stop_avoided = chose_stop;
+      choice.kept_turn = true;
+      choice.linear = keep_i;
+      choice.angular = previous_angular;
+      return choice;
+    }
   }
   double best = -std::numeric_limits<double>::infinity();
   int best_i = -1;

@@ -106,9 +106,8 @@ Decision Policy::decide(const std::vector<std::uint8_t>& allowed) {
                std::to_string(d.q.linear.size() * d.q.angular.size());
     return d;
   }
-  const ActionChoice choice =
-      selectAction(d.q.linear, d.q.angular, previous_angular_, config_.beta, allowed, stop_linear_,
-                   stop_angular_, card.forbid_standing_still);
+  const ActionChoice choice = selectAction(d.q.linear, d.q.angular, previous_angular_, config_.beta,
+                                           allowed, stop_linear_, stop_angular_, card.anti_stall);
   d.linear_index = choice.linear;
   d.angular_index = choice.angular;
   d.kept_previous_turn = choice.kept_previous;

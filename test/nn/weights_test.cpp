@@ -101,8 +101,8 @@ TEST(ModelCard, TheMaskedCardKeepsTheShapeWithAStopActionPoolingAndTheMask) {
   EXPECT_FALSE(compact.action_mask);
   EXPECT_EQ(compact.map_input.pooling, "mean");
   EXPECT_TRUE(masked.action_mask);
-  EXPECT_FALSE(compact.forbid_standing_still);
-  EXPECT_TRUE(masked.forbid_standing_still);
+  EXPECT_FALSE(compact.anti_stall);
+  EXPECT_TRUE(masked.anti_stall);
   EXPECT_EQ(masked.map_input.pooling, "any_occupied");
   EXPECT_EQ(masked.depth_input.pooling, "mean");
   EXPECT_DOUBLE_EQ(masked.linear_actions[0], 0.0);
@@ -123,14 +123,13 @@ TEST(ModelCard, TheMaskedCardKeepsTheShapeWithAStopActionPoolingAndTheMask) {
             std::string::npos);
   EXPECT_NE(error("action_mask: true", "action_mask: maybe").find("action_mask: is not true"),
             std::string::npos);
-  EXPECT_NE(error("forbid_standing_still: true", "forbid_standing_still: 2")
-                .find("forbid_standing_still: is not true"),
+  EXPECT_NE(error("anti_stall: true", "anti_stall: 2").find("anti_stall: is not true"),
             std::string::npos);
   // Only a card whose slowest actions stand still may forbid standing still.
   EXPECT_NE(error("linear: [0.0,", "linear: [0.1,").find("does not stand still"),
             std::string::npos);
   std::string compact_text = readAll(kModels + "compact.yaml");
-  compact_text += "forbid_standing_still: true\n";
+  compact_text += "anti_stall: true\n";
   EXPECT_NE(
       errorOf([&] { ModelCard::fromYaml(compact_text, "card.yaml"); }).find("does not stand still"),
       std::string::npos);

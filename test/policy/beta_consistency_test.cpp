@@ -156,7 +156,7 @@ TEST(SelectAction, AForbiddenStopIsReplacedByTheBestOtherPair) {
   EXPECT_FALSE(go.stop_avoided);
 }
 
-TEST(SelectAction, AForbiddenStopKeepsThePreviousTurnOnTheSpot) {
+TEST(SelectAction, AReplacedChoiceKeepsThePreviousTurn) {
   const std::vector<float> q1 = {0.9F, 0.5F, 0.1F};
   const std::vector<float> q2 = {0.3F, 0.8F, 0.2F};
   // The previous turn was angular 2 (lower Q2 than angular 0): the robot keeps turning that way.
@@ -165,15 +165,35 @@ TEST(SelectAction, AForbiddenStopKeepsThePreviousTurnOnTheSpot) {
   EXPECT_EQ(c.angular, 2);
   EXPECT_TRUE(c.stop_avoided);
   EXPECT_FALSE(c.kept_previous);
-  // Unless that turn is masked (an obstacle on that side): the best other allowed pair.
+  EXPECT_TRUE(c.kept_turn);
+  // That turn masked on the spot: the best allowed speed with it, (1, 2).
   const std::vector<std::uint8_t> side = {1, 1, 0, 1, 1, 1, 1, 1, 1};
   const ActionChoice m = selectAction(q1, q2, 2, 0.0, side, 0, 1, true);
   EXPECT_EQ(m.linear, 1);
-  EXPECT_EQ(m.angular, 1);
+  EXPECT_EQ(m.angular, 2);
+  // Masked at every speed: the best other allowed pair, (1, 1).
+  const std::vector<std::uint8_t> blocked = {1, 1, 0, 1, 1, 0, 1, 1, 0};
+  const ActionChoice b = selectAction(q1, q2, 2, 0.0, blocked, 0, 1, true);
+  EXPECT_EQ(b.linear, 1);
+  EXPECT_EQ(b.angular, 1);
+  EXPECT_FALSE(b.kept_turn);
   // A previous straight decision (the stop pair's angular) is no turn to keep.
   const ActionChoice s = selectAction(q1, q2, 1, 0.0, {}, 0, 1, true);
   EXPECT_EQ(s.linear, 1);
   EXPECT_EQ(s.angular, 1);
+  // The swing on the spot: driving and the stop masked, the best sum turns right (0, 0) = 1.2
+  // after a left turn (angular 2): it keeps turning left, (0, 2); without the rule it swings.
+  const std::vector<float> g1 = {0.9F, 1.0F, 0.1F};
+  const std::vector<std::uint8_t> spot = {1, 0, 1, 0, 0, 0, 0, 0, 0};
+  const ActionChoice left = selectAction(g1, q2, 2, 0.0, spot, 0, 1, true);
+  EXPECT_EQ(left.linear, 0);
+  EXPECT_EQ(left.angular, 2);
+  EXPECT_TRUE(left.masked);
+  EXPECT_TRUE(left.kept_turn);
+  const ActionChoice swing = selectAction(g1, q2, 2, 0.0, spot, 0, 1, false);
+  EXPECT_EQ(swing.linear, 0);
+  EXPECT_EQ(swing.angular, 0);
+  EXPECT_FALSE(swing.kept_turn);
 }
 
 TEST(SelectAction, AForbiddenStopStaysWhenNothingElseIsAllowed) {

@@ -61,10 +61,10 @@ struct ModelCard {
   /// Optional key `action_mask`: the model acts (and was trained) with the safety action mask
   /// (exploration/action_mask.hpp); every actor of this package applies it when true.
   bool action_mask = false;
-  /// Optional key `forbid_standing_still`: the stop pair (slowest linear action 0 m/s, smallest
-  /// turn 0 rad/s) is taken only when no other action is allowed (policy::selectAction's
-  /// forbid_stop). Only valid on a card whose slowest actions stand still.
-  bool forbid_standing_still = false;
+  /// Optional key `anti_stall`: policy::selectAction's anti-stall rules (the stop pair, linear
+  /// 0 m/s and turn 0 rad/s, only when no other action is allowed; a replaced choice keeps the
+  /// previous turn). Only valid on a card whose slowest actions stand still.
+  bool anti_stall = false;
 
   /// Throws std::invalid_argument naming the file and the bad key.
   static ModelCard fromFile(const std::string& path);

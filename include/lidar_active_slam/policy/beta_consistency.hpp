@@ -33,7 +33,8 @@ struct ActionChoice {
   bool kept_previous = false;  ///< beta-consistency held the previous turn
   bool masked = false;         ///< the unmasked choice was not allowed and another one was taken
   bool all_masked = false;     ///< nothing was allowed: the stop action was taken
-  bool stop_avoided = false;   ///< the stop pair was chosen, forbidden, and replaced (forbid_stop)
+  bool stop_avoided = false;   ///< the stop pair was chosen, forbidden, and replaced (anti_stall)
+  bool kept_turn = false;      ///< a replaced choice kept the previous turn (anti_stall)
 };
 
 /// The decision of every actor (trainer, evaluation agents, policy_node): argmax Q1 and eq. 7 on
@@ -42,16 +43,20 @@ struct ActionChoice {
 /// return); where nothing is allowed, (stop_linear, stop_angular). Throws std::invalid_argument
 /// for a mask of the wrong size.
 ///
-/// `forbid_stop` (a card whose stop pair stands still, v = 0 and w = 0: `forbid_standing_still`):
-/// the stop pair is taken only when no other pair is allowed. A robot standing still in a static
-/// world sees the same inputs and, greedy, decides the same again until the time limit (run
-/// masked_seed1f); standing still never explores. When the choice was the stop pair it is
-/// replaced by the previous turn on the spot, (stop_linear, previous_angular), where that is a
-/// turn and allowed (a robot looking for a way out keeps turning one way instead of swinging
-/// back to the views it has just seen), otherwise by the best allowed other pair as above.
+/// `anti_stall` (the card's `anti_stall`, on a card whose stop pair stands still: v = 0, w = 0):
+/// two rules against the stalls of run masked_seed1f and of the masked card, where a greedy
+/// policy in a static world decides the same again until the time limit.
+/// - The stop pair is taken only when no other pair is allowed: standing still never explores.
+/// - A choice that is replaced (masked, or the forbidden stop) keeps the previous turn when that
+///   was a turn (not the stop pair's angular) and some speed with it is allowed: the allowed pair
+///   (i, previous_angular) with the largest Q1[i]. Without it the best allowed sum swings between
+///   a left and a right turn on the spot decision after decision (measured: 1350 of 1500
+///   decisions of seed1d's weights on held-out world 900004, within 0.13 rad of one heading),
+///   where a robot that keeps turning one way finds the way out.
+/// Otherwise the best allowed pair as above.
 ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>& q2,
                           int previous_angular, double beta,
                           const std::vector<std::uint8_t>& allowed, int stop_linear,
-                          int stop_angular, bool forbid_stop = false);
+                          int stop_angular, bool anti_stall = false);
 
 }  // namespace lidar_active_slam::policy

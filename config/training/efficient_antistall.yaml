@@ -1,5 +1,6 @@
-# efficient_masked.yaml with the compact_masked card's forbid_standing_still (the stop pair only
-# when nothing else is allowed: run masked_seed1f stalled standing still) and people walking in
+# efficient_masked.yaml with the compact_masked card's anti_stall rules (the stop pair only when
+# nothing else is allowed, a masked choice keeps the previous turn: run masked_seed1f stalled
+# standing still, seed1d's weights on the card swing left-right on the spot) and people walking in
 # the corridors of the training worlds (0, 1 or 2 per world in turn; the held-out evaluation
 # worlds have none): env-4's collisions were with its walking people. Reward: Table I's (no cost
 # of standing still: the acting rule already keeps the robot from it). 4000 steps of
