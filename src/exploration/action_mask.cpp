@@ -42,6 +42,10 @@ std::string ActionMaskConfig::validate() const {
   if (!std::isfinite(memory_resolution) || memory_resolution < 0.005 || memory_resolution > 0.5) {
     return badValue("memory_resolution", memory_resolution, "must be in [0.005, 0.5] m");
   }
+  if (!std::isfinite(trapped_margin) || trapped_margin < 0.0 ||
+      trapped_margin > filter.stop_margin) {
+    return badValue("trapped_margin", trapped_margin, "must be in [0, filter.stop_margin] m");
+  }
   return "";
 }
 
@@ -52,6 +56,11 @@ ActionMasker::ActionMasker(const ActionMaskConfig& config, std::vector<double> l
         const std::string why = config.validate();
         if (!why.empty()) throw std::invalid_argument("action mask: " + why);
         return config.filter;
+      }()),
+      bare_([&config] {
+        SafetyFilterConfig bare = config.filter;
+        bare.stop_margin = config.trapped_margin;
+        return bare;
       }()),
       linear_(std::move(linear_actions)),
       angular_(std::move(angular_actions)) {
@@ -139,6 +148,7 @@ void ActionMasker::setObstacles(const mapping::OccupancyGrid2D& grid, double x, 
     points_.push_back(static_cast<float>(-s * dx + c * dy));
   }
   filter_.setObstacles(points_);
+  if (relax_when_trapped_) bare_.setObstacles(points_);
 }
 
 void ActionMasker::rememberReturns(const std::vector<float>& world_xy) {
@@ -177,11 +187,20 @@ void ActionMasker::setObstaclesFromLocalMap(const std::vector<float>& cells, int
     }
   }
   filter_.setObstacles(points_);
+  if (relax_when_trapped_) bare_.setObstacles(points_);
 }
 
-void ActionMasker::setObstacles(std::vector<float> xy) { filter_.setObstacles(std::move(xy)); }
+void ActionMasker::setObstacles(std::vector<float> xy) {
+  if (relax_when_trapped_) bare_.setObstacles(xy);
+  filter_.setObstacles(std::move(xy));
+}
 
 bool ActionMasker::isFree(double linear, double angular, double speed) const {
+  return isFreeWith(filter_, linear, angular, speed);
+}
+
+bool ActionMasker::isFreeWith(const SafetyFilter& filter, double linear, double angular,
+                              double speed) const {
   const ActionMaskConfig& m = config_;
   const SafetyFilterConfig& f = m.filter;
   const double infinity = std::numeric_limits<double>::infinity();
@@ -193,13 +212,13 @@ bool ActionMasker::isFree(double linear, double angular, double speed) const {
         std::max(stoppingDistance(driven, f.linear_deceleration, f.reaction_time), m.min_lookahead);
     const double curvature_speed = std::abs(linear) >= kStill ? std::abs(linear) : driven;
     const double w = angular * driven / curvature_speed;
-    if (filter_.freeTravel(driven, w, need + f.path_step) < infinity) return false;
+    if (filter.freeTravel(driven, w, need + f.path_step) < infinity) return false;
   }
   if (std::abs(linear) < kStill && std::abs(angular) >= kStill) {
     const double need =
         std::max(stoppingDistance(std::abs(angular), f.angular_deceleration, f.reaction_time),
                  m.min_lookahead);
-    if (filter_.freeTravel(0.0, angular, need) < infinity) return false;
+    if (filter.freeTravel(0.0, angular, need) < infinity) return false;
   }
   return true;
 }
@@ -209,6 +228,18 @@ std::vector<std::uint8_t> ActionMasker::allowed(double speed) const {
   for (std::size_t i = 0; i < linear_.size(); ++i) {
     for (std::size_t j = 0; j < angular_.size(); ++j) {
       out[i * angular_.size() + j] = isFree(linear_[i], angular_[j], speed) ? 1 : 0;
+    }
+  }
+  if (!relax_when_trapped_ || speed >= kStill) return out;
+  for (std::size_t i = 0; i < linear_.size(); ++i) {
+    if (std::abs(linear_[i]) < kStill) continue;
+    for (std::size_t j = 0; j < angular_.size(); ++j) {
+      if (out[i * angular_.size() + j] != 0) return out;  // it can drive: not trapped
+    }
+  }
+  for (std::size_t i = 0; i < linear_.size(); ++i) {
+    for (std::size_t j = 0; j < angular_.size(); ++j) {
+      out[i * angular_.size() + j] = isFreeWith(bare_, linear_[i], angular_[j], speed) ? 1 : 0;
     }
   }
   return out;

@@ -19,7 +19,9 @@ PolicyAgent::PolicyAgent(const std::string& model_card, std::optional<bool> acti
     : policy_(policyConfig(model_card)),
       encoder_(encoding::DepthImageConfig{}),
       masked_(action_mask.value_or(policy_.card().action_mask)),
-      masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions) {}
+      masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions) {
+  masker_.relaxWhenTrapped(policy_.card().anti_stall);
+}
 
 void PolicyAgent::reset(const HeadlessExploration& /*env*/) {
   policy_.reset();

@@ -170,7 +170,9 @@ ExplorationEnv::ExplorationEnv(const ExplorationEnvConfig& config, const nn::Mod
       mapper_(std::make_unique<mapping::OccupancyMapper>(mapperFor(config, card))),
       encoder_(encoderFor(config, card)),
       observations_(card),
-      masker_(config.action_mask, card.linear_actions, card.angular_actions) {}
+      masker_(config.action_mask, card.linear_actions, card.angular_actions) {
+  masker_.relaxWhenTrapped(card.anti_stall);
+}
 
 std::vector<std::uint8_t> ExplorationEnv::actionMask() {
   // The latest scan's returns are among the remembered ones (observe()), in the world frame.

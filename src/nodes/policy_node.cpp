@@ -36,6 +36,7 @@ class PolicyNode {
                                              : config.action_mask == "on"),
         masker_(config.mask, policy_.card().linear_actions, policy_.card().angular_actions),
         watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
+    masker_.relaxWhenTrapped(policy_.card().anti_stall);
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
     decision_ = nh.advertise<lidar_active_slam::PolicyDecision>(config_.decision_topic, 5);
     map_sub_ = nh.subscribe(config_.map_topic, 2, &PolicyNode::onMap, this);

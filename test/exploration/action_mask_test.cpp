@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -203,6 +204,66 @@ TEST(ActionMask, BadConfigsAreRefusedWithTheField) {
   EXPECT_NE(config.validate().find("linear_deceleration"), std::string::npos);
   EXPECT_TRUE(ActionMaskConfig{}.validate().empty());
   EXPECT_THROW(ActionMasker(ActionMaskConfig{}, {}, kAngular), std::invalid_argument);
+}
+
+// A slot: walls 0.35 m to either side (inside the 0.42 m corner radius: no turn on the spot gets
+// far) and one 0.13 m ahead of the front. The 5 cm margin masks every forward action; the bare
+// footprint lets the slowest one through.
+std::vector<float> slot() {
+  std::vector<float> xy = wallAhead(0.305 + 0.13);
+  for (double x = -1.0; x <= 0.43; x += 0.02) {
+    for (const double y : {-0.35, 0.35}) {
+      xy.push_back(static_cast<float>(x));
+      xy.push_back(static_cast<float>(y));
+    }
+  }
+  return xy;
+}
+
+bool drives(const std::vector<std::uint8_t>& mask) {
+  for (std::size_t i = 1; i < kLinear.size(); ++i) {
+    for (std::size_t j = 0; j < kAngular.size(); ++j) {
+      if (allowedAt(mask, static_cast<int>(i), static_cast<int>(j))) return true;
+    }
+  }
+  return false;
+}
+
+TEST(ActionMask, ATrappedRobotIsCheckedWithTheBareFootprint) {
+  const ActionMaskConfig config;
+  ActionMasker plain(config, kLinear, kAngular);
+  ActionMasker relaxed(config, kLinear, kAngular);
+  relaxed.relaxWhenTrapped(true);
+  EXPECT_TRUE(relaxed.relaxesWhenTrapped());
+  EXPECT_FALSE(plain.relaxesWhenTrapped());
+  plain.setObstacles(slot());
+  relaxed.setObstacles(slot());
+  const std::vector<std::uint8_t> trapped = plain.allowed(0.0);
+  EXPECT_FALSE(drives(trapped));
+  const std::vector<std::uint8_t> freed = relaxed.allowed(0.0);
+  // 0.2 and 0.4 m/s straight on need min_lookahead 0.1 m + a path step of the bare front free;
+  // 0.6 m/s needs its stopping distance 0.15 m + a path step, more than 0.13 m.
+  EXPECT_TRUE(allowedAt(freed, 1, 4));
+  EXPECT_TRUE(allowedAt(freed, 2, 4));
+  EXPECT_FALSE(allowedAt(freed, 3, 4));
+  // The bare check allows everything the margin's did.
+  for (std::size_t k = 0; k < trapped.size(); ++k) {
+    if (trapped[k] != 0) {
+      EXPECT_NE(freed[k], 0) << k;
+    }
+  }
+  // Still rolling: no relaxation (the mask must stop it first).
+  EXPECT_EQ(relaxed.allowed(0.2), plain.allowed(0.2));
+  // Not trapped (an open slot): the same mask as without the rule.
+  plain.setObstacles(wallAhead(1.0));
+  relaxed.setObstacles(wallAhead(1.0));
+  EXPECT_EQ(relaxed.allowed(0.0), plain.allowed(0.0));
+  // A bad trapped margin names the field.
+  ActionMaskConfig bad;
+  bad.trapped_margin = 0.2;
+  EXPECT_NE(bad.validate().find("trapped_margin"), std::string::npos);
+  bad.trapped_margin = -0.01;
+  EXPECT_NE(bad.validate().find("trapped_margin"), std::string::npos);
 }
 
 }  // namespace

@@ -42,6 +42,9 @@ struct ActionMaskConfig {
   int recent_scans = 10;
   /// m: remembered returns are merged on a grid this fine (fewer points to sweep).
   double memory_resolution = 0.05;
+  /// m: the margin of the check when the robot is trapped (relaxWhenTrapped): standing, and no
+  /// action that drives is allowed. 0: the bare footprint.
+  double trapped_margin = 0.0;
 
   /// Empty when usable, otherwise a sentence naming the bad field and its value.
   std::string validate() const;
@@ -73,8 +76,17 @@ class ActionMasker {
   /// Obstacle points directly (base_link), for tests and callers without a grid.
   void setObstacles(std::vector<float> xy);
 
-  /// The mask for the current obstacles with the robot driving `speed` m/s now (>= 0).
+  /// The mask for the current obstacles with the robot driving `speed` m/s now (>= 0). Trapped
+  /// (relaxWhenTrapped on, standing, no driving action allowed): every action checked again
+  /// with trapped_margin instead of the filter's margin.
   std::vector<std::uint8_t> allowed(double speed) const;
+  /// The trap rule of allowed() (the model card's anti_stall): a robot that drove into a slot
+  /// narrower than its turning circle, where the margin masks every forward action and the turns
+  /// on the spot beyond a few degrees, has no reverse action and no way out otherwise (measured:
+  /// 4 of 10 held-out 22 m runs of seed1d's weights on the compact_masked card spent 780-1380 of
+  /// their 1500 decisions so). Off by default.
+  void relaxWhenTrapped(bool on) { relax_when_trapped_ = on; }
+  bool relaxesWhenTrapped() const { return relax_when_trapped_; }
   /// Whether (linear, angular) is free: the arc of the faster of `linear` and `speed` (the drive
   /// cannot slow down at once), over that speed's stopping distance, plus a turn on the spot
   /// swept over its stopping angle for linear 0.
@@ -90,6 +102,9 @@ class ActionMasker {
  private:
   ActionMaskConfig config_;
   SafetyFilter filter_;
+  SafetyFilter bare_;  // the filter with trapped_margin
+  bool relax_when_trapped_ = false;
+  bool isFreeWith(const SafetyFilter& filter, double linear, double angular, double speed) const;
   std::vector<double> linear_;
   std::vector<double> angular_;
   int stop_linear_ = 0;
