@@ -82,9 +82,10 @@ class ActionMasker {
   std::vector<std::uint8_t> allowed(double speed) const;
   /// The trap rule of allowed() (the model card's anti_stall): a robot that drove into a slot
   /// narrower than its turning circle, where the margin masks every forward action and the turns
-  /// on the spot beyond a few degrees, has no reverse action and no way out otherwise (measured:
-  /// 4 of 10 held-out 22 m runs of seed1d's weights on the compact_masked card spent 780-1380 of
-  /// their 1500 decisions so). Off by default.
+  /// on the spot beyond a few degrees, has no reverse action and no way out otherwise (measured,
+  /// seed1d's weights on the compact_masked card: 4 of 10 held-out 22 m runs spent 781-1375 of
+  /// their 1500 decisions so; the rule freed one of them). Off by default. Set it before the
+  /// first setObstacles.
   void relaxWhenTrapped(bool on) { relax_when_trapped_ = on; }
   bool relaxesWhenTrapped() const { return relax_when_trapped_; }
   /// Whether (linear, angular) is free: the arc of the faster of `linear` and `speed` (the drive

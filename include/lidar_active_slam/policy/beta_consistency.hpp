@@ -50,9 +50,9 @@ struct ActionChoice {
 /// - A choice that is replaced (masked, or the forbidden stop) keeps the previous turn when that
 ///   was a turn (not the stop pair's angular) and some speed with it is allowed: the allowed pair
 ///   (i, previous_angular) with the largest Q1[i]. Without it the best allowed sum swings between
-///   a left and a right turn on the spot decision after decision (measured: 1350 of 1500
-///   decisions of seed1d's weights on held-out world 900004, within 0.13 rad of one heading),
-///   where a robot that keeps turning one way finds the way out.
+///   a left and a right turn on the spot (measured, seed1d's weights on held-out world 900004:
+///   the last 1350 of 1500 decisions in one spot, the heading within 2.10-2.30 rad, the turn's
+///   direction reversed 363 times), where a robot that keeps turning one way finds a way out.
 /// Otherwise the best allowed pair as above.
 ActionChoice selectAction(const std::vector<float>& q1, const std::vector<float>& q2,
                           int previous_angular, double beta,
