@@ -6,6 +6,10 @@
 # compare_policies and policy_node.
 name: compact_masked
 action_mask: true
+# Anti-stall rules (policy::selectAction): the stop pair (0 m/s, 0 rad/s) only when nothing else
+# is allowed, and a choice the mask replaces keeps the previous turn (no left-right swinging on
+# the spot): a greedy policy in a static world otherwise decides the same again forever.
+anti_stall: true
 architecture: dual_branch_d3qn
 weights: compact.safetensors
 noisy_sigma0: 0.5
