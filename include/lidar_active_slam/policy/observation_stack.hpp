@@ -38,7 +38,6 @@ class FrameStack {
   std::vector<std::vector<float>> slots_;  // normalised, at the card's size; a ring of channels
   int newest_ = 0;                         // slot of the newest frame
   int count_ = 0;                          // frames held, <= channels
-  std::vector<float> normalised_;          // one normalised input row
   std::vector<float> sums_;                // the running block sums of one output row
   std::vector<float> tops_;                // the running block maxima ("any_occupied" pooling)
   nn::Tensor tensor_;
