@@ -170,9 +170,21 @@ ExplorationEnv::ExplorationEnv(const ExplorationEnvConfig& config, const nn::Mod
       mapper_(std::make_unique<mapping::OccupancyMapper>(mapperFor(config, card))),
       encoder_(encoderFor(config, card)),
       observations_(card),
-      masker_(config.action_mask, card.linear_actions, card.angular_actions) {}
+      masker_(config.action_mask, card.linear_actions, card.angular_actions),
+      remember_returns_(config.remember_returns.value_or(card.action_mask)) {}
 
 std::vector<std::uint8_t> ExplorationEnv::actionMask() {
+  if (!remember_returns_) {
+    if (info_.step != 0 || !world_) {
+      throw std::logic_error(
+          "exploration env: actionMask() without remembered returns: set "
+          "ExplorationEnvConfig::remember_returns (or action_mask: true in the card), or ask "
+          "right after reset");
+    }
+    // Right after a reset the memory holds only the reset's scan: remember it, and from now on.
+    remember_returns_ = true;
+    rememberReturns();
+  }
   // The latest scan's returns are among the remembered ones (observe()), in the world frame.
   const sim::Pose2& pose = info_.pose;
   masker_.setObstacles(mapper_->grid(), pose.x, pose.y, pose.yaw, {});
@@ -402,7 +414,7 @@ void ExplorationEnv::observe(const common::LidarScan& scan) {
     const BufferLoan loan(&local_map_.cells, &map_frame_.values);
     observations_.map.push(map_frame_);
   }
-  rememberReturns();
+  if (remember_returns_) rememberReturns();
 }
 
 EnvStep ExplorationEnv::step(int linear_index, int angular_index) {

@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
     learning::ExplorationEnvConfig env_config;
     env_config.max_steps = static_cast<int>(std::lround(time_limit * 10.0));
     env_config.action_mask.recent_scans = mask_memory;
+    env_config.remember_returns = action_mask;  // unset: as the card says
     learning::ExplorationEnv env(env_config, card);
     std::shared_ptr<const sim::World> file_world;
     if (!world_file.empty()) {

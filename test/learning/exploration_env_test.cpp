@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "lidar_active_slam/sim/procedural_world.hpp"
 
@@ -245,6 +247,65 @@ TEST(ExplorationEnv, OneObstacleBandForCollisionGroundTruthAndMap) {
   EXPECT_NE(grid.state(grid.cellOf(-6.0, -2.2)), mapping::CellState::kOccupied) << "table top";
   EXPECT_NE(grid.state(grid.cellOf(-8.0, -2.5)), mapping::CellState::kOccupied) << "bump";
   EXPECT_EQ(grid.state(grid.cellOf(-2.76, -2.5)), mapping::CellState::kOccupied) << "box face";
+}
+
+TEST(ExplorationEnv, ReturnsAreRememberedOnlyForTheMask) {
+  const nn::ModelCard compact = card("compact");
+  nn::ModelCard masked = compact;
+  masked.action_mask = true;
+  ExplorationEnvConfig on;
+  on.remember_returns = true;
+  ExplorationEnvConfig off;
+  off.remember_returns = false;
+  EXPECT_FALSE(ExplorationEnv(ExplorationEnvConfig{}, compact).remembersReturns());
+  EXPECT_TRUE(ExplorationEnv(ExplorationEnvConfig{}, masked).remembersReturns());
+  EXPECT_TRUE(ExplorationEnv(on, compact).remembersReturns());
+  EXPECT_FALSE(ExplorationEnv(off, masked).remembersReturns());
+
+  // a: told to remember; b: the masked card; c: not told, asked right after the reset (it turns
+  // the memory on then); d: never asked. The same masks, and the gate changes nothing else.
+  ExplorationEnv a(on, compact);
+  ExplorationEnv b(ExplorationEnvConfig{}, masked);
+  ExplorationEnv c(ExplorationEnvConfig{}, compact);
+  ExplorationEnv d(ExplorationEnvConfig{}, compact);
+  const sim::Pose2 start{-8.5, 2.0, 0.0};  // 1.2 m before the crate, facing it
+  for (ExplorationEnv* env : {&a, &b, &c, &d}) env->reset(halls(), start, 5);
+  std::size_t blocked = 0;
+  std::size_t from_memory = 0;  // steps where the remembered returns add obstacles to the grid's
+  exploration::ActionMasker grid_only(on.action_mask, compact.linear_actions,
+                                      compact.angular_actions);
+  for (int i = 0; i < 16 && !a.done(); ++i) {
+    const std::vector<std::uint8_t> mask = a.actionMask();
+    const sim::Pose2& pose = a.info().pose;
+    grid_only.setObstacles(a.mapper().grid(), pose.x, pose.y, pose.yaw, {});
+    from_memory += a.actionMasker().obstacleCount() > grid_only.obstacleCount() ? 1 : 0;
+    ASSERT_EQ(b.actionMask(), mask) << "step " << i;
+    ASSERT_EQ(c.actionMask(), mask) << "step " << i;
+    ASSERT_EQ(b.actionMasker().obstacleCount(), a.actionMasker().obstacleCount());
+    ASSERT_EQ(c.actionMasker().obstacleCount(), a.actionMasker().obstacleCount());
+    blocked += static_cast<std::size_t>(std::count(mask.begin(), mask.end(), 0));
+    const int linear = 0;  // 0.1 m/s: the fast actions stay masked by the crate
+    const int angular = i < 8 ? zeroTurn(compact) : (i % 9);
+    const EnvStep x = a.step(linear, angular);
+    c.step(linear, angular);
+    b.step(linear, angular);
+    const EnvStep y = d.step(linear, angular);
+    ASSERT_EQ(x.reward, y.reward);
+    ASSERT_EQ(x.info.pose.x, y.info.pose.x);
+    const nn::Tensor& ma = a.mapObservation();
+    const nn::Tensor& md = d.mapObservation();
+    ASSERT_EQ(std::vector<float>(ma.data(), ma.data() + ma.size()),
+              std::vector<float>(md.data(), md.data() + md.size()));
+  }
+  EXPECT_GT(blocked, 0U);  // the crate and the walls mask something: the masks say something
+  EXPECT_EQ(from_memory, 16U);
+  EXPECT_TRUE(c.remembersReturns());
+  // d was never asked at a reset: after a step it cannot give the mask it lacks the memory for.
+  EXPECT_FALSE(d.remembersReturns());
+  EXPECT_THROW(d.actionMask(), std::logic_error);
+  d.reset(halls(), start, 5);
+  EXPECT_NO_THROW(d.actionMask());
+  EXPECT_TRUE(d.remembersReturns());
 }
 
 TEST(ExplorationEnv, RandomStartsAreReachableFreeAndSeeded) {

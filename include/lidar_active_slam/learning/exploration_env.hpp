@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ struct ExplorationEnvConfig {
   /// The safety action mask's footprint, margin and braking (actionMask()); whether an agent
   /// uses the mask is the model card's `action_mask` (or the agent's override).
   exploration::ActionMaskConfig action_mask;
+  /// Whether every step keeps its returns at obstacle height for actionMask(): unset, when the
+  /// card asks for the mask (`action_mask: true`); set true where an agent masks a card that does
+  /// not (compare_policies --action-mask on), false to save the work.
+  std::optional<bool> remember_returns;
 
   /// Empty when valid, else a sentence naming the bad field and its value.
   std::string validate() const;
@@ -121,8 +126,13 @@ class ExplorationEnv {
   /// The safety action mask now (linear-major, 1 = allowed): the swept path of every action of
   /// the card against the occupied cells of the grid near the robot and the returns at obstacle
   /// height of the last recent_scans scans, from the speed driven now
-  /// (exploration::ActionMasker).
+  /// (exploration::ActionMasker). Needs the remembered returns (rememberReturns()): where they
+  /// are off, a call right after a reset turns them on (the memory then holds what it would have,
+  /// the reset's scan), a later one throws std::logic_error.
   std::vector<std::uint8_t> actionMask();
+  /// Whether steps keep their returns for the action mask (config().remember_returns, else the
+  /// card's action_mask).
+  bool remembersReturns() const { return remember_returns_; }
   const exploration::ActionMasker& actionMasker() const { return masker_; }
 
   const StepInfo& info() const { return info_; }
@@ -160,6 +170,7 @@ class ExplorationEnv {
   policy::ObservationStack observations_;
   exploration::ActionMasker masker_;
   std::vector<float> mask_points_;
+  bool remember_returns_ = false;
   std::shared_ptr<const sim::World> world_;
   std::shared_ptr<const sim::GroundTruthMap> ground_truth_;
   std::shared_ptr<const mapping::ExplorableRegion> region_;
