@@ -16,6 +16,7 @@ add_library(las_sim
   src/sim/lidar_ray_caster.cpp
   src/sim/map_image_world.cpp
   src/sim/mesh_loader.cpp
+  src/sim/normal_sampler.cpp
   src/sim/pedestrians.cpp
   src/sim/procedural_world.cpp
   src/sim/ray_scene.cpp
@@ -39,7 +40,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=
 endif()
 
 foreach(name block_layout chassis collision_world drive environment ground_truth imu lidar
-             map_image pedestrians
+             map_image normal_sampler pedestrians
              procedural sdf_world sdf_world_writer training_world eval_worlds world_source)
   las_add_gtest(sim_${name}_test SOURCES test/sim/${name}_test.cpp DEPENDS las_sim)
 endforeach()

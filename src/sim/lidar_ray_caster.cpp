@@ -80,7 +80,6 @@ void LidarRayCaster::castFiring(const RayScene& scene, const Eigen::Isometry3f& 
   const auto max_range = static_cast<float>(config_.max_range);
   const auto noise = static_cast<float>(config_.range_noise_stddev);
   const Eigen::Vector3f* local = directions_.data() + firing * config_.rings;
-  std::normal_distribution<float> normal(0.0F, 1.0F);
   Eigen::Vector3f world[16];
   float range[16];
   float cos_incidence[16];
@@ -104,7 +103,7 @@ void LidarRayCaster::castFiring(const RayScene& scene, const Eigen::Isometry3f& 
     }
     for (int i = 0; i < count; ++i) {
       if (!std::isfinite(range[i]) || range[i] < min_range) continue;
-      const float measured = range[i] + noise * normal(*rng);
+      const float measured = range[i] + noise * static_cast<float>(normal_(*rng));
       const Eigen::Vector3f p = measured * local[first + i];
       common::LidarPoint point;
       point.x = p.x();

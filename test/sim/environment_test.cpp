@@ -142,7 +142,9 @@ constexpr double kRegressionX = -5.563109913;
 constexpr double kRegressionY = -1.011974519;
 constexpr double kRegressionYaw = -2.360272287;
 constexpr std::size_t kRegressionPoints = 468503;
-constexpr double kRegressionRangeSum = 3098832.814;
+// The range noise from ZigguratNormal (was std::normal_distribution: 3098832.814, a difference
+// of 7.5 m over 468503 returns of 0.01 m noise, whose sum has a spread of 6.8 m).
+constexpr double kRegressionRangeSum = 3098825.344;
 constexpr double kRegressionFz = 9.813278986;
 constexpr double kRegressionWz = -0.390017637;
 

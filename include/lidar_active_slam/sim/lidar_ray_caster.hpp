@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "lidar_active_slam/common/lidar_scan.hpp"
+#include "lidar_active_slam/sim/normal_sampler.hpp"
 #include "lidar_active_slam/sim/ray_scene.hpp"
 #include "lidar_active_slam/sim/sim_config.hpp"
 
@@ -30,7 +31,8 @@ class LidarRayCaster {
   float bodyRange(int firing, int ring) const;
 
   /// Casts firing k from sensor_in_world and appends its returns to scan, in the sensor frame of
-  /// that instant, with ring, time since the scan start and Gaussian range noise from rng.
+  /// that instant, with ring, time since the scan start and Gaussian range noise from rng
+  /// (ZigguratNormal: one draw of rng a return, mostly).
   void castFiring(const RayScene& scene, const Eigen::Isometry3f& sensor_in_world, int firing,
                   std::mt19937_64* rng, common::LidarScan* scan) const;
 
@@ -43,6 +45,7 @@ class LidarRayCaster {
   /// Range at which each beam leaves the sensor through the robot's own body (infinity: it does
   /// not meet the body), when config.body_occlusion.
   std::vector<float> body_range_;
+  ZigguratNormal normal_;
 };
 
 }  // namespace lidar_active_slam::sim
