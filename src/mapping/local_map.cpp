@@ -151,6 +151,38 @@ void markOccupiedBlocks(const OccupancyGrid2D::Tile& tile, int shift, double blo
   }
 }
 
+/// The columns [first, last] of a row, starting at (x, y) and stepping (step_x, step_y) per
+/// column, whose pixels can lie in the box of blocks [bx0, bx1] x [by0, by1] (block coordinates
+/// floor(x inverse)): a superset, with a block and a pixel to spare for rounding. Every other
+/// pixel of the row is outside the allocated tiles, so unknown. first > last when none can.
+void columnsInside(double x, double y, double step_x, double step_y, double inverse, double bx0,
+                   double bx1, double by0, double by1, int size, int* first, int* last) {
+  double lo = -1.0;
+  double hi = size;
+  const auto clip = [&lo, &hi](double start, double step, double a, double b) {
+    // a - 1 <= (start + col step) <= b + 2 in block units, solved for col.
+    const double from = a - 1.0 - start;
+    const double to = b + 2.0 - start;
+    if (std::fabs(step) < 1e-12) {
+      if (from > 0.0 || to < 0.0) hi = lo - 1.0;  // the whole row is outside
+      return;
+    }
+    const double c0 = from / step;
+    const double c1 = to / step;
+    lo = std::max(lo, std::min(c0, c1) - 1.0);
+    hi = std::min(hi, std::max(c0, c1) + 1.0);
+  };
+  clip(x * inverse, step_x * inverse, bx0, bx1);
+  clip(y * inverse, step_y * inverse, by0, by1);
+  if (!(lo <= hi)) {
+    *first = 0;
+    *last = -1;
+    return;
+  }
+  *first = std::max(0, static_cast<int>(std::floor(lo)));
+  *last = std::min(size - 1, static_cast<int>(std::ceil(hi)));
+}
+
 }  // namespace
 
 float localMapValue(CellState state) { return kValues[static_cast<int>(state)]; }
@@ -184,12 +216,40 @@ void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
   std::int32_t block_x[kChunk];
   std::int32_t block_y[kChunk];
   std::int32_t index[kChunk];
-  float* cell = out->cells.data();
+  // Only the pixels that can fall in an allocated tile are looked up, the rest is unknown: in a
+  // 100 m map of an 85 x 32 m world most of every row.
+  CellIndex min_cell;
+  CellIndex max_cell;
+  if (!grid.bounds(&min_cell, &max_cell)) {
+    std::fill(out->cells.begin(), out->cells.end(), kLocalMapUnknown);
+    return;
+  }
+  const std::int32_t min_tx = min_cell.x >> OccupancyGrid2D::kTileBits;
+  const std::int32_t min_ty = min_cell.y >> OccupancyGrid2D::kTileBits;
+  const std::int32_t max_tx = max_cell.x >> OccupancyGrid2D::kTileBits;
+  const std::int32_t max_ty = max_cell.y >> OccupancyGrid2D::kTileBits;
+  const double bx0 = static_cast<double>(min_tx) * blocks_per_tile;
+  const double by0 = static_cast<double>(min_ty) * blocks_per_tile;
+  const double bx1 = static_cast<double>(max_tx + 1) * blocks_per_tile - 1.0;
+  const double by1 = static_cast<double>(max_ty + 1) * blocks_per_tile - 1.0;
+  float* const cells = out->cells.data();
   for (int row = 0; row < config.size; ++row) {
     const double row_x = geometry.x0 + row * geometry.row_dx;
     const double row_y = geometry.y0 + row * geometry.row_dy;
-    for (int first = 0; first < config.size; first += kChunk) {
-      const int count = std::min(kChunk, config.size - first);
+    float* const row_cells = cells + static_cast<std::size_t>(row) * config.size;
+    int inside_first = 0;
+    int inside_last = -1;
+    columnsInside(row_x, row_y, geometry.col_dx, geometry.col_dy, inverse_block, bx0, bx1, by0, by1,
+                  config.size, &inside_first, &inside_last);
+    if (inside_first > inside_last) {
+      std::fill(row_cells, row_cells + config.size, kLocalMapUnknown);
+      continue;
+    }
+    std::fill(row_cells, row_cells + inside_first, kLocalMapUnknown);
+    std::fill(row_cells + inside_last + 1, row_cells + config.size, kLocalMapUnknown);
+    float* cell = row_cells + inside_first;
+    for (int first = inside_first; first <= inside_last; first += kChunk) {
+      const int count = std::min(kChunk, inside_last + 1 - first);
       blockCoordinates(row_x, row_y, geometry.col_dx, geometry.col_dy, inverse_block, first, count,
                        block_x, block_y);
       for (int k = 0; k < count; ++k) {
@@ -227,8 +287,10 @@ void extractLocalMap(const OccupancyGrid2D& grid, const RobotPose& pose,
   const double block = blockSize(grid);
   const PixelLocator locator(pose, config);
   const BlockRange range = blockRange(pose, config, block);
-  for (std::int32_t ty = range.y0 >> shift; ty <= range.y1 >> shift; ++ty) {
-    for (std::int32_t tx = range.x0 >> shift; tx <= range.x1 >> shift; ++tx) {
+  for (std::int32_t ty = std::max(range.y0 >> shift, min_ty);
+       ty <= std::min(range.y1 >> shift, max_ty); ++ty) {
+    for (std::int32_t tx = std::max(range.x0 >> shift, min_tx);
+         tx <= std::min(range.x1 >> shift, max_tx); ++tx) {
       const OccupancyGrid2D::Tile* t = grid.findTile(tx, ty);
       if (t != nullptr) markOccupiedBlocks(*t, shift, block, locator, out);
     }

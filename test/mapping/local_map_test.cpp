@@ -99,6 +99,42 @@ TEST(LocalMap, FastExtractionEqualsTheReferenceForEveryPoolingSizeAndHeading) {
   }
 }
 
+TEST(LocalMap, FastExtractionEqualsTheReferenceAtTheEdgesOfASmallMap) {
+  // A mapped patch smaller than the local map, the robot inside, beside and far from it: the fast
+  // path looks up only the columns of a row that can reach an allocated tile and fills the rest
+  // unknown; every heading, axis-aligned ones included (a column step of zero in x or y).
+  std::mt19937 rng(41);
+  std::uniform_int_distribution<int> cell_x(-120, 180);
+  std::uniform_int_distribution<int> cell_y(-60, 20);
+  std::bernoulli_distribution hit(0.3);
+  std::uniform_real_distribution<double> position(-70.0, 70.0);
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI);
+  for (const int pooling : {1, 4}) {
+    OccupancyGridConfig grid_config;
+    grid_config.pooling = pooling;
+    OccupancyGrid2D grid(grid_config);
+    for (int i = 0; i < 40000; ++i) grid.update({cell_x(rng), cell_y(rng)}, hit(rng));
+    for (const int size : {256, 100}) {
+      for (const double resolution : {0.4, 0.25}) {
+        LocalMapConfig config;
+        config.size = size;
+        config.resolution = resolution;
+        for (int trial = 0; trial < 24; ++trial) {
+          const double yaw = trial < 8 ? trial * M_PI / 4.0 - M_PI : heading(rng);
+          const RobotPose robot{position(rng), position(rng), 0.0, yaw};
+          LocalMap fast;
+          LocalMap reference;
+          extractLocalMap(grid, robot, config, &fast);
+          extractLocalMapReference(grid, robot, config, &reference);
+          ASSERT_EQ(fast.cells, reference.cells)
+              << "pooling " << pooling << " size " << size << " resolution " << resolution
+              << " pose " << robot.x << " " << robot.y << " " << yaw;
+        }
+      }
+    }
+  }
+}
+
 TEST(LocalMap, EverySingleBlockObstacleShowsAtObliqueHeadings) {
   // One occupied 0.2 m cell (one 0.4 m block) at a time, on free ground, at 20-45 deg: sampling
   // pixel centres alone lost 8-17 % of them.
