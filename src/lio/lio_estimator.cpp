@@ -379,9 +379,6 @@ void LioEstimator::updateMaps(const Frame& frame, const std::vector<Eigen::Vecto
   result->velocity = Eigen::Map<const Eigen::Vector3d>(frame.speed_bias.data());
   result->registered.clear();
   result->registered.reserve(body_points.size());
-  result->deskewed.clear();
-  result->deskewed.reserve(body_points.size());
-  const Eigen::Isometry3d body_to_lidar = lidar_in_imu_.inverse();
   for (std::size_t i = 0; i < body_points.size(); ++i) {
     common::LidarPoint p = scan.points[i];
     const Eigen::Vector3d w = pose * body_points[i];
@@ -389,6 +386,13 @@ void LioEstimator::updateMaps(const Frame& frame, const std::vector<Eigen::Vecto
     p.y = static_cast<float>(w.y());
     p.z = static_cast<float>(w.z());
     result->registered.push_back(p);
+  }
+  result->deskewed.clear();
+  if (!keep_sensor_frame_sweep_) return;
+  result->deskewed.reserve(body_points.size());
+  const Eigen::Isometry3d body_to_lidar = lidar_in_imu_.inverse();
+  for (std::size_t i = 0; i < body_points.size(); ++i) {
+    common::LidarPoint p = scan.points[i];
     const Eigen::Vector3d l = body_to_lidar * body_points[i];
     p.x = static_cast<float>(l.x());
     p.y = static_cast<float>(l.y());

@@ -161,6 +161,8 @@ class LioOdometryServer {
   }
 
   void process(const common::LidarScan& scan) {
+    // The sensor-frame copy of the sweep only while /lio/cloud_deskewed has a subscriber.
+    estimator_.setKeepSensorFrameSweep(deskewed_pub_.getNumSubscribers() > 0);
     const lio::ScanResult result = estimator_.processScan(scan);
     if (result.status == lio::ScanStatus::kInitialising) {
       ROS_INFO_THROTTLE(2.0, "lio_node: %s", result.message.c_str());
@@ -230,7 +232,7 @@ class LioOdometryServer {
 
     // The sweep in the LiDAR's frame at its end time (the stamp), motion removed: every point's
     // time is 0, so a consumer that de-skews does nothing more.
-    if (deskewed_pub_.getNumSubscribers() > 0) {
+    if (!result.deskewed.empty()) {
       common::LidarScan deskewed;
       deskewed.stamp = result.stamp;
       deskewed.frame_id = sensor_frame;

@@ -91,11 +91,20 @@ TEST(LioEstimator, DeskewedSweepIsTheRegisteredOneInTheLidarFrameWithoutTheSmear
   LioEstimator estimator(roomConfig());
   double imu_t = 0.0;
   int checked = 0;
-  for (double t0 = 0.0; t0 + 0.1 <= 4.0; t0 += 0.1) {
+  int sweep = 0;
+  for (double t0 = 0.0; t0 + 0.1 <= 4.0; t0 += 0.1, ++sweep) {
     const common::LidarScan scan = truth.sweep(t0);
     for (; imu_t <= t0 + 0.1 + 1e-9; imu_t += 0.005) estimator.addImu(truth.imu(imu_t));
+    // The sensor-frame copy is made only while asked for: not for sweep 25.
+    estimator.setKeepSensorFrameSweep(sweep != 25);
     const ScanResult r = estimator.processScan(scan);
-    if (r.status != ScanStatus::kTracked || t0 < 2.0) continue;  // driving at speed by 2 s
+    if (r.status != ScanStatus::kTracked) continue;
+    if (sweep == 25) {
+      EXPECT_TRUE(r.deskewed.empty());
+      EXPECT_FALSE(r.registered.empty());
+      continue;
+    }
+    if (t0 < 2.0) continue;  // driving at speed by 2 s
     ASSERT_EQ(r.deskewed.size(), r.registered.size());
     ASSERT_GT(r.deskewed.size(), 10000U);
     // The extrinsics are identity here: registered = base pose * deskewed, point for point.

@@ -47,7 +47,8 @@ struct ScanResult {
   std::size_t matches = 0;
   std::vector<common::LidarPoint> registered;  ///< the de-skewed sweep in odom (base_link-free)
   /// The same points in the LiDAR's own frame at `stamp` (the sweep's end): what a depth image or
-  /// any other sensor-frame consumer wants, free of the sweep's motion smear.
+  /// any other sensor-frame consumer wants, free of the sweep's motion smear. Filled only while
+  /// LioEstimator::setKeepSensorFrameSweep(true), empty otherwise.
   std::vector<common::LidarPoint> deskewed;
   StageTimes times;
 };
@@ -82,6 +83,10 @@ class LioEstimator {
   bool initialised() const { return initialised_; }
   const LioCounters& counters() const { return counters_; }
   const LocalMaps& localMaps() const { return maps_; }
+
+  /// Whether each result carries the de-skewed sweep in the LiDAR frame (ScanResult::deskewed): a
+  /// second copy of the sweep, so it is made only while someone wants it (default off).
+  void setKeepSensorFrameSweep(bool keep) { keep_sensor_frame_sweep_ = keep; }
   /// The downsampled map of everything seen since the last reset, in odom.
   std::vector<Eigen::Vector3d> globalMap() const { return global_map_.points(); }
   const SlidingWindow& window() const { return window_; }
@@ -103,6 +108,7 @@ class LioEstimator {
   Eigen::Vector3d gravity_;
   std::deque<ImuSample> imu_;
   bool initialised_ = false;
+  bool keep_sensor_frame_sweep_ = false;
   double first_imu_stamp_ = -1.0;
   Eigen::Isometry3d initial_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Vector3d initial_gyro_bias_ = Eigen::Vector3d::Zero();
