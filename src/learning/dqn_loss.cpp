@@ -58,6 +58,13 @@ DqnLossResult doubleDqnLoss(const BranchQ& online, const BranchQ& online_next,
   checkSize(in.discount, batch, "discount");
   checkSize(in.weight, batch, "weight");
   checkSize(in.demonstration, batch, "demonstration");
+  if ((in.expert_linear == nullptr) != (in.expert_angular == nullptr)) {
+    throw std::invalid_argument("dqn loss: expert actions of one branch only");
+  }
+  if (in.expert_linear != nullptr) {
+    checkSize(in.expert_linear, batch, "expert_linear");
+    checkSize(in.expert_angular, batch, "expert_angular");
+  }
   const int n1 = online.linear_actions;
   const int n2 = online.angular_actions;
 
@@ -99,14 +106,20 @@ DqnLossResult doubleDqnLoss(const BranchQ& online, const BranchQ& online_next,
     r.gradient.angular[o2 + a2] +=
         static_cast<float>(inv_batch * wk * (-2.0 * w.alpha2 * d2 - 2.0 * w.alpha3 * agree));
     if ((*in.demonstration)[k] != 0 && w.margin_weight > 0.0) {
-      const auto [m1, best1] = marginTerm(q1, n1, a1, w.margin);
-      const auto [m2, best2] = marginTerm(q2, n2, a2, w.margin);
+      const int e1 = in.expert_linear != nullptr ? (*in.expert_linear)[k] : a1;
+      const int e2 = in.expert_angular != nullptr ? (*in.expert_angular)[k] : a2;
+      if (e1 < 0 || e1 >= n1 || e2 < 0 || e2 >= n2) {
+        throw std::invalid_argument("dqn loss: expert action index out of range in sample " +
+                                    std::to_string(k));
+      }
+      const auto [m1, best1] = marginTerm(q1, n1, e1, w.margin);
+      const auto [m2, best2] = marginTerm(q2, n2, e2, w.margin);
       const double scale = inv_batch * wk * w.margin_weight;
       r.margin_loss += scale * (m1 + m2);
       r.gradient.linear[o1 + best1] += static_cast<float>(scale);
-      r.gradient.linear[o1 + a1] -= static_cast<float>(scale);
+      r.gradient.linear[o1 + e1] -= static_cast<float>(scale);
       r.gradient.angular[o2 + best2] += static_cast<float>(scale);
-      r.gradient.angular[o2 + a2] -= static_cast<float>(scale);
+      r.gradient.angular[o2 + e2] -= static_cast<float>(scale);
     }
     r.y1[k] = static_cast<float>(y1);
     r.y2[k] = static_cast<float>(y2);

@@ -124,6 +124,8 @@ ReplayBatch PrioritisedReplay::sample(std::size_t batch, double beta, std::mt199
   out.reward.resize(batch);
   out.discount.resize(batch);
   out.demonstration.resize(batch);
+  out.expert_linear.resize(batch);
+  out.expert_angular.resize(batch);
   const double total = tree_.total();
   const double slice = total / static_cast<double>(batch);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -149,6 +151,8 @@ ReplayBatch PrioritisedReplay::sample(std::size_t batch, double beta, std::mt199
     out.reward[b] = t.reward;
     out.discount[b] = t.discount;
     out.demonstration[b] = t.demonstration ? 1 : 0;
+    out.expert_linear[b] = t.expert_linear;
+    out.expert_angular[b] = t.expert_angular;
   }
   for (float& w : out.weights) w = static_cast<float>(w / max_weight);
   return out;
@@ -200,6 +204,8 @@ Transition NStepAccumulator::make(std::size_t first, const StackIds& next_state,
   t.linear_action = static_cast<std::uint8_t>(s.linear_action);
   t.angular_action = static_cast<std::uint8_t>(s.angular_action);
   t.demonstration = s.demonstration;
+  t.expert_linear = static_cast<std::uint8_t>(s.expert_linear);
+  t.expert_angular = static_cast<std::uint8_t>(s.expert_angular);
   double ret = 0.0;
   double g = 1.0;
   for (std::size_t k = first; k < window_.size(); ++k) {
@@ -214,11 +220,19 @@ Transition NStepAccumulator::make(std::size_t first, const StackIds& next_state,
 std::vector<Transition> NStepAccumulator::push(const StackIds& state, int linear_action,
                                                int angular_action, double reward,
                                                const StackIds& next_state, bool terminal,
-                                               bool episode_end, bool demonstration) {
-  if (linear_action < 0 || linear_action > 255 || angular_action < 0 || angular_action > 255) {
+                                               bool episode_end, bool demonstration,
+                                               std::pair<int, int> expert) {
+  const auto valid = [](int a) { return a >= 0 && a <= 255; };
+  if (!valid(linear_action) || !valid(angular_action)) {
     throw std::invalid_argument("action index out of range");
   }
-  window_.push_back({state, linear_action, angular_action, reward, demonstration});
+  const bool advised = expert.first != -1 || expert.second != -1;
+  if (advised && (!valid(expert.first) || !valid(expert.second))) {
+    throw std::invalid_argument("expert action index out of range");
+  }
+  if (!advised) expert = demonstration ? std::pair{linear_action, angular_action} : std::pair{0, 0};
+  window_.push_back({state, linear_action, angular_action, reward, demonstration || advised,
+                     expert.first, expert.second});
   std::vector<Transition> out;
   if (terminal || episode_end) {
     for (std::size_t i = 0; i < window_.size(); ++i) out.push_back(make(i, next_state, terminal));

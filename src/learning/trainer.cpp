@@ -197,7 +197,13 @@ void Trainer::startEpisode(Actor* actor) {
   // empty, is seeded with demonstrations again.
   actor->demonstrating =
       actor->teacher && iteration - iterations_at_start_ < config_.demonstration_steps;
-  if (actor->demonstrating) actor->teacher->reset(*actor->env);
+  if (actor->teacher && !actor->demonstrating && config_.demonstration_episode_fraction > 0.0) {
+    actor->demonstrating = std::uniform_real_distribution<double>(0.0, 1.0)(actor_rng_) <
+                           config_.demonstration_episode_fraction;
+  }
+  if (actor->demonstrating || (actor->teacher && config_.teacher_labels)) {
+    actor->teacher->reset(*actor->env);
+  }
   PendingFrame frame{next_frame_id_++, {}, {}};
   const nn::Tensor& d = actor->env->depthObservation();
   const nn::Tensor& m = actor->env->mapObservation();
@@ -229,25 +235,29 @@ void Trainer::actorStep(Actor* actor) {
   const long iteration = iteration_ + phase_steps_;
   int a1 = 0;
   int a2 = 0;
-  {
+  std::pair<int, int> advice{-1, -1};
+  if (actor->demonstrating) {
+    ScopedTimer timer(&profile_.teacher);
+    std::tie(a1, a2) = actor->teacher->act(env);
+  } else if (actor->teacher && config_.teacher_labels) {
+    ScopedTimer timer(&profile_.teacher);
+    advice = actor->teacher->act(env);
+  }
+  if (!actor->demonstrating) {
     ScopedTimer timer(&profile_.act_forward);
-    if (actor->demonstrating) {
-      std::tie(a1, a2) = actor->teacher->act(env);
-    } else {
-      if (config_.noisy_acting) actor_net_->resampleNoise(actor_rng_);
-      const nn::QValues& q = actor_net_->forward(env.depthObservation(), env.mapObservation());
-      // beta 0 is plain argmax (a kept turn needs a positive margin).
-      const double beta = config_.beta_consistency
-                              ? policy::betaSchedule(iteration, config_.beta_start,
-                                                     config_.beta_end, config_.beta_iterations)
-                              : 0.0;
-      const policy::ActionChoice choice = policy::selectAction(
-          q.linear, q.angular, config_.beta_consistency ? actor->previous_angular : -1, beta,
-          env.card().action_mask ? env.actionMask() : std::vector<std::uint8_t>{},
-          env.actionMasker().stopLinear(), env.actionMasker().stopAngular(), env.card().anti_stall);
-      a1 = choice.linear;
-      a2 = choice.angular;
-    }
+    if (config_.noisy_acting) actor_net_->resampleNoise(actor_rng_);
+    const nn::QValues& q = actor_net_->forward(env.depthObservation(), env.mapObservation());
+    // beta 0 is plain argmax (a kept turn needs a positive margin).
+    const double beta = config_.beta_consistency
+                            ? policy::betaSchedule(iteration, config_.beta_start, config_.beta_end,
+                                                   config_.beta_iterations)
+                            : 0.0;
+    const policy::ActionChoice choice = policy::selectAction(
+        q.linear, q.angular, config_.beta_consistency ? actor->previous_angular : -1, beta,
+        env.card().action_mask ? env.actionMask() : std::vector<std::uint8_t>{},
+        env.actionMasker().stopLinear(), env.actionMasker().stopAngular(), env.card().anti_stall);
+    a1 = choice.linear;
+    a2 = choice.angular;
   }
   actor->previous_angular = a2;
   const StackIds state = actor->stack.ids();
@@ -270,8 +280,9 @@ void Trainer::actorStep(Actor* actor) {
   }
   const bool terminal = result.end == EpisodeEnd::kCollision || result.end == EpisodeEnd::kFinished;
   const bool episode_end = result.done || result.info.step >= config_.episode_steps;
-  std::vector<Transition> out = actor->nstep.push(state, a1, a2, reward, actor->stack.ids(),
-                                                  terminal, episode_end, actor->demonstrating);
+  std::vector<Transition> out =
+      actor->nstep.push(state, a1, a2, reward, actor->stack.ids(), terminal, episode_end,
+                        actor->demonstrating, advice);
   pending_transitions_.insert(pending_transitions_.end(), out.begin(), out.end());
   ++phase_steps_;
 
@@ -335,7 +346,8 @@ Trainer::UpdateStats Trainer::update() {
   weights.margin = config_.margin;
   weights.margin_weight = config_.margin_weight;
   const DqnTargetsInput input{&batch.linear_action, &batch.angular_action, &batch.reward,
-                              &batch.discount,      &batch.weights,        &batch.demonstration};
+                              &batch.discount,      &batch.weights,        &batch.demonstration,
+                              &batch.expert_linear, &batch.expert_angular};
   const DqnLossResult loss = doubleDqnLoss(online, online_next, target_next, input, weights);
   UpdateStats stats;
   {
@@ -770,11 +782,17 @@ void Trainer::resume(const std::string& dir) {
 
 std::string Trainer::profileReport() const {
   const std::vector<std::pair<const char*, double>> parts = {
-      {"env_step", profile_.env_step},           {"act_forward", profile_.act_forward},
-      {"world_reset", profile_.world_reset},     {"replay", profile_.replay},
-      {"learn_forward", profile_.learn_forward}, {"learn_backward", profile_.learn_backward},
-      {"optimiser", profile_.optimiser},         {"rnd_update", profile_.rnd_update},
-      {"evaluation", profile_.evaluation},       {"checkpoint", profile_.checkpoint}};
+      {"env_step", profile_.env_step},
+      {"act_forward", profile_.act_forward},
+      {"teacher", profile_.teacher},
+      {"world_reset", profile_.world_reset},
+      {"replay", profile_.replay},
+      {"learn_forward", profile_.learn_forward},
+      {"learn_backward", profile_.learn_backward},
+      {"optimiser", profile_.optimiser},
+      {"rnd_update", profile_.rnd_update},
+      {"evaluation", profile_.evaluation},
+      {"checkpoint", profile_.checkpoint}};
   double total = 0.0;
   for (const auto& p : parts) total += p.second;
   std::ostringstream out;

@@ -60,6 +60,8 @@ void visitFields(Config& c, Visitor&& v) {
   v("margin", c.margin);
   v("margin_weight", c.margin_weight);
   v("demonstration_priority_bonus", c.demonstration_priority_bonus);
+  v("demonstration_episode_fraction", c.demonstration_episode_fraction);
+  v("teacher_labels", c.teacher_labels);
   v("curriculum_world_sizes", c.curriculum_world_sizes);
   v("curriculum_until", c.curriculum_until);
   v("evaluation_interval", c.evaluation_interval);
@@ -177,6 +179,10 @@ std::string TrainerConfig::validate() const {
   }
   if (demonstration_steps > replay_capacity) {
     return badValue("demonstration_steps", demonstration_steps, "must be <= replay_capacity");
+  }
+  if (!(demonstration_episode_fraction >= 0.0 && demonstration_episode_fraction <= 1.0)) {
+    return badValue("demonstration_episode_fraction", demonstration_episode_fraction,
+                    "must be in [0, 1]");
   }
   if (!(margin >= 0.0)) return badValue("margin", margin, "must be >= 0");
   if (!(margin_weight >= 0.0)) return badValue("margin_weight", margin_weight, "must be >= 0");

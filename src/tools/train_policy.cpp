@@ -118,10 +118,13 @@ int main(int argc, char** argv) {
     learning::TrainerConfig config = learning::loadTrainerConfig(config_path);
     if (seed >= 0) config.seed = static_cast<unsigned long>(seed);
     learning::Trainer trainer(config, output);
-    if (config.demonstration_steps > 0) {
+    if (config.demonstration_steps > 0 || config.demonstration_episode_fraction > 0.0 ||
+        config.teacher_labels) {
       trainer.setTeacherFactory([] { return std::make_unique<learning::FrontierTeacher>(); });
       std::cout << "frontier-planner demonstrations for the first " << config.demonstration_steps
-                << " iterations\n";
+                << " iterations, then in " << config.demonstration_episode_fraction * 100.0
+                << " % of the episodes; advice on the agent's steps: "
+                << (config.teacher_labels ? "yes (DAgger)" : "no") << "\n";
     }
     if (!resume.empty()) {
       trainer.resume(resume);

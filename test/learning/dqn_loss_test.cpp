@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 namespace lidar_active_slam::learning {
@@ -19,7 +20,15 @@ struct Inputs {
   std::vector<int> a1, a2;
   std::vector<float> reward, discount, weight;
   std::vector<unsigned char> demo;
-  DqnTargetsInput view() const { return {&a1, &a2, &reward, &discount, &weight, &demo}; }
+  std::vector<int> e1, e2;  // the teacher's advice; empty: the margin is on the taken action
+  DqnTargetsInput view() const {
+    DqnTargetsInput v{&a1, &a2, &reward, &discount, &weight, &demo};
+    if (!e1.empty()) {
+      v.expert_linear = &e1;
+      v.expert_angular = &e2;
+    }
+    return v;
+  }
 };
 
 Inputs randomInputs(int batch, int n1, int n2, std::mt19937_64& rng) {
@@ -104,6 +113,67 @@ TEST(DoubleDqnLoss, MarginVanishesWhenTheExpertActionLeadsByTheMargin) {
   EXPECT_NEAR(doubleDqnLoss(online, next, next, in.view(), w).margin_loss, 0.0, 1e-9);
   online.linear = {1.0F, 0.5F, 0.0F};  // leads by 0.5 < 0.8: 0.3 left
   EXPECT_NEAR(doubleDqnLoss(online, next, next, in.view(), w).margin_loss, 0.3, 1e-6);
+}
+
+TEST(DoubleDqnLoss, AdviceGradientMatchesFiniteDifferences) {
+  // Teacher advice (DAgger): the margin term is on the expert action, not the taken one.
+  std::mt19937_64 rng(23);
+  const int batch = 6, n1 = 9, n2 = 9;
+  BranchQ online = randomQ(batch, n1, n2, rng);
+  const BranchQ online_next = randomQ(batch, n1, n2, rng);
+  const BranchQ target_next = randomQ(batch, n1, n2, rng);
+  Inputs in = randomInputs(batch, n1, n2, rng);
+  for (int k = 0; k < batch; ++k) {
+    in.e1.push_back((in.a1[k] + 1 + k % 3) % n1);  // never the taken action
+    in.e2.push_back((in.a2[k] + 2) % n2);
+  }
+  DqnLossWeights w;
+  w.margin = 0.3;
+  const DqnLossResult r = doubleDqnLoss(online, online_next, target_next, in.view(), w);
+  const double h = 1e-3;
+  for (int part = 0; part < 2; ++part) {
+    std::vector<float>& values = part == 0 ? online.linear : online.angular;
+    const std::vector<float>& grad = part == 0 ? r.gradient.linear : r.gradient.angular;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const float keep = values[i];
+      values[i] = keep + static_cast<float>(h);
+      const double plus = doubleDqnLoss(online, online_next, target_next, in.view(), w).loss;
+      values[i] = keep - static_cast<float>(h);
+      const double minus = doubleDqnLoss(online, online_next, target_next, in.view(), w).loss;
+      values[i] = keep;
+      EXPECT_NEAR(grad[i], (plus - minus) / (2 * h), 2e-3) << "part " << part << " index " << i;
+    }
+  }
+  // On a labelled sample whose expert action does not lead, the loss pushes the expert action up.
+  for (int k = 0; k < batch; ++k) {
+    if (in.demo[k] == 0) continue;
+    const float* q1 = online.linear.data() + k * n1;
+    const float lead = q1[in.e1[k]] - *std::max_element(q1, q1 + n1);
+    if (lead < 0.0F) {
+      EXPECT_LT(r.gradient.linear[k * n1 + in.e1[k]], 0.0F) << "sample " << k;
+    }
+  }
+}
+
+TEST(DoubleDqnLoss, MarginOnAdviceVanishesWhenTheAdvisedActionLeads) {
+  const BranchQ online{1, 3, 3, {5.0F, 1.0F, 0.0F}, {0.0F, 3.0F, 0.0F}};
+  const BranchQ next{1, 3, 3, {0.0F, 0.0F, 0.0F}, {0.0F, 0.0F, 0.0F}};
+  Inputs in;
+  in.a1 = {2};  // taken: the worst of each branch
+  in.a2 = {2};
+  in.reward = {0.0F};
+  in.discount = {0.0F};
+  in.weight = {1.0F};
+  in.demo = {1};
+  in.e1 = {0};  // advised: the best of each branch, by more than the margin
+  in.e2 = {1};
+  EXPECT_NEAR(doubleDqnLoss(online, next, next, in.view(), {}).margin_loss, 0.0, 1e-9);
+  in.e1 = {1};  // 4 below the best: 4 + 0.8 (averaged over the batch of 1)
+  EXPECT_NEAR(doubleDqnLoss(online, next, next, in.view(), {}).margin_loss, 4.8, 1e-6);
+  in.e1 = {3};
+  EXPECT_THROW(doubleDqnLoss(online, next, next, in.view(), {}), std::invalid_argument);
+  in.e1 = {0, 0};
+  EXPECT_THROW(doubleDqnLoss(online, next, next, in.view(), {}), std::invalid_argument);
 }
 
 TEST(DoubleDqnLoss, RejectsMismatchedInputs) {

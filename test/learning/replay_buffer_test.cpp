@@ -227,6 +227,29 @@ TEST(NStepAccumulator, SumsDiscountedRewardsAndFlushesAtEpisodeEnd) {
   EXPECT_FALSE(out[1].demonstration);
 }
 
+TEST(NStepAccumulator, CarriesTheTeachersLabelOfTheFirstStep) {
+  NStepAccumulator acc(2, 0.9);
+  auto ids = [](FrameId i) { return StackIds{i, i, i}; };
+  // The agent's step with advice (8, 1), then a plain one, then the teacher's own step.
+  EXPECT_TRUE(acc.push(ids(0), 3, 4, 1.0, ids(1), false, false, false, {8, 1}).empty());
+  auto out = acc.push(ids(1), 5, 6, 1.0, ids(2), false, false);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_TRUE(out[0].demonstration);
+  EXPECT_EQ(out[0].linear_action, 3);
+  EXPECT_EQ(out[0].expert_linear, 8);
+  EXPECT_EQ(out[0].expert_angular, 1);
+  out = acc.push(ids(2), 7, 2, 1.0, ids(3), false, true, true);
+  ASSERT_EQ(out.size(), 2U);
+  EXPECT_FALSE(out[0].demonstration);
+  EXPECT_TRUE(out[1].demonstration);
+  EXPECT_EQ(out[1].expert_linear, 7);  // a demonstration is labelled with its own action
+  EXPECT_EQ(out[1].expert_angular, 2);
+  EXPECT_THROW(acc.push(ids(4), 0, 0, 0.0, ids(5), false, false, false, {9, 256}),
+               std::invalid_argument);
+  EXPECT_THROW(acc.push(ids(4), 0, 0, 0.0, ids(5), false, false, false, {-1, 3}),
+               std::invalid_argument);
+}
+
 TEST(NStepAccumulator, OneStepIsPlainTd) {
   NStepAccumulator acc(1, 0.99);
   const auto out = acc.push({1, 1, 1}, 3, 4, -2.5, {2, 2, 2}, false, false);

@@ -79,6 +79,10 @@ TEST(TrainerConfig, RejectsBadFilesWithTheKey) {
   EXPECT_EQ(message(""), "accepted");
   EXPECT_NE(message("pedestrians: -1").find("pedestrians = -1"), std::string::npos);
   EXPECT_NE(message("pedestrians: 21").find("pedestrians = 21"), std::string::npos);
+  EXPECT_NE(message("demonstration_episode_fraction: 1.5").find("demonstration_episode_fraction"),
+            std::string::npos);
+  EXPECT_NE(message("teacher_labels: sometimes").find("'teacher_labels'"), std::string::npos);
+  EXPECT_EQ(message("teacher_labels: true\ndemonstration_episode_fraction: 0.25"), "accepted");
 }
 
 TEST(TrainerConfig, PeopleGoIntoTrainingWorldsInTurn) {

@@ -143,6 +143,51 @@ TEST(Trainer, DemonstratesAtTheStartOfEveryRunAResumedOneIncluded) {
   EXPECT_LT(calls - before, b.iteration() - a.iteration());
 }
 
+TEST(Trainer, TeacherAdvisesOnEveryStepTheAgentTakes) {
+  TrainerConfig c = tinyConfig();
+  c.teacher_labels = true;
+  c.replay_capacity = 4096;  // keeps every transition of the run
+  int calls = 0;
+  Trainer t(c, freshDir("advice").string());
+  t.setTeacherFactory([&calls] { return std::make_unique<CountingTeacher>(&calls); });
+  t.run();
+  EXPECT_EQ(calls, t.iteration());
+  ASSERT_GT(t.replay().size(), 0U);
+  int taken_differs = 0;
+  for (std::size_t i = 0; i < t.replay().size(); ++i) {
+    const Transition& x = t.replay().at(i);
+    EXPECT_TRUE(x.demonstration);
+    EXPECT_EQ(x.expert_linear, 0);
+    EXPECT_EQ(x.expert_angular, 4);
+    if (x.linear_action != 0 || x.angular_action != 4) ++taken_differs;
+  }
+  EXPECT_GT(taken_differs, 0) << "the agent should act itself, not the teacher";
+}
+
+TEST(Trainer, DemonstratesAShareOfTheLaterEpisodes) {
+  TrainerConfig c = tinyConfig();
+  c.iterations = 160;
+  c.episode_steps = 8;
+  c.demonstration_episode_fraction = 0.5;
+  c.replay_capacity = 4096;
+  int calls = 0;
+  Trainer t(c, freshDir("share").string());
+  t.setTeacherFactory([&calls] { return std::make_unique<CountingTeacher>(&calls); });
+  t.run();
+  // 20 episodes of 8 steps at one half: far from none and from all of them.
+  EXPECT_GT(calls, t.iteration() / 6);
+  EXPECT_LT(calls, t.iteration() * 5 / 6);
+  long labelled = 0;
+  for (std::size_t i = 0; i < t.replay().size(); ++i) {
+    const Transition& x = t.replay().at(i);
+    if (!x.demonstration) continue;
+    ++labelled;
+    EXPECT_EQ(x.linear_action, x.expert_linear);
+    EXPECT_EQ(x.angular_action, x.expert_angular);
+  }
+  EXPECT_GT(labelled, 0);
+}
+
 TEST(Trainer, EvaluatesGreedilyOnHeldOutSeeds) {
   TrainerConfig c = tinyConfig();
   c.episode_steps = 12;

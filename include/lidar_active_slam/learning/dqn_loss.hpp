@@ -30,6 +30,9 @@ struct DqnTargetsInput {
   const std::vector<float>* discount = nullptr;               ///< gamma^n, 0 at a terminal
   const std::vector<float>* weight = nullptr;                 ///< importance weight
   const std::vector<unsigned char>* demonstration = nullptr;  ///< margin term applies
+  /// The teacher's action a_E of the margin term where it applies; null: the taken action.
+  const std::vector<int>* expert_linear = nullptr;
+  const std::vector<int>* expert_angular = nullptr;
 };
 
 /// The loss of one batch and its gradient with respect to the online Q values at s_t.
@@ -43,7 +46,8 @@ struct DqnLossResult {
 
 /// Eq. 9 and 10 for a batch: y_i = R + discount * Q_i(s', argmax_a Q_i(s', a; online, eps);
 /// target, eps-), loss = mean_k w_k [a1 (y1 - Q1)^2 + a2 (y2 - Q2)^2 + a3 (Q1 - Q2)^2] plus, for
-/// demonstrations, w_k lambda sum_branches [max_a (Q(a) + l(a_E, a)) - Q(a_E)]. The targets are
+/// demonstrations, w_k lambda sum_branches [max_a (Q(a) + l(a_E, a)) - Q(a_E)], a_E the expert
+/// action (the taken one when the input has none). The targets are
 /// constants (no gradient flows into s'). Throws std::invalid_argument on mismatched sizes.
 DqnLossResult doubleDqnLoss(const BranchQ& online, const BranchQ& online_next,
                             const BranchQ& target_next, const DqnTargetsInput& input,

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "lidar_active_slam/learning/sum_tree.hpp"
@@ -41,7 +42,11 @@ struct Transition {
   std::uint8_t angular_action = 0;
   float reward = 0.0F;         ///< sum_{k<n} gamma^k r_{t+k}
   float discount = 0.0F;       ///< gamma^n of the bootstrap, 0 when the episode terminated
-  bool demonstration = false;  ///< from the teacher (the large-margin loss applies)
+  bool demonstration = false;  ///< labelled by the teacher (the large-margin loss applies)
+  /// The teacher's action in s_t when labelled: the action taken for its own demonstrations, its
+  /// advice for a step the agent took (teacher_labels, DAgger).
+  std::uint8_t expert_linear = 0;
+  std::uint8_t expert_angular = 0;
 };
 
 /// A sampled batch with its stacks decoded to float, laid out [batch, 3, h, w] per modality.
@@ -52,6 +57,7 @@ struct ReplayBatch {
   std::vector<int> linear_action, angular_action;
   std::vector<float> reward, discount;
   std::vector<std::uint8_t> demonstration;
+  std::vector<int> expert_linear, expert_angular;  ///< the teacher's action where labelled
   std::size_t size() const { return indices.size(); }
 };
 
@@ -130,10 +136,13 @@ class NStepAccumulator {
   /// Throws std::invalid_argument for n < 1 or gamma outside [0, 1].
   NStepAccumulator(int n, double gamma);
 
-  /// Adds the step s_t -> s_{t+1}; returns the transitions that became complete.
+  /// Adds the step s_t -> s_{t+1}; returns the transitions that became complete. `demonstration`:
+  /// the teacher took the step (its action is the label); `expert` (linear, angular), when not
+  /// {-1, -1}: the teacher's advice for a step someone else took (the step is labelled with it).
   std::vector<Transition> push(const StackIds& state, int linear_action, int angular_action,
                                double reward, const StackIds& next_state, bool terminal,
-                               bool episode_end, bool demonstration = false);
+                               bool episode_end, bool demonstration = false,
+                               std::pair<int, int> expert = {-1, -1});
   void clear() { window_.clear(); }
 
  private:
@@ -143,6 +152,8 @@ class NStepAccumulator {
     int angular_action;
     double reward;
     bool demonstration;
+    int expert_linear;
+    int expert_angular;
   };
   Transition make(std::size_t first, const StackIds& next_state, bool terminal) const;
 

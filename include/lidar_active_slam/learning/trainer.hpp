@@ -46,6 +46,7 @@ struct EpisodeSummary {
 struct TrainingProfile {
   double env_step = 0.0;       ///< simulator, mapper, encoder, observation stacks
   double act_forward = 0.0;    ///< the actor's Q forward (and RND bonus)
+  double teacher = 0.0;        ///< the teacher's decisions (demonstrations and advice)
   double world_reset = 0.0;    ///< world generation and env resets
   double replay = 0.0;         ///< storing frames and transitions, sampling and decoding batches
   double learn_forward = 0.0;  ///< three batched forwards (online s', target s', online s)
@@ -78,7 +79,9 @@ class Trainer {
   void resume(const std::string& dir);
   /// Makes one teacher per environment; they demonstrate in the episodes that start during the
   /// first demonstration_steps iterations of each run(), a resumed one included (its replay starts
-  /// empty, so the demonstrations go into it again); without one, demonstration_steps is ignored.
+  /// empty, so the demonstrations go into it again), and in demonstration_episode_fraction of the
+  /// later ones, and advise on the agent's steps with teacher_labels; without one,
+  /// demonstration_steps, demonstration_episode_fraction and teacher_labels are ignored.
   void setTeacherFactory(std::function<std::unique_ptr<Teacher>()> factory);
 
   /// Trains until config.iterations, until `stop_after_seconds` of wall time (0: no limit) or

@@ -68,6 +68,12 @@ struct TrainerConfig {
   double margin = 0.8;           ///< large-margin l(a_E, a) of DQfD
   double margin_weight = 1.0;    ///< weight of the margin loss on demonstration samples
   double demonstration_priority_bonus = 1.0;  ///< added to |delta| of demonstrations (DQfD e_d)
+  /// After the first demonstration_steps: the chance that an episode is the teacher's again (so
+  /// demonstrations stay in the replay as the agent's experience overwrites the first ones).
+  double demonstration_episode_fraction = 0.0;
+  /// DAgger: the teacher also advises on every step the agent takes (its action in the agent's
+  /// state), and the margin loss pulls the agent towards that advice; the agent still acts.
+  bool teacher_labels = false;
 
   // Worlds: a curriculum of procedural world sizes, by iteration [this project].
   std::vector<double> curriculum_world_sizes = {20.0};  ///< m across (15 .. 400)
