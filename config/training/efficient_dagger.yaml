@@ -6,10 +6,15 @@
 # is what plain demonstrations cannot give. A quarter of the episodes after the first 4000
 # demonstration steps are the teacher's own (so demonstrations stay in the replay). Both cores:
 # actors on one, learner on the other. Meant to fine-tune antistall_seed1g (README "Training the
-# policy").
+# policy"). Advice only where the teacher follows a path with a moving command (its stops and
+# recoveries are not advice: with them, run dagger_seed1h learned to turn on the spot). Episodes
+# of 1000 steps (100 s) instead of Table I's 500: the traps come late, when most of a world is
+# known and the frontiers left are behind the robot, and half the teacher's explorations of a
+# 22 m world take longer than 50 s.
 model_card: models/compact_masked.yaml
 iterations: 400000
 batch_size: 32
+episode_steps: 1000
 n_step: 3
 steps_per_update: 4
 phase_updates: 8

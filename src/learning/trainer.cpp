@@ -242,6 +242,7 @@ void Trainer::actorStep(Actor* actor) {
   } else if (actor->teacher && config_.teacher_labels) {
     ScopedTimer timer(&profile_.teacher);
     advice = actor->teacher->act(env);
+    if (!actor->teacher->lastActIsAdvice()) advice = {-1, -1};
   }
   if (!actor->demonstrating) {
     ScopedTimer timer(&profile_.act_forward);

@@ -164,6 +164,34 @@ TEST(Trainer, TeacherAdvisesOnEveryStepTheAgentTakes) {
   EXPECT_GT(taken_differs, 0) << "the agent should act itself, not the teacher";
 }
 
+// Advises (0, 4) on every other call only.
+class HesitantTeacher : public Teacher {
+ public:
+  void reset(const ExplorationEnv&) override {}
+  std::pair<int, int> act(ExplorationEnv&) override {
+    ++calls_;
+    return {0, 4};
+  }
+  bool lastActIsAdvice() const override { return calls_ % 2 == 0; }
+
+ private:
+  int calls_ = 0;
+};
+
+TEST(Trainer, StepsWithoutAdviceStayUnlabelled) {
+  TrainerConfig c = tinyConfig();
+  c.teacher_labels = true;
+  c.replay_capacity = 4096;
+  Trainer t(c, freshDir("hesitant").string());
+  t.setTeacherFactory([] { return std::make_unique<HesitantTeacher>(); });
+  t.run();
+  long labelled = 0;
+  for (std::size_t i = 0; i < t.replay().size(); ++i) labelled += t.replay().at(i).demonstration;
+  const long n = static_cast<long>(t.replay().size());
+  EXPECT_GT(labelled, n / 4);
+  EXPECT_LT(labelled, n * 3 / 4);
+}
+
 TEST(Trainer, DemonstratesAShareOfTheLaterEpisodes) {
   TrainerConfig c = tinyConfig();
   c.iterations = 160;
@@ -243,6 +271,7 @@ TEST(FrontierTeacher, NearestActionAndAnExploringDemonstration) {
   teacher.reset(env);
   const double start_area = env.info().explored_area;
   int moving = 0;
+  int advice = 0;
   double distance = 0.0;
   while (!env.done()) {
     const auto [a1, a2] = teacher.act(env);
@@ -251,11 +280,17 @@ TEST(FrontierTeacher, NearestActionAndAnExploringDemonstration) {
     ASSERT_GE(a2, 0);
     ASSERT_LT(a2, 9);
     if (teacher.lastLinear() > 0.05) ++moving;
+    if (teacher.lastActIsAdvice()) ++advice;
+    // A stop is never advice.
+    if (teacher.lastLinear() == 0.0 && teacher.lastAngular() == 0.0) {
+      EXPECT_FALSE(teacher.lastActIsAdvice());
+    }
     const EnvStep s = env.step(a1, a2);
     distance = s.info.path_length;
   }
   // The planner drives somewhere and the map grows well beyond the first view.
   EXPECT_GT(moving, 30);
+  EXPECT_GE(advice, moving);  // following a path, every driving command is advice
   EXPECT_GT(distance, 3.0);
   EXPECT_GT(env.info().explored_area, start_area + 20.0);
 }

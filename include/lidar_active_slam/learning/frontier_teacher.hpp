@@ -22,6 +22,10 @@ class FrontierTeacher : public Teacher {
   explicit FrontierTeacher(const exploration::FrontierExplorerConfig& config = {});
   void reset(const ExplorationEnv& env) override;
   std::pair<int, int> act(ExplorationEnv& env) override;
+  /// Advice only while the explorer follows a path to a frontier with a command that moves the
+  /// robot: its stops (blocked, idle, done) and its recoveries (backing off, which the grid
+  /// cannot express) are not.
+  bool lastActIsAdvice() const override { return advice_; }
   /// The velocities of the last decision before conversion.
   double lastLinear() const { return linear_; }
   double lastAngular() const { return angular_; }
@@ -33,6 +37,7 @@ class FrontierTeacher : public Teacher {
   std::vector<common::LidarPoint> sensor_points_;
   double linear_ = 0.0;
   double angular_ = 0.0;
+  bool advice_ = false;
 };
 
 }  // namespace lidar_active_slam::learning

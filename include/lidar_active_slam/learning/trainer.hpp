@@ -30,6 +30,9 @@ class Teacher {
   virtual ~Teacher() = default;
   virtual void reset(const ExplorationEnv& env) = 0;
   virtual std::pair<int, int> act(ExplorationEnv& env) = 0;
+  /// Whether the last act() is advice worth imitating in a state the agent brought about (with
+  /// teacher_labels): a teacher that is stuck, recovering or finished says so here.
+  virtual bool lastActIsAdvice() const { return true; }
 };
 
 /// How one finished episode went (the running figures and the CSV log average these).
