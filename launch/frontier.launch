@@ -43,8 +43,10 @@
     <param name="odometry_topic" value="/ground_truth/odom"/>
   </node>
 
-  <node pkg="lidar_active_slam" type="monitor_node" name="monitor_node" output="screen"
-        required="true">
+  <!-- Not required: at rho 0.9 or `duration` monitor_node writes its files and exits cleanly;
+       the rest runs until Ctrl-C (a required node would end the launch with a red "REQUIRED
+       process has died"). -->
+  <node pkg="lidar_active_slam" type="monitor_node" name="monitor_node" output="screen">
     <rosparam command="load" file="$(find lidar_active_slam)/config/monitor.yaml"/>
     <param name="odometry_topic" value="/ground_truth/odom"/>
     <param name="output_dir" value="$(arg output_dir)"/>
