@@ -6,8 +6,9 @@
 # is what plain demonstrations cannot give. A quarter of the episodes after the first 4000
 # demonstration steps are the teacher's own (so demonstrations stay in the replay). Both cores:
 # actors on one, learner on the other. Meant to fine-tune antistall_seed1g (README "Training the
-# policy"). Advice only where the teacher follows a path with a moving command (its stops and
-# recoveries are not advice: with them, run dagger_seed1h learned to turn on the spot). Episodes
+# policy"). Advice only where the teacher follows a path driving forwards (its stops,
+# recoveries and turns on the spot are not advice: with them, runs dagger_seed1i and 1j learned
+# to spin on the spot). Episodes
 # of 1000 steps (100 s) instead of Table I's 500: the traps come late, when most of a world is
 # known and the frontiers left are behind the robot, and half the teacher's explorations of a
 # 22 m world take longer than 50 s.

@@ -50,8 +50,7 @@ std::pair<int, int> FrontierTeacher::act(ExplorationEnv& env) {
       env.info().time, exploration::Pose2D{pose.x, pose.y, pose.yaw}, *grid_, obstacles);
   linear_ = d.linear;
   angular_ = d.angular;
-  advice_ = d.state == exploration::ExplorerState::kFollowing &&
-            (d.linear > 0.0 || std::fabs(d.angular) > 0.0);
+  advice_ = d.state == exploration::ExplorerState::kFollowing && d.linear > 0.0;
   return {nearestAction(env.card().linear_actions, d.linear),
           nearestAction(env.card().angular_actions, d.angular)};
 }

@@ -281,10 +281,8 @@ TEST(FrontierTeacher, NearestActionAndAnExploringDemonstration) {
     ASSERT_LT(a2, 9);
     if (teacher.lastLinear() > 0.05) ++moving;
     if (teacher.lastActIsAdvice()) ++advice;
-    // A stop is never advice.
-    if (teacher.lastLinear() == 0.0 && teacher.lastAngular() == 0.0) {
-      EXPECT_FALSE(teacher.lastActIsAdvice());
-    }
+    // A stop or a turn on the spot is never advice.
+    if (teacher.lastLinear() <= 0.0) EXPECT_FALSE(teacher.lastActIsAdvice());
     const EnvStep s = env.step(a1, a2);
     distance = s.info.path_length;
   }

@@ -22,9 +22,11 @@ class FrontierTeacher : public Teacher {
   explicit FrontierTeacher(const exploration::FrontierExplorerConfig& config = {});
   void reset(const ExplorationEnv& env) override;
   std::pair<int, int> act(ExplorationEnv& env) override;
-  /// Advice only while the explorer follows a path to a frontier with a command that moves the
-  /// robot: its stops (blocked, idle, done) and its recoveries (backing off, which the grid
-  /// cannot express) are not.
+  /// Advice only while the explorer follows a path to a frontier driving forwards: its stops
+  /// (blocked, idle, done), its recoveries (backing off, which the grid cannot express) and its
+  /// turns on the spot are not. A turn on the spot in a state the agent brought about points
+  /// along a path the agent is not on; imitated, it taught run dagger_seed1j to spin on the spot
+  /// (1072 of 1500 greedy decisions at 0 m/s and +60 deg/s on a held-out world).
   bool lastActIsAdvice() const override { return advice_; }
   /// The velocities of the last decision before conversion.
   double lastLinear() const { return linear_; }
