@@ -72,7 +72,14 @@ GreedyPolicyAgent::GreedyPolicyAgent(const std::string& model_card, double beta,
   network_->setNoisy(false);
 }
 
+void GreedyPolicyAgent::setNoise(std::uint64_t seed) {
+  noisy_ = true;
+  noise_rng_.seed(seed);
+  network_->setNoisy(true);
+}
+
 std::pair<int, int> GreedyPolicyAgent::act(ExplorationEnv& env) {
+  if (noisy_) network_->resampleNoise(noise_rng_);
   const nn::QValues& q = network_->forward(env.depthObservation(), env.mapObservation());
   const policy::ActionChoice choice = policy::selectAction(
       q.linear, q.angular, previous_, beta_,

@@ -26,7 +26,9 @@ const char* kUsage =
     "policy,random,reactive,frontier]\n"
     "                        [--start X,Y,YAW] [--output FILE.csv] [--action-mask "
     "card|on|off]\n"
-    "                        [--mask-memory N] [--trace FILE.csv]\n"
+    "                        [--mask-memory N] [--trace FILE.csv] [--noisy SEED]\n"
+    "  --noisy: the policy acts with fresh NoisyNet noise each decision (seeded per run from\n"
+    "  SEED), as policy_node with noisy: true; default: the mean weights.\n"
     "  --trace: the policy's decisions, a CSV row each (pose, speed, action indices before and\n"
     "  after the mask, how many actions the mask allowed), for diagnosing stalls.\n"
     "  --action-mask: the policy with the safety action mask (on), without (off), or as its card\n"
@@ -69,6 +71,7 @@ int main(int argc, char** argv) {
     bool have_start = false;
     sim::Pose2 start;
     std::optional<bool> action_mask;
+    std::optional<std::uint64_t> noise_seed;
     int mask_memory = learning::ExplorationEnvConfig{}.action_mask.recent_scans;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -94,6 +97,8 @@ int main(int argc, char** argv) {
         output = next();
       else if (a == "--trace")
         trace_file = next();
+      else if (a == "--noisy")
+        noise_seed = std::stoull(next());
       else if (a == "--mask-memory")
         mask_memory = std::stoi(next());
       else if (a == "--action-mask") {
@@ -159,6 +164,8 @@ int main(int argc, char** argv) {
         if (name == "policy") {
           auto policy = std::make_unique<learning::GreedyPolicyAgent>(model, 0.05, action_mask);
           if (trace) policy->setTrace(&trace, r);
+          if (noise_seed)
+            policy->setNoise(*noise_seed * 1000003ULL + static_cast<std::uint64_t>(r));
           agent = std::move(policy);
         } else if (name == "random")
           agent = std::make_unique<learning::RandomAgent>(s);

@@ -7,7 +7,10 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace lidar_active_slam::learning {
 namespace {
@@ -98,6 +101,40 @@ TEST(RunAgent, SaysWhatACollisionHitAndWhatTheImageShowedBefore) {
   EXPECT_GT(run.nearest_ahead, 0.2);
   EXPECT_GT(run.nearest_ahead_1s, run.nearest_ahead + 1.0);
   EXPECT_LE(run.nearest_around, run.nearest_ahead + 1e-9);
+}
+
+// The actions of `steps` decisions of the compact model in a 12 x 12 m room, from one start.
+std::vector<std::pair<int, int>> policyActions(std::optional<std::uint64_t> noise_seed, int steps) {
+  const std::string card = std::string(LAS_SOURCE_DIR) + "/models/compact.yaml";
+  auto world = std::make_shared<sim::World>();
+  world->name = "room";
+  world->addBox("east", 6.0, 0.0, 0.0, 0.2, 12.2, 2.0);
+  world->addBox("west", -6.0, 0.0, 0.0, 0.2, 12.2, 2.0);
+  world->addBox("north", 0.0, 6.0, 0.0, 12.2, 0.2, 2.0);
+  world->addBox("south", 0.0, -6.0, 0.0, 12.2, 0.2, 2.0);
+  ExplorationEnvConfig config;
+  config.max_steps = steps;
+  ExplorationEnv env(config, nn::ModelCard::fromFile(card));
+  env.reset(world, sim::Pose2{0.0, 0.0, 0.3}, 3);
+  GreedyPolicyAgent agent(card, 0.05);
+  if (noise_seed) agent.setNoise(*noise_seed);
+  agent.reset(env);
+  std::vector<std::pair<int, int>> out;
+  while (!env.done() && static_cast<int>(out.size()) < steps) {
+    out.push_back(agent.act(env));
+    env.step(out.back().first, out.back().second);
+  }
+  return out;
+}
+
+TEST(GreedyPolicyAgent, ActsWithSeededNoiseOnlyWhenAsked) {
+  const int steps = 40;
+  const auto greedy = policyActions(std::nullopt, steps);
+  EXPECT_EQ(policyActions(std::nullopt, steps), greedy);
+  const auto noisy = policyActions(7, steps);
+  EXPECT_EQ(policyActions(7, steps), noisy) << "the same noise seed acts the same";
+  EXPECT_NE(noisy, greedy) << "fresh NoisyNet noise each decision changes some choices";
+  EXPECT_NE(policyActions(8, steps), noisy);
 }
 
 }  // namespace

@@ -43,6 +43,9 @@ class GreedyPolicyAgent : public Teacher {
   /// unset: as the card says (`action_mask`).
   GreedyPolicyAgent(const std::string& model_card, double beta,
                     std::optional<bool> action_mask = std::nullopt);
+  /// Acts with fresh NoisyNet noise each decision from this seed (as policy_node's `noisy`)
+  /// instead of the mean weights.
+  void setNoise(std::uint64_t seed);
   void reset(const ExplorationEnv&) override { previous_ = -1; }
   std::pair<int, int> act(ExplorationEnv& env) override;
   const nn::ModelCard& card() const { return network_->card(); }
@@ -64,6 +67,8 @@ class GreedyPolicyAgent : public Teacher {
   int trace_run_ = 0;
   std::unique_ptr<nn::DualBranchQNetwork> network_;
   double beta_;
+  bool noisy_ = false;
+  std::mt19937_64 noise_rng_;
   bool masked_ = false;
   int previous_ = -1;
   long masked_decisions_ = 0;
