@@ -11,6 +11,7 @@ add_library(las_lio
   src/lio/factors/scan_factor.cpp
   src/lio/factors/speed_bias_prior_factor.cpp
   src/lio/feature_extractor.cpp
+  src/lio/imu_deskew.cpp
   src/lio/imu_preintegration.cpp
   src/lio/lio_config.cpp
   src/lio/lio_estimator.cpp
@@ -26,8 +27,8 @@ install(TARGETS las_lio
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
-foreach(name factors imu_preintegration preprocessor deskew registration estimator trajectory
-             point_files voxel_map)
+foreach(name factors imu_preintegration preprocessor deskew imu_deskew registration estimator
+             trajectory point_files voxel_map)
   las_add_gtest(lio_${name}_test SOURCES test/lio/${name}_test.cpp DEPENDS las_lio)
 endforeach()
 

@@ -7,7 +7,8 @@ las_module(las_ros DEPENDS las_encoding ${catkin_LIBRARIES} yaml-cpp)
 add_dependencies(las_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 add_executable(depth_image_node src/nodes/depth_image_node.cpp)
-target_link_libraries(depth_image_node las_ros)
+# las_ros_lio (cmake/lio.cmake): the IMU de-skew of the raw sweep (deskew: imu).
+target_link_libraries(depth_image_node las_ros_lio)
 las_strict_warnings(depth_image_node)
 
 install(TARGETS las_common las_encoding las_ros

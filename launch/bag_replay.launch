@@ -16,6 +16,9 @@
   <arg name="cloud_topic" default="/velodyne_points"/>
   <arg name="pose_source" default="ground_truth"/>  <!-- lio | tf | ground_truth (sim bags) -->
   <arg name="odometry_topic" default="$(eval {'lio': '/lio/odometry', 'ground_truth': '/ground_truth/odom_local'}.get(pose_source, '/odom'))"/>
+  <!-- The depth image's sweep: imu (the raw scan de-skewed with the bag's IMU in
+       depth_image_node), lio (lio_node's de-skewed sweep; pose_source lio) or raw. -->
+  <arg name="depth_source" default="imu"/>
   <arg name="explorable_area" default="0.0"/>  <!-- m^2; 0 = unknown (rho stays 0) -->
   <arg name="explorable_map" default=""/>
   <arg name="model" default="trained_compact"/>
@@ -49,7 +52,9 @@
 
   <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node">
     <rosparam command="load" file="$(find lidar_active_slam)/config/depth_image.yaml"/>
-    <param name="input_topic" value="$(eval '/lio/cloud_deskewed' if lio else cloud_topic)"/>
+    <param name="input_topic" value="$(eval '/lio/cloud_deskewed' if lio and depth_source == 'lio' else cloud_topic)"/>
+    <param name="deskew" value="$(eval 'imu' if depth_source == 'imu' else 'none')"/>
+    <param name="odometry_topic" value="$(arg odometry_topic)"/>
   </node>
 
   <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node">

@@ -21,11 +21,13 @@
   <arg name="planner" default="policy"/>   <!-- policy | frontier -->
   <arg name="model" default="trained_compact"/>
   <arg name="weights" default=""/>
-  <!-- lio: lio_node (the depth image then comes from its de-skewed sweep, /lio/cloud_deskewed);
-       tf: another odometry already publishes odom -> base_link and nav_msgs/Odometry on
-       odometry_topic (e.g. the base's wheel odometry), mapping and the depth image use the raw scan -->
+  <!-- lio: lio_node; tf: another odometry already publishes odom -> base_link and
+       nav_msgs/Odometry on odometry_topic (e.g. the base's wheel odometry), mapping uses the raw scan -->
   <arg name="pose_source" default="lio"/>
   <arg name="odometry_topic" default="$(eval '/lio/odometry' if pose_source == 'lio' else '/odom')"/>
+  <!-- The depth image's sweep: imu (the raw scan de-skewed with the IMU in depth_image_node, on
+       arrival), lio (lio_node's de-skewed sweep, after its solve; pose_source lio) or raw. -->
+  <arg name="depth_source" default="imu"/>
   <arg name="output_dir" default="$(env HOME)/.ros/active_slam_robot"/>
   <arg name="rviz" default="false"/>
   <arg name="use_sim_time" default="false"/>  <!-- true when the drivers are a bag or a simulator -->
@@ -59,7 +61,11 @@
 
   <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node">
     <rosparam command="load" file="$(find lidar_active_slam)/config/depth_image.yaml"/>
-    <param name="input_topic" value="$(eval '/lio/cloud_deskewed' if lio else cloud_topic)"/>
+    <param name="input_topic" value="$(eval '/lio/cloud_deskewed' if lio and depth_source == 'lio' else cloud_topic)"/>
+    <param name="deskew" value="$(eval 'imu' if depth_source == 'imu' else 'none')"/>
+    <param name="imu_topic" value="$(arg imu_topic)"/>
+    <param name="odometry_topic" value="$(arg odometry_topic)"/>
+    <param name="lidar_in_imu_z" value="$(eval float(lidar_z) - 0.15)"/>
   </node>
 
   <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node">

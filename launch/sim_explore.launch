@@ -37,10 +37,16 @@
   <arg name="world_type" value="$(eval 'procedural' if world == '' else ('map' if world.endswith('.yaml') else 'sdf'))"/>
   <arg name="gt" value="$(eval pose_source == 'ground_truth')"/>
   <arg name="odometry_topic" value="$(eval '/ground_truth/odom_local' if pose_source == 'ground_truth' else '/lio/odometry')"/>
-  <!-- The depth image is made from lio_node's de-skewed sweep in the LiDAR frame
-       (/lio/cloud_deskewed, stamped at the sweep's end); with ground-truth poses from the raw scan
-       (0.1 s sweep, <= 0.18 m smear at 1.8 m/s). -->
-  <arg name="depth_cloud_topic" value="$(eval '/velodyne_points' if pose_source == 'ground_truth' else '/lio/cloud_deskewed')"/>
+  <!-- The sweep the depth image (and so the decision) is made from:
+         imu  depth_image_node de-skews the raw /velodyne_points itself on arrival (the gyro's
+              rotation over the sweep, the odometry's velocity): the decision does not wait for
+              LIO's solve (docs/latency.md);
+         lio  lio_node's de-skewed sweep (/lio/cloud_deskewed, stamped at the sweep's end), after
+              its solve: the wiring before, kept for comparison (pose_source lio only);
+         raw  the raw sweep as it comes (0.1 s of motion smeared in: <= 0.18 m at 1.8 m/s). -->
+  <arg name="depth_source" default="imu"/>      <!-- imu | lio | raw -->
+  <arg name="depth_from_lio" value="$(eval depth_source == 'lio' and pose_source != 'ground_truth')"/>
+  <arg name="depth_cloud_topic" value="$(eval '/lio/cloud_deskewed' if depth_from_lio else '/velodyne_points')"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find lidar_active_slam)/urdf/scout_mini.urdf"/>
@@ -78,6 +84,8 @@
   <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node" output="log">
     <rosparam command="load" file="$(find lidar_active_slam)/config/depth_image.yaml"/>
     <param name="input_topic" value="$(arg depth_cloud_topic)"/>
+    <param name="deskew" value="$(eval 'imu' if depth_source == 'imu' else 'none')"/>
+    <param name="odometry_topic" value="$(arg odometry_topic)"/>
   </node>
 
   <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node" output="log">
@@ -117,8 +125,8 @@
   <node pkg="lidar_active_slam" type="latency_probe_node" name="latency_probe_node" output="log"
         if="$(eval latency_probe and planner == 'policy')">
     <param name="output_file" value="$(arg output_dir)/latency.txt"/>
-    <rosparam param="cloud_stage_topics" subst_value="true" unless="$(arg gt)">[$(arg depth_cloud_topic)]</rosparam>
-    <rosparam param="restamping_stage_topics" subst_value="true" unless="$(arg gt)">[$(arg depth_cloud_topic)]</rosparam>
+    <rosparam param="cloud_stage_topics" subst_value="true" if="$(arg depth_from_lio)">[$(arg depth_cloud_topic)]</rosparam>
+    <rosparam param="restamping_stage_topics" subst_value="true" if="$(arg depth_from_lio)">[$(arg depth_cloud_topic)]</rosparam>
   </node>
 
   <node pkg="lidar_active_slam" type="decision_marker_node" name="decision_marker_node"

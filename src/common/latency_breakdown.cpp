@@ -12,6 +12,8 @@ LatencyBreakdown::LatencyBreakdown(std::vector<std::string> stages, std::size_t 
     : stages_(std::move(stages)), max_pending_(max_pending), steps_(stages_.size() - 1) {
   if (stages_.size() < 2) throw std::invalid_argument("a latency chain needs at least two stages");
   if (max_pending_ == 0) throw std::invalid_argument("max_pending must be > 0");
+  drops_.missing.assign(stages_.size(), 0);
+  drops_.out_of_order.assign(stages_.size(), 0);
 }
 
 void LatencyBreakdown::arrived(std::size_t stage, std::int64_t stamp_ns, double wall) {
@@ -35,7 +37,7 @@ bool LatencyBreakdown::restamped(std::size_t stage, std::int64_t stamp_ns, doubl
   auto it = pending_.upper_bound(stamp_ns);
   while (it != pending_.begin()) {
     --it;
-    if (it->first < stamp_ns - max_shift_ns) return false;
+    if (it->first < stamp_ns - max_shift_ns) break;
     if (!std::isnan(it->second[stage])) continue;  // this stage saw that scan already
     std::vector<double> times = std::move(it->second);
     pending_.erase(it);
@@ -48,19 +50,31 @@ bool LatencyBreakdown::restamped(std::size_t stage, std::int64_t stamp_ns, doubl
     }
     return true;
   }
+  ++drops_.restamp_unmatched;
   return false;
 }
 
 bool LatencyBreakdown::complete(std::int64_t stamp_ns, double wall) {
+  ++decisions_;
   const auto found = pending_.find(stamp_ns);
-  if (found == pending_.end()) return false;
+  if (found == pending_.end()) {
+    ++drops_.unseen;
+    return false;
+  }
   std::vector<double> times = found->second;
   pending_.erase(found);
   times.back() = wall;
+  bool usable = true;
   for (std::size_t i = 0; i < times.size(); ++i) {
-    if (!std::isfinite(times[i])) return false;
-    if (i > 0 && times[i] < times[i - 1]) return false;
+    if (!std::isfinite(times[i])) {
+      ++drops_.missing[i];
+      usable = false;
+    } else if (i > 0 && std::isfinite(times[i - 1]) && times[i] < times[i - 1]) {
+      ++drops_.out_of_order[i];
+      usable = false;
+    }
   }
+  if (!usable) return false;
   totals_.push_back(1e3 * (times.back() - times.front()));
   for (std::size_t i = 0; i + 1 < times.size(); ++i) {
     steps_[i].push_back(1e3 * (times[i + 1] - times[i]));
@@ -80,6 +94,8 @@ double quantile(std::vector<double> values, double q) {
 
 LatencyBreakdown::Summary LatencyBreakdown::summary() const {
   Summary s;
+  s.decisions = decisions_;
+  s.drops = drops_;
   s.samples = totals_.size();
   s.median_ms = quantile(totals_, 0.5);
   s.p90_ms = quantile(totals_, 0.9);
@@ -99,6 +115,31 @@ std::string LatencyBreakdown::describe(const Summary& s) {
   for (std::size_t i = 0; i < s.shares.size(); ++i) {
     std::snprintf(line, sizeof(line), "\n  %-60s median %.1f ms", s.shares[i].c_str(),
                   s.median_share_ms[i]);
+    out += line;
+  }
+  if (s.decisions > s.samples) {
+    std::snprintf(line, sizeof(line),
+                  "\n  %zu of %zu decisions not counted:", s.decisions - s.samples, s.decisions);
+    out += line;
+    if (s.drops.unseen > 0) {
+      std::snprintf(line, sizeof(line), " %zu never seen before;", s.drops.unseen);
+      out += line;
+    }
+    for (std::size_t i = 0; i < s.drops.missing.size() && i < s.shares.size() + 1; ++i) {
+      if (s.drops.missing[i] > 0) {
+        std::snprintf(line, sizeof(line), " %zu missing stage %zu;", s.drops.missing[i], i);
+        out += line;
+      }
+      if (s.drops.out_of_order[i] > 0) {
+        std::snprintf(line, sizeof(line), " %zu with stage %zu before stage %zu;",
+                      s.drops.out_of_order[i], i, i - 1);
+        out += line;
+      }
+    }
+  }
+  if (s.drops.restamp_unmatched > 0) {
+    std::snprintf(line, sizeof(line), "\n  %zu re-stamped sightings matched no open scan",
+                  s.drops.restamp_unmatched);
     out += line;
   }
   return out;

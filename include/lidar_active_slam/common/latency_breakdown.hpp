@@ -29,13 +29,24 @@ class LatencyBreakdown {
   /// stored and true is returned. A chain with a stage missing or out of order is dropped (false).
   bool complete(std::int64_t stamp_ns, double wall);
 
+  /// Why the chains that reached the last stage were not counted, for finding a probe's blind
+  /// spots: a stage that is often missing or seen out of order says which sighting is unreliable.
+  struct Drops {
+    std::size_t unseen = 0;                 ///< a stamp no earlier stage saw (or evicted)
+    std::vector<std::size_t> missing;       ///< per stage: chains without its sighting
+    std::vector<std::size_t> out_of_order;  ///< per stage: seen before the stage before it
+    std::size_t restamp_unmatched = 0;      ///< restamped() sightings no open scan took
+  };
+
   struct Summary {
+    std::size_t decisions = 0;  ///< complete() calls: chains that reached the last stage
     std::size_t samples = 0;
     double median_ms = 0.0;  ///< first stage -> last
     double p90_ms = 0.0;
     double max_ms = 0.0;
     std::vector<std::string> shares;      ///< "stage a -> stage b" per step
     std::vector<double> median_share_ms;  ///< median of each step
+    Drops drops;
   };
   Summary summary() const;
 
@@ -48,6 +59,8 @@ class LatencyBreakdown {
   std::map<std::int64_t, std::vector<double>> pending_;  // stamp -> wall per stage (NaN unseen)
   std::vector<double> totals_;
   std::vector<std::vector<double>> steps_;  // per step, each chain's share
+  std::size_t decisions_ = 0;
+  Drops drops_;
 };
 
 /// The q-quantile (0..1, linear between order statistics) of values; 0 when empty.
