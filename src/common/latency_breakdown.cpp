@@ -13,20 +13,60 @@ LatencyBreakdown::LatencyBreakdown(std::vector<std::string> stages, std::size_t 
   if (stages_.size() < 2) throw std::invalid_argument("a latency chain needs at least two stages");
   if (max_pending_ == 0) throw std::invalid_argument("max_pending must be > 0");
   drops_.missing.assign(stages_.size(), 0);
-  drops_.out_of_order.assign(stages_.size(), 0);
 }
 
-void LatencyBreakdown::arrived(std::size_t stage, std::int64_t stamp_ns, double wall) {
-  if (stage + 1 >= stages_.size() || !std::isfinite(wall)) return;
-  auto found = pending_.find(stamp_ns);
-  if (found == pending_.end()) {
-    if (pending_.size() >= max_pending_) pending_.erase(pending_.begin());  // the oldest scan
-    found = pending_
-                .emplace(stamp_ns, std::vector<double>(stages_.size(),
-                                                       std::numeric_limits<double>::quiet_NaN()))
-                .first;
+void LatencyBreakdown::countMissing(const std::vector<double>& times, Drops* drops) const {
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (std::isnan(times[i])) ++drops->missing[i];
   }
-  if (std::isnan(found->second[stage])) found->second[stage] = wall;  // the first sighting counts
+}
+
+LatencyBreakdown::Chain LatencyBreakdown::open(std::int64_t stamp_ns) {
+  auto found = pending_.find(stamp_ns);
+  if (found != pending_.end()) return found;
+  if (pending_.size() >= max_pending_) {  // the oldest stamp; a decision among them is dropped
+    if (!std::isnan(pending_.begin()->second.back()))
+      countMissing(pending_.begin()->second, &drops_);
+    pending_.erase(pending_.begin());
+  }
+  return pending_
+      .emplace(stamp_ns,
+               std::vector<double>(stages_.size(), std::numeric_limits<double>::quiet_NaN()))
+      .first;
+}
+
+bool LatencyBreakdown::finishIfComplete(Chain chain) {
+  std::vector<double> times = chain->second;
+  for (double t : times) {
+    if (std::isnan(t)) return false;
+  }
+  finished_.insert(chain->first);
+  if (finished_.size() > max_pending_) finished_.erase(finished_.begin());
+  pending_.erase(chain);
+  // Each stage's time: the earliest of its sighting and every later stage's (causality).
+  bool reordered = false;
+  for (std::size_t i = times.size() - 1; i-- > 0;) {
+    if (times[i] > times[i + 1]) {
+      times[i] = times[i + 1];
+      reordered = true;
+    }
+  }
+  if (reordered) ++drops_.reordered;
+  totals_.push_back(1e3 * (times.back() - times.front()));
+  for (std::size_t i = 0; i + 1 < times.size(); ++i) {
+    steps_[i].push_back(1e3 * (times[i + 1] - times[i]));
+  }
+  return true;
+}
+
+bool LatencyBreakdown::arrived(std::size_t stage, std::int64_t stamp_ns, double wall) {
+  if (stage + 1 >= stages_.size() || !std::isfinite(wall) || finished_.count(stamp_ns) > 0) {
+    return false;
+  }
+  const Chain chain = open(stamp_ns);
+  if (!std::isnan(chain->second[stage])) return false;  // the first sighting counts
+  chain->second[stage] = wall;
+  return !std::isnan(chain->second.back()) && finishIfComplete(chain);
 }
 
 bool LatencyBreakdown::restamped(std::size_t stage, std::int64_t stamp_ns, double wall,
@@ -38,16 +78,18 @@ bool LatencyBreakdown::restamped(std::size_t stage, std::int64_t stamp_ns, doubl
   while (it != pending_.begin()) {
     --it;
     if (it->first < stamp_ns - max_shift_ns) break;
-    if (!std::isnan(it->second[stage])) continue;  // this stage saw that scan already
+    // Not a scan (later stages' sightings under the new stamp), or seen by this stage already.
+    if (std::isnan(it->second[0]) || !std::isnan(it->second[stage])) continue;
     std::vector<double> times = std::move(it->second);
     pending_.erase(it);
     times[stage] = wall;
     auto [slot, inserted] = pending_.emplace(stamp_ns, times);
-    if (!inserted) {  // a scan stamped exactly stamp_ns is open too: keep the earlier sightings
+    if (!inserted) {  // later stages saw stamp_ns already: join their sightings with the scan's
       for (std::size_t i = 0; i < times.size(); ++i) {
         if (std::isnan(slot->second[i])) slot->second[i] = times[i];
       }
     }
+    if (!std::isnan(slot->second.back())) finishIfComplete(slot);
     return true;
   }
   ++drops_.restamp_unmatched;
@@ -55,31 +97,12 @@ bool LatencyBreakdown::restamped(std::size_t stage, std::int64_t stamp_ns, doubl
 }
 
 bool LatencyBreakdown::complete(std::int64_t stamp_ns, double wall) {
+  if (!std::isfinite(wall) || finished_.count(stamp_ns) > 0) return false;
+  const Chain chain = open(stamp_ns);
+  if (!std::isnan(chain->second.back())) return false;
   ++decisions_;
-  const auto found = pending_.find(stamp_ns);
-  if (found == pending_.end()) {
-    ++drops_.unseen;
-    return false;
-  }
-  std::vector<double> times = found->second;
-  pending_.erase(found);
-  times.back() = wall;
-  bool usable = true;
-  for (std::size_t i = 0; i < times.size(); ++i) {
-    if (!std::isfinite(times[i])) {
-      ++drops_.missing[i];
-      usable = false;
-    } else if (i > 0 && std::isfinite(times[i - 1]) && times[i] < times[i - 1]) {
-      ++drops_.out_of_order[i];
-      usable = false;
-    }
-  }
-  if (!usable) return false;
-  totals_.push_back(1e3 * (times.back() - times.front()));
-  for (std::size_t i = 0; i + 1 < times.size(); ++i) {
-    steps_[i].push_back(1e3 * (times[i + 1] - times[i]));
-  }
-  return true;
+  chain->second.back() = wall;
+  return finishIfComplete(chain);
 }
 
 double quantile(std::vector<double> values, double q) {
@@ -96,6 +119,9 @@ LatencyBreakdown::Summary LatencyBreakdown::summary() const {
   Summary s;
   s.decisions = decisions_;
   s.drops = drops_;
+  for (const auto& [stamp, times] : pending_) {
+    if (!std::isnan(times.back())) countMissing(times, &s.drops);
+  }
   s.samples = totals_.size();
   s.median_ms = quantile(totals_, 0.5);
   s.p90_ms = quantile(totals_, 0.9);
@@ -119,23 +145,20 @@ std::string LatencyBreakdown::describe(const Summary& s) {
   }
   if (s.decisions > s.samples) {
     std::snprintf(line, sizeof(line),
-                  "\n  %zu of %zu decisions not counted:", s.decisions - s.samples, s.decisions);
+                  "\n  %zu of %zu decisions not counted (a stage unseen):", s.decisions - s.samples,
+                  s.decisions);
     out += line;
-    if (s.drops.unseen > 0) {
-      std::snprintf(line, sizeof(line), " %zu never seen before;", s.drops.unseen);
+    for (std::size_t i = 0; i < s.drops.missing.size(); ++i) {
+      if (s.drops.missing[i] == 0) continue;
+      std::snprintf(line, sizeof(line), " %zu without stage %zu;", s.drops.missing[i], i);
       out += line;
     }
-    for (std::size_t i = 0; i < s.drops.missing.size() && i < s.shares.size() + 1; ++i) {
-      if (s.drops.missing[i] > 0) {
-        std::snprintf(line, sizeof(line), " %zu missing stage %zu;", s.drops.missing[i], i);
-        out += line;
-      }
-      if (s.drops.out_of_order[i] > 0) {
-        std::snprintf(line, sizeof(line), " %zu with stage %zu before stage %zu;",
-                      s.drops.out_of_order[i], i, i - 1);
-        out += line;
-      }
-    }
+  }
+  if (s.drops.reordered > 0) {
+    std::snprintf(line, sizeof(line),
+                  "\n  %zu counted chains had a sighting after a later stage's (taken as that)",
+                  s.drops.reordered);
+    out += line;
   }
   if (s.drops.restamp_unmatched > 0) {
     std::snprintf(line, sizeof(line), "\n  %zu re-stamped sightings matched no open scan",

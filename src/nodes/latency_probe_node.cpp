@@ -1,8 +1,11 @@
 // latency_probe_node: end-to-end latency of the running stack, from a scan's arrival to the
 // /cmd_vel it causes, with each stage's share. Every stage carries the scan's stamp (cloud ->
 // depth image -> PolicyDecision header), so the probe joins the wall times at which the scan, each
-// intermediate topic and the policy (input received, /cmd_vel published) saw that stamp. It needs
-// the same host as policy_node, or clocks synchronised far better than the latencies (chrony).
+// intermediate topic and the policy (input received, /cmd_vel published) saw that stamp. The
+// probe's own sightings can come after policy_node's (two subscribers of one topic): a chain waits
+// for them, and a stage is taken at the earliest sighting of it or of a later stage
+// (common::LatencyBreakdown). It needs the same host as policy_node, or clocks synchronised far
+// better than the latencies (chrony).
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -94,7 +97,7 @@ class LatencyProbe {
     }
     char inference[128];
     std::snprintf(inference, sizeof(inference),
-                  "\n  (of which the forward pass, as policy_node times it: median %.2f ms)",
+                  "\n  (the forward pass, as policy_node times it: median %.2f ms)",
                   common::quantile(inference_ms_, 0.5));
     const std::string text = common::LatencyBreakdown::describe(summary) + inference;
     ROS_INFO("latency_probe_node: %s", text.c_str());
@@ -118,9 +121,8 @@ class LatencyProbe {
   void onDecision(const PolicyDecision::ConstPtr& msg) {
     const std::int64_t stamp = static_cast<std::int64_t>(msg->header.stamp.toNSec());
     chain_->arrived(policy_stage_, stamp, msg->input_received.toSec());
-    if (chain_->complete(stamp, msg->cmd_vel_published.toSec())) {
-      inference_ms_.push_back(msg->inference_time_ms);
-    }
+    chain_->complete(stamp, msg->cmd_vel_published.toSec());
+    inference_ms_.push_back(msg->inference_time_ms);
   }
 
   std::unique_ptr<common::LatencyBreakdown> chain_;

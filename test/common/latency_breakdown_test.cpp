@@ -66,21 +66,73 @@ TEST(LatencyBreakdown, FollowsAScanThroughAStageThatRestampsIt) {
   EXPECT_NEAR(s.median_ms, 0.5 * (23.0 + 132.0), 1e-6);
 }
 
-TEST(LatencyBreakdown, DropsIncompleteAndDisorderedChains) {
+TEST(LatencyBreakdown, CountsOnlyCompleteChainsAndSaysWhatWasMissing) {
   LatencyBreakdown chain({"scan", "depth image", "cmd_vel"});
   EXPECT_FALSE(chain.complete(7, 1.0)) << "never seen";
   chain.arrived(0, 8, 1.0);
   EXPECT_FALSE(chain.complete(8, 1.1)) << "depth image stage missing";
-  chain.arrived(0, 9, 2.0);
-  chain.arrived(1, 9, 1.5);
-  EXPECT_FALSE(chain.complete(9, 2.1)) << "stage before the scan";
   chain.arrived(0, 10, 3.0);
   chain.arrived(1, 10, 3.01);
   chain.arrived(1, 10, 3.05);  // a repeat: the first sighting counts
   EXPECT_TRUE(chain.complete(10, 3.02));
   EXPECT_FALSE(chain.complete(10, 3.03)) << "completed twice";
-  EXPECT_EQ(chain.summary().samples, 1u);
-  EXPECT_NEAR(chain.summary().median_ms, 20.0, 1e-9);
+  const auto s = chain.summary();
+  EXPECT_EQ(s.samples, 1u);
+  EXPECT_EQ(s.decisions, 3u);
+  EXPECT_NEAR(s.median_ms, 20.0, 1e-9);
+  ASSERT_EQ(s.drops.missing.size(), 3u);
+  EXPECT_EQ(s.drops.missing[0], 1u);  // stamp 7
+  EXPECT_EQ(s.drops.missing[1], 2u);  // stamps 7 and 8
+  EXPECT_EQ(s.drops.missing[2], 0u);
+  const std::string text = LatencyBreakdown::describe(s);
+  EXPECT_NE(text.find("2 of 3 decisions not counted"), std::string::npos) << text;
+  EXPECT_NE(text.find("2 without stage 1"), std::string::npos) << text;
+}
+
+// The probe sees the depth image after policy_node did (two subscribers of one topic), even after
+// the decision: the chain waits for the late sighting, and the image's time is taken as the
+// policy's receipt (it was published before either saw it). Such chains used to be dropped.
+TEST(LatencyBreakdown, TakesLateSightingsOfTheProbe) {
+  LatencyBreakdown chain({"scan", "depth image", "policy receives", "cmd_vel"});
+  chain.arrived(0, 1, 10.000);
+  chain.arrived(2, 1, 10.004);               // policy_node's receipt
+  EXPECT_FALSE(chain.complete(1, 10.006));   // the probe has not seen the image yet
+  EXPECT_TRUE(chain.arrived(1, 1, 10.007));  // now it has: counted
+  chain.arrived(0, 2, 10.100);
+  chain.arrived(1, 2, 10.103);
+  chain.arrived(2, 2, 10.102);  // policy_node before the probe
+  EXPECT_TRUE(chain.complete(2, 10.105));
+  const auto s = chain.summary();
+  ASSERT_EQ(s.samples, 2u);
+  EXPECT_EQ(s.decisions, 2u);
+  EXPECT_EQ(s.drops.reordered, 2u);
+  EXPECT_NEAR(s.max_ms, 6.0, 1e-6);
+  EXPECT_NEAR(s.median_share_ms[0], 3.0, 1e-6);  // scan -> image: 4 and 2 ms
+  EXPECT_NEAR(s.median_share_ms[1], 0.0, 1e-6);  // image -> receipt, clamped
+  EXPECT_NEAR(s.median_share_ms[2], 2.5, 1e-6);  // receipt -> cmd_vel: 2 and 3 ms
+  EXPECT_NE(LatencyBreakdown::describe(s).find("2 counted chains had a sighting after"),
+            std::string::npos);
+}
+
+// A re-stamping stage seen by the probe after the image (and after the decision) still joins its
+// scan: the scan's chain goes on under the new stamp, joined with what the image and the decision
+// saw there.
+TEST(LatencyBreakdown, JoinsALateRestampedSighting) {
+  LatencyBreakdown chain({"scan", "de-skewed", "depth image", "cmd_vel"});
+  const std::int64_t shift = 99500000LL, max_shift = 150000000LL, start = 1000000000LL;
+  chain.arrived(0, start, 1.000);
+  chain.arrived(2, start + shift, 1.130);
+  EXPECT_FALSE(chain.complete(start + shift, 1.133));
+  EXPECT_TRUE(chain.restamped(1, start + shift, 1.140, max_shift));
+  const auto s = chain.summary();
+  ASSERT_EQ(s.samples, 1u);
+  EXPECT_NEAR(s.median_ms, 133.0, 1e-6);
+  EXPECT_NEAR(s.median_share_ms[0], 130.0, 1e-6);  // the cloud taken at the image's sighting
+  EXPECT_NEAR(s.median_share_ms[1], 0.0, 1e-6);
+  // The entry under the new stamp is not a scan: a restamp never takes it for one.
+  chain.arrived(2, 5 * start, 2.0);
+  EXPECT_FALSE(chain.restamped(1, 5 * start, 2.01, max_shift));
+  EXPECT_EQ(chain.summary().drops.restamp_unmatched, 1u);
 }
 
 TEST(LatencyBreakdown, KeepsOnlyTheNewestPendingScans) {

@@ -1,10 +1,13 @@
 // Publishes clouds to a running depth_image_node and checks the images it sends back.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include "lidar_active_slam/common/box_room_scan.hpp"
@@ -18,14 +21,19 @@ class DepthImageNodeTest : public ::testing::Test {
  protected:
   void SetUp() override {
     publisher_ = nh_.advertise<sensor_msgs::PointCloud2>("/test/points", 5);
+    imu_publisher_ = nh_.advertise<sensor_msgs::Imu>("/test/imu", 100);
+    odometry_publisher_ = nh_.advertise<nav_msgs::Odometry>("/test/odom", 5);
     subscriber_ = nh_.subscribe("/active_slam/depth_image", 5, &DepthImageNodeTest::onImage, this);
     const ros::Time deadline = ros::Time::now() + ros::Duration(20.0);
     while (ros::ok() &&
-           (publisher_.getNumSubscribers() == 0 || subscriber_.getNumPublishers() == 0) &&
+           (publisher_.getNumSubscribers() == 0 || subscriber_.getNumPublishers() == 0 ||
+            imu_publisher_.getNumSubscribers() == 0 ||
+            odometry_publisher_.getNumSubscribers() == 0) &&
            ros::Time::now() < deadline) {
       ros::Duration(0.05).sleep();
     }
     ASSERT_GT(publisher_.getNumSubscribers(), 0U) << "depth_image_node never subscribed";
+    ASSERT_GT(imu_publisher_.getNumSubscribers(), 0U) << "no IMU subscription (deskew: imu)";
   }
 
   void onImage(const sensor_msgs::Image::ConstPtr& msg) { images_.push_back(*msg); }
@@ -41,8 +49,20 @@ class DepthImageNodeTest : public ::testing::Test {
     return images_.size() >= count;
   }
 
+  // Lets the node take what was published before the next message (its topics are separate
+  // connections, so order across them is not kept otherwise).
+  static void settle() {
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(0.3);
+    while (ros::WallTime::now() < until) {
+      ros::spinOnce();
+      ros::WallDuration(0.01).sleep();
+    }
+  }
+
   ros::NodeHandle nh_;
   ros::Publisher publisher_;
+  ros::Publisher imu_publisher_;
+  ros::Publisher odometry_publisher_;
   ros::Subscriber subscriber_;
   std::vector<sensor_msgs::Image> images_;
 };
@@ -118,6 +138,66 @@ TEST_F(DepthImageNodeTest, RefusesCloudsWithNoValidReturn) {
   }
   ASSERT_EQ(images_.size(), before + 1) << "a blind cloud produced an image";
   EXPECT_DOUBLE_EQ(images_.back().header.stamp.toSec(), 77.0);
+}
+
+// The share of pixels of a and b within 2 cm of each other.
+double agreement(const encoding::DepthImage& a, const encoding::DepthImage& b) {
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < a.range.size() && i < b.range.size(); ++i) {
+    if (std::abs(a.range[i] - b.range[i]) < 0.02F) ++same;
+  }
+  return static_cast<double>(same) / static_cast<double>(a.range.size());
+}
+
+// deskew: imu. A sweep taken while turning at pi/3 rad/s (each point seen from the heading at its
+// own time) with gyro readings of that turn gives the image of the sweep taken at rest at the
+// sweep's end; the same sweep without IMU readings covering it is encoded as it came (smeared),
+// and a non-finite velocity on the odometry is ignored.
+TEST_F(DepthImageNodeTest, DeskewsATurningSweepWithTheImu) {
+  const double w = M_PI / 3.0;
+  const common::LidarScan rest =
+      common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);
+  float end = 0.0F;
+  for (const auto& p : rest.points) end = std::max(end, p.time);
+  common::LidarScan turning = rest;
+  turning.frame_id = "velodyne";
+  for (auto& p : turning.points) {
+    // The sensor's heading at p.time is w (p.time - end) from its heading at the end.
+    const double a = w * double(end - p.time);
+    const double x = p.x, y = p.y;
+    p.x = static_cast<float>(std::cos(a) * x - std::sin(a) * y);
+    p.y = static_cast<float>(std::sin(a) * x + std::cos(a) * y);
+  }
+  nav_msgs::Odometry odometry;
+  odometry.header.stamp.fromSec(500.0);
+  odometry.twist.twist.linear.x = std::numeric_limits<double>::quiet_NaN();
+  odometry_publisher_.publish(odometry);
+  for (int k = -4; k <= 20; ++k) {
+    sensor_msgs::Imu imu;
+    imu.header.stamp.fromSec(500.0 + 0.005 * k);
+    imu.header.frame_id = "imu_link";
+    imu.orientation.w = 1.0;
+    imu.linear_acceleration.z = 9.80665;
+    imu.angular_velocity.z = w;
+    imu_publisher_.publish(imu);
+  }
+  settle();
+  std::size_t count = images_.size();
+  turning.stamp = 500.0;
+  ASSERT_TRUE(publishAndWait(ros_conversions::toPointCloud2(turning), ++count));
+  const encoding::DepthImage deskewed = ros_conversions::fromImageMsg(images_.back());
+  EXPECT_DOUBLE_EQ(images_.back().header.stamp.toSec(), 500.0) << "the scan's stamp is kept";
+  common::LidarScan at_rest = rest;
+  at_rest.frame_id = "velodyne";
+  at_rest.stamp = 700.0;  // no IMU reading near: as it came, and at rest that is right
+  ASSERT_TRUE(publishAndWait(ros_conversions::toPointCloud2(at_rest), ++count));
+  const encoding::DepthImage still = ros_conversions::fromImageMsg(images_.back());
+  turning.stamp = 900.0;  // no IMU reading near: encoded smeared
+  ASSERT_TRUE(publishAndWait(ros_conversions::toPointCloud2(turning), ++count));
+  const encoding::DepthImage smeared = ros_conversions::fromImageMsg(images_.back());
+
+  EXPECT_GT(agreement(deskewed, still), 0.95);
+  EXPECT_LT(agreement(smeared, still), 0.8) << "the turn does not smear the sweep: no test";
 }
 
 }  // namespace
