@@ -39,15 +39,12 @@ ImuHistory::Input ImuHistory::add(const ImuSample& sample) {
   if (!std::isfinite(sample.stamp) || !sample.gyro.allFinite() || !sample.accel.allFinite()) {
     return Input::kNotFinite;
   }
-  Input input = Input::kAccepted;
   if (!readings_.empty() && !(sample.stamp > readings_.back().stamp)) {
-    if (sample.stamp > readings_.back().stamp - 0.5) return Input::kStampNotIncreasing;
-    readings_.clear();
-    input = Input::kRestarted;
+    return Input::kStampNotIncreasing;
   }
   readings_.push_back(sample);
   while (readings_.front().stamp < sample.stamp - span_) readings_.pop_front();
-  return input;
+  return Input::kAccepted;
 }
 
 ImuDeskewResult deskewWithImu(const common::LidarScan& scan, const std::deque<ImuSample>& imu,

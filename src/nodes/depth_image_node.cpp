@@ -109,6 +109,7 @@ class DepthImagePublisher {
   // The sweep de-skewed with the IMU, or as it came (said, throttled) when the IMU does not cover
   // it: a smeared image is still a truer picture of the surroundings than none.
   const common::LidarScan& deskewed() {
+    checkClock();
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
     if (has_velocity_ &&
         std::abs(scan_.stamp - velocity_stamp_) <= config_.deskew.odometry_max_age) {
@@ -127,15 +128,27 @@ class DepthImagePublisher {
 
   void onImu(const sensor_msgs::Imu::ConstPtr& msg) {
     watch_.arrived(config_.deskew.imu_topic, ros::WallTime::now().toSec());
+    checkClock();
     const lio::ImuHistory::Input input = imu_.add(ros_conversions::fromImuMessage(*msg));
-    if (input == lio::ImuHistory::Input::kRestarted) {
-      ROS_WARN("depth_image_node: IMU time went back: IMU history restarted");
-    } else if (input != lio::ImuHistory::Input::kAccepted) {
+    if (input != lio::ImuHistory::Input::kAccepted) {
       ++refused_imu_;
       ROS_WARN_THROTTLE(
           5.0, "depth_image_node: IMU reading refused (%zu so far): %s", refused_imu_,
           input == lio::ImuHistory::Input::kNotFinite ? "not finite" : "stamp not increasing");
     }
+  }
+
+  // The clock itself went back (a simulator restarted, a bag played in a loop): the readings
+  // belong to another timeline. A single reading with an old stamp is refused instead.
+  void checkClock() {
+    const double now = ros::Time::now().toSec();
+    if (now < last_clock_ - 0.5) {
+      ROS_WARN("depth_image_node: time went back %.2f s: IMU history and velocity cleared",
+               last_clock_ - now);
+      imu_.clear();
+      has_velocity_ = false;
+    }
+    last_clock_ = now;
   }
 
   // The odometry's velocity (base frame) turned into the IMU frame; the lever arm (the turn rate
@@ -174,6 +187,7 @@ class DepthImagePublisher {
   Eigen::Vector3d velocity_in_imu_ = Eigen::Vector3d::Zero();
   double velocity_stamp_ = 0.0;
   bool has_velocity_ = false;
+  double last_clock_ = 0.0;
   std::size_t not_deskewed_ = 0;
   std::size_t refused_imu_ = 0;
   encoding::DepthImage image_;

@@ -248,7 +248,7 @@ TEST(ImuDeskew, ConfigNamesTheBadValue) {
   EXPECT_NE(c.validate().find("gyro_bias"), std::string::npos);
 }
 
-TEST(ImuHistory, KeepsSortedRecentReadingsAndRestartsWhenTheClockGoesBack) {
+TEST(ImuHistory, KeepsSortedRecentReadings) {
   ImuHistory history(0.1);
   ImuSample s;
   for (int k = 0; k < 50; ++k) {
@@ -260,7 +260,7 @@ TEST(ImuHistory, KeepsSortedRecentReadingsAndRestartsWhenTheClockGoesBack) {
   EXPECT_DOUBLE_EQ(history.readings().back().stamp, 10.245);
   s.stamp = 10.245;
   EXPECT_EQ(history.add(s), ImuHistory::Input::kStampNotIncreasing);
-  s.stamp = 10.1;
+  s.stamp = 1.0;  // far in the past: one stray reading does not wipe the history
   EXPECT_EQ(history.add(s), ImuHistory::Input::kStampNotIncreasing);
   s.stamp = 10.3;
   s.gyro.x() = std::numeric_limits<double>::quiet_NaN();
@@ -268,12 +268,13 @@ TEST(ImuHistory, KeepsSortedRecentReadingsAndRestartsWhenTheClockGoesBack) {
   s.gyro.x() = 0.0;
   s.accel.y() = std::numeric_limits<double>::infinity();
   EXPECT_EQ(history.add(s), ImuHistory::Input::kNotFinite);
-  s.accel.y() = 0.0;
+  EXPECT_EQ(history.readings().size(), 21U);
   EXPECT_DOUBLE_EQ(history.readings().back().stamp, 10.245);
-  s.stamp = 2.0;  // the clock went back
-  EXPECT_EQ(history.add(s), ImuHistory::Input::kRestarted);
-  ASSERT_EQ(history.readings().size(), 1U);
-  EXPECT_DOUBLE_EQ(history.readings().front().stamp, 2.0);
+  history.clear();
+  s.accel.y() = 0.0;
+  s.stamp = 2.0;
+  EXPECT_EQ(history.add(s), ImuHistory::Input::kAccepted);
+  EXPECT_EQ(history.readings().size(), 1U);
 }
 
 }  // namespace

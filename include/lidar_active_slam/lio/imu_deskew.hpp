@@ -45,11 +45,11 @@ struct ImuDeskewResult {
 };
 
 /// The latest IMU readings for deskewWithImu, sorted by stamp: a reading that does not come after
-/// the newest one is refused, unless it is more than a clock jump (0.5 s) older, when the clock
-/// went back (a restarted simulator, a looped bag) and the history starts afresh from it.
+/// the newest one, or is not finite, is refused. After the clock itself went back (a restarted
+/// simulator, a looped bag) the owner clears it.
 class ImuHistory {
  public:
-  enum class Input { kAccepted, kRestarted, kStampNotIncreasing, kNotFinite };
+  enum class Input { kAccepted, kStampNotIncreasing, kNotFinite };
   /// span: seconds of readings kept behind the newest one (> 0).
   explicit ImuHistory(double span = 1.0) : span_(span) {}
   Input add(const ImuSample& sample);
