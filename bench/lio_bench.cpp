@@ -1,11 +1,13 @@
 // Per-scan cost of the odometry on simulated VLP-16 sweeps (1800 firings x 16 rings, 10 Hz) of a
 // drive through a procedural world, with the PCL GICP reference on the same sweeps.
+#include <deque>
 #include <memory>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "lidar_active_slam/lio/gicp_odometry.hpp"
+#include "lidar_active_slam/lio/imu_deskew.hpp"
 #include "lidar_active_slam/lio/lio_estimator.hpp"
 #include "lidar_active_slam/sim/drive_route.hpp"
 #include "lidar_active_slam/sim/environment.hpp"
@@ -90,6 +92,31 @@ void BM_LioScanVlp16(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(r.scans.back().points.size());
 }
 
+// The IMU-only de-skew depth_image_node runs on each raw sweep before encoding it (deskew: imu),
+// against the estimator's whole per-scan cost above: the share taken off the decision's path.
+void BM_ImuDeskewVlp16(benchmark::State& state) {
+  const Recording& r = recording();
+  std::vector<std::deque<lio::ImuSample>> readings;  // the last two sweeps' readings per scan
+  for (std::size_t k = 1; k < r.scans.size(); ++k) {
+    std::deque<lio::ImuSample> d(r.imu[k - 1].begin(), r.imu[k - 1].end());
+    d.insert(d.end(), r.imu[k].begin(), r.imu[k].end());
+    readings.push_back(std::move(d));
+  }
+  const lio::ImuDeskewConfig config;
+  common::LidarScan out;
+  std::size_t next = 15;
+  double deskewed = 0.0;
+  for (auto _ : state) {
+    const lio::ImuDeskewResult result = lio::deskewWithImu(
+        r.scans[next], readings[next - 1], Eigen::Vector3d(1.0, 0.0, 0.0), config, &out);
+    benchmark::DoNotOptimize(out.points.data());
+    deskewed += result.status == lio::ImuDeskewStatus::kDeskewed ? 1.0 : 0.0;
+    if (++next == r.scans.size()) next = 15;
+  }
+  state.counters["deskewed"] = deskewed / static_cast<double>(state.iterations());
+  state.counters["points"] = static_cast<double>(r.scans.back().points.size());
+}
+
 void BM_PclGicpScanVlp16(benchmark::State& state) {
   const Recording& r = recording();
   std::unique_ptr<lio::GicpOdometry> odometry;
@@ -117,6 +144,7 @@ void BM_PclGicpScanVlp16(benchmark::State& state) {
 }  // namespace lidar_active_slam
 
 BENCHMARK(lidar_active_slam::BM_LioScanVlp16)->Unit(benchmark::kMillisecond)->Iterations(145);
+BENCHMARK(lidar_active_slam::BM_ImuDeskewVlp16)->Unit(benchmark::kMillisecond);
 BENCHMARK(lidar_active_slam::BM_PclGicpScanVlp16)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(40)

@@ -13,6 +13,7 @@ LatencyBreakdown::LatencyBreakdown(std::vector<std::string> stages, std::size_t 
   if (stages_.size() < 2) throw std::invalid_argument("a latency chain needs at least two stages");
   if (max_pending_ == 0) throw std::invalid_argument("max_pending must be > 0");
   drops_.missing.assign(stages_.size(), 0);
+  drops_.clamped.assign(stages_.size(), 0);
 }
 
 void LatencyBreakdown::countMissing(const std::vector<double>& times, Drops* drops) const {
@@ -48,6 +49,7 @@ bool LatencyBreakdown::finishIfComplete(Chain chain) {
   for (std::size_t i = times.size() - 1; i-- > 0;) {
     if (times[i] > times[i + 1]) {
       times[i] = times[i + 1];
+      ++drops_.clamped[i];
       reordered = true;
     }
   }
@@ -156,9 +158,14 @@ std::string LatencyBreakdown::describe(const Summary& s) {
   }
   if (s.drops.reordered > 0) {
     std::snprintf(line, sizeof(line),
-                  "\n  %zu counted chains had a sighting after a later stage's (taken as that)",
+                  "\n  %zu counted chains had a sighting after a later stage's (taken as that):",
                   s.drops.reordered);
     out += line;
+    for (std::size_t i = 0; i < s.drops.clamped.size(); ++i) {
+      if (s.drops.clamped[i] == 0) continue;
+      std::snprintf(line, sizeof(line), " stage %zu in %zu;", i, s.drops.clamped[i]);
+      out += line;
+    }
   }
   if (s.drops.restamp_unmatched > 0) {
     std::snprintf(line, sizeof(line), "\n  %zu re-stamped sightings matched no open scan",

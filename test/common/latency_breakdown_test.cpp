@@ -106,6 +106,10 @@ TEST(LatencyBreakdown, TakesLateSightingsOfTheProbe) {
   ASSERT_EQ(s.samples, 2u);
   EXPECT_EQ(s.decisions, 2u);
   EXPECT_EQ(s.drops.reordered, 2u);
+  ASSERT_EQ(s.drops.clamped.size(), 4u);
+  EXPECT_EQ(s.drops.clamped[0], 0u);
+  EXPECT_EQ(s.drops.clamped[1], 2u);  // the image, in both chains
+  EXPECT_EQ(s.drops.clamped[2], 0u);
   EXPECT_NEAR(s.max_ms, 6.0, 1e-6);
   EXPECT_NEAR(s.median_share_ms[0], 3.0, 1e-6);  // scan -> image: 4 and 2 ms
   EXPECT_NEAR(s.median_share_ms[1], 0.0, 1e-6);  // image -> receipt, clamped

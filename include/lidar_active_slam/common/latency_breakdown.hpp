@@ -45,6 +45,7 @@ class LatencyBreakdown {
   struct Drops {
     std::vector<std::size_t> missing;  ///< per stage: chains without its sighting
     std::size_t reordered = 0;  ///< counted chains with a sighting later than a later stage's
+    std::vector<std::size_t> clamped;   ///< per stage: counted chains whose time was taken later's
     std::size_t restamp_unmatched = 0;  ///< restamped() sightings no open scan took
   };
 
