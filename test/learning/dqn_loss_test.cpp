@@ -45,16 +45,10 @@ Inputs randomInputs(int batch, int n1, int n2, std::mt19937_64& rng) {
   return in;
 }
 
-TEST(DoubleDqnLoss, GradientMatchesFiniteDifferences) {
-  std::mt19937_64 rng(11);
-  const int batch = 6, n1 = 9, n2 = 9;
-  BranchQ online = randomQ(batch, n1, n2, rng);
-  const BranchQ online_next = randomQ(batch, n1, n2, rng);
-  const BranchQ target_next = randomQ(batch, n1, n2, rng);
-  const Inputs in = randomInputs(batch, n1, n2, rng);
-  DqnLossWeights w;
-  w.margin = 0.3;  // below most gaps, so the margin's max has no near ties
-  const DqnLossResult r = doubleDqnLoss(online, online_next, target_next, in.view(), w);
+// Central differences of the loss against the analytic gradient, for every online Q value.
+void expectGradientMatchesFiniteDifferences(BranchQ online, const BranchQ& online_next,
+                                            const BranchQ& target_next, const Inputs& in,
+                                            const DqnLossWeights& w, const DqnLossResult& r) {
   const double h = 1e-3;
   for (int part = 0; part < 2; ++part) {
     std::vector<float>& values = part == 0 ? online.linear : online.angular;
@@ -69,6 +63,19 @@ TEST(DoubleDqnLoss, GradientMatchesFiniteDifferences) {
       EXPECT_NEAR(grad[i], (plus - minus) / (2 * h), 2e-3) << "part " << part << " index " << i;
     }
   }
+}
+
+TEST(DoubleDqnLoss, GradientMatchesFiniteDifferences) {
+  std::mt19937_64 rng(11);
+  const int batch = 6, n1 = 9, n2 = 9;
+  BranchQ online = randomQ(batch, n1, n2, rng);
+  const BranchQ online_next = randomQ(batch, n1, n2, rng);
+  const BranchQ target_next = randomQ(batch, n1, n2, rng);
+  const Inputs in = randomInputs(batch, n1, n2, rng);
+  DqnLossWeights w;
+  w.margin = 0.3;  // below most gaps, so the margin's max has no near ties
+  const DqnLossResult r = doubleDqnLoss(online, online_next, target_next, in.view(), w);
+  expectGradientMatchesFiniteDifferences(online, online_next, target_next, in, w, r);
   EXPECT_GT(r.margin_loss, 0.0);
 }
 
@@ -130,20 +137,7 @@ TEST(DoubleDqnLoss, AdviceGradientMatchesFiniteDifferences) {
   DqnLossWeights w;
   w.margin = 0.3;
   const DqnLossResult r = doubleDqnLoss(online, online_next, target_next, in.view(), w);
-  const double h = 1e-3;
-  for (int part = 0; part < 2; ++part) {
-    std::vector<float>& values = part == 0 ? online.linear : online.angular;
-    const std::vector<float>& grad = part == 0 ? r.gradient.linear : r.gradient.angular;
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      const float keep = values[i];
-      values[i] = keep + static_cast<float>(h);
-      const double plus = doubleDqnLoss(online, online_next, target_next, in.view(), w).loss;
-      values[i] = keep - static_cast<float>(h);
-      const double minus = doubleDqnLoss(online, online_next, target_next, in.view(), w).loss;
-      values[i] = keep;
-      EXPECT_NEAR(grad[i], (plus - minus) / (2 * h), 2e-3) << "part " << part << " index " << i;
-    }
-  }
+  expectGradientMatchesFiniteDifferences(online, online_next, target_next, in, w, r);
   // On a labelled sample whose expert action does not lead, the loss pushes the expert action up.
   for (int k = 0; k < batch; ++k) {
     if (in.demo[k] == 0) continue;
