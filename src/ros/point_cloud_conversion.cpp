@@ -227,17 +227,16 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
     const std::uint8_t* row_start = msg.data.data() + row * row_step;
     for (std::uint64_t column = 0; column < width; ++column) {
       const std::uint8_t* point = row_start + column * point_step;
-      const double x = xyz[0].read(point);
-      const double y = xyz[1].read(point);
-      const double z = xyz[2].read(point);
-      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+      // Tested as the floats they become: a finite FLOAT64 beyond float range would be infinite
+      // (fuzzing found one let through).
+      common::LidarPoint p;
+      p.x = static_cast<float>(xyz[0].read(point));
+      p.y = static_cast<float>(xyz[1].read(point));
+      p.z = static_cast<float>(xyz[2].read(point));
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
         ++result.dropped_nonfinite;
         continue;
       }
-      common::LidarPoint p;
-      p.x = static_cast<float>(x);
-      p.y = static_cast<float>(y);
-      p.z = static_cast<float>(z);
       if (intensity) p.intensity = static_cast<float>(intensity->read(point));
       if (ring) {
         const double value = ring->read(point);

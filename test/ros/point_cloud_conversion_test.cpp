@@ -219,6 +219,25 @@ TEST(PointCloudConversion, NonFinitePointsAreDroppedAndCounted) {
   EXPECT_EQ(result.dropped_nonfinite, 3U);
 }
 
+TEST(PointCloudConversion, Float64BeyondFloatRangeIsDroppedAsNonFinite) {
+  // Finite as doubles, infinite as the floats of a LidarPoint (found by fuzzing).
+  const sensor_msgs::PointCloud2 msg = CloudBuilder(24, false)
+                                           .field("x", 0, PointField::FLOAT64)
+                                           .field("y", 8, PointField::FLOAT64)
+                                           .field("z", 16, PointField::FLOAT64)
+                                           .point({1, 2, 3})
+                                           .point({1e300, 2, 3})
+                                           .point({1, -1e39, 3})
+                                           .point({1, 2, 3.5e38})
+                                           .build();
+  common::LidarScan scan;
+  const CloudConversionResult result = fromPointCloud2(msg, CloudConversionConfig{}, &scan);
+  ASSERT_TRUE(result.ok) << result.error;
+  ASSERT_EQ(scan.points.size(), 1U);
+  EXPECT_FLOAT_EQ(scan.points[0].x, 1.0F);
+  EXPECT_EQ(result.dropped_nonfinite, 3U);
+}
+
 TEST(PointCloudConversion, RoundTripOfTheVelodyneWriter) {
   const common::LidarScan original =
       common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);

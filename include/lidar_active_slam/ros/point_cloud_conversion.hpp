@@ -26,7 +26,7 @@ enum class TimeSource {
 struct CloudConversionResult {
   bool ok = false;
   std::string error;
-  std::size_t dropped_nonfinite = 0;  ///< NaN or infinite points left out
+  std::size_t dropped_nonfinite = 0;  ///< NaN or infinite points (as floats) left out
   TimeSource time_source = TimeSource::kAzimuth;
 };
 
