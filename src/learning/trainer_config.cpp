@@ -76,7 +76,23 @@ void emit(std::ostringstream& out, const T& value) {
   out << value;
 }
 void emit(std::ostringstream& out, bool value) { out << (value ? "true" : "false"); }
-void emit(std::ostringstream& out, const std::string& value) { out << '"' << value << '"'; }
+// A YAML double-quoted scalar: quotes, backslashes and control characters escaped (a path holding
+// a quote was written back as text that did not load; found by fuzz_config_yaml).
+void emit(std::ostringstream& out, const std::string& value) {
+  static const char* kHex = "0123456789abcdef";
+  out << '"';
+  for (const char c : value) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out << '\\' << c;
+    } else if (byte < 0x20 || byte == 0x7f) {
+      out << "\\x" << kHex[byte >> 4] << kHex[byte & 0xf];
+    } else {
+      out << c;
+    }
+  }
+  out << '"';
+}
 void emit(std::ostringstream& out, double value) {
   std::ostringstream s;
   s.precision(10);

@@ -50,6 +50,13 @@ TEST(TrainerConfig, RoundTripsThroughYaml) {
   c.model_card = "models/paper.yaml";
   const TrainerConfig back = parseTrainerConfig(toYaml(c), "round trip");
   EXPECT_EQ(toYaml(back), toYaml(c));
+  // Strings with quotes, backslashes and control characters come back as they were.
+  TrainerConfig odd = c;
+  odd.model_card = "models/com\"pact\\x.yaml";
+  odd.initial_weights = std::string("a\tb\nc") + '\x01' + "\x7f";
+  const TrainerConfig odd_back = parseTrainerConfig(toYaml(odd), "round trip");
+  EXPECT_EQ(odd_back.model_card, odd.model_card);
+  EXPECT_EQ(odd_back.initial_weights, odd.initial_weights);
   EXPECT_DOUBLE_EQ(back.worldSize(0), 21.0);
   EXPECT_DOUBLE_EQ(back.worldSize(4999), 21.0);
   EXPECT_DOUBLE_EQ(back.worldSize(5000), 30.0);
