@@ -282,7 +282,9 @@ TEST(FrontierTeacher, NearestActionAndAnExploringDemonstration) {
     if (teacher.lastLinear() > 0.05) ++moving;
     if (teacher.lastActIsAdvice()) ++advice;
     // A stop or a turn on the spot is never advice.
-    if (teacher.lastLinear() <= 0.0) EXPECT_FALSE(teacher.lastActIsAdvice());
+    if (teacher.lastLinear() <= 0.0) {
+      EXPECT_FALSE(teacher.lastActIsAdvice());
+    }
     const EnvStep s = env.step(a1, a2);
     distance = s.info.path_length;
   }
