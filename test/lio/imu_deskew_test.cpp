@@ -11,27 +11,14 @@
 #include "lidar_active_slam/common/box_room_scan.hpp"
 #include "lidar_active_slam/lio/imu_deskew.hpp"
 #include "lidar_active_slam/lio/so3.hpp"
+#include "turning_room.hpp"
 
 namespace lidar_active_slam::lio {
 namespace {
 
-const common::BoxRoom kRoom{};
-
-double surfaceDistance(const Eigen::Vector3d& p) {
-  return std::min({std::abs(p.x() - kRoom.min_x), std::abs(p.x() - kRoom.max_x),
-                   std::abs(p.y() - kRoom.min_y), std::abs(p.y() - kRoom.max_y), std::abs(p.z()),
-                   std::abs(p.z() - kRoom.height)});
-}
-
-// The IMU (body) pose at t for a drive at v along its heading while yawing at w.
-Eigen::Isometry3d bodyAt(double t, double v, double w) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = expSo3(Eigen::Vector3d(0, 0, w * t));
-  pose.translation() =
-      w == 0.0 ? Eigen::Vector3d(v * t, 0, 1.0)
-               : Eigen::Vector3d(v / w * std::sin(w * t), v / w * (1 - std::cos(w * t)), 1.0);
-  return pose;
-}
+using test_support::bodyAt;
+using test_support::kRoom;
+using test_support::surfaceDistance;
 
 // The LiDAR 0.2 m ahead of and 0.17 m above the IMU, turned 5 deg about z, as a test of the
 // lever arm: a pure turn moves it too.
