@@ -97,18 +97,8 @@ std::vector<Eigen::Vector3d> deskew(const PreprocessedScan& scan, const SweepMot
                                     const Eigen::Isometry3d& lidar_in_body) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(scan.points.size());
-  const Eigen::Isometry3d end_inverse = motion.at(scan.end_time).inverse();
-  // Poses are interpolated once per millisecond bucket: points that close in time share one.
-  double bucket_time = -1e300;
-  Eigen::Isometry3d to_end = Eigen::Isometry3d::Identity();
-  for (const common::LidarPoint& p : scan.points) {
-    const double t = scan.stamp + double(p.time);
-    if (std::abs(t - bucket_time) > 5e-4) {
-      bucket_time = t;
-      to_end = end_inverse * motion.at(t) * lidar_in_body;
-    }
-    out.push_back(to_end * Eigen::Vector3d(p.x, p.y, p.z));
-  }
+  transformSweep(scan.points, scan.stamp, motion, motion.at(scan.end_time).inverse(), lidar_in_body,
+                 [&out](std::size_t, const Eigen::Vector3d& p) { out.push_back(p); });
   return out;
 }
 

@@ -121,22 +121,15 @@ ImuDeskewResult deskewWithImu(const common::LidarScan& scan, const std::deque<Im
   const Eigen::Isometry3d end = motion.at(result.end_time);
   result.rotation = Eigen::AngleAxisd(end.linear()).angle();
 
-  // p_end = T_li^-1 T_end^-1 T(t) T_li p; poses are interpolated once per half millisecond.
-  const Eigen::Isometry3d imu_to_lidar_end = config.lidar_in_imu.inverse() * end.inverse();
-  double bucket_time = -1e300;
-  Eigen::Isometry3d to_end = Eigen::Isometry3d::Identity();
-  for (common::LidarPoint& q : out->points) {
-    const double t = scan.stamp + double(q.time);
-    if (std::abs(t - bucket_time) > 5e-4) {
-      bucket_time = t;
-      to_end = imu_to_lidar_end * motion.at(t) * config.lidar_in_imu;
-    }
-    const Eigen::Vector3d moved = to_end * Eigen::Vector3d(q.x, q.y, q.z);
-    q.x = static_cast<float>(moved.x());
-    q.y = static_cast<float>(moved.y());
-    q.z = static_cast<float>(moved.z());
-    q.time = last;
-  }
+  // p_end = T_li^-1 T_end^-1 T(t) T_li p.
+  transformSweep(scan.points, scan.stamp, motion, config.lidar_in_imu.inverse() * end.inverse(),
+                 config.lidar_in_imu, [&](std::size_t i, const Eigen::Vector3d& moved) {
+                   common::LidarPoint& q = out->points[i];
+                   q.x = static_cast<float>(moved.x());
+                   q.y = static_cast<float>(moved.y());
+                   q.z = static_cast<float>(moved.z());
+                   q.time = last;
+                 });
   result.status = ImuDeskewStatus::kDeskewed;
   return result;
 }

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+#include <cstddef>
 #include <deque>
 #include <vector>
 
@@ -51,6 +53,26 @@ class SweepMotion {
  private:
   std::vector<TimedPose> poses_;
 };
+
+/// The loop under deskew() and deskewWithImu(): for each point i (LiDAR frame, time stamp +
+/// points[i].time), `out(i, target * T(t) * lidar_in_body * p)`. T(t) is interpolated once per
+/// half millisecond: points that close in time share one pose.
+template <typename Out>
+void transformSweep(const std::vector<common::LidarPoint>& points, double stamp,
+                    const SweepMotion& motion, const Eigen::Isometry3d& target,
+                    const Eigen::Isometry3d& lidar_in_body, Out&& out) {
+  double bucket_time = -1e300;
+  Eigen::Isometry3d to_target = Eigen::Isometry3d::Identity();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const common::LidarPoint& p = points[i];
+    const double t = stamp + double(p.time);
+    if (std::abs(t - bucket_time) > 5e-4) {
+      bucket_time = t;
+      to_target = target * motion.at(t) * lidar_in_body;
+    }
+    out(i, to_target * Eigen::Vector3d(p.x, p.y, p.z));
+  }
+}
 
 /// Every point of the sweep moved to the body frame at scan.end_time: p' = T_end^-1 T(t) T_bl p,
 /// with T_bl the LiDAR in the body (IMU) frame.
