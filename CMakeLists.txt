@@ -61,6 +61,7 @@ include(cmake/learning.cmake)
 include(cmake/fuzz.cmake)
 include(cmake/lio.cmake)
 include(cmake/system.cmake)
+include(cmake/sanitize.cmake)
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

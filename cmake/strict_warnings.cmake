@@ -12,6 +12,11 @@ function(las_module target)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/include)
   target_link_libraries(${target} PUBLIC ${ARG_DEPENDS})
   las_strict_warnings(${target})
+  # Unity build (cmake/sanitize.cmake): a module's sources compiled a few to one object, so that
+  # the headers they share (Ceres, Eigen, ROS) are parsed once per batch instead of once per file.
+  if(LAS_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
 endfunction()
 
 # The repository itself, not the workspace's folder of links to it, so that ../shared resolves.

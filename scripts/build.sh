@@ -26,14 +26,27 @@ fi
 build_type=(-DCMAKE_BUILD_TYPE=Release)
 log="${LAS_ROOT}/build/build.log"
 if [ "${LAS_SANITIZE}" = 1 ]; then
-  # -O1 keeps the sanitized build and its tests quick; -g1 gives reports file:line; a first report
-  # ends the program (-fno-sanitize-recover), so that no report can pass unnoticed.
+  # clang-14, not GCC: it compiles the sanitized objects about twice as fast (a test 7.0 s of CPU
+  # against 15.6 s, a Ceres object 23 s against 30 s, measured 2026-12-18), and its UBSan honours
+  # log_path. -O1 keeps the libraries and nodes quick under the sanitizers; the test sources are
+  # compiled at -O0 (cmake/strict_warnings.cmake, LAS_SANITIZE), which halves their compile time
+  # again; -g1 gives reports file:line; a first report ends the program (-fno-sanitize-recover), so
+  # that no report can pass unnoticed. -Wno-unknown-warning-option: GCC-only warning names in
+  # pragmas (nn/kernels_x86.cpp) are no error.
   sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
-  build_type=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-              "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_CXX_FLAGS=${sanitize}"
+  build_type=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DLAS_SANITIZE=ON -DLAS_UNITY_BUILD=ON
+              -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+              "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+              "-DCMAKE_CXX_FLAGS=${sanitize} -Wno-unknown-warning-option"
               "-DCMAKE_C_FLAGS=${sanitize}" "-DCMAKE_EXE_LINKER_FLAGS=${sanitize}"
               "-DCMAKE_SHARED_LINKER_FLAGS=${sanitize}")
   log="${LAS_ROOT}/build/build-asan.log"
+  # A workspace configured with another compiler (GCC, before 2026-12-18) is configured afresh:
+  # CMake does not change the compiler of an existing build folder.
+  cache="${LAS_WS}/build/CMakeCache.txt"
+  if [ -f "${cache}" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++-14$' "${cache}"; then
+    rm -rf "${LAS_WS}/build" "${LAS_WS}/devel"
+  fi
   # Only what the tests run: the gtests (catkin's `tests` target) and the nodes the rostests
   # launch; no benchmarks (Google Benchmark is not looked for) and no tools (and so not the PCL
   # registration library only lio_offline links), which the Release workspace builds and tests.

@@ -2,9 +2,9 @@
 """JUnit helpers for scripts/test.sh.
 
   junit.py check OUT.xml NAME OK LOG   write a one-case result (OK is 1 or 0, LOG the evidence)
-  junit.py count DIR                    count the test cases of every result file under DIR, name
-                                        the failures, print "N passed, N failed"; exit 1 on any
-                                        failure or when nothing ran
+  junit.py count DIR [DIR...]           count the test cases of every result file under each DIR,
+                                        name the failures, print "N passed, N failed"; exit 1 on
+                                        any failure or when nothing ran
 """
 import os
 import sys
@@ -24,9 +24,10 @@ def write_check(out, name, ok, log):
                      % (0 if ok else 1, name, failure))
 
 
-def count(directory):
+def count(directories):
     passed, failed, skipped, failures = 0, 0, 0, []
-    for root, _, files in os.walk(directory):
+    walks = [entry for directory in directories for entry in os.walk(directory)]
+    for root, _, files in walks:
         for file_name in sorted(files):
             if not file_name.endswith(".xml"):
                 continue
@@ -59,8 +60,8 @@ def main(argv):
     if len(argv) == 6 and argv[1] == "check":
         write_check(argv[2], argv[3], argv[4] == "1", argv[5])
         return 0
-    if len(argv) == 3 and argv[1] == "count":
-        return count(argv[2])
+    if len(argv) >= 3 and argv[1] == "count":
+        return count(argv[2:])
     sys.stderr.write(__doc__)
     return 2
 

@@ -1,0 +1,22 @@
+# The sanitized workspace (make test SANITIZE=1, scripts/build.sh): what makes its build fit in CI.
+option(LAS_SANITIZE "the ASan + UBSan workspace (scripts/build.sh sets it)" OFF)
+option(LAS_UNITY_BUILD "compile each library module a batch of sources to one object" OFF)
+
+if(LAS_SANITIZE)
+  # The test sources at -O0: half their compile time under the sanitizers (clang-14, a test 2.9 s
+  # of CPU against 7.0 s at -O1), while the libraries and nodes they exercise stay at -O1. A
+  # source with its own COMPILE_OPTIONS is also left out of unity batches.
+  file(GLOB_RECURSE las_test_sources FOLLOW_SYMLINKS ${PROJECT_SOURCE_DIR}/test/*.cpp)
+  set_source_files_properties(${las_test_sources} PROPERTIES COMPILE_OPTIONS -O0)
+endif()
+
+if(LAS_UNITY_BUILD)
+  # Sources that define a file-local name another source of the same library defines too: each is
+  # compiled on its own rather than renamed.
+  set(las_unity_skip
+    src/common/map_server_io.cpp            # fail (atomic_file.cpp)
+    src/exploration/safety_filter.cpp       # kStill (action_mask.cpp), kPi (frontier_explorer.cpp)
+    src/mapping/scan_inserter.cpp           # cellOf (reference_insertion.cpp)
+    src/ros/point_cloud_conversion.cpp)     # typeName (param_reader.cpp)
+  set_source_files_properties(${las_unity_skip} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
