@@ -15,6 +15,7 @@ if(LAS_UNITY_BUILD)
   # compiled on its own rather than renamed.
   set(las_unity_skip
     src/common/map_server_io.cpp            # fail (atomic_file.cpp)
+    src/exploration/map_picture.cpp         # kFree, kUnknown, kOccupied (PlanningGrid's, -Wshadow)
     src/exploration/safety_filter.cpp       # kStill (action_mask.cpp), kPi (frontier_explorer.cpp)
     src/mapping/scan_inserter.cpp           # cellOf (reference_insertion.cpp)
     src/ros/point_cloud_conversion.cpp)     # typeName (param_reader.cpp)

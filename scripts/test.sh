@@ -4,7 +4,9 @@
 # rostest in the ASan + UBSan workspace (build/ws-asan) instead, and fails on any sanitizer report.
 set -uo pipefail
 source "$(dirname "$0")/env.sh"
-bash "${LAS_ROOT}/scripts/install-deps.sh" build test || exit 1
+purposes=(build test)
+if [ "${LAS_SANITIZE}" = 1 ]; then purposes+=(sanitize); fi
+bash "${LAS_ROOT}/scripts/install-deps.sh" "${purposes[@]}" || exit 1
 bash "${LAS_ROOT}/scripts/build.sh" || { echo "0 passed, 1 failed"; exit 1; }
 set +u; source "${LAS_WS}/devel/setup.bash"; set -u
 
