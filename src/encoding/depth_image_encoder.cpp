@@ -28,10 +28,20 @@ struct Projection {
   float rows_per_radian;
 };
 
+// A float made a valid int index: NaN (a non-finite point's azimuth or elevation) becomes 0,
+// values below 0 become 0, above `high` become `high`. A NaN converted to int is undefined
+// behaviour (UBSan stopped the encoder on a NaN point); written as selects, so the loops still
+// vectorise, and the point itself is dropped by its range test.
+inline float clampIndex(float value, float high) {
+  const float at_least_zero = value > 0.0F ? value : 0.0F;  // false for NaN
+  return at_least_zero < high ? at_least_zero : high;
+}
+
 // The column of eq. 1 from the azimuth; columns grow clockwise from the back (azimuth +pi).
 inline int columnOf(float azimuth, int width) {
+  const float width_f = static_cast<float>(width);
   const int column =
-      static_cast<int>((0.5F - azimuth * (0.5F / common::kPiF)) * static_cast<float>(width));
+      static_cast<int>(clampIndex((0.5F - azimuth * (0.5F / common::kPiF)) * width_f, width_f));
   return column >= width ? column - width : column;
 }
 
@@ -53,7 +63,7 @@ __attribute__((target_clones("avx2", "default"))) void projectByElevation(
     const int column = columnOf(common::fastAtan2(y[i], x[i]), width);
     // Elevations beyond the field of view go to the edge rows.
     const float elevation = common::fastAtan2(z[i], horizontal);
-    const float row_f = std::min(std::max((row_top - elevation) * rows_per_radian, 0.0F), last_row);
+    const float row_f = clampIndex((row_top - elevation) * rows_per_radian, last_row);
     const int row = static_cast<int>(row_f);
     const bool valid = (r >= min_range) & (r <= max_range);
     pixel[i] = valid ? row * width + column : dropped;

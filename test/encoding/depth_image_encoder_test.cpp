@@ -131,6 +131,36 @@ TEST(DepthImageEncoder, EmptyAndAllNanClouds) {
   for (const float value : from_nan.range) EXPECT_EQ(value, 80.0F);
 }
 
+// A NaN or infinite coordinate gives a NaN azimuth or elevation; its conversion to a pixel index
+// was undefined behaviour (make test SANITIZE=1 stopped here). Both row paths drop such points,
+// and a finite point beside them still lands in its pixel.
+TEST(DepthImageEncoder, NonFinitePointsAreDroppedOnBothRowPaths) {
+  constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  common::LidarScan scan;
+  scan.has_ring = true;
+  for (const float bad : {kNan, kInf, -kInf}) {
+    for (int axis = 0; axis < 3; ++axis) {
+      common::LidarPoint p = pointAt(5.0, 0.5, 1.0 * kDeg, 8);
+      (axis == 0 ? p.x : axis == 1 ? p.y : p.z) = bad;
+      scan.points.push_back(p);
+    }
+    common::LidarPoint all = pointAt(5.0, 0.5, 1.0 * kDeg, 8);
+    all.x = all.y = all.z = bad;
+    scan.points.push_back(all);
+  }
+  scan.points.push_back(pointAt(5.0, 0.5, 1.0 * kDeg, 8));
+  for (const RowSource source : {RowSource::kElevation, RowSource::kRing}) {
+    DepthImageConfig config;
+    config.row_source = source;
+    DepthImageEncoder encoder(config);
+    DepthImage image;
+    EXPECT_EQ(encoder.encode(scan, &image), 1U);
+    EXPECT_FLOAT_EQ(image.at(encoder.rowOfElevation(1.0 * kDeg), encoder.columnOfAzimuth(0.5)),
+                    5.0F);
+  }
+}
+
 TEST(DepthImageEncoder, RingAndElevationPathsAgreeOnAVlp16Scan) {
   common::LidarScan scan =
       common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.3, -0.7, 0.45);
