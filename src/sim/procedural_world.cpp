@@ -93,8 +93,14 @@ class Generator {
       const double height = uniform(0.4, 2.0);
       const std::string item = name + "_clutter_" + std::to_string(i);
       if (uniform(0.0, 1.0) < 0.6) {
-        world->addBox(item, x, y, uniform(-M_PI, M_PI), uniform(0.3, 1.2), uniform(0.3, 1.2),
-                      height);
+        // One draw a statement: the order a call's arguments are evaluated in is unspecified
+        // (GCC took these three right to left, clang left to right, so one seed made two worlds
+        // and the sanitized clang build failed SimEnvironment.FixedStepRegression). GCC's order
+        // is kept, so the worlds are the ones every build made before.
+        const double size_y = uniform(0.3, 1.2);
+        const double size_x = uniform(0.3, 1.2);
+        const double yaw = uniform(-M_PI, M_PI);
+        world->addBox(item, x, y, yaw, size_x, size_y, height);
       } else {
         world->addCylinder(item, x, y, uniform(0.1, 0.4), height);
       }
