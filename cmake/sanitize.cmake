@@ -6,7 +6,10 @@ if(LAS_SANITIZE)
   # The test sources at -O0: half their compile time under the sanitizers (clang-14, a test 2.9 s
   # of CPU against 7.0 s at -O1), while the libraries and nodes they exercise stay at -O1. A
   # source with its own COMPILE_OPTIONS is also left out of unity batches.
+  # Except the tests whose own code is the heavy part (a naive twin run on random maps): at -O0
+  # PlanningGrid's took minutes sanitized (one case 164 s of wall time at load 14).
   file(GLOB_RECURSE las_test_sources FOLLOW_SYMLINKS ${PROJECT_SOURCE_DIR}/test/*.cpp)
+  list(REMOVE_ITEM las_test_sources ${PROJECT_SOURCE_DIR}/test/exploration/planning_grid_test.cpp)
   set_source_files_properties(${las_test_sources} PROPERTIES COMPILE_OPTIONS -O0)
 endif()
 
