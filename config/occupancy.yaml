@@ -46,6 +46,8 @@ obstacle_max_height: 0.40      # up to this: obstacle (marks occupied); higher: 
 ground_cell_size: 1.0          # cells of the local-ground (lowest return) estimate
 max_ground_slope: 0.015        # local ground within +-slope * distance of the robot's ground
 ray_merge_angle: 0.001         # returns of one firing share a free ray; 0: a ray per return
+protected_tail_fraction: 0.2   # a ray's last 20 % (at least protected_tail_min) does not clear
+protected_tail_min: 0.4        # cells already occupied: grazing rays would erode thin walls
 max_coordinate: 1000000.0      # poses beyond are refused
 base_link_height: 0.0          # base_frame origin above the ground under the wheels
 

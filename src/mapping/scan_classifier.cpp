@@ -41,6 +41,14 @@ std::string ProjectionConfig::validate() const {
   if (!std::isfinite(ray_merge_angle) || ray_merge_angle < 0.0 || ray_merge_angle > 0.1) {
     return badValue("ray_merge_angle", ray_merge_angle, "must be in [0, 0.1] rad");
   }
+  if (!std::isfinite(protected_tail_fraction) || protected_tail_fraction < 0.0 ||
+      protected_tail_fraction > 1.0) {
+    return badValue("protected_tail_fraction", protected_tail_fraction, "must be in [0, 1]");
+  }
+  if (!std::isfinite(protected_tail_min) || protected_tail_min < 0.0 ||
+      protected_tail_min > max_range) {
+    return badValue("protected_tail_min", protected_tail_min, "must be in [0, max_range] m");
+  }
   if (!std::isfinite(max_coordinate) || max_coordinate <= max_range || max_coordinate > 1.0e7) {
     return badValue("max_coordinate", max_coordinate, "must be in (max_range, 1e7] m");
   }

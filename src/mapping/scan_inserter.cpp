@@ -14,6 +14,7 @@ namespace {
 
 constexpr std::uint8_t kRay = 1;
 constexpr std::uint8_t kReturn = 2;
+constexpr std::uint8_t kTail = 4;
 constexpr int kTile = OccupancyGrid2D::kTileSize;
 constexpr int kTileBits = OccupancyGrid2D::kTileBits;
 
@@ -45,16 +46,31 @@ ScanInserter::ScanInserter(const ProjectionConfig& config, double grid_resolutio
   window_.assign(static_cast<std::size_t>(window_side_) * window_side_, 0);
 }
 
-void ScanInserter::traceFree(const RayLine& line, std::int64_t sensor_index,
+int protectedTailColumns(const ProjectionConfig& config, double resolution, double free_dx,
+                         double free_dy, const RayLine& line) {
+  if (config.protected_tail_fraction <= 0.0 && config.protected_tail_min <= 0.0) return 0;
+  const double length = std::sqrt(free_dx * free_dx + free_dy * free_dy);
+  if (length <= 0.0) return 0;
+  const double tail = std::max(config.protected_tail_min, config.protected_tail_fraction * length);
+  // The tail's extent along the major axis, in columns.
+  const double major = std::max(std::fabs(free_dx), std::fabs(free_dy));
+  const double columns = std::ceil(tail * major / length / resolution);
+  return columns >= line.columns ? line.columns : static_cast<int>(columns);
+}
+
+void ScanInserter::traceFree(const RayLine& line, int tail_columns, std::int64_t sensor_index,
                              std::uint8_t* window) const {
   const std::int64_t side = window_side_;
   window[sensor_index + line.start_y * side + line.start_x] |= kRay;
-  window[sensor_index + line.end_y * side + line.end_x] |= kRay;
+  // The end cell belongs to the tail whenever there is one (a tail of 0 columns still ends there).
+  const bool tail = config_.protected_tail_fraction > 0.0 || config_.protected_tail_min > 0.0;
+  window[sensor_index + line.end_y * side + line.end_x] |= tail ? kTail : kRay;
+  const int body = line.columns - tail_columns;
   std::int64_t minor = line.minor;
   if (line.x_major) {
     std::int64_t column = sensor_index + line.first;
     for (int k = 0; k < line.columns; ++k) {
-      window[column + RayLine::cellOf(minor) * side] |= kRay;
+      window[column + RayLine::cellOf(minor) * side] |= k < body ? kRay : kTail;
       column += line.step;
       minor += line.slope;
     }
@@ -62,7 +78,7 @@ void ScanInserter::traceFree(const RayLine& line, std::int64_t sensor_index,
     std::int64_t row = sensor_index + line.first * side;
     const std::int64_t row_step = line.step * side;
     for (int k = 0; k < line.columns; ++k) {
-      window[row + RayLine::cellOf(minor)] |= kRay;
+      window[row + RayLine::cellOf(minor)] |= k < body ? kRay : kTail;
       row += row_step;
       minor += line.slope;
     }
@@ -115,7 +131,8 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
     // A line stays in the box of its end cells (the start is the sensor's cell), give or take the
     // one cell its fixed-point minor coordinate can round across: the box is widened by one below.
     touch(line.end_x, line.end_y);
-    traceFree(line, start, window);
+    traceFree(line, protectedTailColumns(config_, resolution_, c.free_dx, c.free_dy, line), start,
+              window);
   };
   const bool merge = config_.ray_merge_angle > 0.0;
   const auto merge_angle = static_cast<float>(config_.ray_merge_angle);
@@ -179,7 +196,7 @@ InsertStats ScanInserter::insert(const std::vector<common::LidarPoint>& points,
           std::memset(flags + word_index * 8, 0, sizeof(word));
           grid->applyFlags8(tile, (row << kTileBits) | (word_index * 8), word);
           // One bit per byte at bit 0: a multiply sums the bytes into the top byte.
-          updated_cells += (((word | (word >> 1)) & kLowBits) * kLowBits) >> 56;
+          updated_cells += (((word | (word >> 1) | (word >> 2)) & kLowBits) * kLowBits) >> 56;
           occupied_cells += (((word >> 1) & kLowBits) * kLowBits) >> 56;
         }
       }

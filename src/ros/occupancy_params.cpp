@@ -70,6 +70,8 @@ OccupancyNodeConfig loadOccupancyNodeConfig(const ParamReader& params) {
   params.get("ground_cell_size", &m.projection.ground_cell_size);
   params.get("max_ground_slope", &m.projection.max_ground_slope);
   params.get("ray_merge_angle", &m.projection.ray_merge_angle);
+  params.get("protected_tail_fraction", &m.projection.protected_tail_fraction);
+  params.get("protected_tail_min", &m.projection.protected_tail_min);
   params.get("max_coordinate", &m.projection.max_coordinate);
   params.get("local_map_size", &m.local_map.size);
   params.get("local_map_resolution", &m.local_map.resolution);

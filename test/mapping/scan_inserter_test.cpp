@@ -1,6 +1,7 @@
 #include "lidar_active_slam/mapping/scan_inserter.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -231,6 +232,114 @@ TEST(ScanInserter, ConfigErrorsNameTheField) {
   config = ProjectionConfig{};
   config.ray_merge_angle = -4.0;
   EXPECT_NE(config.validate().find("ray_merge_angle = -4"), std::string::npos);
+  config = ProjectionConfig{};
+  config.protected_tail_fraction = 1.5;
+  EXPECT_NE(config.validate().find("protected_tail_fraction = 1.5"), std::string::npos);
+  config = ProjectionConfig{};
+  config.protected_tail_min = -0.1;
+  EXPECT_NE(config.validate().find("protected_tail_min"), std::string::npos);
+}
+
+// Drives along a 2 m wide corridor, a scan every 0.5 m, and counts the columns of the wall beside
+// and ahead of the robot (x in [first, last]) where no cell of the wall's two rows is occupied.
+int corridorWallGaps(const ProjectionConfig& config, double first, double last,
+                     int* free_wall_cells) {
+  const common::BoxRoom corridor{-3.0, 90.0, -1.0, 1.0, 3.0};
+  OccupancyGrid2D grid(OccupancyGridConfig{});
+  ScanInserter inserter(config, grid.resolution());
+  for (double x = 0.0; x <= 20.0; x += 0.5) {
+    inserter.insert(roomScanInMap(corridor, x, 0.1, 0.32), {x, 0.1, 0.32, 0.0}, &grid);
+  }
+  int gaps = 0;
+  *free_wall_cells = 0;
+  for (double x = first; x <= last; x += grid.resolution()) {
+    for (const double wall : {-1.0, 1.0}) {
+      // The wall face lies on a cell border: its returns fall in the rows either side of it.
+      const CellIndex inside = grid.cellOf(x, wall - 0.5 * wall * grid.resolution());
+      const CellIndex outside = grid.cellOf(x, wall + 0.5 * wall * grid.resolution());
+      const bool occupied = grid.state(inside) == CellState::kOccupied ||
+                            grid.state(outside) == CellState::kOccupied;
+      gaps += occupied ? 0 : 1;
+      *free_wall_cells += grid.state(outside) == CellState::kFree ? 1 : 0;
+    }
+  }
+  return gaps;
+}
+
+TEST(ScanInserter, GrazingRaysDoNotEraseACorridorWall) {
+  // Without the protected tail, rays to far returns of a wall cross its nearer cells just before
+  // their ends, more often than returns fall in those cells: the wall ahead erodes into free gaps.
+  ProjectionConfig unprotected;
+  unprotected.protected_tail_fraction = 0.0;
+  unprotected.protected_tail_min = 0.0;
+  int unprotected_free = 0;
+  const int unprotected_gaps = corridorWallGaps(unprotected, 0.0, 40.0, &unprotected_free);
+  int protected_free = 0;
+  const int protected_gaps = corridorWallGaps(ProjectionConfig{}, 0.0, 40.0, &protected_free);
+  std::printf("wall columns without an occupied cell over x in [0, 40]: %d unprotected, %d "
+              "protected; free cells behind the wall face: %d, %d\n",
+              unprotected_gaps, protected_gaps, unprotected_free, protected_free);
+  EXPECT_GT(unprotected_gaps, 20);  // the defect the tail is for, seen at this geometry
+  EXPECT_LE(protected_gaps, 2);
+  EXPECT_EQ(protected_free, 0);
+}
+
+TEST(ScanInserter, FastPathEqualsTheReferenceWhereTheTailProtects) {
+  // Along a corridor the protected tail decides many cells (the test above): both twins must
+  // decide them alike, scan after scan.
+  ProjectionConfig config;
+  config.ray_merge_angle = 0.0;
+  ProjectionConfig unprotected = config;
+  unprotected.protected_tail_fraction = 0.0;
+  unprotected.protected_tail_min = 0.0;
+  const common::BoxRoom corridor{-3.0, 60.0, -1.0, 1.0, 3.0};
+  OccupancyGrid2D fast(OccupancyGridConfig{});
+  OccupancyGrid2D reference(OccupancyGridConfig{});
+  OccupancyGrid2D plain(OccupancyGridConfig{});
+  ScanInserter inserter(config, fast.resolution());
+  for (double x = 0.0; x <= 12.0; x += 1.5) {
+    const std::vector<common::LidarPoint> points = roomScanInMap(corridor, x, -0.2, 0.32);
+    const SensorOrigin origin{x, -0.2, 0.32, 0.0};
+    const InsertStats a = inserter.insert(points, origin, &fast);
+    const InsertStats b = insertScanReference(config, points, origin, &reference);
+    insertScanReference(unprotected, points, origin, &plain);
+    EXPECT_EQ(a.free_cells, b.free_cells);
+    EXPECT_EQ(a.occupied_cells, b.occupied_cells);
+  }
+  std::size_t compared = 0;
+  std::size_t protected_cells = 0;
+  fast.forEachTile([&](const OccupancyGrid2D::Tile& tile) {
+    const OccupancyGrid2D::Tile* twin = reference.findTile(tile.tile_x, tile.tile_y);
+    ASSERT_NE(twin, nullptr);
+    for (int i = 0; i < OccupancyGrid2D::kTileCells; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      ASSERT_EQ(tile.log_odds[k], twin->log_odds[k]);
+      const CellIndex cell{tile.tile_x * 64 + (i & 63), tile.tile_y * 64 + (i >> 6)};
+      protected_cells += tile.log_odds[k] != plain.logOdds(cell) ? 1 : 0;
+      ++compared;
+    }
+  });
+  EXPECT_GT(compared, 0U);
+  EXPECT_GT(protected_cells, 50U);  // the tail changed the map: the comparison covers it
+  EXPECT_EQ(fast.informationFixed(), reference.informationFixed());
+  EXPECT_EQ(fast.knownCells(), reference.knownCells());
+}
+
+TEST(ScanInserter, ProtectedTailStillClearsWhatMoved) {
+  // A cell held occupied (a person who has walked away) is cleared by rays that pass it on their
+  // way to a farther return, and the tail still clears unknown cells just before a wall.
+  const common::BoxRoom room;  // x in [-10, 10]
+  OccupancyGrid2D grid(OccupancyGridConfig{});
+  const CellIndex person = grid.cellOf(4.0, 0.3);
+  for (int i = 0; i < 5; ++i) grid.update(person, true);
+  ASSERT_EQ(grid.state(person), CellState::kOccupied);
+  ScanInserter inserter(ProjectionConfig{}, grid.resolution());
+  for (int i = 0; i < 12; ++i) {  // a clamped cell needs nine misses to turn free
+    inserter.insert(roomScanInMap(room, 0.0, 0.3, 0.32), {0.0, 0.3, 0.32, 0.0}, &grid);
+  }
+  EXPECT_EQ(grid.state(person), CellState::kFree);
+  EXPECT_EQ(stateAt(grid, 9.7, 0.3), CellState::kFree);  // just before the east wall
+  EXPECT_TRUE(occupiedNear(grid, 10.0, 0.3));
 }
 
 }  // namespace

@@ -113,16 +113,18 @@ class OccupancyGrid2D {
   }
 
   /// The bulk path of ScanInserter: eight consecutive cells from `index` (a multiple of 8), one
-  /// flag byte each in `flags` (0: untouched, 1: miss, 2 or 3: hit). The eight clamped sums are
-  /// computed branch-free; only cells whose value changed pay for the bookkeeping, and in a mapped
-  /// area most cells already sit at a clamp.
+  /// flag byte each in `flags` (0: untouched, bit 1 set: hit, else bit 0: miss, else bit 2: a miss
+  /// unless the cell is occupied now). The eight clamped sums are computed branch-free; only cells
+  /// whose value changed pay for the bookkeeping, and in a mapped area most cells already sit at a
+  /// clamp.
   void applyFlags8(Tile* tile, int index, std::uint64_t flags) {
     float* cells = tile->log_odds.data() + index;
     float updated[8];
     int changed = 0;
     for (int j = 0; j < 8; ++j) {
       const auto flag = static_cast<std::uint8_t>(flags >> (8 * j));
-      const float delta = (flag & 2) != 0 ? hit_ : ((flag & 1) != 0 ? miss_ : 0.0F);
+      const bool miss = (flag & 1) != 0 || ((flag & 4) != 0 && cells[j] < occupied_l_);
+      const float delta = (flag & 2) != 0 ? hit_ : (miss ? miss_ : 0.0F);
       float u = cells[j] + delta;
       u = u < min_l_ ? min_l_ : (u > max_l_ ? max_l_ : u);
       updated[j] = u;

@@ -24,6 +24,14 @@ struct ProjectionConfig {
   /// Consecutive returns within this azimuth (rad) of the first of their run share one free-space
   /// ray, the longest: the 16 beams of a firing. 0: a ray per return.
   double ray_merge_angle = 0.001;
+  /// The end of every free ray, its last `protected_tail_fraction` of its length but at least
+  /// `protected_tail_min` m, does not clear a cell the map already holds occupied (it still clears
+  /// unknown and free ones). A ray that grazes a wall on its way to a farther return of the same
+  /// wall crosses the wall's own cells just before its end, and beyond a few metres such crossings
+  /// outnumber the returns in a cell: without this a thin wall ahead erodes into free gaps, which
+  /// look like frontiers into the room behind it. 0 and 0: every cell of a ray is a miss.
+  double protected_tail_fraction = 0.2;
+  double protected_tail_min = 0.4;  ///< m
   double max_coordinate =
       1.0e6;  ///< m; poses and points beyond are refused (cell indices stay int32)
   std::string validate() const;
