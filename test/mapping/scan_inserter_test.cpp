@@ -257,8 +257,8 @@ int corridorWallGaps(const ProjectionConfig& config, double first, double last,
       // The wall face lies on a cell border: its returns fall in the rows either side of it.
       const CellIndex inside = grid.cellOf(x, wall - 0.5 * wall * grid.resolution());
       const CellIndex outside = grid.cellOf(x, wall + 0.5 * wall * grid.resolution());
-      const bool occupied = grid.state(inside) == CellState::kOccupied ||
-                            grid.state(outside) == CellState::kOccupied;
+      const bool occupied =
+          grid.state(inside) == CellState::kOccupied || grid.state(outside) == CellState::kOccupied;
       gaps += occupied ? 0 : 1;
       *free_wall_cells += grid.state(outside) == CellState::kFree ? 1 : 0;
     }
@@ -276,9 +276,10 @@ TEST(ScanInserter, GrazingRaysDoNotEraseACorridorWall) {
   const int unprotected_gaps = corridorWallGaps(unprotected, 0.0, 40.0, &unprotected_free);
   int protected_free = 0;
   const int protected_gaps = corridorWallGaps(ProjectionConfig{}, 0.0, 40.0, &protected_free);
-  std::printf("wall columns without an occupied cell over x in [0, 40]: %d unprotected, %d "
-              "protected; free cells behind the wall face: %d, %d\n",
-              unprotected_gaps, protected_gaps, unprotected_free, protected_free);
+  std::printf(
+      "wall columns without an occupied cell over x in [0, 40]: %d unprotected, %d "
+      "protected; free cells behind the wall face: %d, %d\n",
+      unprotected_gaps, protected_gaps, unprotected_free, protected_free);
   EXPECT_GT(unprotected_gaps, 20);  // the defect the tail is for, seen at this geometry
   EXPECT_LE(protected_gaps, 2);
   EXPECT_EQ(protected_free, 0);
