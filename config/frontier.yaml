@@ -40,7 +40,9 @@ lookahead_distance: 1.2            # at full speed (0.5 m + 0.4 s x speed)
 rotate_in_place_angle: 0.9         # rad; larger heading errors turn on the spot
 heading_gain: 1.5
 goal_tolerance: 0.4
-slow_distance: 1.5                 # clearance below which the speed falls
+slow_distance: 1.5                 # clearance ahead (in the band driving straight sweeps) below which the speed falls
+slow_distance_side: 0.5            # clearance beside or diagonally ahead below which the speed falls
+side_band: 0.15                    # m beyond the body's half width that still counts as ahead
 min_speed: 0.25
 body_length: 0.612
 body_width: 0.580

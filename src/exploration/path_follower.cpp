@@ -34,6 +34,12 @@ std::string FollowerConfig::validate() const {
   if (!positive(slow_distance)) {
     return common::badValue("slow_distance", slow_distance, "must be > 0 m");
   }
+  if (!positive(slow_distance_side)) {
+    return common::badValue("slow_distance_side", slow_distance_side, "must be > 0 m");
+  }
+  if (!std::isfinite(side_band) || side_band < 0.0) {
+    return common::badValue("side_band", side_band, "must be >= 0 m");
+  }
   if (!std::isfinite(min_speed) || min_speed < 0.0 || min_speed > max_linear_speed) {
     return common::badValue("min_speed", min_speed, "must be in [0, max_linear_speed] m/s");
   }
@@ -85,6 +91,31 @@ double PathFollower::clearance(const Obstacles& obstacles) const {
     best = std::min(best, std::max(0.0, outlineDistance(p.x, p.y, hx, hy) - half_cell));
   }
   return best;
+}
+
+PathFollower::Clearances PathFollower::clearances(const Obstacles& obstacles) const {
+  const double hx = 0.5 * config_.body_length;
+  const double hy = 0.5 * config_.body_width;
+  const double band = hy + config_.side_band;
+  Clearances best{std::numeric_limits<double>::infinity(),
+                  std::numeric_limits<double>::infinity()};
+  const auto visit = [&](const Point2& p, double shrink) {
+    if (p.x > hx && std::fabs(p.y) <= band) {
+      best.ahead = std::min(best.ahead, std::max(0.0, p.x - hx - shrink));
+    } else {
+      best.side = std::min(best.side, std::max(0.0, outlineDistance(p.x, p.y, hx, hy) - shrink));
+    }
+  };
+  for (const Point2& p : obstacles.scan) visit(p, 0.0);
+  for (const Point2& p : obstacles.map_cells) visit(p, 0.5 * obstacles.cell_size);
+  return best;
+}
+
+double PathFollower::clearanceSpeed(const Obstacles& obstacles) const {
+  const Clearances c = clearances(obstacles);
+  const double scale = std::min(std::clamp(c.ahead / config_.slow_distance, 0.0, 1.0),
+                                std::clamp(c.side / config_.slow_distance_side, 0.0, 1.0));
+  return std::max(config_.min_speed, scale * config_.max_linear_speed);
 }
 
 bool PathFollower::safe(double linear, double angular, const Obstacles& obstacles,
@@ -236,11 +267,7 @@ FollowCommand PathFollower::follow(const Pose2D& pose, const Obstacles& obstacle
     w = std::clamp(config_.heading_gain * alpha, -config_.max_angular_speed,
                    config_.max_angular_speed);
   } else {
-    const double clearance_now = clearance(obstacles);
-    const double slow =
-        std::clamp(clearance_now / config_.slow_distance, 0.0, 1.0) * config_.max_linear_speed;
-    v = std::max(config_.min_speed, slow) *
-        (1.0 - 0.6 * std::fabs(alpha) / config_.rotate_in_place_angle);
+    v = clearanceSpeed(obstacles) * (1.0 - 0.6 * std::fabs(alpha) / config_.rotate_in_place_angle);
     const double distance = std::max(std::hypot(target.x, target.y), 1e-3);
     const double curvature = 2.0 * std::sin(alpha) / distance;
     w = v * curvature;

@@ -56,6 +56,8 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("heading_gain", &f.heading_gain);
   params.get("goal_tolerance", &f.goal_tolerance);
   params.get("slow_distance", &f.slow_distance);
+  params.get("slow_distance_side", &f.slow_distance_side);
+  params.get("side_band", &f.side_band);
   params.get("min_speed", &f.min_speed);
   params.get("body_length", &f.body_length);
   params.get("body_width", &f.body_width);

@@ -1,6 +1,7 @@
 #include "lidar_active_slam/exploration/path_follower.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -56,14 +57,41 @@ TEST(PathFollower, AnObstacleOnThePathInTheLatestScanStopsTheRobot) {
   EXPECT_EQ(c.status, FollowStatus::kBlocked);
   EXPECT_EQ(c.linear, 0.0);
   EXPECT_EQ(c.angular, 0.0);
-  // A point beside the path (0.9 m off) does not block it, but slows the robot down.
-  scan.scan = {{1.0, 0.9}};
+  // A point beside the path (0.6 m off, 0.3 m from the body) does not block it, but slows the
+  // robot down.
+  scan.scan = {{0.6, 0.6}};
   scan.unmapped = scan.scan;
   const FollowCommand beside = f.follow(Pose2D{0.0, 0.0, 0.0}, scan);
   EXPECT_EQ(beside.status, FollowStatus::kFollowing);
   const FollowCommand clear = f.follow(Pose2D{0.0, 0.0, 0.0}, Obstacles{});
   EXPECT_LT(beside.linear, clear.linear);
   EXPECT_GT(beside.linear, 0.0);
+}
+
+TEST(PathFollower, DrivesANarrowCorridorAtSpeedButSlowsForWhatIsAhead) {
+  // A 1.4 m corridor (env-3's): walls 0.41 m from either side of the body, mapped and scanned.
+  PathFollower f{FollowerConfig{}};
+  f.setPath(straightPath());
+  Obstacles corridor;
+  for (double x = -2.0; x <= 8.0; x += 0.2) {
+    corridor.map_cells.push_back({x, 0.7 + 0.1});
+    corridor.map_cells.push_back({x, -0.7 - 0.1});
+    corridor.scan.push_back({x, 0.7});
+    corridor.scan.push_back({x, -0.7});
+  }
+  const PathFollower::Clearances c = f.clearances(corridor);
+  EXPECT_NEAR(c.side, 0.41, 1e-9);
+  EXPECT_EQ(c.ahead, std::numeric_limits<double>::infinity());
+  FollowCommand command;
+  for (int i = 0; i < 5; ++i) command = f.follow(Pose2D{0.0, 0.0, 0.0}, corridor);
+  EXPECT_EQ(command.status, FollowStatus::kFollowing);
+  EXPECT_NEAR(command.linear, 0.41 / 0.5 * 1.8, 1e-6);  // was 0.49 m/s with one clearance rule
+  // The same clearance straight ahead slows it to a crawl (the swept check does the rest).
+  Obstacles ahead;
+  ahead.map_cells = {{0.306 + 0.41 + 0.1, 0.2}};
+  EXPECT_NEAR(f.clearances(ahead).ahead, 0.41, 1e-9);
+  EXPECT_NEAR(f.clearanceSpeed(ahead), 0.41 / 1.5 * 1.8, 1e-9);
+  EXPECT_DOUBLE_EQ(f.clearanceSpeed(Obstacles{}), 1.8);
 }
 
 TEST(PathFollower, SlowsAndStopsBeforeAnObstacleOnlyTheMapShows) {
@@ -154,6 +182,12 @@ TEST(FollowerConfig, TheLimitsAreThePolicysAndBadValuesAreNamed) {
   c = FollowerConfig{};
   c.min_speed = 3.0;
   EXPECT_NE(c.validate().find("min_speed"), std::string::npos);
+  c = FollowerConfig{};
+  c.slow_distance_side = 0.0;
+  EXPECT_NE(c.validate().find("slow_distance_side = 0"), std::string::npos);
+  c = FollowerConfig{};
+  c.side_band = -1.0;
+  EXPECT_NE(c.validate().find("side_band"), std::string::npos);
   EXPECT_EQ(FollowerConfig{}.validate(), "");
 }
 

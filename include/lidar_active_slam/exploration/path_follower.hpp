@@ -27,7 +27,12 @@ struct FollowerConfig {
   double rotate_in_place_angle = 0.9;       ///< rad; larger heading errors turn on the spot
   double heading_gain = 1.5;                ///< rad/s per rad of heading error on the spot
   double goal_tolerance = 0.4;              ///< m from the path's end: arrived
-  double slow_distance = 1.5;               ///< m of clearance below which the speed falls
+  double slow_distance = 1.5;  ///< m of clearance ahead (in the band driving straight sweeps)
+                               ///< below which the speed falls
+  /// m of clearance elsewhere (beside, diagonally ahead, behind) below which the speed falls: a
+  /// 1.4 m corridor leaves 0.41 m either side of the body, and is driven at 1.5 m/s, not 0.5.
+  double slow_distance_side = 0.5;
+  double side_band = 0.15;  ///< m beyond the body's half width that still counts as ahead
   double min_speed = 0.25;                  ///< m/s floor of that slow-down
   double body_length = 0.612;               ///< m (Scout-mini)
   double body_width = 0.580;                ///< m
@@ -84,6 +89,16 @@ class PathFollower {
   bool safe(double linear, double angular, const Obstacles& obstacles, double floor = -1.0) const;
   /// The nearest obstacle's distance to the body outline now (m, 0 inside it).
   double clearance(const Obstacles& obstacles) const;
+  /// The same split in two: obstacles straight ahead of the front (within the body's half width
+  /// plus side_band; m from the front) and all others (m from the outline).
+  struct Clearances {
+    double ahead;
+    double side;
+  };
+  Clearances clearances(const Obstacles& obstacles) const;
+  /// The speed the clearances allow: max_linear_speed scaled by the tighter of ahead /
+  /// slow_distance and side / slow_distance_side, at least min_speed.
+  double clearanceSpeed(const Obstacles& obstacles) const;
   /// The largest fraction of (linear, angular) in {1, 1/2, 1/4} that is safe; 0 when none is.
   double safeFraction(double linear, double angular, const Obstacles& obstacles) const;
 
