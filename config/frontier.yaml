@@ -17,6 +17,7 @@ warn_period: 2.0
 # Planning (explore_lite names)
 planner_frequency: 2.0             # Hz of replanning, and whenever the goal stops being a frontier
 min_frontier_size: 0.6             # m of frontier; smaller clusters are ignored
+min_unknown_area: 4.0              # m^2; a frontier onto a smaller enclosed unknown pocket (inside a box) is none
 potential_scale: 1.0               # weight of the path length (m)
 gain_scale: 0.0                    # weight of the frontier size (m); 0: plain nearest frontier
 progress_timeout: 20.0             # s without progress: blacklist the goal (progress: progress_distance

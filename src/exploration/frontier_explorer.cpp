@@ -164,17 +164,25 @@ bool FrontierExplorer::planDue(double now) const {
   return force_plan_ || now - last_plan_ >= 1.0 / config_.planner_frequency;
 }
 
-bool FrontierExplorer::goalStillFrontier(const PlanningGrid& grid) const {
+bool FrontierExplorer::goalStillFrontier(const PlanningGrid& grid) {
   if (!plan_.found) return false;
   const mapping::CellIndex g = grid.cellOf(plan_.goal.x, plan_.goal.y);
+  std::vector<int>& cells = goal_frontier_cells_;
+  cells.clear();
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       if (grid.contains(g.x + dx, g.y + dy) && grid.frontier(grid.indexOf(g.x + dx, g.y + dy))) {
-        return true;
+        cells.push_back(grid.indexOf(g.x + dx, g.y + dy));
       }
     }
   }
-  return false;
+  if (cells.empty()) return false;
+  // A goal whose unknown side has since turned out to be a small enclosed pocket is none.
+  const double area = config_.planner.min_unknown_area;
+  if (area <= 0.0) return true;
+  const int max_cells =
+      static_cast<int>(std::ceil(area / (grid.resolution() * grid.resolution()) - 1e-9));
+  return !enclosedUnknownPocket(grid, cells, max_cells, &workspace_);
 }
 
 void FrontierExplorer::collectMapObstacles(const Pose2D& pose, const PlanningGrid& grid) {

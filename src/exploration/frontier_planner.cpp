@@ -146,6 +146,9 @@ std::string FrontierPlannerConfig::validate() const {
   if (!std::isfinite(potential_scale) || potential_scale < 0.0) {
     return common::badValue("potential_scale", potential_scale, "must be >= 0");
   }
+  if (!std::isfinite(min_unknown_area) || min_unknown_area < 0.0 || min_unknown_area > 1.0e4) {
+    return common::badValue("min_unknown_area", min_unknown_area, "must be in [0, 1e4] m^2");
+  }
   if (!std::isfinite(gain_scale) || gain_scale < 0.0) {
     return common::badValue("gain_scale", gain_scale, "must be >= 0");
   }
@@ -185,13 +188,57 @@ void SearchWorkspace::prepare(std::size_t cells) {
     label.assign(cells, -1);
     label_visit.assign(cells, 0);
     generation = 0;
+    pocket_visit.assign(cells, 0);
+    pocket_generation = 0;
   }
   ++generation;
 }
 
+bool enclosedUnknownPocket(const PlanningGrid& grid, const std::vector<int>& frontier_cells,
+                           int max_cells, SearchWorkspace* ws) {
+  const int w = grid.width();
+  const int h = grid.height();
+  if (ws->pocket_visit.size() != static_cast<std::size_t>(w) * h) {
+    ws->pocket_visit.assign(static_cast<std::size_t>(w) * h, 0);
+    ws->pocket_generation = 0;
+  }
+  if (++ws->pocket_generation == 0) {  // wrapped: old marks could match again
+    std::fill(ws->pocket_visit.begin(), ws->pocket_visit.end(), 0);
+    ws->pocket_generation = 1;
+  }
+  const std::uint32_t g = ws->pocket_generation;
+  std::vector<int>& queue = ws->pocket_queue;
+  queue.clear();
+  // Breadth-first over the unknown cells, from the frontier cells' unknown neighbours.
+  const auto expand = [&](int u) {
+    const int ux = u % w;
+    const int uy = u / w;
+    for (int k = 0; k < 8; ++k) {
+      const int vx = ux + kDx[k];
+      const int vy = uy + kDy[k];
+      if (vx < 0 || vy < 0 || vx >= w || vy >= h) return false;  // the edge: open
+      const int v = vy * w + vx;
+      const auto vi = static_cast<std::size_t>(v);
+      if (grid.state(v) != PlanningGrid::kUnknown || ws->pocket_visit[vi] == g) continue;
+      ws->pocket_visit[vi] = g;
+      queue.push_back(v);
+      if (static_cast<int>(queue.size()) >= max_cells) return false;  // large enough: open
+    }
+    return true;
+  };
+  for (const int u : frontier_cells) {
+    if (!expand(u)) return false;
+  }
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    if (!expand(queue[q])) return false;
+  }
+  return true;
+}
+
 std::vector<FrontierCluster> findFrontierClusters(const PlanningGrid& grid, int min_cells,
                                                   const std::vector<Point2>& blacklist,
-                                                  double blacklist_radius, SearchWorkspace* ws) {
+                                                  double blacklist_radius, SearchWorkspace* ws,
+                                                  int max_pocket_cells) {
   ws->prepare(static_cast<std::size_t>(grid.width()) * grid.height());
   const std::uint32_t g = ws->generation;
   std::vector<FrontierCluster> clusters;
@@ -240,7 +287,9 @@ std::vector<FrontierCluster> findFrontierClusters(const PlanningGrid& grid, int 
         cluster.cells = static_cast<int>(ws->queue.size());
         cluster.centroid = {sx / cluster.cells, sy / cluster.cells};
         int id = -1;
-        if (cluster.cells >= min_cells) {
+        if (cluster.cells >= min_cells &&
+            (max_pocket_cells <= 0 ||
+             !enclosedUnknownPocket(grid, ws->queue, max_pocket_cells, ws))) {
           id = static_cast<int>(clusters.size());
           clusters.push_back(cluster);
         }
@@ -260,8 +309,10 @@ PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
   if (start < 0) return none;
   const int min_cells =
       std::max(1, static_cast<int>(std::ceil(config.min_frontier_size / grid.resolution() - 1e-9)));
-  std::vector<FrontierCluster> clusters =
-      findFrontierClusters(grid, min_cells, blacklist, config.blacklist_radius, ws);
+  const int max_pocket_cells = static_cast<int>(
+      std::ceil(config.min_unknown_area / (grid.resolution() * grid.resolution()) - 1e-9));
+  std::vector<FrontierCluster> clusters = findFrontierClusters(
+      grid, min_cells, blacklist, config.blacklist_radius, ws, max_pocket_cells);
   int usable = 0;
   double largest = 0.0;
   for (FrontierCluster& c : clusters) {

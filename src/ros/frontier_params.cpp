@@ -41,6 +41,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("inflation_radius", &e.costmap.inflation_radius);
   params.get("inflation_cost", &e.costmap.inflation_cost);
   params.get("min_frontier_size", &e.planner.min_frontier_size);
+  params.get("min_unknown_area", &e.planner.min_unknown_area);
   params.get("potential_scale", &e.planner.potential_scale);
   params.get("gain_scale", &e.planner.gain_scale);
   params.get("unknown_cost", &e.planner.unknown_cost);

@@ -179,6 +179,48 @@ TEST(FrontierClusters, GroupsConnectedCellsAndDropsSmallOnes) {
   EXPECT_TRUE(clusters[0].blacklisted);
 }
 
+// A 40 x 40 free room walled all round, with a box of `inside` x `inside` never-seen cells in the
+// middle whose outline is occupied except one cell (a gap the scans saw through as free).
+PlanningGrid roomWithBox(int inside) {
+  PlanningGrid g(0.2, bare());
+  const int lo = 20 - inside / 2;
+  const int hi = lo + inside - 1;
+  for (int y = -1; y <= 40; ++y) {
+    for (int x = -1; x <= 40; ++x) {
+      const bool wall = x < 0 || y < 0 || x > 39 || y > 39;
+      const bool box = x >= lo - 1 && x <= hi + 1 && y >= lo - 1 && y <= hi + 1;
+      const bool outline = box && (x == lo - 1 || y == lo - 1 || x == hi + 1 || y == hi + 1);
+      const bool gap = x == lo - 1 && y == lo + 1;
+      if (box && !outline) continue;  // never seen
+      g.setState(x, y, wall || (outline && !gap) ? PlanningGrid::kOccupied : PlanningGrid::kFree);
+    }
+  }
+  g.settle();
+  return g;
+}
+
+TEST(FrontierClusters, AnEnclosedUnknownPocketIsNoFrontier) {
+  SearchWorkspace ws;
+  // A 1.2 m box (36 unknown cells): its gap's free cell borders the inside, a frontier of 1 cell
+  // plus the outline cells' free neighbours that see it diagonally.
+  const PlanningGrid small = roomWithBox(6);
+  const std::vector<FrontierCluster> all = findFrontierClusters(small, 1, {}, 1.0, &ws);
+  ASSERT_EQ(all.size(), 1U);
+  EXPECT_TRUE(findFrontierClusters(small, 1, {}, 1.0, &ws, 100).empty());
+  // Larger than the pocket limit: still a frontier (it may be a room behind a door).
+  const PlanningGrid large = roomWithBox(12);  // 144 cells
+  EXPECT_EQ(findFrontierClusters(large, 1, {}, 1.0, &ws, 100).size(), 1U);
+  EXPECT_TRUE(findFrontierClusters(large, 1, {}, 1.0, &ws, 145).empty());
+  // The planner's default (4 m^2 = 100 cells here): nothing left to explore in the small room.
+  FrontierPlannerConfig config;
+  config.min_frontier_size = 0.2;
+  const PlannedPath none = planToFrontier(small, Pose2D{1.0, 1.0, 0.0}, config, {}, &ws);
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(none.reason, "no frontier left");
+  const PlannedPath door = planToFrontier(large, Pose2D{1.0, 1.0, 0.0}, config, {}, &ws);
+  EXPECT_TRUE(door.found) << door.reason;
+}
+
 class NearestFrontier : public ::testing::Test {
  protected:
   // Corridor y = 0..2 from x = 0 to 39: the narrow opening near the robot at x = 8 (2 cells) and a
@@ -343,6 +385,9 @@ TEST(FrontierPlannerConfig, BadValuesAreNamed) {
   c = FrontierPlannerConfig{};
   c.goal_commit_radius = std::nan("");
   EXPECT_NE(c.validate().find("goal_commit_radius"), std::string::npos);
+  c = FrontierPlannerConfig{};
+  c.min_unknown_area = -1.0;
+  EXPECT_NE(c.validate().find("min_unknown_area = -1"), std::string::npos);
   c = FrontierPlannerConfig{};
   c.bounds_min_y = 2.0;
   c.bounds_max_y = 1.0;

@@ -104,7 +104,7 @@ class FrontierExplorer {
   void blacklistGoal(const std::string& why, ExplorerDecision* out);
   void startRecovery(double now, ExplorerDecision* out);
   void recover(double now, ExplorerDecision* out);
-  bool goalStillFrontier(const PlanningGrid& grid) const;
+  bool goalStillFrontier(const PlanningGrid& grid);
   void collectMapObstacles(const Pose2D& pose, const PlanningGrid& grid);
 
   FrontierExplorerConfig config_;
@@ -114,6 +114,7 @@ class FrontierExplorer {
   std::vector<std::uint8_t> unmapped_flags_;  ///< per scan obstacle of the last decision
   bool dodging_ = false;
   SearchWorkspace workspace_;
+  std::vector<int> goal_frontier_cells_;  ///< scratch of goalStillFrontier
   PlannedPath plan_;
   std::vector<Point2> blacklist_;
   Obstacles obstacles_;

@@ -14,6 +14,11 @@ namespace lidar_active_slam::exploration {
 /// potential_scale * path length - gain_scale * frontier size).
 struct FrontierPlannerConfig {
   double min_frontier_size = 0.6;  ///< m (cells x resolution); smaller clusters are ignored
+  /// m^2: a cluster whose unknown side is a pocket smaller than this, enclosed by known cells, is
+  /// no frontier: the never-seen inside of a box or a pillar (a gap in its outline leaves free
+  /// cells beside it), which no viewpoint can see; env-3's clutter made the robot visit such goals
+  /// in turn until each was blacklisted. 0: every cluster counts.
+  double min_unknown_area = 4.0;
   double potential_scale = 1.0;    ///< weight of the path cost (m)
   double gain_scale = 0.0;         ///< weight of the cluster size (m); 0: plain nearest frontier
   double unknown_cost = 2.0;       ///< a step into unknown space costs this many free steps;
@@ -58,14 +63,24 @@ class SearchWorkspace {
   std::vector<std::vector<int>> buckets;
   std::vector<int> queue;
   std::uint32_t generation = 0;
+  std::vector<std::uint32_t> pocket_visit;  ///< == pocket_generation: seen by the pocket search
+  std::vector<int> pocket_queue;
+  std::uint32_t pocket_generation = 0;
 };
 
 /// The clusters of frontier cells of at least min_cells; with a workspace, its labels give each
-/// frontier cell's cluster index (or -1 for a cluster too small).
+/// frontier cell's cluster index (or -1 for a cluster too small, or one whose unknown side is an
+/// enclosed pocket of fewer than max_pocket_cells unknown cells; 0: no such check).
 std::vector<FrontierCluster> findFrontierClusters(const PlanningGrid& grid, int min_cells,
                                                   const std::vector<Point2>& blacklist,
                                                   double blacklist_radius,
-                                                  SearchWorkspace* workspace);
+                                                  SearchWorkspace* workspace,
+                                                  int max_pocket_cells = 0);
+
+/// Whether the unknown cells 8-connected to the given frontier cells form pockets of fewer than
+/// max_cells in all, enclosed by known cells (a pocket touching the grid's edge is open).
+bool enclosedUnknownPocket(const PlanningGrid& grid, const std::vector<int>& frontier_cells,
+                           int max_cells, SearchWorkspace* workspace);
 
 /// A path on the planning grid, cell centres from the robot's cell to the goal's.
 struct PlannedPath {
