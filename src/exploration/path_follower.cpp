@@ -97,8 +97,7 @@ PathFollower::Clearances PathFollower::clearances(const Obstacles& obstacles) co
   const double hx = 0.5 * config_.body_length;
   const double hy = 0.5 * config_.body_width;
   const double band = hy + config_.side_band;
-  Clearances best{std::numeric_limits<double>::infinity(),
-                  std::numeric_limits<double>::infinity()};
+  Clearances best{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   const auto visit = [&](const Point2& p, double shrink) {
     if (p.x > hx && std::fabs(p.y) <= band) {
       best.ahead = std::min(best.ahead, std::max(0.0, p.x - hx - shrink));

@@ -32,15 +32,15 @@ struct FollowerConfig {
   /// m of clearance elsewhere (beside, diagonally ahead, behind) below which the speed falls: a
   /// 1.4 m corridor leaves 0.41 m either side of the body, and is driven at 1.5 m/s, not 0.5.
   double slow_distance_side = 0.5;
-  double side_band = 0.15;  ///< m beyond the body's half width that still counts as ahead
-  double min_speed = 0.25;                  ///< m/s floor of that slow-down
-  double body_length = 0.612;               ///< m (Scout-mini)
-  double body_width = 0.580;                ///< m
-  double safety_margin = 0.04;              ///< m around the body in the swept check
-  double deceleration = 1.5;                ///< m/s^2 assumed when braking (the drive does 2)
-  double reaction_time = 0.3;               ///< s added to the braking time
-  double path_check_distance = 3.0;         ///< m of path ahead checked against the scan
-  double path_clearance = 0.25;             ///< m; a scan point this near the path blocks it
+  double side_band = 0.15;           ///< m beyond the body's half width that still counts as ahead
+  double min_speed = 0.25;           ///< m/s floor of that slow-down
+  double body_length = 0.612;        ///< m (Scout-mini)
+  double body_width = 0.580;         ///< m
+  double safety_margin = 0.04;       ///< m around the body in the swept check
+  double deceleration = 1.5;         ///< m/s^2 assumed when braking (the drive does 2)
+  double reaction_time = 0.3;        ///< s added to the braking time
+  double path_check_distance = 3.0;  ///< m of path ahead checked against the scan
+  double path_clearance = 0.25;      ///< m; a scan point this near the path blocks it
   /// m/s; returns the map does not explain may be a person walking towards the robot: the swept
   /// check keeps them this much further per second of its horizon.
   double person_speed = 0.7;
