@@ -81,6 +81,10 @@ void PathFollower::clear() {
   progress_ = 0;
 }
 
+namespace {
+constexpr double kHalfPi = 1.5707963267948966;
+}  // namespace
+
 double PathFollower::clearance(const Obstacles& obstacles) const {
   const double hx = 0.5 * config_.body_length;
   const double hy = 0.5 * config_.body_width;
@@ -279,14 +283,20 @@ FollowCommand PathFollower::follow(const Pose2D& pose, const Obstacles& obstacle
     v = std::min(v, std::max(config_.min_speed, std::sqrt(2.0 * config_.deceleration * to_end)));
   }
   // The command, slower versions of it, then ways out for a robot too near something to turn on
-  // the spot: an arc forward, straight back, back while turning the other way.
+  // the spot: an arc forward, straight on along what it is beside, straight back, back while
+  // turning the other way. Straight on comes before straight back while the path lies ahead: a
+  // robot grazing a wall it cannot turn away from (the rear corners swing out in any turn) drives
+  // on along it to where it can turn, instead of backing along it into a dead end (env-1).
   const double turn = w >= 0.0 ? 1.0 : -1.0;
+  const bool ahead = std::fabs(alpha) <= kHalfPi;
+  const double on = ahead ? 0.2 : -0.2;
   const double candidates[][2] = {{v, w},
                                   {0.5 * v, 0.5 * w},
                                   {0.25 * v, 0.25 * w},
                                   {0.0, w},
                                   {0.2, turn * config_.max_angular_speed},
-                                  {-0.2, 0.0},
+                                  {on, 0.0},
+                                  {-on, 0.0},
                                   {-0.15, -turn * 0.5}};
   for (const auto& candidate : candidates) {
     if (candidate[0] == 0.0 && candidate[1] == 0.0) continue;

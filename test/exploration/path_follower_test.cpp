@@ -171,6 +171,22 @@ TEST(PathFollower, DrivesAwayFromAnUnmappedObstacleRightBesideIt) {
   EXPECT_GT(c.linear, 0.0);
 }
 
+TEST(PathFollower, GrazingAWallItDrivesOnAlongItRatherThanBackingIntoADeadEnd) {
+  // The wall 0.042 m from the body's left side (env-1: a robot backed 1.4 m along such a wall
+  // into the corner at its end and stayed there 400 s). The path turns right: turning on the spot
+  // or on an arc swings the rear-left corner into the wall, so neither is safe; straight on is.
+  PathFollower f{FollowerConfig{}};
+  f.setPath({{0.0, 0.0}, {1.0, -2.0}, {1.0, -6.0}});
+  Obstacles wall;
+  for (double x = -3.0; x <= 3.0; x += 0.05) wall.scan.push_back({x, 0.29 + 0.042});
+  EXPECT_FALSE(f.safe(0.0, -1.0471975512, wall));
+  EXPECT_TRUE(f.safe(0.2, 0.0, wall));
+  const FollowCommand c = f.follow(Pose2D{0.0, 0.0, 0.0}, wall);
+  EXPECT_EQ(c.status, FollowStatus::kFollowing);
+  EXPECT_GT(c.linear, 0.0);
+  EXPECT_EQ(c.angular, 0.0);
+}
+
 TEST(FollowerConfig, TheLimitsAreThePolicysAndBadValuesAreNamed) {
   FollowerConfig c;
   c.max_linear_speed = 2.0;
