@@ -17,6 +17,7 @@ warn_period: 2.0
 # Planning (explore_lite names)
 planner_frequency: 2.0             # Hz of replanning, and whenever the goal stops being a frontier
 min_frontier_size: 0.6             # m of frontier; smaller clusters are ignored
+min_unknown_area: 4.0              # m^2; a frontier onto a smaller enclosed unknown pocket (inside a box) is none
 potential_scale: 1.0               # weight of the path length (m)
 gain_scale: 0.0                    # weight of the frontier size (m); 0: plain nearest frontier
 progress_timeout: 20.0             # s without progress: blacklist the goal (progress: progress_distance
@@ -40,7 +41,9 @@ lookahead_distance: 1.2            # at full speed (0.5 m + 0.4 s x speed)
 rotate_in_place_angle: 0.9         # rad; larger heading errors turn on the spot
 heading_gain: 1.5
 goal_tolerance: 0.4
-slow_distance: 1.5                 # clearance below which the speed falls
+slow_distance: 1.5                 # clearance ahead (in the band driving straight sweeps) below which the speed falls
+slow_distance_side: 0.5            # clearance beside or diagonally ahead below which the speed falls
+side_band: 0.15                    # m beyond the body's half width that still counts as ahead
 min_speed: 0.25
 body_length: 0.612
 body_width: 0.580

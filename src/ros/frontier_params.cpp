@@ -41,6 +41,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("inflation_radius", &e.costmap.inflation_radius);
   params.get("inflation_cost", &e.costmap.inflation_cost);
   params.get("min_frontier_size", &e.planner.min_frontier_size);
+  params.get("min_unknown_area", &e.planner.min_unknown_area);
   params.get("potential_scale", &e.planner.potential_scale);
   params.get("gain_scale", &e.planner.gain_scale);
   params.get("unknown_cost", &e.planner.unknown_cost);
@@ -56,6 +57,8 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("heading_gain", &f.heading_gain);
   params.get("goal_tolerance", &f.goal_tolerance);
   params.get("slow_distance", &f.slow_distance);
+  params.get("slow_distance_side", &f.slow_distance_side);
+  params.get("side_band", &f.side_band);
   params.get("min_speed", &f.min_speed);
   params.get("body_length", &f.body_length);
   params.get("body_width", &f.body_width);
