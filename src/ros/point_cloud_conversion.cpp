@@ -237,7 +237,15 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
         ++result.dropped_nonfinite;
         continue;
       }
-      if (intensity) p.intensity = static_cast<float>(intensity->read(point));
+      if (intensity) {
+        // An intensity that is no finite float (NaN, infinite, or a FLOAT64 beyond float range)
+        // reads as 0: the point's place is good, and no consumer should see a NaN intensity.
+        p.intensity = static_cast<float>(intensity->read(point));
+        if (!std::isfinite(p.intensity)) {
+          p.intensity = 0.0F;
+          ++result.invalid_intensity;
+        }
+      }
       if (ring) {
         const double value = ring->read(point);
         p.ring = value >= 0.0 && value < common::kNoRing ? static_cast<std::uint16_t>(value)
@@ -255,6 +263,12 @@ CloudConversionResult fromPointCloud2(const sensor_msgs::PointCloud2& msg,
           default:
             p.time = static_cast<float>(value);
             break;
+        }
+        // A point whose time is no finite float (NaN, infinite, a FLOAT64 beyond float range, an
+        // absolute stamp that far from the scan's) cannot be de-skewed: dropped as non-finite.
+        if (!std::isfinite(p.time)) {
+          ++result.dropped_nonfinite;
+          continue;
         }
       }
       scan->points.push_back(p);

@@ -56,6 +56,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
       throw std::logic_error("a non-finite point was let through");
     }
+    if (!std::isfinite(p.intensity) || !std::isfinite(p.time)) {
+      throw std::logic_error("a non-finite intensity or time was let through");
+    }
   }
   // What comes out goes back in unchanged in size.
   lidar_active_slam::common::LidarScan again;

@@ -238,6 +238,68 @@ TEST(PointCloudConversion, Float64BeyondFloatRangeIsDroppedAsNonFinite) {
   EXPECT_EQ(result.dropped_nonfinite, 3U);
 }
 
+TEST(PointCloudConversion, IntensityThatIsNoFiniteFloatReadsAsZeroAndIsCounted) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const std::uint8_t type : {PointField::FLOAT32, PointField::FLOAT64}) {
+    const sensor_msgs::PointCloud2 msg = CloudBuilder(32, false)
+                                             .field("x", 0, PointField::FLOAT32)
+                                             .field("y", 4, PointField::FLOAT32)
+                                             .field("z", 8, PointField::FLOAT32)
+                                             .field("intensity", 16, type)
+                                             .point({1, 2, 3, 7.5})
+                                             .point({1, 2, 3, nan})
+                                             .point({1, 2, 3, -inf})
+                                             .point({1, 2, 3, 1e300})
+                                             .point({1, 2, 3, -3.5e38})
+                                             .build();
+    common::LidarScan scan;
+    const CloudConversionResult result = fromPointCloud2(msg, CloudConversionConfig{}, &scan);
+    ASSERT_TRUE(result.ok) << result.error;
+    ASSERT_EQ(scan.points.size(), 5U) << "a bad intensity does not cost the point";
+    EXPECT_FLOAT_EQ(scan.points[0].intensity, 7.5F);
+    for (std::size_t i = 1; i < scan.points.size(); ++i) {
+      // As FLOAT32 the builder already makes 1e300 and -3.5e38 infinite.
+      EXPECT_EQ(scan.points[i].intensity, 0.0F) << "point " << i;
+    }
+    EXPECT_EQ(result.invalid_intensity, 4U);
+    EXPECT_EQ(result.dropped_nonfinite, 0U);
+  }
+}
+
+TEST(PointCloudConversion, TimeThatIsNoFiniteFloatDropsThePointAsNonFinite) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  // Relative seconds, FLOAT32 and FLOAT64, and absolute FLOAT64 stamps (the scan is at 1000 s).
+  struct Layout {
+    const char* name;
+    std::uint8_t type;
+    double good;
+  };
+  for (const Layout& layout :
+       {Layout{"time", PointField::FLOAT32, 0.05}, Layout{"time", PointField::FLOAT64, 0.05},
+        Layout{"timestamp", PointField::FLOAT64, 1000.05}}) {
+    const sensor_msgs::PointCloud2 msg = CloudBuilder(24, false)
+                                             .field("x", 0, PointField::FLOAT32)
+                                             .field("y", 4, PointField::FLOAT32)
+                                             .field("z", 8, PointField::FLOAT32)
+                                             .field(layout.name, 16, layout.type)
+                                             .point({1, 2, 3, layout.good})
+                                             .point({1, 2, 3, nan})
+                                             .point({1, 2, 3, inf})
+                                             .point({1, 2, 3, -1e300})
+                                             .point({1, 2, 3, 1e39})
+                                             .build();
+    common::LidarScan scan;
+    const CloudConversionResult result = fromPointCloud2(msg, CloudConversionConfig{}, &scan);
+    ASSERT_TRUE(result.ok) << layout.name << ": " << result.error;
+    ASSERT_EQ(scan.points.size(), 1U) << layout.name;
+    EXPECT_NEAR(scan.points[0].time, 0.05, 1e-4) << layout.name;
+    EXPECT_EQ(result.dropped_nonfinite, 4U) << layout.name;
+    EXPECT_TRUE(scan.has_time);
+  }
+}
+
 TEST(PointCloudConversion, RoundTripOfTheVelodyneWriter) {
   const common::LidarScan original =
       common::scanBoxRoom(common::BoxRoom{}, common::SpinningLidarPattern{}, 0.0, 0.0, 0.5);

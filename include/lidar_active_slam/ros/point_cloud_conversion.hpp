@@ -26,7 +26,11 @@ enum class TimeSource {
 struct CloudConversionResult {
   bool ok = false;
   std::string error;
-  std::size_t dropped_nonfinite = 0;  ///< NaN or infinite points (as floats) left out
+  /// Points left out whose x, y, z or time is NaN or infinite as a float (a FLOAT64 beyond float
+  /// range included).
+  std::size_t dropped_nonfinite = 0;
+  /// Points kept whose intensity was NaN or infinite as a float: their intensity is 0.
+  std::size_t invalid_intensity = 0;
   TimeSource time_source = TimeSource::kAzimuth;
 };
 
