@@ -32,4 +32,6 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   add_rostest(test/system/shadow_mode.test)
   add_rostest(test/system/full_stack.test)
+  # Each node of the stack killed in turn and respawned by roslaunch.
+  add_rostest(test/system/respawn.test)
 endif()

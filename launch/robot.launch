@@ -31,19 +31,30 @@
   <arg name="output_dir" default="$(env HOME)/.ros/active_slam_robot"/>
   <arg name="rviz" default="false"/>
   <arg name="use_sim_time" default="false"/>  <!-- true when the drivers are a bag or a simulator -->
+  <!-- A node of the stack that dies is restarted by roslaunch after respawn_delay s (README,
+       "Respawn"): lio_node resumes at its last pose, occupancy_node reloads its last saved map,
+       frames_node keeps its anchor, monitor_node carries the run on (the drivers are not in
+       this file). 1 s: a node that exits at start (a bad parameter) retries once a second, not
+       in a tight loop, and the robot, stopped by the planners' watchdogs meanwhile, stands for a
+       few seconds at most. -->
+  <arg name="respawn" default="true"/>
+  <arg name="respawn_delay" default="1.0"/>
 
   <arg name="lio" value="$(eval pose_source == 'lio')"/>
   <arg name="cmd_vel_topic" value="$(eval '/active_slam/cmd_vel_dry_run' if dry_run else '/cmd_vel')"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <param name="robot_description" textfile="$(find lidar_active_slam)/urdf/scout_mini.urdf"/>
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
   <!-- map -> odom identity (no global localisation on the robot). -->
-  <node pkg="lidar_active_slam" type="frames_node" name="frames_node">
+  <node pkg="lidar_active_slam" type="frames_node" name="frames_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="world_frame" value=""/>
   </node>
   <!-- A driver frame other than the URDF's: frames_node as a plain fixed transform from the mount. -->
   <node pkg="lidar_active_slam" type="frames_node" name="lidar_mount_frame"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
         if="$(eval lidar_frame != 'velodyne')">
     <param name="map_frame" value="velodyne"/>
     <param name="world_frame" value=""/>
@@ -51,7 +62,8 @@
   </node>
 
   <group if="$(arg lio)">
-    <node pkg="lidar_active_slam" type="lio_node" name="lio_node">
+    <node pkg="lidar_active_slam" type="lio_node" name="lio_node"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
       <rosparam command="load" file="$(find lidar_active_slam)/config/lio.yaml"/>
       <param name="cloud_topic" value="$(arg cloud_topic)"/>
       <param name="imu_topic" value="$(arg imu_topic)"/>
@@ -59,7 +71,8 @@
     </node>
   </group>
 
-  <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node">
+  <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(find lidar_active_slam)/config/depth_image.yaml"/>
     <param name="input_topic" value="$(eval '/lio/cloud_deskewed' if lio and depth_source == 'lio' else cloud_topic)"/>
     <param name="deskew" value="$(eval 'imu' if depth_source == 'imu' else 'none')"/>
@@ -68,7 +81,8 @@
     <param name="lidar_in_imu_z" value="$(eval float(lidar_z) - 0.15)"/>
   </node>
 
-  <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node">
+  <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(find lidar_active_slam)/config/occupancy.yaml"/>
     <param name="map_frame" value="odom"/>
     <param name="pose_source" value="tf" unless="$(arg lio)"/>
@@ -83,7 +97,8 @@
   </node>
 
   <group if="$(eval planner == 'policy')">
-    <node pkg="lidar_active_slam" type="policy_node" name="policy_node" output="screen">
+    <node pkg="lidar_active_slam" type="policy_node" name="policy_node"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="screen">
       <rosparam command="load" file="$(find lidar_active_slam)/config/policy.yaml"/>
       <param name="model_card" value="$(find lidar_active_slam)/models/$(arg model).yaml"/>
       <param name="weights" value="$(arg weights)"/>
@@ -93,7 +108,8 @@
     </node>
   </group>
   <group if="$(eval planner == 'frontier')">
-    <node pkg="lidar_active_slam" type="frontier_node" name="frontier_node" output="screen">
+    <node pkg="lidar_active_slam" type="frontier_node" name="frontier_node"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="screen">
       <rosparam command="load" file="$(find lidar_active_slam)/config/frontier.yaml"/>
       <param name="odometry_topic" value="$(arg odometry_topic)"/>
       <param name="cloud_topic" value="$(arg cloud_topic)"/>
@@ -102,7 +118,8 @@
     </node>
   </group>
 
-  <node pkg="lidar_active_slam" type="monitor_node" name="monitor_node" output="screen">
+  <node pkg="lidar_active_slam" type="monitor_node" name="monitor_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="screen">
     <rosparam command="load" file="$(find lidar_active_slam)/config/monitor.yaml"/>
     <param name="odometry_topic" value="$(arg odometry_topic)"/>
     <param name="collision_topic" value=""/>
@@ -110,6 +127,7 @@
   </node>
 
   <node pkg="lidar_active_slam" type="decision_marker_node" name="decision_marker_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
         if="$(eval planner == 'policy')"/>
   <node pkg="rviz" type="rviz" name="rviz" if="$(arg rviz)"
         args="-d $(find lidar_active_slam)/config/active_slam.rviz"/>

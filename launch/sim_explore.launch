@@ -33,6 +33,14 @@
   <arg name="output_dir" default="$(env HOME)/.ros/active_slam_run"/>
   <arg name="rviz" default="false"/>
   <arg name="latency_probe" default="true"/>    <!-- writes output_dir/latency.txt -->
+  <!-- A node of the stack that dies is restarted by roslaunch after respawn_delay s (README,
+       "Respawn"): lio_node resumes at its last pose, occupancy_node reloads its last saved map,
+       frames_node keeps its anchor, monitor_node carries the run on. Not sim_node, which is the
+       world and its clock: restarting it is a new episode. 1 s: a node that exits at start (a bad
+       parameter) retries once a second, not in a tight loop, and the robot, stopped by the
+       planners' watchdogs meanwhile, stands for a few seconds at most. -->
+  <arg name="respawn" default="true"/>
+  <arg name="respawn_delay" default="1.0"/>
 
   <arg name="world_type" value="$(eval 'procedural' if world == '' else ('map' if world.endswith('.yaml') else 'sdf'))"/>
   <arg name="gt" value="$(eval pose_source == 'ground_truth')"/>
@@ -50,7 +58,8 @@
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find lidar_active_slam)/urdf/scout_mini.urdf"/>
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
 
   <node pkg="lidar_active_slam" type="sim_node" name="sim_node" output="log">
     <rosparam command="load" file="$(find lidar_active_slam)/config/sim.yaml"/>
@@ -70,25 +79,29 @@
     <param name="ground_truth_stem" value="$(arg output_dir)/world"/>
   </node>
 
-  <node pkg="lidar_active_slam" type="frames_node" name="frames_node" output="log">
+  <node pkg="lidar_active_slam" type="frames_node" name="frames_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="log">
     <param name="anchor_topic" value="/ground_truth/odom"/>
     <param name="relay_topic" value="/ground_truth/odom_local" if="$(arg gt)"/>
   </node>
 
   <group unless="$(arg gt)">
-    <node pkg="lidar_active_slam" type="lio_node" name="lio_node" output="log">
+    <node pkg="lidar_active_slam" type="lio_node" name="lio_node"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="log">
       <rosparam command="load" file="$(find lidar_active_slam)/config/lio.yaml"/>
     </node>
   </group>
 
-  <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node" output="log">
+  <node pkg="lidar_active_slam" type="depth_image_node" name="depth_image_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="log">
     <rosparam command="load" file="$(find lidar_active_slam)/config/depth_image.yaml"/>
     <param name="input_topic" value="$(arg depth_cloud_topic)"/>
     <param name="deskew" value="$(eval 'imu' if depth_source == 'imu' else 'none')"/>
     <param name="odometry_topic" value="$(arg odometry_topic)"/>
   </node>
 
-  <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node" output="log">
+  <node pkg="lidar_active_slam" type="occupancy_node" name="occupancy_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="log">
     <rosparam command="load" file="$(find lidar_active_slam)/config/occupancy.yaml"/>
     <param name="map_frame" value="odom"/>
     <param name="pose_source" value="tf" if="$(arg gt)"/>
@@ -99,7 +112,8 @@
   </node>
 
   <group if="$(eval planner == 'policy')">
-    <node pkg="lidar_active_slam" type="policy_node" name="policy_node" output="log">
+    <node pkg="lidar_active_slam" type="policy_node" name="policy_node"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="log">
       <rosparam command="load" file="$(find lidar_active_slam)/config/policy.yaml"/>
       <param name="model_card" value="$(find lidar_active_slam)/models/$(arg model).yaml"/>
       <param name="weights" value="$(arg weights)"/>
@@ -107,13 +121,15 @@
     </node>
   </group>
   <group if="$(eval planner == 'frontier')">
-    <node pkg="lidar_active_slam" type="frontier_node" name="frontier_node" output="log">
+    <node pkg="lidar_active_slam" type="frontier_node" name="frontier_node"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="log">
       <rosparam command="load" file="$(find lidar_active_slam)/config/frontier.yaml"/>
       <param name="odometry_topic" value="$(arg odometry_topic)"/>
     </node>
   </group>
 
-  <node pkg="lidar_active_slam" type="monitor_node" name="monitor_node" output="screen">
+  <node pkg="lidar_active_slam" type="monitor_node" name="monitor_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="screen">
     <rosparam command="load" file="$(find lidar_active_slam)/config/monitor.yaml"/>
     <param name="odometry_topic" value="$(arg odometry_topic)"/>
     <param name="ground_truth_topic" value="/ground_truth/odom"/>
@@ -122,7 +138,8 @@
     <param name="stop_on_success" value="$(arg stop_at_success)"/>
   </node>
 
-  <node pkg="lidar_active_slam" type="latency_probe_node" name="latency_probe_node" output="log"
+  <node pkg="lidar_active_slam" type="latency_probe_node" name="latency_probe_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="log"
         if="$(eval latency_probe and planner == 'policy')">
     <param name="output_file" value="$(arg output_dir)/latency.txt"/>
     <rosparam param="cloud_stage_topics" subst_value="true" if="$(arg depth_from_lio)">[$(arg depth_cloud_topic)]</rosparam>
@@ -130,6 +147,7 @@
   </node>
 
   <node pkg="lidar_active_slam" type="decision_marker_node" name="decision_marker_node"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
         if="$(eval rviz and planner == 'policy')"/>
   <node pkg="rviz" type="rviz" name="rviz" if="$(arg rviz)"
         args="-d $(find lidar_active_slam)/config/active_slam.rviz"/>

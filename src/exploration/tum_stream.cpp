@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "lidar_active_slam/common/atomic_file.hpp"
@@ -44,6 +45,28 @@ bool TumStream::add(const TumPose& p) {
     write_failed_ = true;
   }
   return true;
+}
+
+std::vector<TumPose> TumStream::adopt(const std::string& previous) {
+  std::vector<TumPose> taken;
+  if (previous == working_path_) return taken;
+  std::ifstream in(previous);
+  if (!in) return taken;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (in.eof()) break;  // no newline: the kill cut this line short
+    TumPose p;
+    char rest = 0;
+    if (line.empty() || line[0] == '#' ||
+        std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf %lf %lf %c", &p.time, &p.x, &p.y, &p.z,
+                    &p.qx, &p.qy, &p.qz, &p.qw, &rest) != 8) {
+      continue;
+    }
+    if (add(p)) taken.push_back(p);
+  }
+  in.close();
+  std::remove(previous.c_str());
+  return taken;
 }
 
 void TumStream::publish() {

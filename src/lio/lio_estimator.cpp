@@ -88,6 +88,15 @@ void LioEstimator::reset() {
   maps_.planes.clear();
   maps_.edges.clear();
   global_map_.clear();
+  start_.setIdentity();
+}
+
+void LioEstimator::startAt(const Eigen::Isometry3d& base_pose) {
+  const Eigen::Matrix3d r = base_pose.linear();
+  start_.setIdentity();
+  start_.translation() = base_pose.translation();
+  start_.linear() =
+      Eigen::AngleAxisd(std::atan2(r(1, 0), r(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
 ImuInput LioEstimator::addImu(const ImuSample& sample) {
@@ -119,8 +128,8 @@ bool LioEstimator::initialise(double stamp) {
   }
   const bool no_imu = !config_.use_imu || (imu_.empty() && stamp - first_imu_stamp_ > kNoImuWait);
   if (no_imu) {
-    // LiDAR-only: level start, the map frame on the robot.
-    initial_pose_ = imu_in_base_;
+    // LiDAR-only: level start, the map frame on the robot (or where startAt put it).
+    initial_pose_ = start_ * imu_in_base_;
     initial_accel_bias_.setZero();
     initial_gyro_bias_.setZero();
     initialised_ = true;
@@ -138,7 +147,8 @@ bool LioEstimator::initialise(double stamp) {
   const bool at_rest =
       gyro_mean.norm() < config_.init_max_gyro && accel_stddev < config_.init_max_accel_stddev;
   if (!at_rest && stamp - first_imu_stamp_ < kNoRestWait) return false;
-  // Gravity direction gives roll and pitch; yaw starts at zero with base_link on the origin.
+  // Gravity direction gives roll and pitch; yaw starts at zero with base_link on the origin (or
+  // at the position and heading startAt gave).
   const Eigen::Matrix3d world_imu =
       Eigen::Quaterniond::FromTwoVectors(accel_mean, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Eigen::Matrix3d world_base = world_imu * imu_in_base_.linear().transpose();
@@ -146,7 +156,7 @@ bool LioEstimator::initialise(double stamp) {
   world_base = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * world_base;
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.linear() = world_base;
-  initial_pose_ = base * imu_in_base_;
+  initial_pose_ = start_ * base * imu_in_base_;
   initial_gyro_bias_ = at_rest ? gyro_mean : Eigen::Vector3d::Zero();
   initial_accel_bias_ =
       at_rest ? Eigen::Vector3d(accel_mean - initial_pose_.linear().transpose() * -gravity_)

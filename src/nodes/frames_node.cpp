@@ -4,6 +4,9 @@
 //                  after start and after each /sim/episode_reset),
 // and, standing in for the LiDAR-inertial odometry (pose_source ground_truth), the ground-truth
 // pose relative to that start as odom -> base_link and as nav_msgs/Odometry in frame odom.
+// The anchor is kept in the private parameter `anchor` ([x, y, z, yaw]), so that an instance
+// restarted by roslaunch (respawn) keeps the odom frame where the first one put it.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -22,6 +25,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "lidar_active_slam/common/input_watch.hpp"
+#include "lidar_active_slam/ros/respawn.hpp"
 
 namespace lidar_active_slam {
 
@@ -45,8 +49,12 @@ struct FramesNodeConfig {
 
 class FramePublisher {
  public:
-  FramePublisher(ros::NodeHandle& nh, const FramesNodeConfig& config)
-      : config_(config), watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
+  FramePublisher(ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
+                 const FramesNodeConfig& config)
+      : config_(config),
+        private_nh_(private_nh),
+        watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
+    const bool restarted = ros_conversions::restartedByRoslaunch(private_nh_);
     if (!config_.world_frame.empty()) {
       statics_.push_back(stamped(tf2::Transform::getIdentity(), config_.world_frame));
     }
@@ -58,6 +66,7 @@ class FramePublisher {
                   config_.odom_frame));
       anchored_ = true;
     } else {
+      if (restarted) resumeAnchor();
       anchor_sub_ = nh.subscribe(config_.anchor_topic, 50, &FramePublisher::onTruth, this);
       reset_sub_ = nh.subscribe(config_.reset_topic, 2, &FramePublisher::onReset, this);
       watch_.watch(config_.anchor_topic,
@@ -71,7 +80,7 @@ class FramePublisher {
         path_pub_ = nh.advertise<nav_msgs::Path>(config_.path_topic, 1, true);
       }
     }
-    statics_broadcaster_.sendTransform(statics_);
+    publishStatics();
     watch_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
       for (const std::string& line : watch_.due(ros::WallTime::now().toSec())) {
         ROS_WARN("frames_node: %s", line.c_str());
@@ -95,6 +104,33 @@ class FramePublisher {
     return out;
   }
 
+  // map -> world, and map -> odom once it is known.
+  void publishStatics() {
+    std::vector<geometry_msgs::TransformStamped> all = statics_;
+    if (!config_.anchor_topic.empty() && anchored_) {
+      all.push_back(stamped(anchor_, config_.odom_frame));
+    }
+    statics_broadcaster_.sendTransform(all);
+  }
+
+  // The anchor the instance before this one had found (it died, and roslaunch restarted us): the
+  // robot has moved since, so the next ground-truth pose would put odom in the wrong place.
+  void resumeAnchor() {
+    std::vector<double> saved;
+    if (!private_nh_.getParam("anchor", saved) || saved.size() != 4 ||
+        !std::all_of(saved.begin(), saved.end(), [](double v) { return std::isfinite(v); })) {
+      ROS_WARN("frames_node: restarted by roslaunch without a usable ~anchor: anchoring anew");
+      return;
+    }
+    tf2::Quaternion yaw_only;
+    yaw_only.setRPY(0.0, 0.0, saved[3]);
+    anchor_ = tf2::Transform(yaw_only, tf2::Vector3(saved[0], saved[1], saved[2]));
+    anchored_ = true;
+    ROS_WARN("frames_node: restarted by roslaunch: %s -> %s kept at (%.2f, %.2f, %.2f), yaw %.3f",
+             config_.map_frame.c_str(), config_.odom_frame.c_str(), saved[0], saved[1], saved[2],
+             saved[3]);
+  }
+
   static bool toTransform(const geometry_msgs::Pose& pose, tf2::Transform* out) {
     const auto& q = pose.orientation;
     const double norm2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
@@ -110,6 +146,7 @@ class FramePublisher {
   void onReset(const std_msgs::Header::ConstPtr& msg) {
     ROS_INFO("frames_node: episode %u starts; odom is anchored anew at the next pose", msg->seq);
     anchored_ = false;
+    private_nh_.deleteParam("anchor");
     path_.poses.clear();
   }
 
@@ -146,9 +183,10 @@ class FramePublisher {
       yaw_only.setRPY(0.0, 0.0, tf2::getYaw(world_base.getRotation()));
       anchor_ = tf2::Transform(yaw_only, world_base.getOrigin());
       anchored_ = true;
-      std::vector<geometry_msgs::TransformStamped> all = statics_;
-      all.push_back(stamped(anchor_, config_.odom_frame));
-      statics_broadcaster_.sendTransform(all);
+      publishStatics();
+      private_nh_.setParam("anchor",
+                           std::vector<double>{anchor_.getOrigin().x(), anchor_.getOrigin().y(),
+                                               anchor_.getOrigin().z(), tf2::getYaw(yaw_only)});
       ROS_INFO("frames_node: %s -> %s at (%.2f, %.2f, %.2f), yaw %.3f", config_.map_frame.c_str(),
                config_.odom_frame.c_str(), anchor_.getOrigin().x(), anchor_.getOrigin().y(),
                anchor_.getOrigin().z(), tf2::getYaw(yaw_only));
@@ -179,6 +217,7 @@ class FramePublisher {
   }
 
   FramesNodeConfig config_;
+  ros::NodeHandle private_nh_;
   common::InputWatch watch_;
   std::vector<geometry_msgs::TransformStamped> statics_;
   tf2::Transform anchor_ = tf2::Transform::getIdentity();
@@ -241,7 +280,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<lidar_active_slam::FramePublisher> node;
   try {
     node = std::make_unique<lidar_active_slam::FramePublisher>(
-        nh, lidar_active_slam::loadFramesNodeConfig(private_nh));
+        nh, private_nh, lidar_active_slam::loadFramesNodeConfig(private_nh));
   } catch (const std::exception& error) {
     ROS_FATAL("frames_node: bad parameter: %s", error.what());
     return 1;

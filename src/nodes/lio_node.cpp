@@ -1,4 +1,6 @@
 // lio_node: clouds and IMU readings in; odometry, tf, path, the de-skewed cloud and the map out.
+#include <algorithm>
+#include <cmath>
 #include <deque>
 #include <exception>
 #include <memory>
@@ -17,6 +19,7 @@
 #include "lidar_active_slam/lio/voxel_map.hpp"
 #include "lidar_active_slam/ros/lio_params.hpp"
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
+#include "lidar_active_slam/ros/respawn.hpp"
 
 namespace lidar_active_slam {
 
@@ -37,12 +40,15 @@ geometry_msgs::Pose toPoseMsg(const Eigen::Isometry3d& pose) {
 
 /// Buffers sweeps until the IMU has caught up with their end (or imu_wait passed), runs the
 /// estimator and publishes what it found. Bad input is counted and logged (throttled); only finite
-/// poses of tracked sweeps are ever published.
+/// poses of tracked sweeps are ever published. The latest pose is kept in the private parameter
+/// `resume_pose` ([x, y, z, yaw] of base_link in odom): an instance restarted by roslaunch
+/// (respawn) starts its estimator there, so odom stays where the maps downstream have it.
 class LioOdometryServer {
  public:
   LioOdometryServer(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
                     const ros_conversions::LioNodeConfig& config)
-      : config_(config), estimator_(config.lio) {
+      : config_(config), private_nh_(private_nh), estimator_(config.lio) {
+    if (ros_conversions::restartedByRoslaunch(private_nh_)) resumePose();
     odometry_pub_ = nh.advertise<nav_msgs::Odometry>("/lio/odometry", 20);
     path_pub_ = nh.advertise<nav_msgs::Path>("/lio/path", 2);
     cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/lio/cloud_registered", 5);
@@ -187,6 +193,23 @@ class LioOdometryServer {
     publish(result, scan.frame_id);
   }
 
+  // The pose the instance before this one published last. The robot stopped when the odometry
+  // went stale (the planners' watchdogs), so it is about there; the local map starts empty.
+  void resumePose() {
+    std::vector<double> saved;
+    if (!private_nh_.getParam("resume_pose", saved) || saved.size() != 4 ||
+        !std::all_of(saved.begin(), saved.end(), [](double v) { return std::isfinite(v); })) {
+      ROS_WARN("lio_node: restarted by roslaunch without a usable ~resume_pose: odom starts here");
+      return;
+    }
+    estimator_.startAt(lio::isometryFromXyzRpy(Eigen::Vector3d(saved[0], saved[1], saved[2]),
+                                               Eigen::Vector3d(0.0, 0.0, saved[3])));
+    ROS_WARN(
+        "lio_node: restarted by roslaunch: the estimator starts at its last pose (%.2f, %.2f, "
+        "%.2f), yaw %.3f, with an empty local map",
+        saved[0], saved[1], saved[2], saved[3]);
+  }
+
   void publish(const lio::ScanResult& result, const std::string& sensor_frame) {
     ros::Time stamp;
     stamp.fromSec(result.stamp);
@@ -257,6 +280,12 @@ class LioOdometryServer {
       }
       map_pub_.publish(ros_conversions::toPointCloud2(map));
     }
+    // Last: a parameter set is a call to the master, which nothing downstream should wait for.
+    const Eigen::Matrix3d r = result.base_pose.linear();
+    private_nh_.setParam(
+        "resume_pose",
+        std::vector<double>{odom.pose.pose.position.x, odom.pose.pose.position.y,
+                            odom.pose.pose.position.z, std::atan2(r(1, 0), r(0, 0))});
   }
 
   void onReset(const std_msgs::Header::ConstPtr& msg) {
@@ -267,6 +296,7 @@ class LioOdometryServer {
 
   void restart() {
     estimator_.reset();
+    private_nh_.deleteParam("resume_pose");  // odom starts on the robot again
     pending_.clear();
     path_.poses.clear();
     latest_imu_ = -1.0;
@@ -282,6 +312,7 @@ class LioOdometryServer {
   }
 
   ros_conversions::LioNodeConfig config_;
+  ros::NodeHandle private_nh_;
   lio::LioEstimator estimator_;
   std::deque<common::LidarScan> pending_;
   double latest_imu_ = -1.0;

@@ -1,6 +1,11 @@
 // monitor_node: records one exploration run (explored area against time and path length,
-// collisions, success) and writes run.csv, run.json and map.png into output_dir.
+// collisions, success) and writes run.csv, run.json and map.png into output_dir. What a restart by
+// roslaunch (respawn) must not lose is kept in private parameters: the run's start (`run_start`,
+// s), the trajectories' working files (`trajectory_stream`, `ground_truth_stream`), the collisions
+// (`collisions`) and whether the run has ended (`finished`).
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -24,14 +29,17 @@
 #include "lidar_active_slam/exploration/tum_stream.hpp"
 #include "lidar_active_slam/mapping/map_server_io.hpp"
 #include "lidar_active_slam/ros/monitor_params.hpp"
+#include "lidar_active_slam/ros/respawn.hpp"
 
 namespace lidar_active_slam {
 
 /// Feeds the RunRecord from the topics and writes the files when the run ends.
 class RunMonitor {
  public:
-  RunMonitor(ros::NodeHandle& nh, const ros_conversions::MonitorNodeConfig& config)
+  RunMonitor(ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
+             const ros_conversions::MonitorNodeConfig& config)
       : config_(config),
+        private_nh_(private_nh),
         record_(config.record),
         trajectory_(makeStream(config.output_dir, "trajectory.tum")),
         ground_truth_(config.ground_truth_topic.empty()
@@ -39,6 +47,23 @@ class RunMonitor {
                           : makeStream(config.output_dir, "ground_truth.tum")),
         watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
     std::filesystem::create_directories(config_.output_dir);
+    if (ros_conversions::restartedByRoslaunch(private_nh_)) {
+      bool finished = false;
+      if (private_nh_.getParam("finished", finished) && finished) {
+        // roslaunch restarts a respawning node whatever its exit: the run this node recorded has
+        // ended and its files are written, so this instance stays out of the way.
+        ROS_INFO("monitor_node: restarted after the run had ended; its files stay as written");
+        idle_ = true;
+        return;
+      }
+      resume();
+    } else {
+      for (const char* name : {"run_start", "finished", "collisions"}) {
+        private_nh_.deleteParam(name);
+      }
+    }
+    private_nh_.setParam("trajectory_stream", trajectory_->workingPath());
+    if (ground_truth_) private_nh_.setParam("ground_truth_stream", ground_truth_->workingPath());
     const double start = ros::WallTime::now().toSec();
     watch_.watch(config_.exploration_topic, "lidar_active_slam/ExplorationStatus (occupancy_node)",
                  start);
@@ -73,6 +98,7 @@ class RunMonitor {
   /// Writes run.csv, run.json and (once a map arrived) map.png; safe to call more than once.
   void write() {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (idle_) return;
     const std::string dir = config_.output_dir + "/";
     try {
       std::filesystem::create_directories(config_.output_dir);
@@ -131,8 +157,44 @@ class RunMonitor {
   }
 
   double sinceStart(const ros::Time& stamp) {
-    if (start_.isZero()) start_ = stamp;
+    if (start_.isZero()) {
+      start_ = stamp;
+      private_nh_.setParam("run_start", start_.toSec());
+    }
     return (stamp - start_).toSec();
+  }
+
+  // The instance before this one was killed: its clock, trajectories (the path is rebuilt from the
+  // odometry's) and collisions carry on here. The exploration samples before now are lost: the
+  // explored area is occupancy_node's running figure, so the run's end figures are still right.
+  void resume() {
+    double run_start = 0.0;
+    if (private_nh_.getParam("run_start", run_start) && std::isfinite(run_start) &&
+        run_start > 0.0) {
+      start_.fromSec(run_start);
+    }
+    std::string previous;
+    std::size_t poses = 0;
+    if (private_nh_.getParam("trajectory_stream", previous)) {
+      for (const exploration::TumPose& p : trajectory_->adopt(previous)) {
+        record_.addPose(p.time - start_.toSec(), p.x, p.y);
+        ++poses;
+      }
+    }
+    if (ground_truth_ && private_nh_.getParam("ground_truth_stream", previous)) {
+      ground_truth_->adopt(previous);
+    }
+    std::vector<std::string> collisions;
+    private_nh_.getParam("collisions", collisions);
+    for (const std::string& c : collisions) {
+      const std::size_t space = c.find(' ');
+      record_.addCollision(std::atof(c.substr(0, space).c_str()),
+                           space == std::string::npos ? "" : c.substr(space + 1));
+    }
+    ROS_WARN(
+        "monitor_node: restarted by roslaunch: the run goes on from %.1f s (%zu poses, %zu "
+        "collisions kept)",
+        start_.isZero() ? 0.0 : (ros::Time::now() - start_).toSec(), poses, collisions.size());
   }
 
   exploration::PathPoint placeAt(double time) const {
@@ -200,7 +262,14 @@ class RunMonitor {
     const bool same_contact = have_contact_ && time - last_contact_report_ < 1.0;
     last_contact_report_ = time;
     have_contact_ = true;
-    if (!same_contact) record_.addCollision(time, msg->data);
+    if (!same_contact) {
+      record_.addCollision(time, msg->data);
+      std::vector<std::string> kept;
+      for (const exploration::Collision& c : record_.collisions()) {
+        kept.push_back(std::to_string(c.time) + " " + c.what);
+      }
+      private_nh_.setParam("collisions", kept);
+    }
   }
 
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
@@ -238,11 +307,14 @@ class RunMonitor {
     }
     if (done) {
       write();
+      private_nh_.setParam("finished", true);
       ros::shutdown();
     }
   }
 
   ros_conversions::MonitorNodeConfig config_;
+  ros::NodeHandle private_nh_;
+  bool idle_ = false;  // restarted after the run ended
   std::mutex mutex_;
   exploration::RunRecord record_;
   std::unique_ptr<exploration::TumStream> trajectory_;
@@ -269,8 +341,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<lidar_active_slam::RunMonitor> monitor;
   try {
     monitor = std::make_unique<lidar_active_slam::RunMonitor>(
-        nh, lidar_active_slam::ros_conversions::loadMonitorNodeConfig(
-                lidar_active_slam::ros_conversions::RosParamReader(private_nh)));
+        nh, private_nh,
+        lidar_active_slam::ros_conversions::loadMonitorNodeConfig(
+            lidar_active_slam::ros_conversions::RosParamReader(private_nh)));
   } catch (const std::exception& error) {
     ROS_FATAL("monitor_node: %s", error.what());
     return 1;

@@ -17,7 +17,6 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
-#include <unistd.h>
 
 #include "lidar_active_slam/common/input_watch.hpp"
 #include "lidar_active_slam/mapping/map_server_io.hpp"
@@ -25,6 +24,7 @@
 #include "lidar_active_slam/ros/occupancy_conversion.hpp"
 #include "lidar_active_slam/ros/occupancy_params.hpp"
 #include "lidar_active_slam/ros/point_cloud_conversion.hpp"
+#include "lidar_active_slam/ros/respawn.hpp"
 
 namespace lidar_active_slam {
 
@@ -299,16 +299,10 @@ class OccupancyNode {
     }
   }
 
-  // The parameter `~launched_by` holds the pid of the roslaunch that started the first instance of
-  // this node. Finding our own parent's pid there means roslaunch restarted us (respawn): the map
-  // saved last (autosave) is reloaded, so a crash costs at most autosave_period of mapping. A new
-  // roslaunch on the same master finds another pid and starts empty.
+  // Restarted by roslaunch (respawn): the map saved last (autosave) is reloaded, so a crash costs
+  // at most autosave_period of mapping. A new roslaunch on the same master starts empty.
   void resumeAfterRespawn(ros::NodeHandle& private_nh) {
-    const int parent = static_cast<int>(::getppid());
-    int launched_by = 0;
-    const bool respawned = private_nh.getParam("launched_by", launched_by) && launched_by == parent;
-    private_nh.setParam("launched_by", parent);
-    if (!respawned || !config_.resume_after_respawn) return;
+    if (!ros_conversions::restartedByRoslaunch(private_nh) || !config_.resume_after_respawn) return;
     try {
       const mapping::MapServerMap saved = mapping::loadMapServer(config_.map_save_path);
       mapping::loadIntoGrid(saved, &mapper_.grid());

@@ -99,6 +99,41 @@ TEST(TumStream, AnEmptyStreamPublishesTheHeaderOnly) {
   EXPECT_EQ(contents(dir / "trajectory.tum"), "# timestamp tx ty tz qx qy qz qw\n");
 }
 
+TEST(TumStream, AdoptsTheWholeLinesAKilledInstanceLeftAndRemovesItsFile) {
+  const fs::path dir = freshFolder("adopt");
+  const fs::path previous = dir / ".trajectory.stream-1.tum";
+  {
+    std::ofstream out(previous);
+    out << "# timestamp tx ty tz qx qy qz qw\n";
+    for (int i = 0; i < 3; ++i) {
+      const TumPose p = poseAt(i);
+      out << std::fixed << p.time << " " << p.x << " " << p.y << " " << p.z << " " << p.qx << " "
+          << p.qy << " " << p.qz << " " << p.qw << "\n";
+    }
+    out << "100.1 nan 0 0 0 0 0 1\n";  // refused by add(): not finite
+    out << "99.0 0 0 0 0 0 0 1\n";     // refused: older than the last
+    out << "100.2 0.5 0.5 0 0 0 0 1 junk\n";
+    out << "100.3 0.5 0.";  // cut short by the kill, no newline
+  }
+  TumStream stream((dir / "trajectory.tum").string());
+  const std::vector<TumPose> taken = stream.adopt(previous.string());
+  ASSERT_EQ(taken.size(), 3U);
+  EXPECT_DOUBLE_EQ(taken[2].time, poseAt(2).time);
+  EXPECT_FALSE(fs::exists(previous));
+  EXPECT_EQ(stream.size(), 3U);
+  EXPECT_FALSE(stream.add(poseAt(1))) << "a pose older than the adopted ones";
+  EXPECT_TRUE(stream.add(poseAt(3)));
+  stream.publish();
+  const std::vector<TumPose> written = readTum((dir / "trajectory.tum").string());
+  ASSERT_EQ(written.size(), 4U);
+  EXPECT_NEAR(written[3].x, poseAt(3).x, 1e-6);
+  // Nothing to adopt: a missing file, or the stream's own working file.
+  TumStream other((dir / "other.tum").string());
+  EXPECT_TRUE(other.adopt((dir / "missing.tum").string()).empty());
+  EXPECT_TRUE(other.adopt(other.workingPath()).empty());
+  EXPECT_TRUE(fs::exists(other.workingPath()));
+}
+
 TEST(TumStream, AMissingFolderIsRefusedWithItsName) {
   const fs::path dir = freshFolder("missing") / "not_there";
   try {

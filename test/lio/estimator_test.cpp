@@ -30,9 +30,13 @@ struct DriveOutcome {
   std::size_t matches = 0;  ///< over every tracked sweep
 };
 
-DriveOutcome drive(const LioConfig& config, double duration) {
+/// The drive from its start; with `start`, the estimator is told to begin there (startAt), as a
+/// restarted lio_node does.
+DriveOutcome drive(const LioConfig& config, double duration,
+                   const Eigen::Isometry3d& start = Eigen::Isometry3d::Identity()) {
   const testing::SyntheticDrive truth(duration + 0.2, 1.5, 2.5);
   LioEstimator estimator(config);
+  if (!start.isApprox(Eigen::Isometry3d::Identity())) estimator.startAt(start);
   DriveOutcome out;
   double imu_t = 0.0;
   ScanResult last;
@@ -47,7 +51,7 @@ DriveOutcome drive(const LioConfig& config, double duration) {
       last = r;
     }
   }
-  const Eigen::Isometry3d expected = truth.pose(0.0).inverse() * truth.pose(last.stamp);
+  const Eigen::Isometry3d expected = start * truth.pose(0.0).inverse() * truth.pose(last.stamp);
   const Eigen::Isometry3d error = expected.inverse() * last.base_pose;
   out.position_error = error.translation().norm();
   out.yaw_error_deg = std::abs(logSo3(error.linear()).z()) * 180.0 / M_PI;
@@ -59,6 +63,23 @@ TEST(LioEstimator, TracksASyntheticDriveWithTheImu) {
   EXPECT_GT(out.tracked, 25);
   EXPECT_LT(out.position_error, 0.05);
   EXPECT_LT(out.yaw_error_deg, 0.5);
+}
+
+TEST(LioEstimator, StartAtBeginsTheOdomFrameAtThatPositionAndHeading) {
+  // Roll and pitch of the given pose are ignored: gravity gives them.
+  const Eigen::Isometry3d start =
+      isometryFromXyzRpy(Eigen::Vector3d(3.0, -2.0, 0.1), Eigen::Vector3d(0.05, 0.0, 0.7));
+  const DriveOutcome out =
+      drive(roomConfig(), 3.0,
+            isometryFromXyzRpy(Eigen::Vector3d(3.0, -2.0, 0.1), Eigen::Vector3d(0.0, 0.0, 0.7)));
+  EXPECT_GT(out.tracked, 15);
+  EXPECT_LT(out.position_error, 0.05);
+  EXPECT_LT(out.yaw_error_deg, 1.0);
+  const DriveOutcome tilted = drive(roomConfig(), 3.0, start);
+  EXPECT_LT(tilted.position_error, 0.05) << "roll of the start pose was not ignored";
+  // Without startAt the same drive starts at the origin, as before.
+  const DriveOutcome origin = drive(roomConfig(), 3.0);
+  EXPECT_LT(origin.position_error, 0.05);
 }
 
 TEST(LioEstimator, PlanesFromTheLoamFeaturesOnlyWhenNotAllPointsArePlanar) {
@@ -219,6 +240,22 @@ TEST(LioEstimator, ResetStartsOver) {
   EXPECT_FALSE(estimator.initialised());
   EXPECT_EQ(estimator.localMaps().planes.pointCount(), 0U);
   EXPECT_TRUE(estimator.window().frames.empty());
+}
+
+TEST(LioEstimator, ResetForgetsWhereStartAtPutTheOdomFrame) {
+  const testing::SyntheticDrive truth(1.0, 1.0, 2.5);
+  const Eigen::Isometry3d there =
+      isometryFromXyzRpy(Eigen::Vector3d(5.0, 5.0, 0.0), Eigen::Vector3d::Zero());
+  LioConfig config = roomConfig();
+  config.use_imu = false;  // starts on the first sweep
+  for (const bool reset : {false, true}) {
+    LioEstimator estimator(config);
+    estimator.startAt(there);
+    if (reset) estimator.reset();
+    const ScanResult r = estimator.processScan(truth.sweep(0.0));
+    ASSERT_EQ(r.status, ScanStatus::kTracked) << r.message;
+    EXPECT_NEAR((r.base_pose.translation() - there.translation()).norm(), reset ? 7.07 : 0.0, 0.05);
+  }
 }
 
 TEST(LioConfig, DefaultsAreValidAndBadValuesNamed) {

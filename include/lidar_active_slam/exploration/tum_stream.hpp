@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "lidar_active_slam/exploration/tum_trajectory.hpp"
 
@@ -26,6 +27,11 @@ class TumStream {
   /// The checks of TumTrajectory::add: false for a non-finite pose, a non-unit quaternion or a
   /// time not after the last accepted one.
   bool add(const TumPose& pose);
+  /// Takes over `previous`, the working file of an instance killed before it could publish (a node
+  /// restarted by roslaunch): each whole line that add() accepts is added here, a line cut short
+  /// by the kill is skipped, and `previous` is removed. Call it before the first add(). Returns the
+  /// poses taken over; none when `previous` cannot be read or is this stream's own file.
+  std::vector<TumPose> adopt(const std::string& previous);
   /// Poses accepted so far.
   std::size_t size() const { return size_; }
   /// Writes `path` (see the class comment); throws std::runtime_error naming the file on failure.

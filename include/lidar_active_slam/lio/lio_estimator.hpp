@@ -77,8 +77,12 @@ class LioEstimator {
 
   ImuInput addImu(const ImuSample& sample);
   ScanResult processScan(const common::LidarScan& scan);
-  /// Forgets everything: the next sweeps initialise anew (an episode reset).
+  /// Forgets everything: the next sweeps initialise anew (an episode reset), at the origin.
   void reset();
+  /// Where the next initialisation puts base_link: the position and heading of `base_pose` in odom
+  /// (roll and pitch still come from gravity), instead of the origin. A node restarted mid-run
+  /// resumes its odom frame this way; reset() returns to the origin.
+  void startAt(const Eigen::Isometry3d& base_pose);
 
   bool initialised() const { return initialised_; }
   const LioCounters& counters() const { return counters_; }
@@ -111,6 +115,7 @@ class LioEstimator {
   bool keep_sensor_frame_sweep_ = false;
   double first_imu_stamp_ = -1.0;
   Eigen::Isometry3d initial_pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d start_ = Eigen::Isometry3d::Identity();  // level: position and heading only
   Eigen::Vector3d initial_gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d initial_accel_bias_ = Eigen::Vector3d::Zero();
   SlidingWindow window_;
