@@ -192,9 +192,9 @@ class RunMonitor {
                            space == std::string::npos ? "" : c.substr(space + 1));
     }
     ROS_WARN(
-        "monitor_node: restarted by roslaunch: the run goes on from %.1f s (%zu poses, %zu "
-        "collisions kept)",
-        start_.isZero() ? 0.0 : (ros::Time::now() - start_).toSec(), poses, collisions.size());
+        "monitor_node: restarted by roslaunch: the run that started at %.2f s goes on (%zu poses, "
+        "%zu collisions kept)",
+        start_.toSec(), poses, collisions.size());
   }
 
   exploration::PathPoint placeAt(double time) const {
