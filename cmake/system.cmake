@@ -34,4 +34,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/system/full_stack.test)
   # Each node of the stack killed in turn and respawned by roslaunch.
   add_rostest(test/system/respawn.test)
+  add_rostest(test/system/respawn_policy.test)
 endif()

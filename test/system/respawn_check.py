@@ -30,7 +30,7 @@ import rosnode
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
-from lidar_active_slam.msg import ExplorationStatus
+from lidar_active_slam.msg import ExplorationStatus, PolicyDecision
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
@@ -66,6 +66,7 @@ class RespawnCheck(unittest.TestCase):
         self.master = rosgraph.Master(NAME)
         self.topics = {}
         for topic, kind in (("/lio/odometry", Odometry), ("/active_slam/depth_image", Image),
+                            ("/active_slam/decision", PolicyDecision),
                             ("/map", OccupancyGrid), ("/active_slam/exploration", ExplorationStatus),
                             ("/tf_static", TFMessage)):
             self.topics[topic] = Topic()
@@ -86,6 +87,9 @@ class RespawnCheck(unittest.TestCase):
         self.bound = rospy.get_param("~recovery_bound", 10.0)
         self.lio_margin = rospy.get_param("~lio_error_margin", 0.5)
         self.autosave = rospy.get_param("/occupancy_node/autosave_period", 10.0)
+        # With the learned policy the robot may stand (the safety filter stops it where the shipped
+        # policy keeps pushing into an obstacle): then the decisions tell that the stack is back.
+        self.require_motion = rospy.get_param("~require_motion", True)
 
     # ---- callbacks
     def on_cmd(self, msg):
@@ -159,15 +163,16 @@ class RespawnCheck(unittest.TestCase):
         self.fail("%s: not within %.0f s" % (what, seconds))
 
     def cmd_flowing(self, after):
-        """/cmd_vel at >= 8 Hz over the last second of sim time, and a command that moves the
-        robot since wall time `after`."""
+        """/cmd_vel at >= 8 Hz over the last second of sim time, and (with ~require_motion) a
+        command that moves the robot since wall time `after`."""
         with self.lock:
             cmd = list(self.cmd)
         if not cmd:
             return False
         now_sim = rospy.get_time()
         recent = [c for c in cmd if c[1] >= now_sim - 1.0 and c[0] >= after]
-        return len(recent) >= 8 and any(c[2] for c in cmd if c[0] >= after)
+        moving = any(c[2] for c in cmd if c[0] >= after) or not self.require_motion
+        return len(recent) >= 8 and moving
 
     def area_at(self, wall):
         with self.lock:
@@ -198,6 +203,7 @@ class RespawnCheck(unittest.TestCase):
                           self.bound)
             respawned = time.time()
             outputs = {"/lio_node": "/lio/odometry", "/depth_image_node": "/active_slam/depth_image",
+                       "/policy_node": "/active_slam/decision",
                        "/occupancy_node": "/active_slam/exploration", "/frames_node": "/tf_static",
                        "/robot_state_publisher": "/tf_static"}
             if victim in outputs:
@@ -250,8 +256,9 @@ class RespawnCheck(unittest.TestCase):
             rospy.loginfo("respawn_check: %s", report[-1])
             time.sleep(2.0)
         last_area = self.area_at(time.time())
-        self.assertGreater(last_area, first_area, "the explored area did not grow: %.0f -> %.0f" %
-                           (first_area, last_area))
+        if rospy.get_param("~area_must_grow", True):
+            self.assertGreater(last_area, first_area, "the explored area did not grow: %.0f -> %.0f" %
+                               (first_area, last_area))
         self.assertEqual(self.collisions, [], "collisions: %s" % self.collisions[:3])
         rospy.loginfo("respawn_check: explored %.0f -> %.0f m^2; %s", first_area, last_area,
                       "; ".join(report))
