@@ -69,6 +69,11 @@ std::vector<TumPose> TumStream::adopt(const std::string& previous) {
   return taken;
 }
 
+bool TumStream::flush() {
+  if (std::fflush(out_) != 0) write_failed_ = true;
+  return !write_failed_;
+}
+
 void TumStream::publish() {
   if (write_failed_ || std::fflush(out_) != 0) {
     throw std::runtime_error("error writing the trajectory " + working_path_);

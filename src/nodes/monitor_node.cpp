@@ -301,6 +301,9 @@ class RunMonitor {
             "collisions",
             p.duration, p.explored_area, p.explored_ratio, p.trajectory_length, p.collisions);
       }
+      // A kill (roslaunch restarts the node) then loses at most the poses of the last half second.
+      trajectory_->flush();
+      if (ground_truth_) ground_truth_->flush();
       const bool timed_out = config_.duration > 0.0 && !start_.isZero() &&
                              (ros::Time::now() - start_).toSec() >= config_.duration;
       done = finished_ || timed_out;

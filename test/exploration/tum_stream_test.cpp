@@ -134,6 +134,17 @@ TEST(TumStream, AdoptsTheWholeLinesAKilledInstanceLeftAndRemovesItsFile) {
   EXPECT_TRUE(fs::exists(other.workingPath()));
 }
 
+TEST(TumStream, FlushPutsEveryPoseInTheWorkingFileForTheNextInstance) {
+  const fs::path dir = freshFolder("flush");
+  TumStream stream((dir / "trajectory.tum").string());
+  for (int i = 0; i < 3; ++i) stream.add(poseAt(i));
+  ASSERT_TRUE(stream.flush());
+  // What a restarted instance would find if this one were killed now.
+  fs::copy_file(stream.workingPath(), dir / "left_behind.tum");
+  TumStream next((dir / "next.tum").string());
+  EXPECT_EQ(next.adopt((dir / "left_behind.tum").string()).size(), 3U);
+}
+
 TEST(TumStream, AMissingFolderIsRefusedWithItsName) {
   const fs::path dir = freshFolder("missing") / "not_there";
   try {

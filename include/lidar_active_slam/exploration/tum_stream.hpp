@@ -32,6 +32,9 @@ class TumStream {
   /// by the kill is skipped, and `previous` is removed. Call it before the first add(). Returns the
   /// poses taken over; none when `previous` cannot be read or is this stream's own file.
   std::vector<TumPose> adopt(const std::string& previous);
+  /// Hands the poses buffered in memory to the working file, so that a kill loses none written
+  /// before (adopt() of the next instance finds them); false when that fails.
+  bool flush();
   /// Poses accepted so far.
   std::size_t size() const { return size_; }
   /// Writes `path` (see the class comment); throws std::runtime_error naming the file on failure.
