@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <ctime>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -213,6 +214,7 @@ void BM_EvaluateEnv1(benchmark::State& state) {
   ex::FrontierAgent agent{ex::FrontierExplorerConfig{}};
   double sim_seconds = 0.0;
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     env.reset(world, sim::Pose2{-13.8707, 0.0, -2.72881}, 1, 0.0);
@@ -220,11 +222,16 @@ void BM_EvaluateEnv1(benchmark::State& state) {
     ex::RunRecord record;
     ex::EpisodeOptions options;
     options.time_limit = 20.0;
+    const std::clock_t cpu_start = std::clock();
     const ex::EpisodeResult r = ex::runEpisode(&env, &agent, options, &record);
+    cpu_seconds += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     sim_seconds += r.time;
     wall_seconds += r.wall_s;
   }
   state.counters["sim_x_real"] = wall_seconds > 0.0 ? sim_seconds / wall_seconds : 0.0;
+  // Issue 11's measure: sim seconds per CPU second of the process (>= 20; make bench's table
+  // checks the CPU time against 1000 ms for these 20 s).
+  state.counters["sim_per_cpu_s"] = cpu_seconds > 0.0 ? sim_seconds / cpu_seconds : 0.0;
 }
 
 }  // namespace

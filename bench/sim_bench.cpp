@@ -4,6 +4,7 @@
 // environment step with the training pattern (16 x 256 rays) and with the full VLP-16.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -37,16 +38,21 @@ Eigen::Isometry3f sensorAtStart() {
       Eigen::AngleAxisf(static_cast<float>(start.yaw), Eigen::Vector3f::UnitZ()));
 }
 
-void BM_VelodyneRevolutionEmbree(benchmark::State& state) {
+/// One revolution from the start pose, cast firings_per_call firings at a time: 90 is what the
+/// simulator's 200 Hz physics step casts (ring by ring across the firings), 1 is one fan of 16
+/// elevations per packet, as before 2026-12-18.
+void castRevolution(benchmark::State& state, int firings_per_call) {
   const sim::RayScene scene(*largeWorld(), 32);
   const sim::LidarConfig config;
-  const sim::LidarRayCaster lidar(config);
-  const Eigen::Isometry3f pose = sensorAtStart();
+  sim::LidarRayCaster lidar(config);
+  const std::vector<Eigen::Isometry3f, Eigen::aligned_allocator<Eigen::Isometry3f>> poses(
+      static_cast<std::size_t>(firings_per_call), sensorAtStart());
   std::mt19937_64 rng(1);
   for (auto _ : state) {
     lidar_active_slam::common::LidarScan scan = lidar.emptyScan(0.0);
-    for (int firing = 0; firing < lidar.firings(); ++firing) {
-      lidar.castFiring(scene, pose, firing, &rng, &scan);
+    for (int firing = 0; firing < lidar.firings(); firing += firings_per_call) {
+      const int count = std::min(firings_per_call, lidar.firings() - firing);
+      lidar.castFirings(scene, poses.data(), firing, count, &rng, &scan);
     }
     benchmark::DoNotOptimize(scan.points.data());
     state.counters["points"] = static_cast<double>(scan.points.size());
@@ -55,6 +61,9 @@ void BM_VelodyneRevolutionEmbree(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(scene.triangleCount());
   state.SetItemsProcessed(state.iterations() * 16 * 1800);
 }
+
+void BM_VelodyneRevolutionEmbree(benchmark::State& state) { castRevolution(state, 90); }
+void BM_VelodyneRevolutionEmbreeFiringFans(benchmark::State& state) { castRevolution(state, 1); }
 
 /// The 28,800 world-frame ray directions of one revolution from the start pose.
 std::vector<Eigen::Vector3f> revolutionDirections() {
@@ -170,6 +179,7 @@ void BM_GroundTruthMap200m(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_VelodyneRevolutionEmbree)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VelodyneRevolutionEmbreeFiringFans)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VelodyneRevolutionEmbreeSingleRays)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VelodyneRevolutionBulletRayTest)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_EnvironmentStepTraining16x256)->Unit(benchmark::kMillisecond);

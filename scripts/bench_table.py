@@ -21,6 +21,12 @@ TARGETS = {
     "BM_DdqnUpdateCompactBatch64": 40.0,
     "BM_ExplorationEnvStepCompact": 2.0,  # >= 500 steps/s
 }
+# CPU_TARGETS: a benchmark's median CPU time must be at most the given milliseconds (speeds that
+# issues state per CPU second). Issue 11: evaluate on env-1 at least 20 x real time per CPU
+# second, i.e. its 20 s of sim time in at most 1 s of CPU.
+CPU_TARGETS = {
+    "BM_EvaluateEnv1/iterations:1": 1000.0,
+}
 RATIOS = [
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderRing", 10.0),
     ("BM_PclRangeImageSpherical", "BM_DepthImageEncoderElevation", 10.0),
@@ -60,8 +66,14 @@ def main(folder):
         if target is not None:
             verdict = "ok" if ms <= target else "MISSED"
             missed += verdict == "MISSED"
+        cpu_target = CPU_TARGETS.get(name)
+        if cpu_target is not None:
+            verdict = "ok" if cpu[name] <= cpu_target else "MISSED"
+            missed += verdict == "MISSED"
         print("%-44s %12.4f %12.4f %10s %s" % (name, ms, cpu[name],
-                                                "" if target is None else "<= %g" % target,
+                                                "" if target is None and cpu_target is None
+                                                else ("<= %g" % target if target is not None
+                                                      else "CPU <= %g" % cpu_target),
                                                 verdict))
     for reference, ours, factor in RATIOS:
         if reference in medians and ours in medians:

@@ -124,18 +124,22 @@ Eigen::Isometry3f SimEnvironment::sensorInWorld(const Pose2& pose) const {
 
 void SimEnvironment::castFiringsUntil(double step_start, double step_end) {
   const double scan_start = static_cast<double>(scan_index_) * lidar_.period();
+  const int first = next_firing_;
+  firing_sensors_.clear();
   while (next_firing_ < lidar_.firings()) {
     const double t = scan_start + lidar_.firingTime(next_firing_);
     if (t >= step_end - 1e-12) break;
     const double tau = t - step_start;
-    const Eigen::Isometry3f sensor =
+    firing_sensors_.push_back(
         config_.chassis.enabled ? (chassis_.pose(drive_.poseAfter(tau), drive_.speedAfter(tau), t) *
                                    Eigen::Translation3d(config_.lidar.mount_xyz))
                                       .cast<float>()
-                                : sensorInWorld(drive_.poseAfter(tau));
-    lidar_.castFiring(*ray_scene_, sensor, next_firing_, &lidar_rng_, &scan_);
+                                : sensorInWorld(drive_.poseAfter(tau)));
     ++next_firing_;
   }
+  // The step's firings in one call: Embree traces them ring by ring across the firings.
+  lidar_.castFirings(*ray_scene_, firing_sensors_.data(), first, next_firing_ - first, &lidar_rng_,
+                     &scan_);
 }
 
 TickResult SimEnvironment::tick() {

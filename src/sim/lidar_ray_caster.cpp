@@ -71,48 +71,64 @@ common::LidarScan LidarRayCaster::emptyScan(double stamp) const {
   return scan;
 }
 
-void LidarRayCaster::castFiring(const RayScene& scene, const Eigen::Isometry3f& sensor_in_world,
-                                int firing, std::mt19937_64* rng, common::LidarScan* scan) const {
-  const Eigen::Vector3f origin = sensor_in_world.translation();
-  const Eigen::Matrix3f rotation = sensor_in_world.rotation();
-  const auto time = static_cast<float>(firingTime(firing));
-  const auto min_range = static_cast<float>(config_.min_range);
-  const auto max_range = static_cast<float>(config_.max_range);
-  const auto noise = static_cast<float>(config_.range_noise_stddev);
-  const Eigen::Vector3f* local = directions_.data() + firing * config_.rings;
-  Eigen::Vector3f world[16];
-  float range[16];
-  float cos_incidence[16];
-  for (int first = 0; first < config_.rings; first += 16) {
-    const int count = std::min(16, config_.rings - first);
-    for (int i = 0; i < count; ++i) world[i] = rotation * local[first + i];
-    // Rays start at the sensor: something closer than min_range still blocks the beam (the
-    // sensor drops that return rather than seeing past it).
-    scene.castBundle(origin, world, count, 0.0F, max_range, range, cos_incidence);
-    if (!body_range_.empty()) {
-      // The beam meets the robot's own body first: that is what it returns, if anything.
-      const float* body = body_range_.data() + firing * config_.rings + first;
-      for (int i = 0; i < count; ++i) {
-        if (body[i] < range[i] || !std::isfinite(range[i])) {
-          if (std::isfinite(body[i])) {
-            range[i] = body[i];
-            cos_incidence[i] = 1.0F;
-          }
-        }
-      }
+void LidarRayCaster::castFirings(const RayScene& scene, const Eigen::Isometry3f* sensors,
+                                 int first_firing, int count, std::mt19937_64* rng,
+                                 common::LidarScan* scan) {
+  if (count <= 0) return;
+  const int rings = config_.rings;
+  const auto rays = static_cast<std::size_t>(count) * static_cast<std::size_t>(rings);
+  origins_.resize(rays);
+  world_.resize(rays);
+  range_.resize(rays);
+  cos_incidence_.resize(rays);
+  // Ring-major: ray (ring, k) at ring * count + k, so that a packet holds one ring over
+  // neighbouring azimuths (a single firing's fan spans 30 deg and was half as fast to trace).
+  for (int k = 0; k < count; ++k) {
+    const Eigen::Vector3f origin = sensors[k].translation();
+    const Eigen::Matrix3f rotation = sensors[k].rotation();
+    const Eigen::Vector3f* local =
+        directions_.data() + static_cast<std::size_t>(first_firing + k) * rings;
+    for (int ring = 0; ring < rings; ++ring) {
+      const std::size_t i = static_cast<std::size_t>(ring) * count + k;
+      origins_[i] = origin;
+      world_[i] = rotation * local[ring];
     }
-    for (int i = 0; i < count; ++i) {
-      if (!std::isfinite(range[i]) || range[i] < min_range) continue;
-      const float measured = range[i] + noise * static_cast<float>(normal_(*rng));
-      const Eigen::Vector3f p = measured * local[first + i];
+  }
+  // Rays start at the sensor: something closer than min_range still blocks the beam (the
+  // sensor drops that return rather than seeing past it).
+  scene.castRays(origins_.data(), world_.data(), rays, 0.0F, static_cast<float>(config_.max_range),
+                 range_.data(), cos_incidence_.data());
+  const auto min_range = static_cast<float>(config_.min_range);
+  const auto noise = static_cast<float>(config_.range_noise_stddev);
+  // Returns in firing order, ring by ring, so that the noise stream is drawn as it always was.
+  for (int k = 0; k < count; ++k) {
+    const int firing = first_firing + k;
+    const auto time = static_cast<float>(firingTime(firing));
+    const Eigen::Vector3f* local = directions_.data() + static_cast<std::size_t>(firing) * rings;
+    const float* body = body_range_.empty()
+                            ? nullptr
+                            : body_range_.data() + static_cast<std::size_t>(firing) * rings;
+    for (int ring = 0; ring < rings; ++ring) {
+      const std::size_t i = static_cast<std::size_t>(ring) * count + k;
+      float range = range_[i];
+      float cos_incidence = cos_incidence_[i];
+      // The beam meets the robot's own body first: that is what it returns, if anything.
+      if (body != nullptr && (body[ring] < range || !std::isfinite(range)) &&
+          std::isfinite(body[ring])) {
+        range = body[ring];
+        cos_incidence = 1.0F;
+      }
+      if (!std::isfinite(range) || range < min_range) continue;
+      const float measured = range + noise * static_cast<float>(normal_(*rng));
+      const Eigen::Vector3f p = measured * local[ring];
       common::LidarPoint point;
       point.x = p.x();
       point.y = p.y();
       point.z = p.z();
       // Lambertian-like return strength: what a consumer can use to tell grazing hits.
-      point.intensity = 100.0F * cos_incidence[i];
+      point.intensity = 100.0F * cos_incidence;
       point.time = time;
-      point.ring = static_cast<std::uint16_t>(first + i);
+      point.ring = static_cast<std::uint16_t>(ring);
       scan->points.push_back(point);
     }
   }

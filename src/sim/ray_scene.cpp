@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -144,17 +145,19 @@ void RayScene::setPedestrians(const std::vector<Capsule>& capsules) {
   throwOnDeviceError(device_, "building the people scene");
 }
 
-void RayScene::castBundle(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions,
-                          int count, float near, float far, float* range,
-                          float* cos_incidence) const {
+void RayScene::castPacket(const Eigen::Vector3f* origins, std::size_t origin_stride,
+                          const Eigen::Vector3f* directions, int count, float near, float far,
+                          float* range, float* cos_incidence) const {
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 packet;
   for (int i = 0; i < 16; ++i) {
+    const int lane = i < count ? i : 0;
     valid[i] = i < count ? -1 : 0;
-    const Eigen::Vector3f& d = directions[i < count ? i : 0];
-    packet.ray.org_x[i] = origin.x();
-    packet.ray.org_y[i] = origin.y();
-    packet.ray.org_z[i] = origin.z();
+    const Eigen::Vector3f& o = origins[static_cast<std::size_t>(lane) * origin_stride];
+    const Eigen::Vector3f& d = directions[lane];
+    packet.ray.org_x[i] = o.x();
+    packet.ray.org_y[i] = o.y();
+    packet.ray.org_z[i] = o.z();
     packet.ray.dir_x[i] = d.x();
     packet.ray.dir_y[i] = d.y();
     packet.ray.dir_z[i] = d.z();
@@ -193,6 +196,22 @@ void RayScene::castBundle(const Eigen::Vector3f& origin, const Eigen::Vector3f* 
       cos_incidence[i] =
           cosIncidence(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i], directions[i]);
     }
+  }
+}
+
+void RayScene::castBundle(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions,
+                          int count, float near, float far, float* range,
+                          float* cos_incidence) const {
+  castPacket(&origin, 0, directions, count, near, far, range, cos_incidence);
+}
+
+void RayScene::castRays(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions,
+                        std::size_t count, float near, float far, float* range,
+                        float* cos_incidence) const {
+  for (std::size_t first = 0; first < count; first += 16) {
+    const int n = static_cast<int>(std::min<std::size_t>(16, count - first));
+    castPacket(origins + first, 1, directions + first, n, near, far, range + first,
+               cos_incidence + first);
   }
 }
 

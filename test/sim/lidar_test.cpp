@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <set>
+#include <vector>
 
 #include "box_room_world.hpp"
 #include "lidar_active_slam/common/box_room_scan.hpp"
 #include "lidar_active_slam/sim/environment.hpp"
+#include "lidar_active_slam/sim/procedural_world.hpp"
 
 namespace lidar_active_slam::sim {
 namespace {
@@ -182,6 +185,90 @@ TEST(LidarRayCaster, OtherSensorsByConfiguration) {
   const common::LidarScan scan = env.step(Twist2{}).scan;
   EXPECT_EQ(scan.points.size(), 32U * 1000U);
   EXPECT_LT(compare(scan, config, start, 0.0).max_error, 1e-3);
+}
+
+/// Sensor poses of a robot driving a curve through a procedural world, one per firing.
+std::vector<Eigen::Isometry3f, Eigen::aligned_allocator<Eigen::Isometry3f>> curveOfSensors(
+    const Pose2& start, int count) {
+  std::vector<Eigen::Isometry3f, Eigen::aligned_allocator<Eigen::Isometry3f>> sensors;
+  for (int k = 0; k < count; ++k) {
+    const double t = 1e-4 * k;
+    const double yaw = start.yaw + 2.0 * t;
+    sensors.push_back(Eigen::Isometry3f(
+        Eigen::Translation3f(static_cast<float>(start.x + 1.5 * t * std::cos(yaw)),
+                             static_cast<float>(start.y + 1.5 * t * std::sin(yaw)), 0.32F) *
+        Eigen::AngleAxisf(static_cast<float>(yaw), Eigen::Vector3f::UnitZ())));
+  }
+  return sensors;
+}
+
+// castFirings traces a step's firings ring by ring across them; one firing per call is the fan
+// of one firing's elevations per packet (the simulator before 2026-12-18). Both must give the
+// same returns in the same order (the noise stream is drawn in firing order), the ranges equal up
+// to Embree's float rounding, and each range must be the single-ray reference's.
+TEST(LidarRayCaster, FiringsCastRingByRingMatchOneFiringAtATimeAndSingleRays) {
+  ProceduralWorldConfig generator;
+  generator.seed = 8;
+  World world = generateProceduralWorld(generator);
+  world.addGroundPlane();
+  RayScene scene(world, 32);
+  scene.setPedestrians({Capsule{{1.0F, 1.0F, 0.3F}, {1.0F, 1.0F, 1.4F}, 0.3F}});
+  LidarConfig config;
+  config.body_occlusion = true;
+  LidarRayCaster together(config);
+  LidarRayCaster alone(config);
+  const Pose2 start = world.start ? *world.start : Pose2{};
+  for (const int block : {90, 13, 1800}) {
+    const auto sensors = curveOfSensors(start, config.firings_per_revolution);
+    std::mt19937_64 rng_together(5);
+    std::mt19937_64 rng_alone(5);
+    common::LidarScan a = together.emptyScan(0.0);
+    common::LidarScan b = alone.emptyScan(0.0);
+    for (int first = 0; first < config.firings_per_revolution; first += block) {
+      const int count = std::min(block, config.firings_per_revolution - first);
+      together.castFirings(scene, sensors.data() + first, first, count, &rng_together, &a);
+    }
+    for (int firing = 0; firing < config.firings_per_revolution; ++firing) {
+      alone.castFirings(scene, sensors.data() + firing, firing, 1, &rng_alone, &b);
+    }
+    ASSERT_EQ(a.points.size(), b.points.size()) << "block " << block;
+    ASSERT_GT(a.points.size(), 10000U);
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+      const common::LidarPoint& p = a.points[i];
+      const common::LidarPoint& q = b.points[i];
+      ASSERT_EQ(p.ring, q.ring);
+      ASSERT_EQ(p.time, q.time);
+      ASSERT_NEAR(p.x, q.x, 1e-4F);
+      ASSERT_NEAR(p.y, q.y, 1e-4F);
+      ASSERT_NEAR(p.z, q.z, 1e-4F);
+      ASSERT_NEAR(p.intensity, q.intensity, 1e-2F);
+    }
+    // Noise-free, every return against one rtcIntersect1 ray from that firing's pose.
+    LidarConfig exact = config;
+    exact.range_noise_stddev = 0.0;
+    exact.body_occlusion = false;
+    LidarRayCaster lidar(exact);
+    std::mt19937_64 rng(1);
+    common::LidarScan scan = lidar.emptyScan(0.0);
+    for (int first = 0; first < exact.firings_per_revolution; first += block) {
+      const int count = std::min(block, exact.firings_per_revolution - first);
+      lidar.castFirings(scene, sensors.data() + first, first, count, &rng, &scan);
+    }
+    std::size_t returns = 0;
+    const double step = 1.0 / (exact.rate * exact.firings_per_revolution);
+    for (const common::LidarPoint& p : scan.points) {
+      const auto firing = static_cast<std::size_t>(std::lround(p.time / step));
+      const Eigen::Isometry3f& sensor = sensors[firing];
+      const float range = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+      const Eigen::Vector3f direction =
+          sensor.rotation() * (Eigen::Vector3f(p.x, p.y, p.z) / range);
+      const float single =
+          scene.cast(sensor.translation(), direction, 0.0F, static_cast<float>(exact.max_range));
+      ASSERT_NEAR(range, single, 1e-4F) << "firing " << firing << " ring " << p.ring;
+      ++returns;
+    }
+    EXPECT_GT(returns, 10000U);
+  }
 }
 
 }  // namespace

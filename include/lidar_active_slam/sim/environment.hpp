@@ -94,6 +94,8 @@ class SimEnvironment {
   std::int64_t scan_index_ = 0;
   int next_firing_ = 0;
   common::LidarScan scan_;
+  /// The sensor at each firing of the current physics step (castFiringsUntil's workspace).
+  std::vector<Eigen::Isometry3f, Eigen::aligned_allocator<Eigen::Isometry3f>> firing_sensors_;
   std::size_t collisions_ = 0;
 };
 

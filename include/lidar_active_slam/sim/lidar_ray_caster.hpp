@@ -30,12 +30,14 @@ class LidarRayCaster {
   /// off).
   float bodyRange(int firing, int ring) const;
 
-  /// Casts firing k from sensor_in_world and appends its returns to scan, in the sensor frame of
-  /// that instant, with ring, time since the scan start and Gaussian range noise from rng
-  /// (ZigguratNormal: one draw of rng a return, mostly).
-  void castFiring(const RayScene& scene, const Eigen::Isometry3f& sensor_in_world, int firing,
-                  std::mt19937_64* rng, common::LidarScan* scan) const;
-
+  /// Casts firings first_firing .. first_firing + count - 1, firing k from sensors[k], and
+  /// appends their returns to scan in firing order, in the sensor frame of each firing's instant,
+  /// with ring, time since the scan start and Gaussian range noise from rng (ZigguratNormal: one
+  /// draw of rng a return, mostly). The rays are traced ring by ring across the firings (see
+  /// RayScene::castRays); the returns do not depend on how a revolution is cut into calls, up to
+  /// Embree's float rounding.
+  void castFirings(const RayScene& scene, const Eigen::Isometry3f* sensors, int first_firing,
+                   int count, std::mt19937_64* rng, common::LidarScan* scan);
   /// A scan header (frame, flags) with room for a full revolution.
   common::LidarScan emptyScan(double stamp) const;
 
@@ -46,6 +48,11 @@ class LidarRayCaster {
   /// not meet the body), when config.body_occlusion.
   std::vector<float> body_range_;
   ZigguratNormal normal_;
+  // castFirings' workspace, ring-major.
+  std::vector<Eigen::Vector3f> origins_;
+  std::vector<Eigen::Vector3f> world_;
+  std::vector<float> range_;
+  std::vector<float> cos_incidence_;
 };
 
 }  // namespace lidar_active_slam::sim

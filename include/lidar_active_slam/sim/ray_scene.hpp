@@ -39,6 +39,11 @@ class RayScene {
   /// surface normal (0 when nothing was hit).
   void castBundle(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, int count,
                   float near, float far, float* range, float* cos_incidence) const;
+  /// Casts count rays, each from its own origin, in packets of 16 consecutive rays: callers order
+  /// them so that neighbours run side by side (one ring over neighbouring azimuths), which
+  /// Embree traverses about twice as fast as a fan over all elevations. Results as castBundle.
+  void castRays(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions,
+                std::size_t count, float near, float far, float* range, float* cos_incidence) const;
 
   /// One ray through rtcIntersect1: the reference for castBundle, and the benchmark's baseline.
   float cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float near,
@@ -47,6 +52,11 @@ class RayScene {
   std::size_t triangleCount() const { return triangle_count_; }
 
  private:
+  /// One packet of count <= 16 rays; ray i starts at origins[i * origin_stride].
+  void castPacket(const Eigen::Vector3f* origins, std::size_t origin_stride,
+                  const Eigen::Vector3f* directions, int count, float near, float far, float* range,
+                  float* cos_incidence) const;
+
   RTCDevice device_ = nullptr;
   RTCScene static_scene_ = nullptr;
   RTCScene people_scene_ = nullptr;
