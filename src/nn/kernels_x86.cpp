@@ -41,6 +41,26 @@ void tileGenericHalf(int k, const float* a, const float* b, int ldb, float* out)
   tileGenericOf<8>(k, a, b, ldb, out);
 }
 
+void gatherTileGeneric(int k, const float* a, const float* const* rows,
+                       const std::ptrdiff_t* offset, const int* count, float* out) {
+  constexpr int kHalf = 8;
+  float acc[kTileRows][2 * kHalf] = {};
+  for (int p = 0; p < k; ++p) {
+    for (int h = 0; h < 2; ++h) {
+      const float* bp = rows[p] + offset[h];
+      float b[kHalf];
+      for (int j = 0; j < kHalf; ++j) b[j] = j < count[h] ? bp[j] : 0.0F;
+      for (int r = 0; r < kTileRows; ++r) {
+        const float ar = a[p * kTileRows + r];
+        for (int j = 0; j < kHalf; ++j) acc[r][h * kHalf + j] += ar * b[j];
+      }
+    }
+  }
+  for (int r = 0; r < kTileRows; ++r) {
+    for (int j = 0; j < 2 * kHalf; ++j) out[r * 2 * kHalf + j] = acc[r][j];
+  }
+}
+
 void dotGeneric(int cols, const float* const* w, const float* x, float* out) {
   for (int i = 0; i < kDotRows; ++i) {
     float s = 0.0F;
@@ -186,6 +206,44 @@ __attribute__((target("avx2,fma"))) void tileAvx2(int k, const float* a, const f
     _mm256_storeu_ps(out + r * 16 + 8, c[r][1]);
   }
 }
+
+// 6 x (8 + 8): tileAvx2 with each half of B a masked load from its own row (named
+// accumulators, as in gatherTileAvx512).
+#define LAS_GATHER_ROWS(X) X(0) X(1) X(2) X(3) X(4) X(5)
+__attribute__((target("avx2,fma"))) void gatherTileAvx2(int k, const float* a,
+                                                        const float* const* rows,
+                                                        const std::ptrdiff_t* offset,
+                                                        const int* count, float* out) {
+  static_assert(kTileRows == 6, "one accumulator pair per tile row");
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i m0 = _mm256_cmpgt_epi32(_mm256_set1_epi32(count[0]), lane);
+  const __m256i m1 = _mm256_cmpgt_epi32(_mm256_set1_epi32(count[1]), lane);
+  const std::ptrdiff_t o0 = offset[0];
+  const std::ptrdiff_t o1 = offset[1];
+#define LAS_ZERO(r) __m256 c##r##0 = _mm256_setzero_ps(), c##r##1 = _mm256_setzero_ps();
+  LAS_GATHER_ROWS(LAS_ZERO)
+#undef LAS_ZERO
+  for (int p = 0; p < k; ++p) {
+    const float* row = rows[p];
+    const __m256 b0 = _mm256_maskload_ps(row + o0, m0);
+    const __m256 b1 = _mm256_maskload_ps(row + o1, m1);
+    const float* ap = a + p * kTileRows;
+#define LAS_FMA(r)                                   \
+  {                                                  \
+    const __m256 ar = _mm256_broadcast_ss(ap + (r)); \
+    c##r##0 = _mm256_fmadd_ps(ar, b0, c##r##0);      \
+    c##r##1 = _mm256_fmadd_ps(ar, b1, c##r##1);      \
+  }
+    LAS_GATHER_ROWS(LAS_FMA)
+#undef LAS_FMA
+  }
+#define LAS_STORE(r)                       \
+  _mm256_storeu_ps(out + (r)*16, c##r##0); \
+  _mm256_storeu_ps(out + (r)*16 + 8, c##r##1);
+  LAS_GATHER_ROWS(LAS_STORE)
+#undef LAS_STORE
+}
+#undef LAS_GATHER_ROWS
 
 __attribute__((target("avx2,fma"))) void dotAvx2(int cols, const float* const* w, const float* x,
                                                  float* out) {
@@ -487,6 +545,43 @@ __attribute__((target("avx512f"))) __mmask16 firstLanes(int count) {
                      : static_cast<__mmask16>((1U << std::max(count, 0)) - 1);
 }
 
+// 8 x (16 + 16): tileAvx512 with each half of B a masked load from its own row. Named
+// accumulators, not an array: with the row pointer loaded from memory every depth step, GCC 12
+// kept an accumulator array on the stack and stored all sixteen each step (3 x slower).
+#define LAS_GATHER_ROWS(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7)
+__attribute__((target("avx512f"))) void gatherTileAvx512(int k, const float* a,
+                                                         const float* const* rows,
+                                                         const std::ptrdiff_t* offset,
+                                                         const int* count, float* out) {
+  const __mmask16 m0 = firstLanes(count[0]);
+  const __mmask16 m1 = firstLanes(count[1]);
+  const std::ptrdiff_t o0 = offset[0];
+  const std::ptrdiff_t o1 = offset[1];
+#define LAS_ZERO(r) __m512 c##r##0 = _mm512_setzero_ps(), c##r##1 = _mm512_setzero_ps();
+  LAS_GATHER_ROWS(LAS_ZERO)
+#undef LAS_ZERO
+  for (int p = 0; p < k; ++p) {
+    const float* row = rows[p];
+    const __m512 b0 = _mm512_maskz_loadu_ps(m0, row + o0);
+    const __m512 b1 = _mm512_maskz_loadu_ps(m1, row + o1);
+    const float* ap = a + p * kTileRowsAvx512;
+#define LAS_FMA(r)                              \
+  {                                             \
+    const __m512 ar = _mm512_set1_ps(ap[r]);    \
+    c##r##0 = _mm512_fmadd_ps(ar, b0, c##r##0); \
+    c##r##1 = _mm512_fmadd_ps(ar, b1, c##r##1); \
+  }
+    LAS_GATHER_ROWS(LAS_FMA)
+#undef LAS_FMA
+  }
+#define LAS_STORE(r)                       \
+  _mm512_storeu_ps(out + (r)*32, c##r##0); \
+  _mm512_storeu_ps(out + (r)*32 + 16, c##r##1);
+  LAS_GATHER_ROWS(LAS_STORE)
+#undef LAS_STORE
+}
+#undef LAS_GATHER_ROWS
+
 __attribute__((target("avx512f"))) void splitPhasesAvx512(int stride, int width, const float* src,
                                                           float* dst, int phase_len) {
   if (stride == 2) {
@@ -644,7 +739,8 @@ const Kernels kAvx512{"avx512",
                       sumSquaresAvx512,
                       reluAvx512,
                       reluGradAvx512,
-                      biasRowAvx512};
+                      biasRowAvx512,
+                      gatherTileAvx512};
 const Kernels kAvx2{"avx2",
                     kTileRows,
                     16,
@@ -664,7 +760,8 @@ const Kernels kAvx2{"avx2",
                     sumSquaresGeneric,
                     reluGeneric,
                     reluGradGeneric,
-                    biasRowGeneric};
+                    biasRowGeneric,
+                    gatherTileAvx2};
 
 }  // namespace
 
@@ -688,7 +785,8 @@ const Kernels& genericKernels() {
                                sumSquaresGeneric,
                                reluGeneric,
                                reluGradGeneric,
-                               biasRowGeneric};
+                               biasRowGeneric,
+                               gatherTileGeneric};
   return generic;
 }
 

@@ -36,6 +36,13 @@ constexpr int kInt16InputLimit = 2047;
 /// flushes (8 lanes in AVX2, the narrowest vector set): 256 * 8 * 259969 < 2^31.
 constexpr int kFlushBlocks = 256;
 
+/// The GEMM tile with B read straight from a convolution's (phase-split) input instead of a
+/// patch matrix (an implicit GEMM): depth step p reads its two halves of tile_cols / 2 columns at
+/// rows[p] + offset[0] and rows[p] + offset[1], count[h] (0 to tile_cols / 2) floats each, zeros
+/// past a count and nothing read there. The same products in the same order as GemmTile over the
+/// patch matrix those rows form, so the same bits; out as GemmTile's.
+using GatherTile = void (*)(int k, const float* a, const float* const* rows,
+                            const std::ptrdiff_t* offset, const int* count, float* out);
 /// out[i * nt_cols + j] = a_i . b_j over k floats, for nt_rows rows of A and nt_cols rows of B
 /// (the "A B^T" products: batch Linear forward, convolution weight gradients).
 using GemmNtTile = void (*)(int k, const float* const* a, const float* const* b, float* out);
@@ -98,6 +105,7 @@ struct Kernels {
   ReluRow relu;
   ReluGradRow relu_grad;
   BiasRow bias_row;
+  GatherTile gather_tile;
 };
 
 /// The largest register tiles of any set (stack buffers are sized by them).

@@ -42,6 +42,15 @@ void addColumnSums(const float* m, int batch, int n, float* out) {
   }
 }
 
+// Asks for n floats from p to be brought towards L2 ahead of use: a batch's inputs (tens of kB a
+// sample, MBs a batch) are out in memory when a layer reaches them, and the im2col that reads
+// them first would otherwise wait for every line; issued before a chunk's GEMM, the loads overlap
+// its arithmetic.
+void prefetchAhead(const float* p, std::size_t n) {
+  constexpr std::size_t kLineFloats = 64 / sizeof(float);
+  for (std::size_t i = 0; i < n; i += kLineFloats) __builtin_prefetch(p + i, 0, 2);
+}
+
 }  // namespace
 
 int batchOf(const Tensor& input, std::size_t per_sample, const char* layer) {
@@ -163,10 +172,109 @@ void Conv2d::chunkColumns(const float* input, int n0, int count, PartScratch* pa
   }
 }
 
+bool Conv2d::implicitForward() const {
+  const ConvGeometry& g = geometry_;
+  const int half = x86::kernels().tile_cols / 2;
+  const int ow = g.outWidth();
+  const int runs = (ow + half - 1) / half;  // runs of an output row
+  return g.pad_h == 0 && g.pad_w == 0 && 4 * ow >= 3 * runs * half;
+}
+
+void Conv2d::runImplicit(const float* input, int batch, float* output) {
+  const ConvGeometry& g = geometry_;
+  const x86::Kernels& kern = x86::kernels();
+  const int oh = g.outHeight();
+  const int ow = g.outWidth();
+  const int pixels = oh * ow;
+  const int k = g.patchSize();
+  const int tile_rows = kern.tile_rows;
+  const int tile_cols = kern.tile_cols;
+  const int half = tile_cols / 2;
+  const int runs_per_row = (ow + half - 1) / half;
+  const int runs = oh * runs_per_row;
+  const int tiles = (runs + 1) / 2;  // two runs a tile, the last one maybe alone
+  const int row_blocks = (g.out_channels + tile_rows - 1) / tile_rows;
+  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
+  const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+  const int sw = g.stride_w;
+  // Where tap (c, ki, kj) starts in a sample's source (the im2col row it would fill, read in
+  // place): the layout of preparePatches, the same for every sample.
+  const int phase_len = sw > 1 ? (g.in_width + sw - 1) / sw : g.in_width;
+  const std::size_t row_len = static_cast<std::size_t>(sw > 1 ? sw * phase_len : g.in_width);
+  if (tap_offsets_.size() != static_cast<std::size_t>(k)) {
+    tap_offsets_.clear();
+    for (int c = 0; c < g.in_channels; ++c) {
+      for (int ki = 0; ki < g.kernel_h; ++ki) {
+        for (int kj = 0; kj < g.kernel_w; ++kj) {
+          const std::size_t row = (static_cast<std::size_t>(c) * g.in_height + ki) * row_len;
+          tap_offsets_.push_back(static_cast<std::ptrdiff_t>(row) +
+                                 (sw > 1 ? (kj % sw) * phase_len + kj / sw : kj));
+        }
+      }
+    }
+  }
+  // Work items (sample, tile) in contiguous runs per thread; one tile computes every row block.
+  const long items = static_cast<long>(batch) * tiles;
+  const int parts =
+      workers_ != nullptr ? static_cast<int>(std::min<long>(workers_->threads(), items)) : 1;
+  if (parts_.size() < static_cast<std::size_t>(parts)) parts_.resize(parts);
+  for (int p = 0; p < parts; ++p) parts_[p].tap_rows.resize(k);  // on the calling thread
+  runParts(workers_, parts, [&](int p) {
+    PartScratch& part = parts_[p];
+    alignas(64) float tile[x86::kMaxTileFloats];
+    const long i0 = items * p / parts;
+    const long i1 = items * (p + 1) / parts;
+    int prepared = -1;
+    for (long item = i0; item < i1; ++item) {
+      const int n = static_cast<int>(item / tiles);
+      const int t = static_cast<int>(item - static_cast<long>(n) * tiles);
+      if (n != prepared) {
+        const float* sample = input + n * in_size;
+        const PatchSource source = preparePatches(sample, g, &part.phases);
+        for (int q = 0; q < k; ++q) part.tap_rows[q] = source.data + tap_offsets_[q];
+        prepared = n;
+        if (n + 1 < batch && (n + 1) * static_cast<long>(tiles) < i1) {
+          prefetchAhead(sample + in_size, in_size);  // this thread's next sample
+        }
+      }
+      std::ptrdiff_t offset[2] = {0, 0};
+      int count[2] = {0, 0};
+      int pixel[2] = {0, 0};
+      for (int h = 0; h < 2; ++h) {
+        const int run = 2 * t + h;
+        if (run >= runs) break;
+        const int oy = run / runs_per_row;
+        const int ox = (run - oy * runs_per_row) * half;
+        offset[h] =
+            static_cast<std::ptrdiff_t>(oy) * g.stride_h * static_cast<std::ptrdiff_t>(row_len) +
+            ox;
+        count[h] = std::min(half, ow - ox);
+        pixel[h] = oy * ow + ox;
+      }
+      float* out = output + n * out_size;
+      for (int blk = 0; blk < row_blocks; ++blk) {
+        kern.gather_tile(
+            k, packed_weight_.panels.data() + static_cast<std::size_t>(blk) * k * tile_rows,
+            part.tap_rows.data(), offset, count, tile);
+        const int rows = std::min(tile_rows, g.out_channels - blk * tile_rows);
+        for (int r = 0; r < rows; ++r) {
+          const int o = blk * tile_rows + r;
+          for (int h = 0; h < 2; ++h) {
+            if (count[h] == 0) continue;
+            kern.bias_row(count[h], tile + r * tile_cols + h * half, bias[o],
+                          out + static_cast<std::size_t>(o) * pixels + pixel[h], false);
+          }
+        }
+      }
+    }
+  });
+}
+
 void Conv2d::run(const float* input, int batch, float* output) {
   const ConvGeometry& g = geometry_;
   const int pixels = g.outHeight() * g.outWidth();
   const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
   // Packed again only when the weights changed since the last pass (a bitwise compare with the
   // copy packed last costs a fraction of the packing, which was 8 % of a batch-1 forward).
   if (packed_from_.size() != weight.size() ||
@@ -177,6 +285,10 @@ void Conv2d::run(const float* input, int batch, float* output) {
     } else {
       packed_from_ = weight;
     }
+  }
+  if (implicitForward()) {
+    runImplicit(input, batch, output);
+    return;
   }
   // Chunks of samples side by side: the patch matrices of a chunk's samples form one wide matrix
   // (C*kh*kw x samples * OH*OW), so that the small late layers (16 to 42 output pixels a sample)
@@ -193,6 +305,10 @@ void Conv2d::run(const float* input, int batch, float* output) {
       const int count = std::min(batch, n0 + per_chunk) - n0;
       const std::size_t wide = static_cast<std::size_t>(count) * pixels;
       chunkColumns(input, n0, count, &part);
+      if (chunk + 1 < chunks * (p + 1) / parts) {  // this thread's next chunk
+        const int next = std::min(batch, n0 + 2 * per_chunk) - (n0 + per_chunk);
+        prefetchAhead(input + (n0 + per_chunk) * in_size, next * in_size);
+      }
       if (count == 1) {  // the product lands in place
         gemmPacked(packed_weight_, pixels, part.columns.data(), pixels, bias.data(),
                    output + n0 * out_size, pixels, false, &part.gemm, inner);
@@ -281,6 +397,11 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
       }
       // The chunk's patch matrix again, from the input (cheaper than keeping a batch of them).
       chunkColumns(input.data(), n0, count, &part);
+      if (chunk + 1 < chunks * (p + 1) / parts) {  // this thread's next chunk
+        const int next = std::min(batch, n0 + 2 * per_chunk) - (n0 + per_chunk);
+        prefetchAhead(input.data() + (n0 + per_chunk) * in_size, next * in_size);
+        prefetchAhead(grad_output.data() + (n0 + per_chunk) * out_size, next * out_size);
+      }
       for (int o = 0; o < g.out_channels; ++o) {
         const float* row = dy + static_cast<std::size_t>(o) * wide;
         float sum = 0.0F;

@@ -87,6 +87,13 @@ class Conv2d : public Layer {
 
  private:
   void run(const float* input, int batch, float* output);
+  /// Whether the forward pass reads the GEMM's B straight from the (phase-split) input, without a
+  /// patch matrix: no padding, and output rows wide enough to fill most of a half tile (each tile
+  /// holds two runs of up to tile_cols / 2 pixels of one output row each).
+  bool implicitForward() const;
+  /// The forward pass of implicitForward() layers: per sample, each tile of the output its two
+  /// runs of an output row straight from the input, bias added on the way into the output.
+  void runImplicit(const float* input, int batch, float* output);
   struct PartScratch;
   /// The patch matrix of samples [n0, n0 + count) of `input` into part.columns, side by side.
   void chunkColumns(const float* input, int n0, int count, PartScratch* part) const;
@@ -101,9 +108,10 @@ class Conv2d : public Layer {
   struct PartScratch {
     std::vector<float> phases;
     GemmWorkspace gemm;
-    Tensor columns;       // the chunk's patch matrix, (C*kh*kw, samples * pixels)
-    Tensor product;       // the chunk's (out, samples * pixels) output or dY
-    Tensor grad_columns;  // dcols of the chunk
+    Tensor columns;                      // the chunk's patch matrix, (C*kh*kw, samples * pixels)
+    Tensor product;                      // the chunk's (out, samples * pixels) output or dY
+    Tensor grad_columns;                 // dcols of the chunk
+    std::vector<const float*> tap_rows;  // implicit forward: each tap's first input row
   };
   struct ChunkGradient {
     Tensor weight_grad;  // this chunk's partial sums
@@ -116,6 +124,8 @@ class Conv2d : public Layer {
   PackedRows packed_weight_t_;  // W^T in GEMM panels (backward)
   std::vector<PartScratch> parts_;
   std::vector<ChunkGradient> chunk_grads_;
+  std::vector<std::ptrdiff_t>
+      tap_offsets_;  // implicit forward: tap p's start in its sample's source
 };
 
 /// How a Linear layer stores its weights for the single-sample forward pass.
