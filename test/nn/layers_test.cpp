@@ -12,6 +12,7 @@
 #include "lidar_active_slam/nn/kernels.hpp"
 #include "lidar_active_slam/nn/layers.hpp"
 #include "lidar_active_slam/nn/reference.hpp"
+#include "lidar_active_slam/nn/worker_pool.hpp"
 // The private per-instruction-set kernels, to test them against the portable ones.
 #include "../../src/nn/kernels_x86.hpp"
 
@@ -79,6 +80,57 @@ TEST(Conv2d, MatchesTheReferenceOnThePaperShapes) {
     Tensor out;
     conv.forward(input, &out);
     expectClose(out, reference::conv2d(input, conv.weight, conv.bias, g), 1e-5, "paper conv");
+  }
+}
+
+// The implicit-GEMM forward (no padding, output rows that fill most of a half tile: the cards'
+// first two convolutions of each branch) gives the bits of the patch-matrix product it stands
+// for (im2col, then the packed GEMM with the bias), alone, in a batch and on two threads.
+TEST(Conv2d, ImplicitForwardEqualsThePatchMatrixProduct) {
+  std::mt19937_64 rng(14);
+  std::vector<ConvGeometry> shapes = {
+      {3, 16, 256, 16, 4, 8, 2, 4, 0, 0}, {16, 7, 63, 32, 3, 4, 1, 2, 0, 0},
+      {32, 5, 30, 32, 3, 3, 1, 2, 0, 0},  {3, 64, 64, 16, 8, 8, 4, 4, 0, 0},
+      {3, 16, 256, 8, 4, 8, 2, 4, 0, 0},  {16, 15, 15, 32, 4, 4, 2, 2, 0, 0},
+      {5, 9, 40, 13, 3, 5, 1, 3, 0, 0},   {2, 6, 47, 7, 2, 1, 2, 1, 0, 0}};
+  WorkerPool pool(2);
+  for (const ConvGeometry& g : shapes) {
+    SCOPED_TRACE(std::to_string(g.in_channels) + "x" + std::to_string(g.in_height) + "x" +
+                 std::to_string(g.in_width) + " -> " + std::to_string(g.out_channels));
+    Conv2d conv(g);
+    randomFill(&conv.weight, rng);
+    randomFill(&conv.bias, rng);
+    constexpr int kBatch = 5;
+    Tensor batch({kBatch, g.in_channels, g.in_height, g.in_width});
+    randomFill(&batch, rng);
+    const int pixels = g.outHeight() * g.outWidth();
+    const std::size_t in_size = batch.size() / kBatch;
+    const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+    const PackedRows packed = packRows(g.out_channels, g.patchSize(), conv.weight.data());
+    std::vector<float> want(kBatch * out_size);
+    for (int n = 0; n < kBatch; ++n) {
+      std::vector<float> columns(static_cast<std::size_t>(g.patchSize()) * pixels);
+      im2col(batch.data() + n * in_size, g, columns.data());
+      gemmPacked(packed, pixels, columns.data(), pixels, conv.bias.data(),
+                 want.data() + n * out_size, pixels);
+      Tensor single({g.in_channels, g.in_height, g.in_width});
+      std::copy(batch.data() + n * in_size, batch.data() + (n + 1) * in_size, single.data());
+      Tensor out;
+      conv.forward(single, &out);
+      ASSERT_EQ(0, std::memcmp(out.data(), want.data() + n * out_size, out_size * sizeof(float)))
+          << "sample " << n;
+    }
+    Tensor out;
+    conv.forwardBatch(batch, &out);
+    ASSERT_EQ(0, std::memcmp(out.data(), want.data(), want.size() * sizeof(float))) << "batch";
+    conv.setWorkers(&pool);
+    out.fill(-1.0F);
+    conv.forwardBatch(batch, &out);
+    ASSERT_EQ(0, std::memcmp(out.data(), want.data(), want.size() * sizeof(float))) << "threads";
+    Tensor single({g.in_channels, g.in_height, g.in_width});
+    std::copy(batch.data(), batch.data() + in_size, single.data());
+    conv.forward(single, &out);  // one sample, its tiles split over the threads
+    ASSERT_EQ(0, std::memcmp(out.data(), want.data(), out_size * sizeof(float))) << "threads, one";
   }
 }
 
@@ -296,6 +348,53 @@ void checkKernels(const x86::Kernels& fast) {
         ASSERT_EQ(a[static_cast<std::size_t>(x % stride) * phase_len + x / stride], src[x]) << k;
       }
       ASSERT_EQ(a, b) << "stride " << stride << " width " << k;
+    }
+    // The implicit-GEMM tile: the bits of the patch-matrix tile over the panel its rows form (zeros
+    // past each half's count), for whole, short and empty halves; near the portable twin.
+    {
+      const int half = fast.tile_cols / 2;
+      constexpr int kRowLen = 70;
+      std::vector<std::vector<float>> source(k, std::vector<float>(kRowLen));
+      std::vector<const float*> rows(k);
+      for (int p = 0; p < k; ++p) {
+        for (float& v : source[p]) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+        rows[p] = source[p].data();
+      }
+      std::vector<float> a(static_cast<std::size_t>(k) * fast.tile_rows);
+      for (float& v : a) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      for (const auto& [c0, c1] : {std::pair<int, int>{half, half}, {half, 5}, {7, 0}, {1, half}}) {
+        const std::ptrdiff_t offset[2] = {3, 40};
+        const int count[2] = {c0, c1};
+        std::vector<float> panel(static_cast<std::size_t>(k) * fast.tile_cols, 0.0F);
+        for (int p = 0; p < k; ++p) {
+          for (int h = 0; h < 2; ++h) {
+            for (int j = 0; j < count[h]; ++j) {
+              panel[static_cast<std::size_t>(p) * fast.tile_cols + h * half + j] =
+                  source[p][offset[h] + j];
+            }
+          }
+        }
+        alignas(64) float gathered[x86::kMaxTileFloats];
+        alignas(64) float expected[x86::kMaxTileFloats];
+        fast.gather_tile(k, a.data(), rows.data(), offset, count, gathered);
+        fast.gemm_tile(k, a.data(), panel.data(), fast.tile_cols, expected);
+        const std::size_t floats = static_cast<std::size_t>(fast.tile_rows) * fast.tile_cols;
+        ASSERT_EQ(0, std::memcmp(gathered, expected, floats * sizeof(float)))
+            << k << " " << c0 << " " << c1;
+        for (int r = 0; r < fast.tile_rows; ++r) {
+          for (int h = 0; h < 2; ++h) {
+            for (int j = 0; j < count[h]; ++j) {
+              double sum = 0.0;
+              for (int p = 0; p < k; ++p) {
+                sum += double(a[static_cast<std::size_t>(p) * fast.tile_rows + r]) *
+                       source[p][offset[h] + j];
+              }
+              ASSERT_NEAR(gathered[r * fast.tile_cols + h * half + j], sum,
+                          1e-4 * std::max(1.0, std::fabs(sum)));
+            }
+          }
+        }
+      }
     }
     // ReLU forward and backward and the GEMM's bias row, bit for bit against the portable loops,
     // with NaN, +-0 and negative values, nothing written past the row.
