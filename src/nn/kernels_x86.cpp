@@ -41,23 +41,26 @@ void tileGenericHalf(int k, const float* a, const float* b, int ldb, float* out)
   tileGenericOf<8>(k, a, b, ldb, out);
 }
 
-void gatherTileGeneric(int k, const float* a, const float* const* rows,
-                       const std::ptrdiff_t* offset, const int* count, float* out) {
+void gatherTileGeneric(int k, const float* a, const float* const* rows, const GatherRuns& runs,
+                       const float* bias, int out_rows, float* out, std::size_t ldo) {
   constexpr int kHalf = 8;
   float acc[kTileRows][2 * kHalf] = {};
   for (int p = 0; p < k; ++p) {
     for (int h = 0; h < 2; ++h) {
-      const float* bp = rows[p] + offset[h];
+      const float* bp = rows[p] + runs.offset[h];
       float b[kHalf];
-      for (int j = 0; j < kHalf; ++j) b[j] = j < count[h] ? bp[j] : 0.0F;
+      for (int j = 0; j < kHalf; ++j) b[j] = j < runs.count[h] ? bp[j] : 0.0F;
       for (int r = 0; r < kTileRows; ++r) {
         const float ar = a[p * kTileRows + r];
         for (int j = 0; j < kHalf; ++j) acc[r][h * kHalf + j] += ar * b[j];
       }
     }
   }
-  for (int r = 0; r < kTileRows; ++r) {
-    for (int j = 0; j < 2 * kHalf; ++j) out[r * 2 * kHalf + j] = acc[r][j];
+  for (int r = 0; r < out_rows; ++r) {
+    for (int h = 0; h < 2; ++h) {
+      float* dst = out + r * ldo + runs.pixel[h];
+      for (int j = 0; j < runs.count[h]; ++j) dst[j] = acc[r][h * kHalf + j] + bias[r];
+    }
   }
 }
 
@@ -207,19 +210,20 @@ __attribute__((target("avx2,fma"))) void tileAvx2(int k, const float* a, const f
   }
 }
 
-// 6 x (8 + 8): tileAvx2 with each half of B a masked load from its own row (named
-// accumulators, as in gatherTileAvx512).
+// 6 x (8 + 8): tileAvx2 with each half of B a masked load from its own row. Named
+// accumulators, not an array: with the row pointer loaded from memory every depth step, GCC 12
+// kept an accumulator array on the stack and stored all of it each step (3 x slower).
 #define LAS_GATHER_ROWS(X) X(0) X(1) X(2) X(3) X(4) X(5)
 __attribute__((target("avx2,fma"))) void gatherTileAvx2(int k, const float* a,
                                                         const float* const* rows,
-                                                        const std::ptrdiff_t* offset,
-                                                        const int* count, float* out) {
+                                                        const GatherRuns& runs, const float* bias,
+                                                        int out_rows, float* out, std::size_t ldo) {
   static_assert(kTileRows == 6, "one accumulator pair per tile row");
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256i m0 = _mm256_cmpgt_epi32(_mm256_set1_epi32(count[0]), lane);
-  const __m256i m1 = _mm256_cmpgt_epi32(_mm256_set1_epi32(count[1]), lane);
-  const std::ptrdiff_t o0 = offset[0];
-  const std::ptrdiff_t o1 = offset[1];
+  const __m256i m0 = _mm256_cmpgt_epi32(_mm256_set1_epi32(runs.count[0]), lane);
+  const __m256i m1 = _mm256_cmpgt_epi32(_mm256_set1_epi32(runs.count[1]), lane);
+  const std::ptrdiff_t o0 = runs.offset[0];
+  const std::ptrdiff_t o1 = runs.offset[1];
 #define LAS_ZERO(r) __m256 c##r##0 = _mm256_setzero_ps(), c##r##1 = _mm256_setzero_ps();
   LAS_GATHER_ROWS(LAS_ZERO)
 #undef LAS_ZERO
@@ -237,9 +241,14 @@ __attribute__((target("avx2,fma"))) void gatherTileAvx2(int k, const float* a,
     LAS_GATHER_ROWS(LAS_FMA)
 #undef LAS_FMA
   }
-#define LAS_STORE(r)                       \
-  _mm256_storeu_ps(out + (r)*16, c##r##0); \
-  _mm256_storeu_ps(out + (r)*16 + 8, c##r##1);
+  float* out0 = out + runs.pixel[0];
+  float* out1 = out + runs.pixel[1];
+#define LAS_STORE(r)                                                      \
+  if ((r) < out_rows) {                                                   \
+    const __m256 add = _mm256_broadcast_ss(bias + (r));                   \
+    _mm256_maskstore_ps(out0 + (r)*ldo, m0, _mm256_add_ps(c##r##0, add)); \
+    _mm256_maskstore_ps(out1 + (r)*ldo, m1, _mm256_add_ps(c##r##1, add)); \
+  }
   LAS_GATHER_ROWS(LAS_STORE)
 #undef LAS_STORE
 }
@@ -545,18 +554,18 @@ __attribute__((target("avx512f"))) __mmask16 firstLanes(int count) {
                      : static_cast<__mmask16>((1U << std::max(count, 0)) - 1);
 }
 
-// 8 x (16 + 16): tileAvx512 with each half of B a masked load from its own row. Named
-// accumulators, not an array: with the row pointer loaded from memory every depth step, GCC 12
-// kept an accumulator array on the stack and stored all sixteen each step (3 x slower).
+// 8 x (16 + 16): tileAvx512 with each half of B a masked load from its own row (named
+// accumulators, as in gatherTileAvx2).
 #define LAS_GATHER_ROWS(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7)
 __attribute__((target("avx512f"))) void gatherTileAvx512(int k, const float* a,
                                                          const float* const* rows,
-                                                         const std::ptrdiff_t* offset,
-                                                         const int* count, float* out) {
-  const __mmask16 m0 = firstLanes(count[0]);
-  const __mmask16 m1 = firstLanes(count[1]);
-  const std::ptrdiff_t o0 = offset[0];
-  const std::ptrdiff_t o1 = offset[1];
+                                                         const GatherRuns& runs, const float* bias,
+                                                         int out_rows, float* out,
+                                                         std::size_t ldo) {
+  const __mmask16 m0 = firstLanes(runs.count[0]);
+  const __mmask16 m1 = firstLanes(runs.count[1]);
+  const std::ptrdiff_t o0 = runs.offset[0];
+  const std::ptrdiff_t o1 = runs.offset[1];
 #define LAS_ZERO(r) __m512 c##r##0 = _mm512_setzero_ps(), c##r##1 = _mm512_setzero_ps();
   LAS_GATHER_ROWS(LAS_ZERO)
 #undef LAS_ZERO
@@ -574,9 +583,14 @@ __attribute__((target("avx512f"))) void gatherTileAvx512(int k, const float* a,
     LAS_GATHER_ROWS(LAS_FMA)
 #undef LAS_FMA
   }
-#define LAS_STORE(r)                       \
-  _mm512_storeu_ps(out + (r)*32, c##r##0); \
-  _mm512_storeu_ps(out + (r)*32 + 16, c##r##1);
+  float* out0 = out + runs.pixel[0];
+  float* out1 = out + runs.pixel[1];
+#define LAS_STORE(r)                                                        \
+  if ((r) < out_rows) {                                                     \
+    const __m512 add = _mm512_set1_ps(bias[r]);                             \
+    _mm512_mask_storeu_ps(out0 + (r)*ldo, m0, _mm512_add_ps(c##r##0, add)); \
+    _mm512_mask_storeu_ps(out1 + (r)*ldo, m1, _mm512_add_ps(c##r##1, add)); \
+  }
   LAS_GATHER_ROWS(LAS_STORE)
 #undef LAS_STORE
 }

@@ -36,13 +36,22 @@ constexpr int kInt16InputLimit = 2047;
 /// flushes (8 lanes in AVX2, the narrowest vector set): 256 * 8 * 259969 < 2^31.
 constexpr int kFlushBlocks = 256;
 
+/// The two runs of output pixels one implicit-GEMM tile computes (each of one output row):
+/// half h reads count[h] (0 to tile_cols / 2) floats at offset[h] past each tap's row and writes
+/// output pixels pixel[h], pixel[h] + 1, ...
+struct GatherRuns {
+  std::ptrdiff_t offset[2];
+  int count[2];
+  int pixel[2];
+};
 /// The GEMM tile with B read straight from a convolution's (phase-split) input instead of a
-/// patch matrix (an implicit GEMM): depth step p reads its two halves of tile_cols / 2 columns at
-/// rows[p] + offset[0] and rows[p] + offset[1], count[h] (0 to tile_cols / 2) floats each, zeros
-/// past a count and nothing read there. The same products in the same order as GemmTile over the
-/// patch matrix those rows form, so the same bits; out as GemmTile's.
-using GatherTile = void (*)(int k, const float* a, const float* const* rows,
-                            const std::ptrdiff_t* offset, const int* count, float* out);
+/// patch matrix (an implicit GEMM), bias added on the way into the output: depth step p reads its
+/// halves at rows[p] + offset[h] (zeros past a count, nothing read there); out[r * ldo + pixel[h]
+/// + j] = (A B)[r][h, j] + bias[r] for r < out_rows, j < count[h], nothing else written. The same
+/// products in the same order as GemmTile over the patch matrix those rows form, then the same
+/// addition as BiasRow: the same bits.
+using GatherTile = void (*)(int k, const float* a, const float* const* rows, const GatherRuns& runs,
+                            const float* bias, int out_rows, float* out, std::size_t ldo);
 /// out[i * nt_cols + j] = a_i . b_j over k floats, for nt_rows rows of A and nt_cols rows of B
 /// (the "A B^T" products: batch Linear forward, convolution weight gradients).
 using GemmNtTile = void (*)(int k, const float* const* a, const float* const* b, float* out);

@@ -191,8 +191,8 @@ void Conv2d::runImplicit(const float* input, int batch, float* output) {
   const int tile_cols = kern.tile_cols;
   const int half = tile_cols / 2;
   const int runs_per_row = (ow + half - 1) / half;
-  const int runs = oh * runs_per_row;
-  const int tiles = (runs + 1) / 2;  // two runs a tile, the last one maybe alone
+  const int run_count = oh * runs_per_row;
+  const int tiles = (run_count + 1) / 2;  // two runs a tile, the last one maybe alone
   const int row_blocks = (g.out_channels + tile_rows - 1) / tile_rows;
   const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
   const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
@@ -221,7 +221,6 @@ void Conv2d::runImplicit(const float* input, int batch, float* output) {
   for (int p = 0; p < parts; ++p) parts_[p].tap_rows.resize(k);  // on the calling thread
   runParts(workers_, parts, [&](int p) {
     PartScratch& part = parts_[p];
-    alignas(64) float tile[x86::kMaxTileFloats];
     const long i0 = items * p / parts;
     const long i1 = items * (p + 1) / parts;
     int prepared = -1;
@@ -237,34 +236,25 @@ void Conv2d::runImplicit(const float* input, int batch, float* output) {
           prefetchAhead(sample + in_size, in_size);  // this thread's next sample
         }
       }
-      std::ptrdiff_t offset[2] = {0, 0};
-      int count[2] = {0, 0};
-      int pixel[2] = {0, 0};
+      x86::GatherRuns runs{{0, 0}, {0, 0}, {0, 0}};
       for (int h = 0; h < 2; ++h) {
         const int run = 2 * t + h;
-        if (run >= runs) break;
+        if (run >= run_count) break;
         const int oy = run / runs_per_row;
         const int ox = (run - oy * runs_per_row) * half;
-        offset[h] =
+        runs.offset[h] =
             static_cast<std::ptrdiff_t>(oy) * g.stride_h * static_cast<std::ptrdiff_t>(row_len) +
             ox;
-        count[h] = std::min(half, ow - ox);
-        pixel[h] = oy * ow + ox;
+        runs.count[h] = std::min(half, ow - ox);
+        runs.pixel[h] = oy * ow + ox;
       }
       float* out = output + n * out_size;
       for (int blk = 0; blk < row_blocks; ++blk) {
-        kern.gather_tile(
-            k, packed_weight_.panels.data() + static_cast<std::size_t>(blk) * k * tile_rows,
-            part.tap_rows.data(), offset, count, tile);
-        const int rows = std::min(tile_rows, g.out_channels - blk * tile_rows);
-        for (int r = 0; r < rows; ++r) {
-          const int o = blk * tile_rows + r;
-          for (int h = 0; h < 2; ++h) {
-            if (count[h] == 0) continue;
-            kern.bias_row(count[h], tile + r * tile_cols + h * half, bias[o],
-                          out + static_cast<std::size_t>(o) * pixels + pixel[h], false);
-          }
-        }
+        const int o = blk * tile_rows;
+        kern.gather_tile(k, packed_weight_.panels.data() + static_cast<std::size_t>(o) * k,
+                         part.tap_rows.data(), runs, bias.data() + o,
+                         std::min(tile_rows, g.out_channels - o),
+                         out + static_cast<std::size_t>(o) * pixels, pixels);
       }
     }
   });

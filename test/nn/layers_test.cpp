@@ -349,11 +349,13 @@ void checkKernels(const x86::Kernels& fast) {
       }
       ASSERT_EQ(a, b) << "stride " << stride << " width " << k;
     }
-    // The implicit-GEMM tile: the bits of the patch-matrix tile over the panel its rows form (zeros
-    // past each half's count), for whole, short and empty halves; near the portable twin.
+    // The implicit-GEMM tile with its bias epilogue: the bits of the patch-matrix tile over the
+    // panel its rows form (zeros past each half's count) plus the bias, for whole, short and
+    // empty halves and fewer output rows than the tile's; nothing else written; near double sums.
     {
       const int half = fast.tile_cols / 2;
       constexpr int kRowLen = 70;
+      constexpr std::size_t kLdo = 100;
       std::vector<std::vector<float>> source(k, std::vector<float>(kRowLen));
       std::vector<const float*> rows(k);
       for (int p = 0; p < k; ++p) {
@@ -362,36 +364,51 @@ void checkKernels(const x86::Kernels& fast) {
       }
       std::vector<float> a(static_cast<std::size_t>(k) * fast.tile_rows);
       for (float& v : a) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
-      for (const auto& [c0, c1] : {std::pair<int, int>{half, half}, {half, 5}, {7, 0}, {1, half}}) {
-        const std::ptrdiff_t offset[2] = {3, 40};
-        const int count[2] = {c0, c1};
+      std::vector<float> bias(fast.tile_rows);
+      for (float& v : bias) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      for (const auto& [c0, c1, out_rows] : {std::tuple<int, int, int>{half, half, fast.tile_rows},
+                                             {half, 5, fast.tile_rows},
+                                             {7, 0, 3},
+                                             {1, half, 1}}) {
+        const x86::GatherRuns two_runs{{3, 40}, {c0, c1}, {2, 50}};
         std::vector<float> panel(static_cast<std::size_t>(k) * fast.tile_cols, 0.0F);
         for (int p = 0; p < k; ++p) {
           for (int h = 0; h < 2; ++h) {
-            for (int j = 0; j < count[h]; ++j) {
+            for (int j = 0; j < two_runs.count[h]; ++j) {
               panel[static_cast<std::size_t>(p) * fast.tile_cols + h * half + j] =
-                  source[p][offset[h] + j];
+                  source[p][two_runs.offset[h] + j];
             }
           }
         }
-        alignas(64) float gathered[x86::kMaxTileFloats];
-        alignas(64) float expected[x86::kMaxTileFloats];
-        fast.gather_tile(k, a.data(), rows.data(), offset, count, gathered);
-        fast.gemm_tile(k, a.data(), panel.data(), fast.tile_cols, expected);
-        const std::size_t floats = static_cast<std::size_t>(fast.tile_rows) * fast.tile_cols;
-        ASSERT_EQ(0, std::memcmp(gathered, expected, floats * sizeof(float)))
-            << k << " " << c0 << " " << c1;
+        alignas(64) float product[x86::kMaxTileFloats];
+        fast.gemm_tile(k, a.data(), panel.data(), fast.tile_cols, product);
+        std::vector<float> out(fast.tile_rows * kLdo, -4.0F);
+        fast.gather_tile(k, a.data(), rows.data(), two_runs, bias.data(), out_rows, out.data(),
+                         kLdo);
         for (int r = 0; r < fast.tile_rows; ++r) {
-          for (int h = 0; h < 2; ++h) {
-            for (int j = 0; j < count[h]; ++j) {
-              double sum = 0.0;
-              for (int p = 0; p < k; ++p) {
-                sum += double(a[static_cast<std::size_t>(p) * fast.tile_rows + r]) *
-                       source[p][offset[h] + j];
+          for (std::size_t x = 0; x < kLdo; ++x) {
+            const float got_value = out[r * kLdo + x];
+            int h = -1;
+            for (int q = 0; q < 2; ++q) {
+              if (r < out_rows && static_cast<int>(x) >= two_runs.pixel[q] &&
+                  static_cast<int>(x) < two_runs.pixel[q] + two_runs.count[q]) {
+                h = q;
               }
-              ASSERT_NEAR(gathered[r * fast.tile_cols + h * half + j], sum,
-                          1e-4 * std::max(1.0, std::fabs(sum)));
             }
+            if (h < 0) {
+              ASSERT_EQ(got_value, -4.0F) << "wrote outside the runs: row " << r << " at " << x;
+              continue;
+            }
+            const int j = static_cast<int>(x) - two_runs.pixel[h];
+            const float want_value = product[r * fast.tile_cols + h * half + j] + bias[r];
+            ASSERT_EQ(0, std::memcmp(&got_value, &want_value, sizeof(float)))
+                << k << " row " << r << " half " << h << " column " << j;
+            double sum = bias[r];
+            for (int p = 0; p < k; ++p) {
+              sum += double(a[static_cast<std::size_t>(p) * fast.tile_rows + r]) *
+                     source[p][two_runs.offset[h] + j];
+            }
+            ASSERT_NEAR(got_value, sum, 1e-4 * std::max(1.0, std::fabs(sum)));
           }
         }
       }
