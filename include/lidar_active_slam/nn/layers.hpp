@@ -54,7 +54,10 @@ class Layer {
 /// std::invalid_argument (naming `layer`) when the shapes do not fit.
 int batchOf(const Tensor& input, std::size_t per_sample, const char* layer);
 
-/// 2-D convolution over a (C, H, W) input: im2col + blocked GEMM. Weight [out, in, kh, kw].
+/// 2-D convolution over a (C, H, W) input: blocked GEMM over the patch matrix. Weight [out, in,
+/// kh, kw]. Without padding and with output rows that fill most of a half tile, the forward pass
+/// is an implicit GEMM: the tiles read each kernel tap's row of the (phase-split) input in place,
+/// with no patch matrix (the same bits as the patch-matrix product).
 /// Batches run in chunks of samples whose patch matrices lie side by side (one wide matrix per
 /// chunk, multiplied while it is in cache; the small weights stay in cache), so the late layers'
 /// few output pixels still fill whole GEMM tiles. A chunk's patch matrix lives in a buffer of its
