@@ -70,7 +70,9 @@ TEST(PathFollower, AnObstacleOnThePathInTheLatestScanStopsTheRobot) {
 
 TEST(PathFollower, DrivesANarrowCorridorAtSpeedButSlowsForWhatIsAhead) {
   // A 1.4 m corridor (env-3's): walls 0.41 m from either side of the body, mapped and scanned.
-  PathFollower f{FollowerConfig{}};
+  FollowerConfig fast;
+  fast.slow_distance_side = 0.5;  // what Table III of 2026-12-18 ran with
+  PathFollower f{fast};
   f.setPath(straightPath());
   Obstacles corridor;
   for (double x = -2.0; x <= 8.0; x += 0.2) {

@@ -29,9 +29,11 @@ struct FollowerConfig {
   double goal_tolerance = 0.4;              ///< m from the path's end: arrived
   double slow_distance = 1.5;  ///< m of clearance ahead (in the band driving straight sweeps)
                                ///< below which the speed falls
-  /// m of clearance elsewhere (beside, diagonally ahead, behind) below which the speed falls: a
-  /// 1.4 m corridor leaves 0.41 m either side of the body, and is driven at 1.5 m/s, not 0.5.
-  double slow_distance_side = 0.5;
+  /// m of clearance elsewhere (beside, diagonally ahead, behind) below which the speed falls. A
+  /// 1.4 m corridor leaves 0.41 m either side of the body: 0.5 drives it at 1.5 m/s (Table III of
+  /// 2026-12-18 ran so), 1.5 (the default, as before) at 0.49 m/s; at 0.5 a person met head-on in a
+  /// corridor is dodged by 0.32 m instead of 0.5 m and a robot braking blind goes farther.
+  double slow_distance_side = 1.5;
   double side_band = 0.15;           ///< m beyond the body's half width that still counts as ahead
   double min_speed = 0.25;           ///< m/s floor of that slow-down
   double body_length = 0.612;        ///< m (Scout-mini)
