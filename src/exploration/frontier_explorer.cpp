@@ -178,11 +178,8 @@ bool FrontierExplorer::goalStillFrontier(const PlanningGrid& grid) {
   }
   if (cells.empty()) return false;
   // A goal whose unknown side has since turned out to be a small enclosed pocket is none.
-  const double area = config_.planner.min_unknown_area;
-  if (area <= 0.0) return true;
-  const int max_cells =
-      static_cast<int>(std::ceil(area / (grid.resolution() * grid.resolution()) - 1e-9));
-  return !enclosedUnknownPocket(grid, cells, max_cells, &workspace_);
+  const int max_cells = maxPocketCells(config_.planner, grid.resolution());
+  return max_cells <= 0 || !enclosedUnknownPocket(grid, cells, max_cells, &workspace_);
 }
 
 void FrontierExplorer::collectMapObstacles(const Pose2D& pose, const PlanningGrid& grid) {

@@ -194,6 +194,10 @@ void SearchWorkspace::prepare(std::size_t cells) {
   ++generation;
 }
 
+int maxPocketCells(const FrontierPlannerConfig& config, double resolution) {
+  return static_cast<int>(std::ceil(config.min_unknown_area / (resolution * resolution) - 1e-9));
+}
+
 bool enclosedUnknownPocket(const PlanningGrid& grid, const std::vector<int>& frontier_cells,
                            int max_cells, SearchWorkspace* ws) {
   const int w = grid.width();
@@ -309,8 +313,7 @@ PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
   if (start < 0) return none;
   const int min_cells =
       std::max(1, static_cast<int>(std::ceil(config.min_frontier_size / grid.resolution() - 1e-9)));
-  const int max_pocket_cells = static_cast<int>(
-      std::ceil(config.min_unknown_area / (grid.resolution() * grid.resolution()) - 1e-9));
+  const int max_pocket_cells = maxPocketCells(config, grid.resolution());
   std::vector<FrontierCluster> clusters = findFrontierClusters(
       grid, min_cells, blacklist, config.blacklist_radius, ws, max_pocket_cells);
   int usable = 0;

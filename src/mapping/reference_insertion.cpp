@@ -53,7 +53,7 @@ InsertStats insertScanReference(const ProjectionConfig& config,
   const double r = grid->resolution();
   const std::int32_t sx = cellOf(origin.x, r);
   const std::int32_t sy = cellOf(origin.y, r);
-  const bool has_tail = config.protected_tail_fraction > 0.0 || config.protected_tail_min > 0.0;
+  const bool has_tail = config.hasProtectedTail();
   std::set<Cell> body;
   std::set<Cell> tail;
   std::set<Cell> occupied;

@@ -48,7 +48,7 @@ ScanInserter::ScanInserter(const ProjectionConfig& config, double grid_resolutio
 
 int protectedTailColumns(const ProjectionConfig& config, double resolution, double free_dx,
                          double free_dy, const RayLine& line) {
-  if (config.protected_tail_fraction <= 0.0 && config.protected_tail_min <= 0.0) return 0;
+  if (!config.hasProtectedTail()) return 0;
   const double length = std::sqrt(free_dx * free_dx + free_dy * free_dy);
   if (length <= 0.0) return 0;
   const double tail = std::max(config.protected_tail_min, config.protected_tail_fraction * length);
@@ -63,8 +63,8 @@ void ScanInserter::traceFree(const RayLine& line, int tail_columns, std::int64_t
   const std::int64_t side = window_side_;
   window[sensor_index + line.start_y * side + line.start_x] |= kRay;
   // The end cell belongs to the tail whenever there is one (a tail of 0 columns still ends there).
-  const bool tail = config_.protected_tail_fraction > 0.0 || config_.protected_tail_min > 0.0;
-  window[sensor_index + line.end_y * side + line.end_x] |= tail ? kTail : kRay;
+  window[sensor_index + line.end_y * side + line.end_x] |=
+      config_.hasProtectedTail() ? kTail : kRay;
   const int body = line.columns - tail_columns;
   std::int64_t minor = line.minor;
   if (line.x_major) {

@@ -77,6 +77,9 @@ std::vector<FrontierCluster> findFrontierClusters(const PlanningGrid& grid, int 
                                                   SearchWorkspace* workspace,
                                                   int max_pocket_cells = 0);
 
+/// min_unknown_area in cells of the given size (0: no pocket check).
+int maxPocketCells(const FrontierPlannerConfig& config, double resolution);
+
 /// Whether the unknown cells 8-connected to the given frontier cells form pockets of fewer than
 /// max_cells in all, enclosed by known cells (a pocket touching the grid's edge is open).
 bool enclosedUnknownPocket(const PlanningGrid& grid, const std::vector<int>& frontier_cells,

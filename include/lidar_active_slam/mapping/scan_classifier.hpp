@@ -32,6 +32,9 @@ struct ProjectionConfig {
   /// look like frontiers into the room behind it. 0 and 0: every cell of a ray is a miss.
   double protected_tail_fraction = 0.2;
   double protected_tail_min = 0.4;  ///< m
+  bool hasProtectedTail() const {
+    return protected_tail_fraction > 0.0 || protected_tail_min > 0.0;
+  }
   double max_coordinate =
       1.0e6;  ///< m; poses and points beyond are refused (cell indices stay int32)
   std::string validate() const;
