@@ -25,10 +25,7 @@ EnvBatch::~EnvBatch() {
 }
 
 void EnvBatch::resetAll(const std::shared_ptr<const sim::World>& world, std::uint64_t base_seed) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_) throw std::logic_error("env batch: reset while a step is in flight");
-  }
+  if (in_flight_) throw std::logic_error("env batch: reset while a step is in flight");
   for (std::size_t i = 0; i < envs_.size(); ++i) envs_[i]->reset(world, base_seed + i);
 }
 
@@ -37,19 +34,22 @@ void EnvBatch::stepAsync(const std::vector<EnvAction>& actions) {
     throw std::invalid_argument("env batch: " + std::to_string(actions.size()) + " actions for " +
                                 std::to_string(envs_.size()) + " environments");
   }
+  if (in_flight_) throw std::logic_error("env batch: a step is already in flight");
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_) throw std::logic_error("env batch: a step is already in flight");
     actions_ = actions;
     pending_ = true;
     error_ = nullptr;
   }
+  in_flight_ = true;
   wake_.notify_all();
 }
 
 const std::vector<EnvStep>& EnvBatch::wait() {
+  if (!in_flight_) throw std::logic_error("env batch: wait() without a step in flight");
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [this] { return !pending_; });
+  in_flight_ = false;
   if (error_) {
     std::exception_ptr error = error_;
     error_ = nullptr;

@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "lidar_active_slam/sim/training_world.hpp"
@@ -71,9 +73,15 @@ TEST(EnvBatch, RefusesWrongCountsAndPassesErrorsBack) {
   batch.resetAll(world(), 1);
   EXPECT_THROW(batch.step({EnvAction{}}), std::invalid_argument);
   EXPECT_THROW(batch.step({EnvAction{0, 0}, EnvAction{42, 0}}), std::out_of_range);
+  EXPECT_THROW(batch.wait(), std::logic_error);  // nothing started
   batch.stepAsync({EnvAction{0, 4}, EnvAction{0, 4}});
+  // In flight until wait() returns, however fast the worker is: no result is overwritten unseen.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   EXPECT_THROW(batch.stepAsync({EnvAction{0, 4}, EnvAction{0, 4}}), std::logic_error);
+  EXPECT_THROW(batch.resetAll(world(), 1), std::logic_error);
   EXPECT_EQ(batch.wait().size(), 2U);
+  EXPECT_THROW(batch.wait(), std::logic_error);
+  EXPECT_EQ(batch.step({EnvAction{0, 4}, EnvAction{0, 4}}).size(), 2U);
 }
 
 }  // namespace

@@ -38,10 +38,12 @@ class EnvBatch {
   void resetAll(const std::shared_ptr<const sim::World>& world, std::uint64_t base_seed);
   /// Starts stepping every running environment with its action (actions.size() == size()).
   /// Throws std::invalid_argument for a wrong count and std::logic_error while a step is in
-  /// flight.
+  /// flight: from stepAsync until wait() returns, even when the worker has already finished, so
+  /// no step's results or error are overwritten before the caller has seen them.
   void stepAsync(const std::vector<EnvAction>& actions);
   /// Waits for the step started by stepAsync; results[i] is environment i's step (done and
-  /// unchanged for an environment that had already ended). Rethrows what a step threw.
+  /// unchanged for an environment that had already ended). Rethrows what a step threw. Throws
+  /// std::logic_error when no step was started.
   const std::vector<EnvStep>& wait();
   /// stepAsync + wait.
   const std::vector<EnvStep>& step(const std::vector<EnvAction>& actions);
@@ -55,7 +57,8 @@ class EnvBatch {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
-  bool pending_ = false;  ///< a step was requested and has not finished
+  bool pending_ = false;    ///< a step was requested and the worker has not finished it
+  bool in_flight_ = false;  ///< stepAsync was called and wait() has not returned (caller's thread)
   bool stop_ = false;
   std::exception_ptr error_;
   std::thread worker_;
