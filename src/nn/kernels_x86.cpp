@@ -108,6 +108,21 @@ void ntTileGeneric(int k, const float* const* a, const float* const* b, float* o
   }
 }
 
+void ntRunsTileGeneric(int count, int len, const std::ptrdiff_t* a_off, const std::ptrdiff_t* b_off,
+                       const float* const* a, const float* const* b, float* out) {
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      float s = 0.0F;
+      for (int r = 0; r < count; ++r) {
+        const float* ar = a[i] + a_off[r];
+        const float* br = b[j] + b_off[r];
+        for (int t = 0; t < len; ++t) s += ar[t] * br[t];
+      }
+      out[i * 4 + j] = s;
+    }
+  }
+}
+
 void addRowGeneric(int n, const float* src, float* dst) {
   for (int i = 0; i < n; ++i) dst[i] += src[i];
 }
@@ -345,6 +360,48 @@ __attribute__((target("avx2,fma"))) void ntTileAvx2(int k, const float* const* a
   }
 }
 
+// 4 x 3 as ntTileAvx2; a run's tail is a masked load (zeros past len).
+__attribute__((target("avx2,fma"))) void ntRunsTileAvx2(int count, int len,
+                                                        const std::ptrdiff_t* a_off,
+                                                        const std::ptrdiff_t* b_off,
+                                                        const float* const* a,
+                                                        const float* const* b, float* out) {
+  __m256 c[4][3];
+  for (auto& row : c) row[0] = row[1] = row[2] = _mm256_setzero_ps();
+  const int full = len / 8 * 8;
+  const __m256i tail =
+      _mm256_cmpgt_epi32(_mm256_set1_epi32(len - full), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  for (int r = 0; r < count; ++r) {
+    const float* ar[4] = {a[0] + a_off[r], a[1] + a_off[r], a[2] + a_off[r], a[3] + a_off[r]};
+    const float* br[3] = {b[0] + b_off[r], b[1] + b_off[r], b[2] + b_off[r]};
+    for (int p = 0; p < full; p += 8) {
+      const __m256 b0 = _mm256_loadu_ps(br[0] + p);
+      const __m256 b1 = _mm256_loadu_ps(br[1] + p);
+      const __m256 b2 = _mm256_loadu_ps(br[2] + p);
+      for (int i = 0; i < 4; ++i) {
+        const __m256 ai = _mm256_loadu_ps(ar[i] + p);
+        c[i][0] = _mm256_fmadd_ps(ai, b0, c[i][0]);
+        c[i][1] = _mm256_fmadd_ps(ai, b1, c[i][1]);
+        c[i][2] = _mm256_fmadd_ps(ai, b2, c[i][2]);
+      }
+    }
+    if (full < len) {
+      const __m256 b0 = _mm256_maskload_ps(br[0] + full, tail);
+      const __m256 b1 = _mm256_maskload_ps(br[1] + full, tail);
+      const __m256 b2 = _mm256_maskload_ps(br[2] + full, tail);
+      for (int i = 0; i < 4; ++i) {
+        const __m256 ai = _mm256_maskload_ps(ar[i] + full, tail);
+        c[i][0] = _mm256_fmadd_ps(ai, b0, c[i][0]);
+        c[i][1] = _mm256_fmadd_ps(ai, b1, c[i][1]);
+        c[i][2] = _mm256_fmadd_ps(ai, b2, c[i][2]);
+      }
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 3; ++j) out[i * 3 + j] = sum8(c[i][j]);
+  }
+}
+
 __attribute__((target("avx2,fma"))) void copyRowAvx2(int n, const float* src, float* dst) {
   int i = 0;
   for (; i + 8 <= n; i += 8) _mm256_storeu_ps(dst + i, _mm256_loadu_ps(src + i));
@@ -468,6 +525,22 @@ __attribute__((target("avx512f,avx512bw"))) void dotInt16Avx512(int blocks,
   }
 }
 
+// Four accumulators to four sums at once (a transpose-add tree), not sixteen reductions: out[i *
+// 4 + j] = the lanes of c[i][j] added.
+__attribute__((target("avx512f"))) inline void storeSums4x4(const __m512 (&c)[4][4], float* out) {
+  for (int i = 0; i < 4; ++i) {
+    const __m512 s01 =
+        _mm512_add_ps(_mm512_unpacklo_ps(c[i][0], c[i][1]), _mm512_unpackhi_ps(c[i][0], c[i][1]));
+    const __m512 s23 =
+        _mm512_add_ps(_mm512_unpacklo_ps(c[i][2], c[i][3]), _mm512_unpackhi_ps(c[i][2], c[i][3]));
+    const __m512 d =
+        _mm512_add_ps(_mm512_shuffle_ps(s01, s23, 0x44), _mm512_shuffle_ps(s01, s23, 0xEE));
+    const __m512 e = _mm512_add_ps(d, _mm512_shuffle_f32x4(d, d, 0x4E));
+    const __m512 f = _mm512_add_ps(e, _mm512_shuffle_f32x4(e, e, 0xB1));
+    _mm_storeu_ps(out + i * 4, _mm512_castps512_ps128(f));
+  }
+}
+
 // 4 x 4: sixteen accumulators; the tail of k is a masked load, so no scalar loop remains.
 __attribute__((target("avx512f"))) void ntTileAvx512(int k, const float* const* a,
                                                      const float* const* b, float* out) {
@@ -501,18 +574,64 @@ __attribute__((target("avx512f"))) void ntTileAvx512(int k, const float* const* 
       c[i][3] = _mm512_fmadd_ps(ai, b3, c[i][3]);
     }
   }
-  // Four accumulators to four sums at once (a transpose-add tree), not sixteen reductions.
-  for (int i = 0; i < 4; ++i) {
-    const __m512 s01 =
-        _mm512_add_ps(_mm512_unpacklo_ps(c[i][0], c[i][1]), _mm512_unpackhi_ps(c[i][0], c[i][1]));
-    const __m512 s23 =
-        _mm512_add_ps(_mm512_unpacklo_ps(c[i][2], c[i][3]), _mm512_unpackhi_ps(c[i][2], c[i][3]));
-    const __m512 d =
-        _mm512_add_ps(_mm512_shuffle_ps(s01, s23, 0x44), _mm512_shuffle_ps(s01, s23, 0xEE));
-    const __m512 e = _mm512_add_ps(d, _mm512_shuffle_f32x4(d, d, 0x4E));
-    const __m512 f = _mm512_add_ps(e, _mm512_shuffle_f32x4(e, e, 0xB1));
-    _mm_storeu_ps(out + i * 4, _mm512_castps512_ps128(f));
+  storeSums4x4(c, out);
+}
+
+// 4 x 4 as ntTileAvx512 over runs at per-run offsets; every load is masked (zeros past len), so
+// one loop takes whole steps and the tail. Named accumulators: with an array GCC 12 kept them on
+// the stack across the runs (stored and reloaded every run).
+__attribute__((target("avx512f"))) void ntRunsTileAvx512(int count, int len,
+                                                         const std::ptrdiff_t* a_off,
+                                                         const std::ptrdiff_t* b_off,
+                                                         const float* const* a,
+                                                         const float* const* b, float* out) {
+  __m512 c00 = _mm512_setzero_ps(), c01 = c00, c02 = c00, c03 = c00;
+  __m512 c10 = c00, c11 = c00, c12 = c00, c13 = c00;
+  __m512 c20 = c00, c21 = c00, c22 = c00, c23 = c00;
+  __m512 c30 = c00, c31 = c00, c32 = c00, c33 = c00;
+  const float* const a0 = a[0];
+  const float* const a1 = a[1];
+  const float* const a2 = a[2];
+  const float* const a3 = a[3];
+  const float* const b0 = b[0];
+  const float* const b1 = b[1];
+  const float* const b2 = b[2];
+  const float* const b3 = b[3];
+  const __mmask16 tail = static_cast<__mmask16>((1U << (len % 16)) - 1);
+  for (int r = 0; r < count; ++r) {
+    const std::ptrdiff_t oa = a_off[r];
+    const std::ptrdiff_t ob = b_off[r];
+    for (int p = 0; p < len; p += 16) {
+      const __mmask16 m = len - p >= 16 ? static_cast<__mmask16>(0xffff) : tail;
+      const __m512 x0 = _mm512_maskz_loadu_ps(m, a0 + oa + p);
+      const __m512 x1 = _mm512_maskz_loadu_ps(m, a1 + oa + p);
+      const __m512 x2 = _mm512_maskz_loadu_ps(m, a2 + oa + p);
+      const __m512 x3 = _mm512_maskz_loadu_ps(m, a3 + oa + p);
+      const __m512 y0 = _mm512_maskz_loadu_ps(m, b0 + ob + p);
+      const __m512 y1 = _mm512_maskz_loadu_ps(m, b1 + ob + p);
+      const __m512 y2 = _mm512_maskz_loadu_ps(m, b2 + ob + p);
+      const __m512 y3 = _mm512_maskz_loadu_ps(m, b3 + ob + p);
+      c00 = _mm512_fmadd_ps(x0, y0, c00);
+      c01 = _mm512_fmadd_ps(x0, y1, c01);
+      c02 = _mm512_fmadd_ps(x0, y2, c02);
+      c03 = _mm512_fmadd_ps(x0, y3, c03);
+      c10 = _mm512_fmadd_ps(x1, y0, c10);
+      c11 = _mm512_fmadd_ps(x1, y1, c11);
+      c12 = _mm512_fmadd_ps(x1, y2, c12);
+      c13 = _mm512_fmadd_ps(x1, y3, c13);
+      c20 = _mm512_fmadd_ps(x2, y0, c20);
+      c21 = _mm512_fmadd_ps(x2, y1, c21);
+      c22 = _mm512_fmadd_ps(x2, y2, c22);
+      c23 = _mm512_fmadd_ps(x2, y3, c23);
+      c30 = _mm512_fmadd_ps(x3, y0, c30);
+      c31 = _mm512_fmadd_ps(x3, y1, c31);
+      c32 = _mm512_fmadd_ps(x3, y2, c32);
+      c33 = _mm512_fmadd_ps(x3, y3, c33);
+    }
   }
+  const __m512 c[4][4] = {
+      {c00, c01, c02, c03}, {c10, c11, c12, c13}, {c20, c21, c22, c23}, {c30, c31, c32, c33}};
+  storeSums4x4(c, out);
 }
 
 __attribute__((target("avx512f"))) void addRowAvx512(int n, const float* src, float* dst) {
@@ -754,7 +873,8 @@ const Kernels kAvx512{"avx512",
                       reluAvx512,
                       reluGradAvx512,
                       biasRowAvx512,
-                      gatherTileAvx512};
+                      gatherTileAvx512,
+                      ntRunsTileAvx512};
 const Kernels kAvx2{"avx2",
                     kTileRows,
                     16,
@@ -775,7 +895,8 @@ const Kernels kAvx2{"avx2",
                     reluGeneric,
                     reluGradGeneric,
                     biasRowGeneric,
-                    gatherTileAvx2};
+                    gatherTileAvx2,
+                    ntRunsTileAvx2};
 
 }  // namespace
 
@@ -800,7 +921,8 @@ const Kernels& genericKernels() {
                                reluGeneric,
                                reluGradGeneric,
                                biasRowGeneric,
-                               gatherTileGeneric};
+                               gatherTileGeneric,
+                               ntRunsTileGeneric};
   return generic;
 }
 

@@ -55,6 +55,13 @@ using GatherTile = void (*)(int k, const float* a, const float* const* rows, con
 /// out[i * nt_cols + j] = a_i . b_j over k floats, for nt_rows rows of A and nt_cols rows of B
 /// (the "A B^T" products: batch Linear forward, convolution weight gradients).
 using GemmNtTile = void (*)(int k, const float* const* a, const float* const* b, float* out);
+/// out[i * nt_cols + j] = sum over runs r < count, t < len of a[i][a_off[r] + t] *
+/// b[j][b_off[r] + t]: the A B^T tile over runs of equal length at per-run offsets, summed in
+/// registers over every run (a convolution's weight gradient straight from dY and the
+/// (phase-split) input, one run per output row: no patch matrix).
+using GemmNtRunsTile = void (*)(int count, int len, const std::ptrdiff_t* a_off,
+                                const std::ptrdiff_t* b_off, const float* const* a,
+                                const float* const* b, float* out);
 /// dst[i] += src[i] for i < n (col2im's scatter of one kernel tap's row).
 using AddRow = void (*)(int n, const float* src, float* dst);
 /// dst[i] = src[i] for i < n (im2col's short runs: a call of memcpy costs more than the copy).
@@ -115,6 +122,7 @@ struct Kernels {
   ReluGradRow relu_grad;
   BiasRow bias_row;
   GatherTile gather_tile;
+  GemmNtRunsTile gemm_nt_runs_tile;  ///< nt_rows x nt_cols, like gemm_nt_tile
 };
 
 /// The largest register tiles of any set (stack buffers are sized by them).

@@ -180,6 +180,92 @@ bool Conv2d::implicitForward() const {
   return g.pad_h == 0 && g.pad_w == 0 && 4 * ow >= 3 * runs * half;
 }
 
+std::size_t Conv2d::sourceRowLength() const {
+  const int sw = geometry_.stride_w;
+  const int phase_len = sw > 1 ? (geometry_.in_width + sw - 1) / sw : geometry_.in_width;
+  return static_cast<std::size_t>(sw > 1 ? sw * phase_len : geometry_.in_width);
+}
+
+void Conv2d::prepareTapOffsets() {
+  const ConvGeometry& g = geometry_;
+  if (tap_offsets_.size() == static_cast<std::size_t>(g.patchSize())) return;
+  // Where tap (c, ki, kj) starts in a sample's source (the im2col row it would fill, read in
+  // place): the layout of preparePatches, the same for every sample.
+  const int sw = g.stride_w;
+  const int phase_len = sw > 1 ? (g.in_width + sw - 1) / sw : g.in_width;
+  const std::size_t row_len = sourceRowLength();
+  tap_offsets_.clear();
+  for (int c = 0; c < g.in_channels; ++c) {
+    for (int ki = 0; ki < g.kernel_h; ++ki) {
+      for (int kj = 0; kj < g.kernel_w; ++kj) {
+        const std::size_t row = (static_cast<std::size_t>(c) * g.in_height + ki) * row_len;
+        tap_offsets_.push_back(static_cast<std::ptrdiff_t>(row) +
+                               (sw > 1 ? (kj % sw) * phase_len + kj / sw : kj));
+      }
+    }
+  }
+}
+
+void Conv2d::implicitWeightGradient(const float* input, const float* dy, int n0, int count,
+                                    PartScratch* part, float* dw) const {
+  const ConvGeometry& g = geometry_;
+  const x86::Kernels& kern = x86::kernels();
+  const int oh = g.outHeight();
+  const int ow = g.outWidth();
+  const int pixels = oh * ow;
+  const int k = g.patchSize();
+  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
+  const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+  const std::size_t row_len = sourceRowLength();
+  const int sw = g.stride_w;
+  // The chunk's sources side by side: the inputs themselves, or their phase-split copies.
+  const float* source = input + n0 * in_size;
+  std::size_t source_size = in_size;
+  if (sw > 1) {
+    const int phase_len = static_cast<int>(row_len) / sw;
+    source_size = static_cast<std::size_t>(g.in_channels) * g.in_height * row_len;
+    part->phases.resize(source_size * count);
+    const int rows = g.in_channels * g.in_height;
+    for (int r = 0; r < rows * count; ++r) {
+      kern.split_phases(sw, g.in_width, source + static_cast<std::size_t>(r) * g.in_width,
+                        part->phases.data() + static_cast<std::size_t>(r) * row_len, phase_len);
+    }
+    source = part->phases.data();
+  }
+  // One run per output row of each sample: dY's row and, for every tap, the input row it read.
+  const int runs = count * oh;
+  part->run_a.resize(runs);
+  part->run_b.resize(runs);
+  for (int s = 0; s < count; ++s) {
+    for (int oy = 0; oy < oh; ++oy) {
+      part->run_a[s * oh + oy] = static_cast<std::ptrdiff_t>(s * out_size) + oy * ow;
+      part->run_b[s * oh + oy] =
+          static_cast<std::ptrdiff_t>(s * source_size) +
+          static_cast<std::ptrdiff_t>(oy) * g.stride_h * static_cast<std::ptrdiff_t>(row_len);
+    }
+  }
+  const int tr = kern.nt_rows;
+  const int tc = kern.nt_cols;
+  const float* a[4];
+  const float* b[4];
+  float tile[x86::kMaxNtTileFloats];
+  for (int o0 = 0; o0 < g.out_channels; o0 += tr) {
+    for (int i = 0; i < tr; ++i) {
+      a[i] = dy + static_cast<std::size_t>(std::min(o0 + i, g.out_channels - 1)) * pixels;
+    }
+    const int rows = std::min(tr, g.out_channels - o0);
+    for (int q0 = 0; q0 < k; q0 += tc) {
+      for (int j = 0; j < tc; ++j) b[j] = source + tap_offsets_[std::min(q0 + j, k - 1)];
+      kern.gemm_nt_runs_tile(runs, ow, part->run_a.data(), part->run_b.data(), a, b, tile);
+      const int cols = std::min(tc, k - q0);
+      for (int i = 0; i < rows; ++i) {
+        std::copy(tile + i * tc, tile + i * tc + cols,
+                  dw + static_cast<std::size_t>(o0 + i) * k + q0);
+      }
+    }
+  }
+}
+
 void Conv2d::runImplicit(const float* input, int batch, float* output) {
   const ConvGeometry& g = geometry_;
   const x86::Kernels& kern = x86::kernels();
@@ -196,23 +282,8 @@ void Conv2d::runImplicit(const float* input, int batch, float* output) {
   const int row_blocks = (g.out_channels + tile_rows - 1) / tile_rows;
   const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
   const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
-  const int sw = g.stride_w;
-  // Where tap (c, ki, kj) starts in a sample's source (the im2col row it would fill, read in
-  // place): the layout of preparePatches, the same for every sample.
-  const int phase_len = sw > 1 ? (g.in_width + sw - 1) / sw : g.in_width;
-  const std::size_t row_len = static_cast<std::size_t>(sw > 1 ? sw * phase_len : g.in_width);
-  if (tap_offsets_.size() != static_cast<std::size_t>(k)) {
-    tap_offsets_.clear();
-    for (int c = 0; c < g.in_channels; ++c) {
-      for (int ki = 0; ki < g.kernel_h; ++ki) {
-        for (int kj = 0; kj < g.kernel_w; ++kj) {
-          const std::size_t row = (static_cast<std::size_t>(c) * g.in_height + ki) * row_len;
-          tap_offsets_.push_back(static_cast<std::ptrdiff_t>(row) +
-                                 (sw > 1 ? (kj % sw) * phase_len + kj / sw : kj));
-        }
-      }
-    }
-  }
+  const std::size_t row_len = sourceRowLength();
+  prepareTapOffsets();
   // Work items (sample, tile) in contiguous runs per thread; one tile computes every row block.
   const long items = static_cast<long>(batch) * tiles;
   const int parts =
@@ -365,6 +436,10 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
     if (!sameShape(partial.bias_grad, bias)) partial.bias_grad.reshape(bias.shape());
   }
   const int parts = prepareParts(chunks, true, grad_input != nullptr);
+  // Without padding and with wide output rows (the layers of implicitForward()), dW comes from
+  // dY and the input in place, one run per output row: no patch matrix and no regrouped dY.
+  const bool implicit = implicitForward();
+  if (implicit) prepareTapOffsets();
   runParts(workers_, parts, [&](int p) {
     PartScratch& part = parts_[p];
     for (int chunk = chunks * p / parts; chunk < chunks * (p + 1) / parts; ++chunk) {
@@ -373,8 +448,21 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
       const int count = std::min(batch, n0 + per_chunk) - n0;
       const std::size_t wide = static_cast<std::size_t>(count) * pixels;
       const int n = static_cast<int>(wide);
-      // dY of the chunk as (out_channels, samples * pixels), the layout of its patch matrix.
       const float* dy = grad_output.data() + n0 * out_size;
+      // db: each channel's dY over the chunk's samples in sample order.
+      for (int o = 0; o < g.out_channels; ++o) {
+        float sum = 0.0F;
+        for (int s = 0; s < count; ++s) {
+          const float* row = dy + s * out_size + static_cast<std::size_t>(o) * pixels;
+          for (int j = 0; j < pixels; ++j) sum += row[j];
+        }
+        partial.bias_grad[o] = sum;
+      }
+      if (implicit) {
+        implicitWeightGradient(input.data(), dy, n0, count, &part, partial.weight_grad.data());
+        if (grad_input == nullptr) continue;
+      }
+      // dY of the chunk as (out_channels, samples * pixels), the layout of its patch matrix.
       if (count > 1) {
         for (int s = 0; s < count; ++s) {
           for (int o = 0; o < g.out_channels; ++o) {
@@ -385,23 +473,19 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
         }
         dy = part.product.data();
       }
-      // The chunk's patch matrix again, from the input (cheaper than keeping a batch of them).
-      chunkColumns(input.data(), n0, count, &part);
       if (chunk + 1 < chunks * (p + 1) / parts) {  // this thread's next chunk
         const int next = std::min(batch, n0 + 2 * per_chunk) - (n0 + per_chunk);
         prefetchAhead(input.data() + (n0 + per_chunk) * in_size, next * in_size);
         prefetchAhead(grad_output.data() + (n0 + per_chunk) * out_size, next * out_size);
       }
-      for (int o = 0; o < g.out_channels; ++o) {
-        const float* row = dy + static_cast<std::size_t>(o) * wide;
-        float sum = 0.0F;
-        for (int j = 0; j < n; ++j) sum += row[j];
-        partial.bias_grad[o] = sum;
+      if (!implicit) {
+        // The chunk's patch matrix again, from the input (cheaper than keeping a batch of them);
+        // dW = dY cols^T over the chunk's samples at once (dot products of samples * pixels).
+        chunkColumns(input.data(), n0, count, &part);
+        gemmNT(g.out_channels, g.patchSize(), n, dy, n, part.columns.data(), n,
+               partial.weight_grad.data(), g.patchSize(), false, nullptr);
+        if (grad_input == nullptr) continue;
       }
-      // dW = dY cols^T over the chunk's samples at once (dot products of samples * pixels).
-      gemmNT(g.out_channels, g.patchSize(), n, dy, n, part.columns.data(), n,
-             partial.weight_grad.data(), g.patchSize(), false, nullptr);
-      if (grad_input == nullptr) continue;
       // dcols = W^T dY, then col2im back onto each input.
       gemmPacked(packed_weight_t_, n, dy, n, nullptr, part.grad_columns.data(), n, false,
                  &part.gemm, nullptr);

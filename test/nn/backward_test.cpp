@@ -228,6 +228,20 @@ TEST(Backward, ConvolutionsOfManyGeometries) {
   }
 }
 
+// The layers whose weight gradient is implicit (no padding, wide output rows): strided and not,
+// several chunks and a short last one, against finite differences.
+TEST(Backward, ImplicitWeightGradientConvolutions) {
+  const std::vector<ConvGeometry> shapes = {
+      {2, 5, 66, 3, 3, 4, 1, 2, 0, 0},   // 3 x 32 output pixels, stride 2 in x
+      {3, 9, 64, 5, 4, 8, 2, 4, 0, 0},   // 3 x 15, the depth branch's first stride
+      {2, 4, 20, 3, 2, 5, 1, 1, 0, 0}};  // 3 x 16, no phase split
+  int seed = 200;
+  for (const ConvGeometry& g : shapes) {
+    Conv2d conv(g);
+    checkLayer(conv, {g.in_channels, g.in_height, g.in_width}, conv.chunkSamples() + 2, seed++);
+  }
+}
+
 TEST(Backward, LinearNoisyLinearAndRelu) {
   Linear linear(37, 11);
   checkLayer(linear, {37}, 5, 1);

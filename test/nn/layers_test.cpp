@@ -134,6 +134,65 @@ TEST(Conv2d, ImplicitForwardEqualsThePatchMatrixProduct) {
   }
 }
 
+// The implicit weight gradient (implicitForward() layers: dW from dY and the input in place, one
+// run per output row) against dY cols^T summed in double over the patch matrices, for the
+// cards' shapes and odd ones, batches of several chunks; the same bits on one and two threads.
+TEST(Conv2d, ImplicitWeightGradientEqualsThePatchMatrixProduct) {
+  std::mt19937_64 rng(15);
+  const std::vector<ConvGeometry> shapes = {
+      {3, 16, 256, 16, 4, 8, 2, 4, 0, 0}, {16, 7, 63, 32, 3, 4, 1, 2, 0, 0},
+      {32, 5, 30, 32, 3, 3, 1, 2, 0, 0},  {3, 64, 64, 16, 8, 8, 4, 4, 0, 0},
+      {5, 9, 40, 13, 3, 5, 1, 3, 0, 0},   {2, 6, 47, 7, 2, 1, 2, 1, 0, 0},
+      {2, 4, 20, 3, 2, 5, 1, 1, 0, 0}};
+  WorkerPool pool(2);
+  for (const ConvGeometry& g : shapes) {
+    SCOPED_TRACE(std::to_string(g.in_channels) + "x" + std::to_string(g.in_height) + "x" +
+                 std::to_string(g.in_width) + " -> " + std::to_string(g.out_channels));
+    Conv2d conv(g);
+    randomFill(&conv.weight, rng);
+    randomFill(&conv.bias, rng);
+    const int batch = 2 * conv.chunkSamples() + 1;  // two whole chunks and a short one
+    Tensor x({batch, g.in_channels, g.in_height, g.in_width});
+    randomFill(&x, rng);
+    Tensor y;
+    conv.forwardBatch(x, &y);
+    Tensor dy(y.shape());
+    randomFill(&dy, rng);
+    const int pixels = g.outHeight() * g.outWidth();
+    const int k = g.patchSize();
+    const std::size_t in_size = x.size() / batch;
+    const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+    std::vector<double> want(static_cast<std::size_t>(g.out_channels) * k, 0.0);
+    std::vector<float> columns(static_cast<std::size_t>(k) * pixels);
+    for (int n = 0; n < batch; ++n) {
+      im2col(x.data() + n * in_size, g, columns.data());
+      for (int o = 0; o < g.out_channels; ++o) {
+        const float* d = dy.data() + n * out_size + static_cast<std::size_t>(o) * pixels;
+        for (int q = 0; q < k; ++q) {
+          double sum = 0.0;
+          for (int j = 0; j < pixels; ++j) sum += double(d[j]) * columns[q * pixels + j];
+          want[static_cast<std::size_t>(o) * k + q] += sum;
+        }
+      }
+    }
+    conv.weight_grad.fill(0.0F);
+    conv.bias_grad.fill(0.0F);
+    Tensor dx;
+    conv.backward(x, y, dy, &dx);
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      ASSERT_NEAR(conv.weight_grad[i], want[i], 1e-4 * std::max(1.0, std::fabs(want[i]))) << i;
+    }
+    const Tensor one_thread = conv.weight_grad;
+    const Tensor one_thread_dx = dx;
+    conv.setWorkers(&pool);
+    conv.weight_grad.fill(0.0F);
+    conv.backward(x, y, dy, &dx);
+    ASSERT_EQ(0, std::memcmp(conv.weight_grad.data(), one_thread.data(),
+                             one_thread.size() * sizeof(float)));
+    ASSERT_EQ(0, std::memcmp(dx.data(), one_thread_dx.data(), dx.size() * sizeof(float)));
+  }
+}
+
 TEST(Im2col, SlicesOfColumnsMatchTheWholePatchMatrix) {
   std::mt19937_64 rng(22);
   for (const ConvGeometry& g :
@@ -348,6 +407,40 @@ void checkKernels(const x86::Kernels& fast) {
         ASSERT_EQ(a[static_cast<std::size_t>(x % stride) * phase_len + x / stride], src[x]) << k;
       }
       ASSERT_EQ(a, b) << "stride " << stride << " width " << k;
+    }
+    // The A B^T tile over runs at per-run offsets (the implicit weight gradient): run length k,
+    // one to five runs, against double sums and near the portable twin.
+    for (const int count : {1, 3, 5}) {
+      constexpr std::ptrdiff_t kRunStride = 1100;  // > every k, so runs do not overlap
+      std::vector<float> pool_a(4 * kRunStride * 5 + 8), pool_b(pool_a.size());
+      for (float& v : pool_a) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      for (float& v : pool_b) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      std::vector<std::ptrdiff_t> a_off(count), b_off(count);
+      for (int r = 0; r < count; ++r) {
+        a_off[r] = r * kRunStride + r % 3;
+        b_off[r] = (count - 1 - r) * kRunStride + 2 * (r % 2);
+      }
+      const float* ra[4];
+      const float* rb[4];
+      for (int i = 0; i < 4; ++i) {
+        ra[i] = pool_a.data() + i * 5 * kRunStride;
+        rb[i] = pool_b.data() + (3 - i) * 5 * kRunStride;
+      }
+      float run_got[x86::kMaxNtTileFloats];
+      float run_twin[x86::kMaxNtTileFloats];
+      fast.gemm_nt_runs_tile(count, k, a_off.data(), b_off.data(), ra, rb, run_got);
+      plain.gemm_nt_runs_tile(count, k, a_off.data(), b_off.data(), ra, rb, run_twin);
+      for (int i = 0; i < fast.nt_rows; ++i) {
+        for (int j = 0; j < fast.nt_cols; ++j) {
+          double sum = 0.0;
+          for (int r = 0; r < count; ++r) {
+            for (int t = 0; t < k; ++t) sum += double(ra[i][a_off[r] + t]) * rb[j][b_off[r] + t];
+          }
+          const double tol = 1e-4 * std::max(1.0, std::fabs(sum));
+          ASSERT_NEAR(run_got[i * fast.nt_cols + j], sum, tol) << k << " runs " << count;
+          ASSERT_NEAR(run_got[i * fast.nt_cols + j], run_twin[i * 4 + j], 2 * tol) << k;
+        }
+      }
     }
     // The implicit-GEMM tile with its bias epilogue: the bits of the patch-matrix tile over the
     // panel its rows form (zeros past each half's count) plus the bias, for whole, short and

@@ -97,7 +97,16 @@ class Conv2d : public Layer {
   /// The forward pass of implicitForward() layers: per sample, each tile of the output its two
   /// runs of an output row straight from the input, bias added on the way into the output.
   void runImplicit(const float* input, int batch, float* output);
+  /// Floats a row of a sample's source (its input, or the phase-split copy of a strided one).
+  std::size_t sourceRowLength() const;
+  /// Fills tap_offsets_ (once; on the calling thread).
+  void prepareTapOffsets();
   struct PartScratch;
+  /// The backward pass of implicitForward() layers: dW (out x C*kh*kw) of samples [n0, n0 +
+  /// count) into dw, each entry a sum over every output row of the chunk of dY's row
+  /// times the input row the tap read (x86 gemm_nt_runs_tile), dy the chunk's dY in place.
+  void implicitWeightGradient(const float* input, const float* dy, int n0, int count,
+                              PartScratch* part, float* dw) const;
   /// The patch matrix of samples [n0, n0 + count) of `input` into part.columns, side by side.
   void chunkColumns(const float* input, int n0, int count, PartScratch* part) const;
   /// Sizes parts_ (on the calling thread) for `parts` threads; returns the number of parts.
@@ -115,6 +124,8 @@ class Conv2d : public Layer {
     Tensor product;                      // the chunk's (out, samples * pixels) output or dY
     Tensor grad_columns;                 // dcols of the chunk
     std::vector<const float*> tap_rows;  // implicit forward: each tap's first input row
+    std::vector<std::ptrdiff_t> run_a;   // implicit dW: each output row's start in dY
+    std::vector<std::ptrdiff_t> run_b;   // and in the sources
   };
   struct ChunkGradient {
     Tensor weight_grad;  // this chunk's partial sums
