@@ -225,9 +225,16 @@ void col2im(const float* columns, const ConvGeometry& g, float* grad_input,
       }
     }
   }
-  if (sw == 1) return;
+  if (sw > 1) mergePhases(target, g, grad_input);
+}
+
+void mergePhases(const float* phases, const ConvGeometry& g, float* grad_input) {
+  const int sw = g.stride_w;
+  const int phase_len = (g.in_width + sw - 1) / sw;
+  const std::size_t row_len = static_cast<std::size_t>(sw) * phase_len;
+  const std::size_t plane_rows = static_cast<std::size_t>(g.in_channels) * g.in_height;
   for (std::size_t r = 0; r < plane_rows; ++r) {
-    const float* src = target + r * row_len;
+    const float* src = phases + r * row_len;
     float* dst = grad_input + r * g.in_width;
     for (int p = 0; p < sw; ++p) {
       const float* phase = src + static_cast<std::size_t>(p) * phase_len;

@@ -64,6 +64,29 @@ void gatherTileGeneric(int k, const float* a, const float* const* rows, const Ga
   }
 }
 
+void scatterAddTileGeneric(int k, const float* a, const float* const* rows, const GatherRuns& runs,
+                           int out_rows, float* const* dst) {
+  constexpr int kHalf = 8;
+  float acc[kTileRows][2 * kHalf] = {};
+  for (int p = 0; p < k; ++p) {
+    for (int h = 0; h < 2; ++h) {
+      const float* bp = rows[p] + runs.offset[h];
+      float b[kHalf];
+      for (int j = 0; j < kHalf; ++j) b[j] = j < runs.count[h] ? bp[j] : 0.0F;
+      for (int r = 0; r < kTileRows; ++r) {
+        const float ar = a[p * kTileRows + r];
+        for (int j = 0; j < kHalf; ++j) acc[r][h * kHalf + j] += ar * b[j];
+      }
+    }
+  }
+  for (int r = 0; r < out_rows; ++r) {
+    for (int h = 0; h < 2; ++h) {
+      float* d = dst[r] + runs.pixel[h];
+      for (int j = 0; j < runs.count[h]; ++j) d[j] += acc[r][h * kHalf + j];
+    }
+  }
+}
+
 void dotGeneric(int cols, const float* const* w, const float* x, float* out) {
   for (int i = 0; i < kDotRows; ++i) {
     float s = 0.0F;
@@ -266,6 +289,43 @@ __attribute__((target("avx2,fma"))) void gatherTileAvx2(int k, const float* a,
   }
   LAS_GATHER_ROWS(LAS_STORE)
 #undef LAS_STORE
+}
+
+__attribute__((target("avx2,fma"))) void scatterAddTileAvx2(int k, const float* a,
+                                                            const float* const* rows,
+                                                            const GatherRuns& runs, int out_rows,
+                                                            float* const* dst) {
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i m0 = _mm256_cmpgt_epi32(_mm256_set1_epi32(runs.count[0]), lane);
+  const __m256i m1 = _mm256_cmpgt_epi32(_mm256_set1_epi32(runs.count[1]), lane);
+  const std::ptrdiff_t o0 = runs.offset[0];
+  const std::ptrdiff_t o1 = runs.offset[1];
+#define LAS_ZERO(r) __m256 c##r##0 = _mm256_setzero_ps(), c##r##1 = _mm256_setzero_ps();
+  LAS_GATHER_ROWS(LAS_ZERO)
+#undef LAS_ZERO
+  for (int p = 0; p < k; ++p) {
+    const float* row = rows[p];
+    const __m256 b0 = _mm256_maskload_ps(row + o0, m0);
+    const __m256 b1 = _mm256_maskload_ps(row + o1, m1);
+    const float* ap = a + p * kTileRows;
+#define LAS_FMA(r)                                   \
+  {                                                  \
+    const __m256 ar = _mm256_broadcast_ss(ap + (r)); \
+    c##r##0 = _mm256_fmadd_ps(ar, b0, c##r##0);      \
+    c##r##1 = _mm256_fmadd_ps(ar, b1, c##r##1);      \
+  }
+    LAS_GATHER_ROWS(LAS_FMA)
+#undef LAS_FMA
+  }
+#define LAS_ADD(r)                                                                   \
+  if ((r) < out_rows) {                                                              \
+    float* d0 = dst[r] + runs.pixel[0];                                              \
+    _mm256_maskstore_ps(d0, m0, _mm256_add_ps(_mm256_maskload_ps(d0, m0), c##r##0)); \
+    float* d1 = dst[r] + runs.pixel[1];                                              \
+    _mm256_maskstore_ps(d1, m1, _mm256_add_ps(_mm256_maskload_ps(d1, m1), c##r##1)); \
+  }
+  LAS_GATHER_ROWS(LAS_ADD)
+#undef LAS_ADD
 }
 #undef LAS_GATHER_ROWS
 
@@ -713,6 +773,42 @@ __attribute__((target("avx512f"))) void gatherTileAvx512(int k, const float* a,
   LAS_GATHER_ROWS(LAS_STORE)
 #undef LAS_STORE
 }
+
+__attribute__((target("avx512f"))) void scatterAddTileAvx512(int k, const float* a,
+                                                             const float* const* rows,
+                                                             const GatherRuns& runs, int out_rows,
+                                                             float* const* dst) {
+  const __mmask16 m0 = firstLanes(runs.count[0]);
+  const __mmask16 m1 = firstLanes(runs.count[1]);
+  const std::ptrdiff_t o0 = runs.offset[0];
+  const std::ptrdiff_t o1 = runs.offset[1];
+#define LAS_ZERO(r) __m512 c##r##0 = _mm512_setzero_ps(), c##r##1 = _mm512_setzero_ps();
+  LAS_GATHER_ROWS(LAS_ZERO)
+#undef LAS_ZERO
+  for (int p = 0; p < k; ++p) {
+    const float* row = rows[p];
+    const __m512 b0 = _mm512_maskz_loadu_ps(m0, row + o0);
+    const __m512 b1 = _mm512_maskz_loadu_ps(m1, row + o1);
+    const float* ap = a + p * kTileRowsAvx512;
+#define LAS_FMA(r)                              \
+  {                                             \
+    const __m512 ar = _mm512_set1_ps(ap[r]);    \
+    c##r##0 = _mm512_fmadd_ps(ar, b0, c##r##0); \
+    c##r##1 = _mm512_fmadd_ps(ar, b1, c##r##1); \
+  }
+    LAS_GATHER_ROWS(LAS_FMA)
+#undef LAS_FMA
+  }
+#define LAS_ADD(r)                                                                        \
+  if ((r) < out_rows) {                                                                   \
+    float* d0 = dst[r] + runs.pixel[0];                                                   \
+    _mm512_mask_storeu_ps(d0, m0, _mm512_add_ps(_mm512_maskz_loadu_ps(m0, d0), c##r##0)); \
+    float* d1 = dst[r] + runs.pixel[1];                                                   \
+    _mm512_mask_storeu_ps(d1, m1, _mm512_add_ps(_mm512_maskz_loadu_ps(m1, d1), c##r##1)); \
+  }
+  LAS_GATHER_ROWS(LAS_ADD)
+#undef LAS_ADD
+}
 #undef LAS_GATHER_ROWS
 
 __attribute__((target("avx512f"))) void splitPhasesAvx512(int stride, int width, const float* src,
@@ -874,7 +970,8 @@ const Kernels kAvx512{"avx512",
                       reluGradAvx512,
                       biasRowAvx512,
                       gatherTileAvx512,
-                      ntRunsTileAvx512};
+                      ntRunsTileAvx512,
+                      scatterAddTileAvx512};
 const Kernels kAvx2{"avx2",
                     kTileRows,
                     16,
@@ -896,7 +993,8 @@ const Kernels kAvx2{"avx2",
                     reluGradGeneric,
                     biasRowGeneric,
                     gatherTileAvx2,
-                    ntRunsTileAvx2};
+                    ntRunsTileAvx2,
+                    scatterAddTileAvx2};
 
 }  // namespace
 
@@ -922,7 +1020,8 @@ const Kernels& genericKernels() {
                                reluGradGeneric,
                                biasRowGeneric,
                                gatherTileGeneric,
-                               ntRunsTileGeneric};
+                               ntRunsTileGeneric,
+                               scatterAddTileGeneric};
   return generic;
 }
 

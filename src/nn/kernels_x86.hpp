@@ -55,6 +55,13 @@ using GatherTile = void (*)(int k, const float* a, const float* const* rows, con
 /// out[i * nt_cols + j] = a_i . b_j over k floats, for nt_rows rows of A and nt_cols rows of B
 /// (the "A B^T" products: batch Linear forward, convolution weight gradients).
 using GemmNtTile = void (*)(int k, const float* const* a, const float* const* b, float* out);
+/// The gather tile's products (B read at rows[p] + offset[h], zeros past count[h]) added into
+/// rows of their own: dst[r][pixel[h] + j] += (A B)[r][h, j] for r < out_rows, j < count[h],
+/// nothing else written; the rows are updated one after another, so they may overlap. A
+/// convolution's input gradient: A = W^T, B = dY, each row a kernel tap's place in the
+/// (phase-split) input gradient (col2im folded into the tile's stores, no dcols matrix).
+using ScatterAddTile = void (*)(int k, const float* a, const float* const* rows,
+                                const GatherRuns& runs, int out_rows, float* const* dst);
 /// out[i * nt_cols + j] = sum over runs r < count, t < len of a[i][a_off[r] + t] *
 /// b[j][b_off[r] + t]: the A B^T tile over runs of equal length at per-run offsets, summed in
 /// registers over every run (a convolution's weight gradient straight from dY and the
@@ -123,6 +130,7 @@ struct Kernels {
   BiasRow bias_row;
   GatherTile gather_tile;
   GemmNtRunsTile gemm_nt_runs_tile;  ///< nt_rows x nt_cols, like gemm_nt_tile
+  ScatterAddTile scatter_add_tile;   ///< tile_rows x two runs of tile_cols / 2, like gather_tile
 };
 
 /// The largest register tiles of any set (stack buffers are sized by them).

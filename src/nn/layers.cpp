@@ -266,6 +266,53 @@ void Conv2d::implicitWeightGradient(const float* input, const float* dy, int n0,
   }
 }
 
+void Conv2d::implicitInputGradient(const float* dy, PartScratch* part, float* grad_input) const {
+  const ConvGeometry& g = geometry_;
+  const x86::Kernels& kern = x86::kernels();
+  const int oh = g.outHeight();
+  const int ow = g.outWidth();
+  const int pixels = oh * ow;
+  const int k = g.patchSize();
+  const std::size_t row_len = sourceRowLength();
+  const std::size_t size = static_cast<std::size_t>(g.in_channels) * g.in_height * row_len;
+  float* target = grad_input;  // the phase-split layout the taps read, or dX itself
+  if (g.stride_w > 1) {
+    part->grad_phases.resize(size);
+    target = part->grad_phases.data();
+  }
+  std::fill(target, target + size, 0.0F);
+  part->dy_rows.resize(g.out_channels);
+  for (int o = 0; o < g.out_channels; ++o) {
+    part->dy_rows[o] = dy + static_cast<std::size_t>(o) * pixels;
+  }
+  const int tile_rows = kern.tile_rows;
+  const int half = kern.tile_cols / 2;
+  const int runs_per_row = (ow + half - 1) / half;
+  const int run_count = oh * runs_per_row;
+  float* dst[x86::kMaxTileFloats / 16] = {};
+  for (int t = 0; t < (run_count + 1) / 2; ++t) {
+    x86::GatherRuns runs{{0, 0}, {0, 0}, {0, 0}};
+    for (int h = 0; h < 2; ++h) {
+      const int run = 2 * t + h;
+      if (run >= run_count) break;
+      const int oy = run / runs_per_row;
+      const int ox = (run - oy * runs_per_row) * half;
+      runs.offset[h] = static_cast<std::ptrdiff_t>(oy) * ow + ox;  // in dY's rows
+      runs.count[h] = std::min(half, ow - ox);
+      runs.pixel[h] = oy * g.stride_h * static_cast<int>(row_len) + ox;  // past each tap's start
+    }
+    for (int q0 = 0; q0 < k; q0 += tile_rows) {
+      const int rows = std::min(tile_rows, k - q0);
+      for (int r = 0; r < rows; ++r) dst[r] = target + tap_offsets_[q0 + r];
+      kern.scatter_add_tile(
+          g.out_channels,
+          packed_weight_t_.panels.data() + static_cast<std::size_t>(q0) * g.out_channels,
+          part->dy_rows.data(), runs, rows, dst);
+    }
+  }
+  if (g.stride_w > 1) mergePhases(target, g, grad_input);
+}
+
 void Conv2d::runImplicit(const float* input, int batch, float* output) {
   const ConvGeometry& g = geometry_;
   const x86::Kernels& kern = x86::kernels();
@@ -458,9 +505,18 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
         }
         partial.bias_grad[o] = sum;
       }
+      if (chunk + 1 < chunks * (p + 1) / parts) {  // this thread's next chunk
+        const int next = std::min(batch, n0 + 2 * per_chunk) - (n0 + per_chunk);
+        prefetchAhead(input.data() + (n0 + per_chunk) * in_size, next * in_size);
+        prefetchAhead(grad_output.data() + (n0 + per_chunk) * out_size, next * out_size);
+      }
       if (implicit) {
         implicitWeightGradient(input.data(), dy, n0, count, &part, partial.weight_grad.data());
         if (grad_input == nullptr) continue;
+        for (int s = 0; s < count; ++s) {
+          implicitInputGradient(dy + s * out_size, &part, grad_input->data() + (n0 + s) * in_size);
+        }
+        continue;
       }
       // dY of the chunk as (out_channels, samples * pixels), the layout of its patch matrix.
       if (count > 1) {
@@ -473,19 +529,12 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
         }
         dy = part.product.data();
       }
-      if (chunk + 1 < chunks * (p + 1) / parts) {  // this thread's next chunk
-        const int next = std::min(batch, n0 + 2 * per_chunk) - (n0 + per_chunk);
-        prefetchAhead(input.data() + (n0 + per_chunk) * in_size, next * in_size);
-        prefetchAhead(grad_output.data() + (n0 + per_chunk) * out_size, next * out_size);
-      }
-      if (!implicit) {
-        // The chunk's patch matrix again, from the input (cheaper than keeping a batch of them);
-        // dW = dY cols^T over the chunk's samples at once (dot products of samples * pixels).
-        chunkColumns(input.data(), n0, count, &part);
-        gemmNT(g.out_channels, g.patchSize(), n, dy, n, part.columns.data(), n,
-               partial.weight_grad.data(), g.patchSize(), false, nullptr);
-        if (grad_input == nullptr) continue;
-      }
+      // The chunk's patch matrix again, from the input (cheaper than keeping a batch of them);
+      // dW = dY cols^T over the chunk's samples at once (dot products of samples * pixels).
+      chunkColumns(input.data(), n0, count, &part);
+      gemmNT(g.out_channels, g.patchSize(), n, dy, n, part.columns.data(), n,
+             partial.weight_grad.data(), g.patchSize(), false, nullptr);
+      if (grad_input == nullptr) continue;
       // dcols = W^T dY, then col2im back onto each input.
       gemmPacked(packed_weight_t_, n, dy, n, nullptr, part.grad_columns.data(), n, false,
                  &part.gemm, nullptr);

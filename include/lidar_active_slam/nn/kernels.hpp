@@ -58,6 +58,10 @@ void im2col(const float* input, const ConvGeometry& g, float* columns,
 void col2im(const float* columns, const ConvGeometry& g, float* grad_input,
             std::vector<float>* scratch, std::size_t ld = 0);
 
+/// grad_input (C, H, W) from the stride-phase-split layout of preparePatches (row_len, phase_len
+/// as there): the last step of col2im.
+void mergePhases(const float* phases, const ConvGeometry& g, float* grad_input);
+
 /// The left operand of gemmPacked: A (rows x depth) in k-major panels of the tile height.
 struct PackedRows {
   int rows = 0;

@@ -107,6 +107,10 @@ class Conv2d : public Layer {
   /// times the input row the tap read (x86 gemm_nt_runs_tile), dy the chunk's dY in place.
   void implicitWeightGradient(const float* input, const float* dy, int n0, int count,
                               PartScratch* part, float* dw) const;
+  /// The input gradient of one sample of an implicitForward() layer: dX = col2im(W^T dY) with
+  /// the col2im folded into the tiles (x86 scatter_add_tile adds each tile's rows where their
+  /// kernel taps read), then the phase split undone.
+  void implicitInputGradient(const float* dy, PartScratch* part, float* grad_input) const;
   /// The patch matrix of samples [n0, n0 + count) of `input` into part.columns, side by side.
   void chunkColumns(const float* input, int n0, int count, PartScratch* part) const;
   /// Sizes parts_ (on the calling thread) for `parts` threads; returns the number of parts.
@@ -126,6 +130,8 @@ class Conv2d : public Layer {
     std::vector<const float*> tap_rows;  // implicit forward: each tap's first input row
     std::vector<std::ptrdiff_t> run_a;   // implicit dW: each output row's start in dY
     std::vector<std::ptrdiff_t> run_b;   // and in the sources
+    std::vector<float> grad_phases;      // implicit dX in the phase-split layout
+    std::vector<const float*> dy_rows;   // implicit dX: each channel's row of dY
   };
   struct ChunkGradient {
     Tensor weight_grad;  // this chunk's partial sums
