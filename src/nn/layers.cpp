@@ -51,6 +51,25 @@ void prefetchAhead(const float* p, std::size_t n) {
   for (std::size_t i = 0; i < n; i += kLineFloats) __builtin_prefetch(p + i, 0, 2);
 }
 
+// db of one channel: its dY rows of n floats in `count` samples (stride apart) summed in kLanes
+// partial sums that the compiler keeps in vector registers (one float chain was a latency-bound
+// add per element), then the lanes in order: a fixed order, whatever the threads.
+float channelSum(const float* rows, int count, std::size_t stride, int n) {
+  constexpr int kLanes = 16;
+  float lanes[kLanes] = {};
+  for (int s = 0; s < count; ++s) {
+    const float* row = rows + s * stride;
+    int j = 0;
+    for (; j + kLanes <= n; j += kLanes) {
+      for (int l = 0; l < kLanes; ++l) lanes[l] += row[j + l];
+    }
+    for (int l = 0; j < n; ++j, ++l) lanes[l] += row[j];
+  }
+  float sum = 0.0F;
+  for (const float v : lanes) sum += v;
+  return sum;
+}
+
 }  // namespace
 
 int batchOf(const Tensor& input, std::size_t per_sample, const char* layer) {
@@ -496,14 +515,9 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
       const std::size_t wide = static_cast<std::size_t>(count) * pixels;
       const int n = static_cast<int>(wide);
       const float* dy = grad_output.data() + n0 * out_size;
-      // db: each channel's dY over the chunk's samples in sample order.
       for (int o = 0; o < g.out_channels; ++o) {
-        float sum = 0.0F;
-        for (int s = 0; s < count; ++s) {
-          const float* row = dy + s * out_size + static_cast<std::size_t>(o) * pixels;
-          for (int j = 0; j < pixels; ++j) sum += row[j];
-        }
-        partial.bias_grad[o] = sum;
+        partial.bias_grad[o] =
+            channelSum(dy + static_cast<std::size_t>(o) * pixels, count, out_size, pixels);
       }
       if (chunk + 1 < chunks * (p + 1) / parts) {  // this thread's next chunk
         const int next = std::min(batch, n0 + 2 * per_chunk) - (n0 + per_chunk);
