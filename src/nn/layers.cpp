@@ -393,8 +393,22 @@ void Conv2d::runImplicit(const float* input, int batch, float* output) {
                          std::min(tile_rows, g.out_channels - o),
                          out + static_cast<std::size_t>(o) * pixels, pixels);
       }
+      // A fused ReLU on the sample while it is in cache, when this part computed all of it.
+      if (relu_ && t == tiles - 1 && static_cast<long>(n) * tiles >= i0) {
+        kern.relu(out_size, out, out);
+      }
     }
   });
+  if (!relu_) return;
+  // The samples whose tiles two parts shared: their ReLU now, once.
+  int done = -1;
+  for (int p = 1; p < parts; ++p) {
+    const long boundary = items * p / parts;
+    const int n = static_cast<int>(boundary / tiles);
+    if (boundary % tiles == 0 || n == done) continue;
+    kern.relu(out_size, output + n * out_size, output + n * out_size);
+    done = n;
+  }
 }
 
 void Conv2d::run(const float* input, int batch, float* output) {
@@ -437,13 +451,18 @@ void Conv2d::run(const float* input, int batch, float* output) {
         prefetchAhead(input + (n0 + per_chunk) * in_size, next * in_size);
       }
       if (count == 1) {  // the product lands in place
-        gemmPacked(packed_weight_, pixels, part.columns.data(), pixels, bias.data(),
-                   output + n0 * out_size, pixels, false, &part.gemm, inner);
+        float* out = output + n0 * out_size;
+        gemmPacked(packed_weight_, pixels, part.columns.data(), pixels, bias.data(), out, pixels,
+                   false, &part.gemm, inner);
+        if (relu_) x86::kernels().relu(out_size, out, out);
         continue;
       }
       const int n = static_cast<int>(wide);
       gemmPacked(packed_weight_, n, part.columns.data(), n, bias.data(), part.product.data(), n,
                  false, &part.gemm, inner);
+      if (relu_) {
+        x86::kernels().relu(part.product.size(), part.product.data(), part.product.data());
+      }
       // (out, samples * pixels) -> each sample's (out, pixels)
       for (int s = 0; s < count; ++s) {
         for (int o = 0; o < g.out_channels; ++o) {
@@ -454,6 +473,18 @@ void Conv2d::run(const float* input, int batch, float* output) {
       }
     }
   });
+}
+
+void Conv2d::forwardRelu(const Tensor& input, Tensor* output) {
+  relu_ = true;
+  forward(input, output);
+  relu_ = false;
+}
+
+void Conv2d::forwardBatchRelu(const Tensor& input, Tensor* output) {
+  relu_ = true;
+  forwardBatch(input, output);
+  relu_ = false;
 }
 
 void Conv2d::forward(const Tensor& input, Tensor* output) {
@@ -880,11 +911,23 @@ void Sequential::setWorkers(WorkerPool* pool) {
   for (auto& layer : layers_) layer->setWorkers(pool);
 }
 
+Conv2d* Sequential::convBeforeRelu(std::size_t i) const {
+  if (i + 1 >= layers_.size() || dynamic_cast<const Relu*>(layers_[i + 1].get()) == nullptr) {
+    return nullptr;
+  }
+  return dynamic_cast<Conv2d*>(layers_[i].get());
+}
+
 const Tensor& Sequential::forward(const Tensor& input) {
   if (layers_.empty()) throw std::logic_error("Sequential::forward on an empty layer stack");
   activations_.resize(layers_.size());
   const Tensor* current = &input;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
+    if (Conv2d* conv = convBeforeRelu(i)) {  // the pair in one pass, into the ReLU's output
+      conv->forwardRelu(*current, &activations_[i + 1]);
+      current = &activations_[++i];
+      continue;
+    }
     layers_[i]->forward(*current, &activations_[i]);
     current = &activations_[i];
   }
@@ -897,6 +940,11 @@ const Tensor& Sequential::forwardBatch(const Tensor& input) {
   activations_.resize(layers_.size());
   const Tensor* current = &input;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
+    if (Conv2d* conv = convBeforeRelu(i)) {
+      conv->forwardBatchRelu(*current, &activations_[i + 1]);
+      current = &activations_[++i];
+      continue;
+    }
     layers_[i]->forwardBatch(*current, &activations_[i]);
     current = &activations_[i];
   }

@@ -193,6 +193,64 @@ TEST(Conv2d, ImplicitWeightGradientEqualsThePatchMatrixProduct) {
   }
 }
 
+// A Conv2d followed by a Relu runs as one pass in a Sequential (Conv2d::forwardRelu): the bits of
+// the two layers one after the other, for the implicit and the patch-matrix convolutions, batch
+// and single, on one thread and on two (whose parts share a sample's tiles); the backward pass
+// after it unchanged.
+TEST(Sequential, ConvolutionWithItsReluEqualsTheTwoLayers) {
+  std::mt19937_64 rng(16);
+  const ConvGeometry first{3, 16, 64, 8, 4, 8, 2, 4, 0, 0};  // implicit (15 x 7 output)
+  const ConvGeometry second{8, 7, 15, 6, 3, 4, 1, 2, 0, 0};  // 5 x 6 output: patch matrix
+  Sequential stack;
+  stack.add(std::make_unique<Conv2d>(first));
+  stack.add(std::make_unique<Relu>());
+  stack.add(std::make_unique<Conv2d>(second));
+  stack.add(std::make_unique<Relu>());
+  for (auto& layer : stack.layers()) {
+    for (const Parameter& p : layer->parameters()) randomFill(p.value, rng);
+  }
+  constexpr int kBatch = 3;
+  Tensor x({kBatch, 3, 16, 64});
+  randomFill(&x, rng);
+  // The layers one by one, unfused.
+  Tensor a, b, c, want;
+  stack.layers()[0]->forwardBatch(x, &a);
+  stack.layers()[1]->forwardBatch(a, &b);
+  stack.layers()[2]->forwardBatch(b, &c);
+  stack.layers()[3]->forwardBatch(c, &want);
+  std::size_t negative = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) negative += a[i] < 0.0F ? 1 : 0;
+  ASSERT_GT(negative, a.size() / 10) << "the ReLU must have something to clip";
+  const auto same = [](const Tensor& u, const Tensor& v) {
+    return u.shape() == v.shape() && std::memcmp(u.data(), v.data(), u.size() * sizeof(float)) == 0;
+  };
+  EXPECT_TRUE(same(stack.forwardBatch(x), want)) << "batch";
+  EXPECT_TRUE(same(stack.activations()[1], b)) << "the first ReLU's activation";
+  Tensor dy(want.shape());
+  randomFill(&dy, rng);
+  const Tensor dx_fused = stack.backward(dy);
+  WorkerPool pool(2);
+  stack.setWorkers(&pool);
+  EXPECT_TRUE(same(stack.forwardBatch(x), want)) << "two threads";
+  EXPECT_TRUE(same(stack.backward(dy), dx_fused)) << "two threads, backward";
+  for (int n = 0; n < kBatch; ++n) {
+    Tensor single({3, 16, 64});
+    std::copy(x.data() + n * single.size(), x.data() + (n + 1) * single.size(), single.data());
+    const Tensor& out = stack.forward(single);
+    ASSERT_EQ(0, std::memcmp(out.data(), want.data() + n * out.size(), out.size() * sizeof(float)))
+        << "single " << n;
+  }
+  stack.setWorkers(nullptr);
+  // The backward pass against the unfused layers' (the fused pass leaves the Conv2d's own
+  // activation unused).
+  Tensor g3, g2, g1, g0;
+  stack.layers()[3]->backward(c, want, dy, &g3);
+  stack.layers()[2]->backward(b, c, g3, &g2);
+  stack.layers()[1]->backward(a, b, g2, &g1);
+  stack.layers()[0]->backward(x, a, g1, &g0);
+  EXPECT_TRUE(same(g0, dx_fused)) << "backward";
+}
+
 TEST(Im2col, SlicesOfColumnsMatchTheWholePatchMatrix) {
   std::mt19937_64 rng(22);
   for (const ConvGeometry& g :

@@ -78,6 +78,10 @@ class Conv2d : public Layer {
     return {{"weight", &weight, &weight_grad}, {"bias", &bias, &bias_grad}};
   }
   std::unique_ptr<Layer> clone() const override;
+  /// forward / forwardBatch followed by a ReLU in place, each sample (or chunk) while it is still
+  /// in cache: the bits of the two layers, without the ReLU's pass over the whole output.
+  void forwardRelu(const Tensor& input, Tensor* output);
+  void forwardBatchRelu(const Tensor& input, Tensor* output);
   const ConvGeometry& geometry() const { return geometry_; }
   /// Samples per chunk of a batch: enough that a chunk has kWideColumns output pixels, at most
   /// kChunkSamples.
@@ -145,7 +149,8 @@ class Conv2d : public Layer {
   std::vector<PartScratch> parts_;
   std::vector<ChunkGradient> chunk_grads_;
   std::vector<std::ptrdiff_t>
-      tap_offsets_;  // implicit forward: tap p's start in its sample's source
+      tap_offsets_;    // implicit forward: tap p's start in its sample's source
+  bool relu_ = false;  // the forward pass in progress applies the ReLU (forwardRelu)
 };
 
 /// How a Linear layer stores its weights for the single-sample forward pass.
@@ -289,11 +294,15 @@ class Sequential {
   std::vector<int> outputShape(std::vector<int> input) const;
   std::vector<std::unique_ptr<Layer>>& layers() { return layers_; }
   const std::vector<std::unique_ptr<Layer>>& layers() const { return layers_; }
-  /// activations()[i] is the output of layer i in the last forward pass.
+  /// activations()[i] is the output of layer i in the last forward pass, except a Conv2d followed
+  /// by a Relu: the pair runs as one (Conv2d::forwardRelu) into the Relu's activation, and the
+  /// Conv2d's stays as it was (no layer's backward reads it).
   const std::vector<Tensor>& activations() const { return activations_; }
   void setWorkers(WorkerPool* pool);
 
  private:
+  /// Layer i when it is a Conv2d with a Relu after it, else null.
+  Conv2d* convBeforeRelu(std::size_t i) const;
   std::vector<std::unique_ptr<Layer>> layers_;
   std::vector<Tensor> activations_;
   std::vector<Tensor> gradients_;  // gradients_[i]: dL/d(input of layer i)
