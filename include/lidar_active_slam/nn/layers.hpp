@@ -64,7 +64,9 @@ int batchOf(const Tensor& input, std::size_t per_sample, const char* layer);
 /// thread that stays in L2; the backward pass builds it again from its input rather than keeping
 /// a batch of them (tens of MB written and read back through memory): dW += dY cols^T (dot
 /// products over the chunk's samples at once), dcols = W^T dY, col2im undoes the im2col layout and
-/// the stride-phase split.
+/// the stride-phase split. The implicit-forward layers need no patch matrix backward either: dW
+/// from dY and the input in place (one run per output row), dX with col2im folded into the
+/// tiles' stores.
 class Conv2d : public Layer {
  public:
   explicit Conv2d(const ConvGeometry& geometry);
