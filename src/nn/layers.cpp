@@ -475,16 +475,30 @@ void Conv2d::run(const float* input, int batch, float* output) {
   });
 }
 
+namespace {
+
+// Sets a flag for the duration of a call, also when the call throws (a shape it refuses).
+class FlagScope {
+ public:
+  explicit FlagScope(bool* flag) : flag_(flag) { *flag_ = true; }
+  ~FlagScope() { *flag_ = false; }
+  FlagScope(const FlagScope&) = delete;
+  FlagScope& operator=(const FlagScope&) = delete;
+
+ private:
+  bool* flag_;
+};
+
+}  // namespace
+
 void Conv2d::forwardRelu(const Tensor& input, Tensor* output) {
-  relu_ = true;
+  const FlagScope fused(&relu_);
   forward(input, output);
-  relu_ = false;
 }
 
 void Conv2d::forwardBatchRelu(const Tensor& input, Tensor* output) {
-  relu_ = true;
+  const FlagScope fused(&relu_);
   forwardBatch(input, output);
-  relu_ = false;
 }
 
 void Conv2d::forward(const Tensor& input, Tensor* output) {

@@ -249,6 +249,13 @@ TEST(Sequential, ConvolutionWithItsReluEqualsTheTwoLayers) {
   stack.layers()[1]->backward(a, b, g2, &g1);
   stack.layers()[0]->backward(x, a, g1, &g0);
   EXPECT_TRUE(same(g0, dx_fused)) << "backward";
+  // A refused shape leaves the plain forward unfused.
+  auto& conv = dynamic_cast<Conv2d&>(*stack.layers()[0]);
+  Tensor wrong({kBatch, 3, 16, 63});
+  Tensor out;
+  EXPECT_THROW(conv.forwardBatchRelu(wrong, &out), std::invalid_argument);
+  conv.forwardBatch(x, &out);
+  EXPECT_TRUE(same(out, a)) << "the ReLU stayed on after a refused input";
 }
 
 TEST(Im2col, SlicesOfColumnsMatchTheWholePatchMatrix) {
