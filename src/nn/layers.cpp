@@ -51,6 +51,25 @@ void prefetchAhead(const float* p, std::size_t n) {
   for (std::size_t i = 0; i < n; i += kLineFloats) __builtin_prefetch(p + i, 0, 2);
 }
 
+// db of one channel: its dY rows of n floats in `count` samples (stride apart) summed in kLanes
+// partial sums that the compiler keeps in vector registers (one float chain was a latency-bound
+// add per element), then the lanes in order: a fixed order, whatever the threads.
+float channelSum(const float* rows, int count, std::size_t stride, int n) {
+  constexpr int kLanes = 16;
+  float lanes[kLanes] = {};
+  for (int s = 0; s < count; ++s) {
+    const float* row = rows + s * stride;
+    int j = 0;
+    for (; j + kLanes <= n; j += kLanes) {
+      for (int l = 0; l < kLanes; ++l) lanes[l] += row[j + l];
+    }
+    for (int l = 0; j < n; ++j, ++l) lanes[l] += row[j];
+  }
+  float sum = 0.0F;
+  for (const float v : lanes) sum += v;
+  return sum;
+}
+
 }  // namespace
 
 int batchOf(const Tensor& input, std::size_t per_sample, const char* layer) {
@@ -180,6 +199,139 @@ bool Conv2d::implicitForward() const {
   return g.pad_h == 0 && g.pad_w == 0 && 4 * ow >= 3 * runs * half;
 }
 
+std::size_t Conv2d::sourceRowLength() const {
+  const int sw = geometry_.stride_w;
+  const int phase_len = sw > 1 ? (geometry_.in_width + sw - 1) / sw : geometry_.in_width;
+  return static_cast<std::size_t>(sw > 1 ? sw * phase_len : geometry_.in_width);
+}
+
+void Conv2d::prepareTapOffsets() {
+  const ConvGeometry& g = geometry_;
+  if (tap_offsets_.size() == static_cast<std::size_t>(g.patchSize())) return;
+  // Where tap (c, ki, kj) starts in a sample's source (the im2col row it would fill, read in
+  // place): the layout of preparePatches, the same for every sample.
+  const int sw = g.stride_w;
+  const int phase_len = sw > 1 ? (g.in_width + sw - 1) / sw : g.in_width;
+  const std::size_t row_len = sourceRowLength();
+  tap_offsets_.clear();
+  for (int c = 0; c < g.in_channels; ++c) {
+    for (int ki = 0; ki < g.kernel_h; ++ki) {
+      for (int kj = 0; kj < g.kernel_w; ++kj) {
+        const std::size_t row = (static_cast<std::size_t>(c) * g.in_height + ki) * row_len;
+        tap_offsets_.push_back(static_cast<std::ptrdiff_t>(row) +
+                               (sw > 1 ? (kj % sw) * phase_len + kj / sw : kj));
+      }
+    }
+  }
+}
+
+void Conv2d::implicitWeightGradient(const float* input, const float* dy, int n0, int count,
+                                    PartScratch* part, float* dw) const {
+  const ConvGeometry& g = geometry_;
+  const x86::Kernels& kern = x86::kernels();
+  const int oh = g.outHeight();
+  const int ow = g.outWidth();
+  const int pixels = oh * ow;
+  const int k = g.patchSize();
+  const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
+  const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+  const std::size_t row_len = sourceRowLength();
+  const int sw = g.stride_w;
+  // The chunk's sources side by side: the inputs themselves, or their phase-split copies.
+  const float* source = input + n0 * in_size;
+  std::size_t source_size = in_size;
+  if (sw > 1) {
+    const int phase_len = static_cast<int>(row_len) / sw;
+    source_size = static_cast<std::size_t>(g.in_channels) * g.in_height * row_len;
+    part->phases.resize(source_size * count);
+    const int rows = g.in_channels * g.in_height;
+    for (int r = 0; r < rows * count; ++r) {
+      kern.split_phases(sw, g.in_width, source + static_cast<std::size_t>(r) * g.in_width,
+                        part->phases.data() + static_cast<std::size_t>(r) * row_len, phase_len);
+    }
+    source = part->phases.data();
+  }
+  // One run per output row of each sample: dY's row and, for every tap, the input row it read.
+  const int runs = count * oh;
+  part->run_a.resize(runs);
+  part->run_b.resize(runs);
+  for (int s = 0; s < count; ++s) {
+    for (int oy = 0; oy < oh; ++oy) {
+      part->run_a[s * oh + oy] = static_cast<std::ptrdiff_t>(s * out_size) + oy * ow;
+      part->run_b[s * oh + oy] =
+          static_cast<std::ptrdiff_t>(s * source_size) +
+          static_cast<std::ptrdiff_t>(oy) * g.stride_h * static_cast<std::ptrdiff_t>(row_len);
+    }
+  }
+  const int tr = kern.nt_rows;
+  const int tc = kern.nt_cols;
+  const float* a[4];
+  const float* b[4];
+  float tile[x86::kMaxNtTileFloats];
+  for (int o0 = 0; o0 < g.out_channels; o0 += tr) {
+    for (int i = 0; i < tr; ++i) {
+      a[i] = dy + static_cast<std::size_t>(std::min(o0 + i, g.out_channels - 1)) * pixels;
+    }
+    const int rows = std::min(tr, g.out_channels - o0);
+    for (int q0 = 0; q0 < k; q0 += tc) {
+      for (int j = 0; j < tc; ++j) b[j] = source + tap_offsets_[std::min(q0 + j, k - 1)];
+      kern.gemm_nt_runs_tile(runs, ow, part->run_a.data(), part->run_b.data(), a, b, tile);
+      const int cols = std::min(tc, k - q0);
+      for (int i = 0; i < rows; ++i) {
+        std::copy(tile + i * tc, tile + i * tc + cols,
+                  dw + static_cast<std::size_t>(o0 + i) * k + q0);
+      }
+    }
+  }
+}
+
+void Conv2d::implicitInputGradient(const float* dy, PartScratch* part, float* grad_input) const {
+  const ConvGeometry& g = geometry_;
+  const x86::Kernels& kern = x86::kernels();
+  const int oh = g.outHeight();
+  const int ow = g.outWidth();
+  const int pixels = oh * ow;
+  const int k = g.patchSize();
+  const std::size_t row_len = sourceRowLength();
+  const std::size_t size = static_cast<std::size_t>(g.in_channels) * g.in_height * row_len;
+  float* target = grad_input;  // the phase-split layout the taps read, or dX itself
+  if (g.stride_w > 1) {
+    part->grad_phases.resize(size);
+    target = part->grad_phases.data();
+  }
+  std::fill(target, target + size, 0.0F);
+  part->dy_rows.resize(g.out_channels);
+  for (int o = 0; o < g.out_channels; ++o) {
+    part->dy_rows[o] = dy + static_cast<std::size_t>(o) * pixels;
+  }
+  const int tile_rows = kern.tile_rows;
+  const int half = kern.tile_cols / 2;
+  const int runs_per_row = (ow + half - 1) / half;
+  const int run_count = oh * runs_per_row;
+  float* dst[x86::kMaxTileFloats / 16] = {};
+  for (int t = 0; t < (run_count + 1) / 2; ++t) {
+    x86::GatherRuns runs{{0, 0}, {0, 0}, {0, 0}};
+    for (int h = 0; h < 2; ++h) {
+      const int run = 2 * t + h;
+      if (run >= run_count) break;
+      const int oy = run / runs_per_row;
+      const int ox = (run - oy * runs_per_row) * half;
+      runs.offset[h] = static_cast<std::ptrdiff_t>(oy) * ow + ox;  // in dY's rows
+      runs.count[h] = std::min(half, ow - ox);
+      runs.pixel[h] = oy * g.stride_h * static_cast<int>(row_len) + ox;  // past each tap's start
+    }
+    for (int q0 = 0; q0 < k; q0 += tile_rows) {
+      const int rows = std::min(tile_rows, k - q0);
+      for (int r = 0; r < rows; ++r) dst[r] = target + tap_offsets_[q0 + r];
+      kern.scatter_add_tile(
+          g.out_channels,
+          packed_weight_t_.panels.data() + static_cast<std::size_t>(q0) * g.out_channels,
+          part->dy_rows.data(), runs, rows, dst);
+    }
+  }
+  if (g.stride_w > 1) mergePhases(target, g, grad_input);
+}
+
 void Conv2d::runImplicit(const float* input, int batch, float* output) {
   const ConvGeometry& g = geometry_;
   const x86::Kernels& kern = x86::kernels();
@@ -196,23 +348,8 @@ void Conv2d::runImplicit(const float* input, int batch, float* output) {
   const int row_blocks = (g.out_channels + tile_rows - 1) / tile_rows;
   const std::size_t in_size = static_cast<std::size_t>(g.in_channels) * g.in_height * g.in_width;
   const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
-  const int sw = g.stride_w;
-  // Where tap (c, ki, kj) starts in a sample's source (the im2col row it would fill, read in
-  // place): the layout of preparePatches, the same for every sample.
-  const int phase_len = sw > 1 ? (g.in_width + sw - 1) / sw : g.in_width;
-  const std::size_t row_len = static_cast<std::size_t>(sw > 1 ? sw * phase_len : g.in_width);
-  if (tap_offsets_.size() != static_cast<std::size_t>(k)) {
-    tap_offsets_.clear();
-    for (int c = 0; c < g.in_channels; ++c) {
-      for (int ki = 0; ki < g.kernel_h; ++ki) {
-        for (int kj = 0; kj < g.kernel_w; ++kj) {
-          const std::size_t row = (static_cast<std::size_t>(c) * g.in_height + ki) * row_len;
-          tap_offsets_.push_back(static_cast<std::ptrdiff_t>(row) +
-                                 (sw > 1 ? (kj % sw) * phase_len + kj / sw : kj));
-        }
-      }
-    }
-  }
+  const std::size_t row_len = sourceRowLength();
+  prepareTapOffsets();
   // Work items (sample, tile) in contiguous runs per thread; one tile computes every row block.
   const long items = static_cast<long>(batch) * tiles;
   const int parts =
@@ -256,8 +393,22 @@ void Conv2d::runImplicit(const float* input, int batch, float* output) {
                          std::min(tile_rows, g.out_channels - o),
                          out + static_cast<std::size_t>(o) * pixels, pixels);
       }
+      // A fused ReLU on the sample while it is in cache, when this part computed all of it.
+      if (relu_ && t == tiles - 1 && static_cast<long>(n) * tiles >= i0) {
+        kern.relu(out_size, out, out);
+      }
     }
   });
+  if (!relu_) return;
+  // The samples whose tiles two parts shared: their ReLU now, once.
+  int done = -1;
+  for (int p = 1; p < parts; ++p) {
+    const long boundary = items * p / parts;
+    const int n = static_cast<int>(boundary / tiles);
+    if (boundary % tiles == 0 || n == done) continue;
+    kern.relu(out_size, output + n * out_size, output + n * out_size);
+    done = n;
+  }
 }
 
 void Conv2d::run(const float* input, int batch, float* output) {
@@ -300,13 +451,18 @@ void Conv2d::run(const float* input, int batch, float* output) {
         prefetchAhead(input + (n0 + per_chunk) * in_size, next * in_size);
       }
       if (count == 1) {  // the product lands in place
-        gemmPacked(packed_weight_, pixels, part.columns.data(), pixels, bias.data(),
-                   output + n0 * out_size, pixels, false, &part.gemm, inner);
+        float* out = output + n0 * out_size;
+        gemmPacked(packed_weight_, pixels, part.columns.data(), pixels, bias.data(), out, pixels,
+                   false, &part.gemm, inner);
+        if (relu_) x86::kernels().relu(out_size, out, out);
         continue;
       }
       const int n = static_cast<int>(wide);
       gemmPacked(packed_weight_, n, part.columns.data(), n, bias.data(), part.product.data(), n,
                  false, &part.gemm, inner);
+      if (relu_) {
+        x86::kernels().relu(part.product.size(), part.product.data(), part.product.data());
+      }
       // (out, samples * pixels) -> each sample's (out, pixels)
       for (int s = 0; s < count; ++s) {
         for (int o = 0; o < g.out_channels; ++o) {
@@ -317,6 +473,32 @@ void Conv2d::run(const float* input, int batch, float* output) {
       }
     }
   });
+}
+
+namespace {
+
+// Sets a flag for the duration of a call, also when the call throws (a shape it refuses).
+class FlagScope {
+ public:
+  explicit FlagScope(bool* flag) : flag_(flag) { *flag_ = true; }
+  ~FlagScope() { *flag_ = false; }
+  FlagScope(const FlagScope&) = delete;
+  FlagScope& operator=(const FlagScope&) = delete;
+
+ private:
+  bool* flag_;
+};
+
+}  // namespace
+
+void Conv2d::forwardRelu(const Tensor& input, Tensor* output) {
+  const FlagScope fused(&relu_);
+  forward(input, output);
+}
+
+void Conv2d::forwardBatchRelu(const Tensor& input, Tensor* output) {
+  const FlagScope fused(&relu_);
+  forwardBatch(input, output);
 }
 
 void Conv2d::forward(const Tensor& input, Tensor* output) {
@@ -365,6 +547,10 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
     if (!sameShape(partial.bias_grad, bias)) partial.bias_grad.reshape(bias.shape());
   }
   const int parts = prepareParts(chunks, true, grad_input != nullptr);
+  // Without padding and with wide output rows (the layers of implicitForward()), dW comes from
+  // dY and the input in place, one run per output row: no patch matrix and no regrouped dY.
+  const bool implicit = implicitForward();
+  if (implicit) prepareTapOffsets();
   runParts(workers_, parts, [&](int p) {
     PartScratch& part = parts_[p];
     for (int chunk = chunks * p / parts; chunk < chunks * (p + 1) / parts; ++chunk) {
@@ -373,8 +559,25 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
       const int count = std::min(batch, n0 + per_chunk) - n0;
       const std::size_t wide = static_cast<std::size_t>(count) * pixels;
       const int n = static_cast<int>(wide);
-      // dY of the chunk as (out_channels, samples * pixels), the layout of its patch matrix.
       const float* dy = grad_output.data() + n0 * out_size;
+      for (int o = 0; o < g.out_channels; ++o) {
+        partial.bias_grad[o] =
+            channelSum(dy + static_cast<std::size_t>(o) * pixels, count, out_size, pixels);
+      }
+      if (chunk + 1 < chunks * (p + 1) / parts) {  // this thread's next chunk
+        const int next = std::min(batch, n0 + 2 * per_chunk) - (n0 + per_chunk);
+        prefetchAhead(input.data() + (n0 + per_chunk) * in_size, next * in_size);
+        prefetchAhead(grad_output.data() + (n0 + per_chunk) * out_size, next * out_size);
+      }
+      if (implicit) {
+        implicitWeightGradient(input.data(), dy, n0, count, &part, partial.weight_grad.data());
+        if (grad_input == nullptr) continue;
+        for (int s = 0; s < count; ++s) {
+          implicitInputGradient(dy + s * out_size, &part, grad_input->data() + (n0 + s) * in_size);
+        }
+        continue;
+      }
+      // dY of the chunk as (out_channels, samples * pixels), the layout of its patch matrix.
       if (count > 1) {
         for (int s = 0; s < count; ++s) {
           for (int o = 0; o < g.out_channels; ++o) {
@@ -385,20 +588,9 @@ void Conv2d::backward(const Tensor& input, const Tensor& output, const Tensor& g
         }
         dy = part.product.data();
       }
-      // The chunk's patch matrix again, from the input (cheaper than keeping a batch of them).
-      chunkColumns(input.data(), n0, count, &part);
-      if (chunk + 1 < chunks * (p + 1) / parts) {  // this thread's next chunk
-        const int next = std::min(batch, n0 + 2 * per_chunk) - (n0 + per_chunk);
-        prefetchAhead(input.data() + (n0 + per_chunk) * in_size, next * in_size);
-        prefetchAhead(grad_output.data() + (n0 + per_chunk) * out_size, next * out_size);
-      }
-      for (int o = 0; o < g.out_channels; ++o) {
-        const float* row = dy + static_cast<std::size_t>(o) * wide;
-        float sum = 0.0F;
-        for (int j = 0; j < n; ++j) sum += row[j];
-        partial.bias_grad[o] = sum;
-      }
+      // The chunk's patch matrix again, from the input (cheaper than keeping a batch of them);
       // dW = dY cols^T over the chunk's samples at once (dot products of samples * pixels).
+      chunkColumns(input.data(), n0, count, &part);
       gemmNT(g.out_channels, g.patchSize(), n, dy, n, part.columns.data(), n,
              partial.weight_grad.data(), g.patchSize(), false, nullptr);
       if (grad_input == nullptr) continue;
@@ -733,11 +925,23 @@ void Sequential::setWorkers(WorkerPool* pool) {
   for (auto& layer : layers_) layer->setWorkers(pool);
 }
 
+Conv2d* Sequential::convBeforeRelu(std::size_t i) const {
+  if (i + 1 >= layers_.size() || dynamic_cast<const Relu*>(layers_[i + 1].get()) == nullptr) {
+    return nullptr;
+  }
+  return dynamic_cast<Conv2d*>(layers_[i].get());
+}
+
 const Tensor& Sequential::forward(const Tensor& input) {
   if (layers_.empty()) throw std::logic_error("Sequential::forward on an empty layer stack");
   activations_.resize(layers_.size());
   const Tensor* current = &input;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
+    if (Conv2d* conv = convBeforeRelu(i)) {  // the pair in one pass, into the ReLU's output
+      conv->forwardRelu(*current, &activations_[i + 1]);
+      current = &activations_[++i];
+      continue;
+    }
     layers_[i]->forward(*current, &activations_[i]);
     current = &activations_[i];
   }
@@ -750,6 +954,11 @@ const Tensor& Sequential::forwardBatch(const Tensor& input) {
   activations_.resize(layers_.size());
   const Tensor* current = &input;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
+    if (Conv2d* conv = convBeforeRelu(i)) {
+      conv->forwardBatchRelu(*current, &activations_[i + 1]);
+      current = &activations_[++i];
+      continue;
+    }
     layers_[i]->forwardBatch(*current, &activations_[i]);
     current = &activations_[i];
   }

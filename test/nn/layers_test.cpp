@@ -134,6 +134,130 @@ TEST(Conv2d, ImplicitForwardEqualsThePatchMatrixProduct) {
   }
 }
 
+// The implicit weight gradient (implicitForward() layers: dW from dY and the input in place, one
+// run per output row) against dY cols^T summed in double over the patch matrices, for the
+// cards' shapes and odd ones, batches of several chunks; the same bits on one and two threads.
+TEST(Conv2d, ImplicitWeightGradientEqualsThePatchMatrixProduct) {
+  std::mt19937_64 rng(15);
+  const std::vector<ConvGeometry> shapes = {
+      {3, 16, 256, 16, 4, 8, 2, 4, 0, 0}, {16, 7, 63, 32, 3, 4, 1, 2, 0, 0},
+      {32, 5, 30, 32, 3, 3, 1, 2, 0, 0},  {3, 64, 64, 16, 8, 8, 4, 4, 0, 0},
+      {5, 9, 40, 13, 3, 5, 1, 3, 0, 0},   {2, 6, 47, 7, 2, 1, 2, 1, 0, 0},
+      {2, 4, 20, 3, 2, 5, 1, 1, 0, 0}};
+  WorkerPool pool(2);
+  for (const ConvGeometry& g : shapes) {
+    SCOPED_TRACE(std::to_string(g.in_channels) + "x" + std::to_string(g.in_height) + "x" +
+                 std::to_string(g.in_width) + " -> " + std::to_string(g.out_channels));
+    Conv2d conv(g);
+    randomFill(&conv.weight, rng);
+    randomFill(&conv.bias, rng);
+    const int batch = 2 * conv.chunkSamples() + 1;  // two whole chunks and a short one
+    Tensor x({batch, g.in_channels, g.in_height, g.in_width});
+    randomFill(&x, rng);
+    Tensor y;
+    conv.forwardBatch(x, &y);
+    Tensor dy(y.shape());
+    randomFill(&dy, rng);
+    const int pixels = g.outHeight() * g.outWidth();
+    const int k = g.patchSize();
+    const std::size_t in_size = x.size() / batch;
+    const std::size_t out_size = static_cast<std::size_t>(g.out_channels) * pixels;
+    std::vector<double> want(static_cast<std::size_t>(g.out_channels) * k, 0.0);
+    std::vector<float> columns(static_cast<std::size_t>(k) * pixels);
+    for (int n = 0; n < batch; ++n) {
+      im2col(x.data() + n * in_size, g, columns.data());
+      for (int o = 0; o < g.out_channels; ++o) {
+        const float* d = dy.data() + n * out_size + static_cast<std::size_t>(o) * pixels;
+        for (int q = 0; q < k; ++q) {
+          double sum = 0.0;
+          for (int j = 0; j < pixels; ++j) sum += double(d[j]) * columns[q * pixels + j];
+          want[static_cast<std::size_t>(o) * k + q] += sum;
+        }
+      }
+    }
+    conv.weight_grad.fill(0.0F);
+    conv.bias_grad.fill(0.0F);
+    Tensor dx;
+    conv.backward(x, y, dy, &dx);
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      ASSERT_NEAR(conv.weight_grad[i], want[i], 1e-4 * std::max(1.0, std::fabs(want[i]))) << i;
+    }
+    const Tensor one_thread = conv.weight_grad;
+    const Tensor one_thread_dx = dx;
+    conv.setWorkers(&pool);
+    conv.weight_grad.fill(0.0F);
+    conv.backward(x, y, dy, &dx);
+    ASSERT_EQ(0, std::memcmp(conv.weight_grad.data(), one_thread.data(),
+                             one_thread.size() * sizeof(float)));
+    ASSERT_EQ(0, std::memcmp(dx.data(), one_thread_dx.data(), dx.size() * sizeof(float)));
+  }
+}
+
+// A Conv2d followed by a Relu runs as one pass in a Sequential (Conv2d::forwardRelu): the bits of
+// the two layers one after the other, for the implicit and the patch-matrix convolutions, batch
+// and single, on one thread and on two (whose parts share a sample's tiles); the backward pass
+// after it unchanged.
+TEST(Sequential, ConvolutionWithItsReluEqualsTheTwoLayers) {
+  std::mt19937_64 rng(16);
+  const ConvGeometry first{3, 16, 64, 8, 4, 8, 2, 4, 0, 0};  // implicit (15 x 7 output)
+  const ConvGeometry second{8, 7, 15, 6, 3, 4, 1, 2, 0, 0};  // 5 x 6 output: patch matrix
+  Sequential stack;
+  stack.add(std::make_unique<Conv2d>(first));
+  stack.add(std::make_unique<Relu>());
+  stack.add(std::make_unique<Conv2d>(second));
+  stack.add(std::make_unique<Relu>());
+  for (auto& layer : stack.layers()) {
+    for (const Parameter& p : layer->parameters()) randomFill(p.value, rng);
+  }
+  constexpr int kBatch = 3;
+  Tensor x({kBatch, 3, 16, 64});
+  randomFill(&x, rng);
+  // The layers one by one, unfused.
+  Tensor a, b, c, want;
+  stack.layers()[0]->forwardBatch(x, &a);
+  stack.layers()[1]->forwardBatch(a, &b);
+  stack.layers()[2]->forwardBatch(b, &c);
+  stack.layers()[3]->forwardBatch(c, &want);
+  std::size_t negative = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) negative += a[i] < 0.0F ? 1 : 0;
+  ASSERT_GT(negative, a.size() / 10) << "the ReLU must have something to clip";
+  const auto same = [](const Tensor& u, const Tensor& v) {
+    return u.shape() == v.shape() && std::memcmp(u.data(), v.data(), u.size() * sizeof(float)) == 0;
+  };
+  EXPECT_TRUE(same(stack.forwardBatch(x), want)) << "batch";
+  EXPECT_TRUE(same(stack.activations()[1], b)) << "the first ReLU's activation";
+  Tensor dy(want.shape());
+  randomFill(&dy, rng);
+  const Tensor dx_fused = stack.backward(dy);
+  WorkerPool pool(2);
+  stack.setWorkers(&pool);
+  EXPECT_TRUE(same(stack.forwardBatch(x), want)) << "two threads";
+  EXPECT_TRUE(same(stack.backward(dy), dx_fused)) << "two threads, backward";
+  for (int n = 0; n < kBatch; ++n) {
+    Tensor single({3, 16, 64});
+    std::copy(x.data() + n * single.size(), x.data() + (n + 1) * single.size(), single.data());
+    const Tensor& out = stack.forward(single);
+    ASSERT_EQ(0, std::memcmp(out.data(), want.data() + n * out.size(), out.size() * sizeof(float)))
+        << "single " << n;
+  }
+  stack.setWorkers(nullptr);
+  // The backward pass against the unfused layers' (the fused pass leaves the Conv2d's own
+  // activation unused).
+  Tensor g3, g2, g1, g0;
+  stack.layers()[3]->backward(c, want, dy, &g3);
+  stack.layers()[2]->backward(b, c, g3, &g2);
+  stack.layers()[1]->backward(a, b, g2, &g1);
+  stack.layers()[0]->backward(x, a, g1, &g0);
+  EXPECT_TRUE(same(g0, dx_fused)) << "backward";
+  // A refused shape leaves the plain forward unfused.
+  auto& conv = dynamic_cast<Conv2d&>(*stack.layers()[0]);
+  Tensor wrong({kBatch, 3, 16, 63});
+  Tensor out;
+  EXPECT_THROW(conv.forwardBatchRelu(wrong, &out), std::invalid_argument);
+  conv.forwardBatch(x, &out);
+  EXPECT_TRUE(same(out, a)) << "the ReLU stayed on after a refused input";
+}
+
 TEST(Im2col, SlicesOfColumnsMatchTheWholePatchMatrix) {
   std::mt19937_64 rng(22);
   for (const ConvGeometry& g :
@@ -348,6 +472,40 @@ void checkKernels(const x86::Kernels& fast) {
         ASSERT_EQ(a[static_cast<std::size_t>(x % stride) * phase_len + x / stride], src[x]) << k;
       }
       ASSERT_EQ(a, b) << "stride " << stride << " width " << k;
+    }
+    // The A B^T tile over runs at per-run offsets (the implicit weight gradient): run length k,
+    // one to five runs, against double sums and near the portable twin.
+    for (const int count : {1, 3, 5}) {
+      constexpr std::ptrdiff_t kRunStride = 1100;  // > every k, so runs do not overlap
+      std::vector<float> pool_a(4 * kRunStride * 5 + 8), pool_b(pool_a.size());
+      for (float& v : pool_a) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      for (float& v : pool_b) v = static_cast<float>(rng() % 2001) / 1000.0F - 1.0F;
+      std::vector<std::ptrdiff_t> a_off(count), b_off(count);
+      for (int r = 0; r < count; ++r) {
+        a_off[r] = r * kRunStride + r % 3;
+        b_off[r] = (count - 1 - r) * kRunStride + 2 * (r % 2);
+      }
+      const float* ra[4];
+      const float* rb[4];
+      for (int i = 0; i < 4; ++i) {
+        ra[i] = pool_a.data() + i * 5 * kRunStride;
+        rb[i] = pool_b.data() + (3 - i) * 5 * kRunStride;
+      }
+      float run_got[x86::kMaxNtTileFloats];
+      float run_twin[x86::kMaxNtTileFloats];
+      fast.gemm_nt_runs_tile(count, k, a_off.data(), b_off.data(), ra, rb, run_got);
+      plain.gemm_nt_runs_tile(count, k, a_off.data(), b_off.data(), ra, rb, run_twin);
+      for (int i = 0; i < fast.nt_rows; ++i) {
+        for (int j = 0; j < fast.nt_cols; ++j) {
+          double sum = 0.0;
+          for (int r = 0; r < count; ++r) {
+            for (int t = 0; t < k; ++t) sum += double(ra[i][a_off[r] + t]) * rb[j][b_off[r] + t];
+          }
+          const double tol = 1e-4 * std::max(1.0, std::fabs(sum));
+          ASSERT_NEAR(run_got[i * fast.nt_cols + j], sum, tol) << k << " runs " << count;
+          ASSERT_NEAR(run_got[i * fast.nt_cols + j], run_twin[i * 4 + j], 2 * tol) << k;
+        }
+      }
     }
     // The implicit-GEMM tile with its bias epilogue: the bits of the patch-matrix tile over the
     // panel its rows form (zeros past each half's count) plus the bias, for whole, short and

@@ -64,7 +64,9 @@ int batchOf(const Tensor& input, std::size_t per_sample, const char* layer);
 /// thread that stays in L2; the backward pass builds it again from its input rather than keeping
 /// a batch of them (tens of MB written and read back through memory): dW += dY cols^T (dot
 /// products over the chunk's samples at once), dcols = W^T dY, col2im undoes the im2col layout and
-/// the stride-phase split.
+/// the stride-phase split. The implicit-forward layers need no patch matrix backward either: dW
+/// from dY and the input in place (one run per output row), dX with col2im folded into the
+/// tiles' stores.
 class Conv2d : public Layer {
  public:
   explicit Conv2d(const ConvGeometry& geometry);
@@ -78,6 +80,10 @@ class Conv2d : public Layer {
     return {{"weight", &weight, &weight_grad}, {"bias", &bias, &bias_grad}};
   }
   std::unique_ptr<Layer> clone() const override;
+  /// forward / forwardBatch followed by a ReLU in place, each sample (or chunk) while it is still
+  /// in cache: the bits of the two layers, without the ReLU's pass over the whole output.
+  void forwardRelu(const Tensor& input, Tensor* output);
+  void forwardBatchRelu(const Tensor& input, Tensor* output);
   const ConvGeometry& geometry() const { return geometry_; }
   /// Samples per chunk of a batch: enough that a chunk has kWideColumns output pixels, at most
   /// kChunkSamples.
@@ -97,7 +103,20 @@ class Conv2d : public Layer {
   /// The forward pass of implicitForward() layers: per sample, each tile of the output its two
   /// runs of an output row straight from the input, bias added on the way into the output.
   void runImplicit(const float* input, int batch, float* output);
+  /// Floats a row of a sample's source (its input, or the phase-split copy of a strided one).
+  std::size_t sourceRowLength() const;
+  /// Fills tap_offsets_ (once; on the calling thread).
+  void prepareTapOffsets();
   struct PartScratch;
+  /// The backward pass of implicitForward() layers: dW (out x C*kh*kw) of samples [n0, n0 +
+  /// count) into dw, each entry a sum over every output row of the chunk of dY's row
+  /// times the input row the tap read (x86 gemm_nt_runs_tile), dy the chunk's dY in place.
+  void implicitWeightGradient(const float* input, const float* dy, int n0, int count,
+                              PartScratch* part, float* dw) const;
+  /// The input gradient of one sample of an implicitForward() layer: dX = col2im(W^T dY) with
+  /// the col2im folded into the tiles (x86 scatter_add_tile adds each tile's rows where their
+  /// kernel taps read), then the phase split undone.
+  void implicitInputGradient(const float* dy, PartScratch* part, float* grad_input) const;
   /// The patch matrix of samples [n0, n0 + count) of `input` into part.columns, side by side.
   void chunkColumns(const float* input, int n0, int count, PartScratch* part) const;
   /// Sizes parts_ (on the calling thread) for `parts` threads; returns the number of parts.
@@ -115,6 +134,10 @@ class Conv2d : public Layer {
     Tensor product;                      // the chunk's (out, samples * pixels) output or dY
     Tensor grad_columns;                 // dcols of the chunk
     std::vector<const float*> tap_rows;  // implicit forward: each tap's first input row
+    std::vector<std::ptrdiff_t> run_a;   // implicit dW: each output row's start in dY
+    std::vector<std::ptrdiff_t> run_b;   // and in the sources
+    std::vector<float> grad_phases;      // implicit dX in the phase-split layout
+    std::vector<const float*> dy_rows;   // implicit dX: each channel's row of dY
   };
   struct ChunkGradient {
     Tensor weight_grad;  // this chunk's partial sums
@@ -128,7 +151,8 @@ class Conv2d : public Layer {
   std::vector<PartScratch> parts_;
   std::vector<ChunkGradient> chunk_grads_;
   std::vector<std::ptrdiff_t>
-      tap_offsets_;  // implicit forward: tap p's start in its sample's source
+      tap_offsets_;    // implicit forward: tap p's start in its sample's source
+  bool relu_ = false;  // the forward pass in progress applies the ReLU (forwardRelu)
 };
 
 /// How a Linear layer stores its weights for the single-sample forward pass.
@@ -272,11 +296,15 @@ class Sequential {
   std::vector<int> outputShape(std::vector<int> input) const;
   std::vector<std::unique_ptr<Layer>>& layers() { return layers_; }
   const std::vector<std::unique_ptr<Layer>>& layers() const { return layers_; }
-  /// activations()[i] is the output of layer i in the last forward pass.
+  /// activations()[i] is the output of layer i in the last forward pass, except a Conv2d followed
+  /// by a Relu: the pair runs as one (Conv2d::forwardRelu) into the Relu's activation, and the
+  /// Conv2d's stays as it was (no layer's backward reads it).
   const std::vector<Tensor>& activations() const { return activations_; }
   void setWorkers(WorkerPool* pool);
 
  private:
+  /// Layer i when it is a Conv2d with a Relu after it, else null.
+  Conv2d* convBeforeRelu(std::size_t i) const;
   std::vector<std::unique_ptr<Layer>> layers_;
   std::vector<Tensor> activations_;
   std::vector<Tensor> gradients_;  // gradients_[i]: dL/d(input of layer i)
