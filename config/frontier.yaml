@@ -61,6 +61,8 @@ obstacle_range: 4.0
 stuck_timeout: 5.0                 # s without moving stuck_distance: recover
 stuck_distance: 0.25
 blocked_timeout: 6.0               # s blocked on one goal: blacklist it
+blacklist_retries: 2               # times the blacklist is forgiven when every frontier left is on it
+unreachable_patience: 15.0         # s with frontiers left but none reachable before done (recovering meanwhile)
 recovery_rotate_time: 3.0          # turn on the spot ...
 recovery_backoff_time: 1.5         # ... then back off
 recovery_backoff_speed: 0.2

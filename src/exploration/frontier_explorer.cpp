@@ -69,6 +69,12 @@ std::string FrontierExplorerConfig::validate() const {
   if (!positive(blocked_timeout)) {
     return common::badValue("blocked_timeout", blocked_timeout, "must be > 0 s");
   }
+  if (blacklist_retries < 0 || blacklist_retries > 100) {
+    return common::badValue("blacklist_retries", blacklist_retries, "must be in [0, 100]");
+  }
+  if (!std::isfinite(unreachable_patience) || unreachable_patience < 0.0) {
+    return common::badValue("unreachable_patience", unreachable_patience, "must be >= 0 s");
+  }
   if (!std::isfinite(recovery_rotate_time) || recovery_rotate_time < 0.0) {
     return common::badValue("recovery_rotate_time", recovery_rotate_time, "must be >= 0 s");
   }
@@ -141,6 +147,8 @@ void FrontierExplorer::reset() {
   force_plan_ = true;
   blocked_since_ = -1.0;
   failed_plans_ = 0;
+  unreachable_since_ = -1.0;
+  blacklist_rounds_ = 0;
   started_ = false;
   goal_regions_.clear();
   region_ = 0;
@@ -305,6 +313,19 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
     // Committed to the current goal's region: a frontier elsewhere must be clearly nearer.
     next = planToFrontier(grid, pose, config_.planner, blacklist_, &workspace_,
                           plan_.found ? &plan_.goal : nullptr);
+    if (!next.found && next.clusters == 0 && next.blacklisted > 0 &&
+        blacklist_rounds_ < config_.blacklist_retries) {
+      // Every frontier left was given up, some perhaps only because a person was in the way:
+      // try them all again, with fresh progress records (returning to a region is no progress).
+      ++blacklist_rounds_;
+      blacklist_.clear();
+      goal_regions_.clear();
+      region_ = 0;
+      addNote(out, "every frontier left was blacklisted: trying them again (" +
+                       std::to_string(blacklist_rounds_) + " of " +
+                       std::to_string(config_.blacklist_retries) + ")");
+      next = planToFrontier(grid, pose, config_.planner, blacklist_, &workspace_, nullptr);
+    }
   }
   out->plan_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -315,7 +336,9 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
     follower_.clear();
     const bool nothing_left = next.clusters == 0;
     plan_ = next;
-    if (nothing_left || failed_plans_ >= 2) {
+    if (unreachable_since_ < 0.0) unreachable_since_ = now;
+    if (nothing_left ||
+        (failed_plans_ >= 2 && now - unreachable_since_ >= config_.unreachable_patience)) {
       if (state_ != ExplorerState::kDone) addNote(out, "done: " + next.reason);
       state_ = ExplorerState::kDone;
       return;
@@ -326,6 +349,7 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
     return;
   }
   failed_plans_ = 0;
+  unreachable_since_ = -1.0;
   const bool new_goal = !plan_.found || distance(plan_.goal, next.goal.x, next.goal.y) > 1.0;
   if (new_goal) {
     // blocked_since_ and progress_time_ stay: a robot blocked or stuck between two goals that
@@ -424,6 +448,13 @@ ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const
         unmapped_flags_[i] = 1;
       }
     }
+  }
+  if (dodging_ && started_) {
+    // Time spent stepping out of people's way is neither a lack of progress nor being stuck.
+    const double paused = std::max(0.0, now - last_decision_);
+    progress_time_ += paused;
+    anchor_time_ += paused;
+    if (blocked_since_ >= 0.0) blocked_since_ += paused;
   }
   last_decision_ = now;
   if (!started_) {

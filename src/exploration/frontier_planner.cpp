@@ -321,7 +321,11 @@ PlannedPath planToFrontier(const PlanningGrid& grid, const Pose2D& robot,
   for (FrontierCluster& c : clusters) {
     c.outside = !(c.centroid.x >= config.bounds_min_x && c.centroid.x <= config.bounds_max_x &&
                   c.centroid.y >= config.bounds_min_y && c.centroid.y <= config.bounds_max_y);
-    if (c.blacklisted || c.outside) continue;
+    if (c.outside) continue;
+    if (c.blacklisted) {
+      ++none.blacklisted;
+      continue;
+    }
     ++usable;
     largest = std::max(largest, c.cells * grid.resolution());
   }

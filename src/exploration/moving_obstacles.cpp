@@ -251,13 +251,15 @@ std::vector<MovingObstacle> MovingObstacleTracker::moving() const {
   return out;
 }
 
-double predictedClearance(double linear, double angular, const Pose2D& pose,
-                          const std::vector<MovingObstacle>& people,
-                          const PersonAvoidanceConfig& config, const FollowerConfig& body) {
+PredictedEncounter predictEncounter(double linear, double angular, const Pose2D& pose,
+                                    const std::vector<MovingObstacle>& people,
+                                    const PersonAvoidanceConfig& config,
+                                    const FollowerConfig& body) {
   const double hx = 0.5 * body.body_length;
   const double hy = 0.5 * body.body_width;
   constexpr double kDt = 0.1;
-  double best = std::numeric_limits<double>::infinity();
+  PredictedEncounter out;
+  out.clearance = std::numeric_limits<double>::infinity();
   double x = pose.x;
   double y = pose.y;
   double yaw = pose.yaw;
@@ -268,13 +270,23 @@ double predictedClearance(double linear, double angular, const Pose2D& pose,
       const double dx = person.position.x + person.velocity.x * t - x;
       const double dy = person.position.y + person.velocity.y * t - y;
       const double d = outlineDistance(c * dx + s * dy, -s * dx + c * dy, hx, hy);
-      best = std::min(best, std::max(0.0, d - config.person_radius));
+      out.clearance = std::min(out.clearance, std::max(0.0, d - config.person_radius));
+    }
+    if (out.clearance <= 0.0) {
+      out.contact_time = t;
+      return out;
     }
     x += linear * kDt * std::cos(yaw + 0.5 * angular * kDt);
     y += linear * kDt * std::sin(yaw + 0.5 * angular * kDt);
     yaw += angular * kDt;
   }
-  return best;
+  return out;
+}
+
+double predictedClearance(double linear, double angular, const Pose2D& pose,
+                          const std::vector<MovingObstacle>& people,
+                          const PersonAvoidanceConfig& config, const FollowerConfig& body) {
+  return predictEncounter(linear, angular, pose, people, config, body).clearance;
 }
 
 DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
@@ -284,11 +296,14 @@ DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
   out.linear = linear;
   out.angular = angular;
   const FollowerConfig& body = follower.config();
-  out.clearance = predictedClearance(linear, angular, pose, people, config, body);
+  const PredictedEncounter wanted = predictEncounter(linear, angular, pose, people, config, body);
+  out.clearance = wanted.clearance;
+  out.contact_time = wanted.contact_time;
   if (people.empty() || out.clearance >= config.clearance) return out;
   const double vmax = body.max_linear_speed;
   const double wmax = body.max_angular_speed;
-  const double speeds[] = {vmax, 0.6 * vmax, 0.3 * vmax, 0.15 * vmax, 0.0, -0.3, -0.6};
+  // Reversing up to 0.9 m/s outruns a person walking at 0.7 m/s.
+  const double speeds[] = {vmax, 0.6 * vmax, 0.3 * vmax, 0.15 * vmax, 0.0, -0.3, -0.6, -0.9};
   const double turns[] = {0.0, 0.5 * wmax, -0.5 * wmax, wmax, -wmax};
   // Keeping the people farther counts up to a little beyond the clearance; past that, the
   // command nearest the wanted one wins.
@@ -297,14 +312,19 @@ DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
   bool found = false;
   const auto consider = [&](double v, double w) {
     if (!follower.safe(v, w, statics)) return;
-    const double clearance = predictedClearance(v, w, pose, people, config, body);
+    const PredictedEncounter e = predictEncounter(v, w, pose, people, config, body);
     const double deviation = std::fabs(v - linear) / vmax + 0.5 * std::fabs(w - angular) / wmax;
-    const double score = std::min(clearance, cap) - 0.05 * deviation;
+    // Any command that touches no one beats every one that does; of those that do, the later
+    // the touch the better.
+    const double merit = std::isfinite(e.contact_time) ? e.contact_time - config.horizon - 1.0
+                                                       : std::min(e.clearance, cap);
+    const double score = merit - 0.05 * deviation;
     if (score > best_score) {
       best_score = score;
       out.linear = v;
       out.angular = w;
-      out.clearance = clearance;
+      out.clearance = e.clearance;
+      out.contact_time = e.contact_time;
       found = true;
     }
   };

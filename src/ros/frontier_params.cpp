@@ -31,6 +31,8 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("stuck_timeout", &e.stuck_timeout);
   params.get("stuck_distance", &e.stuck_distance);
   params.get("blocked_timeout", &e.blocked_timeout);
+  params.get("blacklist_retries", &e.blacklist_retries);
+  params.get("unreachable_patience", &e.unreachable_patience);
   params.get("recovery_rotate_time", &e.recovery_rotate_time);
   params.get("recovery_backoff_time", &e.recovery_backoff_time);
   params.get("recovery_backoff_speed", &e.recovery_backoff_speed);

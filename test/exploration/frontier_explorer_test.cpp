@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -80,6 +81,7 @@ TEST(FrontierExplorer, ReplansAtItsRateAndWhenTheGoalVanishes) {
 
 TEST(FrontierExplorer, BlacklistsAGoalItCannotGetNearerToAndRecovers) {
   FrontierExplorerConfig config;
+  config.blacklist_retries = 0;  // the retries: GivesEveryBlacklistedFrontierAnotherTry
   config.progress_timeout = 3.0;
   config.stuck_timeout = 100.0;
   FrontierExplorer explorer(config);
@@ -98,6 +100,77 @@ TEST(FrontierExplorer, BlacklistsAGoalItCannotGetNearerToAndRecovers) {
     recovered = recovered || d.state == ExplorerState::kRecovering;
   }
   EXPECT_TRUE(recovered);
+}
+
+TEST(FrontierExplorer, GivesEveryBlacklistedFrontierAnotherTry) {
+  // A robot that never moves gives up the only frontier after progress_timeout; with two retries
+  // it is tried twice more (a goal given up while people were in the way may be reachable now)
+  // before the explorer stops.
+  FrontierExplorerConfig config;
+  config.progress_timeout = 3.0;
+  config.stuck_timeout = 100.0;
+  FrontierExplorer explorer(config);
+  const PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  int retries = 0;
+  double done_at = -1.0;
+  for (int i = 0; i <= 150 && done_at < 0.0; ++i) {
+    const ExplorerDecision d = explorer.decide(0.1 * i, pose, g, {});
+    if (d.note.find("trying them again") != std::string::npos) ++retries;
+    if (explorer.done()) done_at = 0.1 * i;
+  }
+  EXPECT_EQ(retries, 2);
+  ASSERT_GT(done_at, 0.0) << "never stopped";
+  EXPECT_GE(done_at, 3.0 * config.progress_timeout - 0.05);
+  EXPECT_LE(done_at, 3.0 * config.progress_timeout + 0.35);
+  config.blacklist_retries = 0;
+  FrontierExplorer at_once(config);
+  done_at = -1.0;
+  for (int i = 0; i <= 150 && done_at < 0.0; ++i) {
+    at_once.decide(0.1 * i, pose, g, {});
+    if (at_once.done()) done_at = 0.1 * i;
+  }
+  EXPECT_LE(done_at, config.progress_timeout + 0.35);
+}
+
+// The returns of a person (a 0.3 m circle's near side) `d` m straight ahead of the robot.
+std::vector<Point2> personAhead(double d) {
+  std::vector<Point2> points;
+  for (int k = -4; k <= 4; ++k) {
+    const double a = 0.25 * k;
+    points.push_back({d - 0.3 * std::cos(a), 0.3 * std::sin(a)});
+  }
+  return points;
+}
+
+// Seconds until a robot that never moves gives up room(true)'s door, with one person after
+// another walking at it down its path (each from 2.6 m to 1.3 m ahead at 0.7 m/s); -1: not
+// within 8 s.
+double blacklistedWhilePeopleComeHeadOn(bool avoid_people) {
+  FrontierExplorerConfig config;
+  config.blacklist_retries = 0;
+  config.progress_timeout = 3.0;
+  config.stuck_timeout = 100.0;
+  config.avoidance.enabled = avoid_people;
+  FrontierExplorer explorer(config);
+  const PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  for (int i = 0; i <= 80; ++i) {
+    const double t = 0.1 * i;
+    const double walked = std::fmod(0.7 * t, 1.3);
+    explorer.decide(t, pose, g, personAhead(2.6 - walked));
+    if (!explorer.blacklist().empty()) return t;
+  }
+  return -1.0;
+}
+
+TEST(FrontierExplorer, TimeSpentSteppingOutOfPeoplesWayIsNoLackOfProgress) {
+  // env-4: people kept a robot dodging at a junction for 20 s and its goal was blacklisted as
+  // if unreachable; every frontier left then was, and it stopped at rho 0.85.
+  EXPECT_LT(blacklistedWhilePeopleComeHeadOn(true), 0.0);
+  const double without = blacklistedWhilePeopleComeHeadOn(false);
+  EXPECT_GT(without, 0.0);
+  EXPECT_LE(without, 6.5);
 }
 
 // A known 8 x 3 m room with a door in each end wall; `open_west` says which one is open (the
@@ -121,6 +194,7 @@ TEST(FrontierExplorer, TwoGoalsTakingTurnsWithoutProgressAreStillGivenUp) {
   // The env-1 stall: the robot cannot move (a wheel in a ditch) while two goals take turns; each
   // switch used to restart progress_timeout, so nothing was ever blacklisted.
   FrontierExplorerConfig config;
+  config.blacklist_retries = 0;
   config.progress_timeout = 3.0;
   config.stuck_timeout = 100.0;
   FrontierExplorer explorer(config);
@@ -151,6 +225,7 @@ TEST(FrontierExplorer, CellsFlickeringAroundTakingTurnsGoalsAreNoProgress) {
   // known every 0.7 s (noisy returns). Measured against a baseline restarted at each switch they
   // looked like map gained; against one kept per goal region they give at most one credit.
   FrontierExplorerConfig config;
+  config.blacklist_retries = 0;
   config.progress_timeout = 3.0;
   config.stuck_timeout = 100.0;
   FrontierExplorer explorer(config);
@@ -183,6 +258,7 @@ TEST(FrontierExplorer, CellsFlickeringAroundTakingTurnsGoalsAreNoProgress) {
 // blacklist's size.
 std::size_t blacklistedWhileTheMapGrows(int row_x0) {
   FrontierExplorerConfig config;
+  config.blacklist_retries = 0;
   config.progress_timeout = 3.0;
   config.progress_area = 1.0;
   config.stuck_timeout = 100.0;

@@ -227,5 +227,35 @@ TEST(PersonAvoidance, StepsAsideFromAPersonWalkingAtTheRobotButNotIntoAWall) {
   EXPECT_EQ(keep.angular, 0.1);
 }
 
+TEST(PersonAvoidance, BacksAwayFromAPersonWhenNoCommandAvoidsThem) {
+  // A 1.4 m corridor, a person 1.6 m ahead walking straight at the robot: no command keeps
+  // clear of them within the 3 s horizon. The dodge used to give up and keep the wanted command
+  // (here a turn on the spot); it must take the one that touches latest: backing away.
+  PersonAvoidanceConfig config;
+  PathFollower follower{FollowerConfig{}};
+  MovingObstacle person;
+  person.position = {1.6, 0.0};
+  person.velocity = {-0.7, 0.0};
+  Obstacles corridor;
+  corridor.scan = wallReturns(-6.0, 0.7, 6.0, 0.7);
+  const std::vector<Point2> south = wallReturns(-6.0, -0.7, 6.0, -0.7);
+  corridor.scan.insert(corridor.scan.end(), south.begin(), south.end());
+  const double turn = -follower.config().max_angular_speed;
+  const PredictedEncounter standing =
+      predictEncounter(0.0, turn, Pose2D{}, {person}, config, follower.config());
+  ASSERT_TRUE(std::isfinite(standing.contact_time));
+  const DodgeCommand d = dodgePeople(0.0, turn, Pose2D{}, {person}, corridor, follower, config);
+  EXPECT_TRUE(d.dodged);
+  EXPECT_LT(d.linear, -0.5);
+  EXPECT_TRUE(follower.safe(d.linear, d.angular, corridor));
+  EXPECT_GT(d.contact_time, standing.contact_time + 1.0);
+  // The encounter's contact time: closing at 0.7 m/s from 1.6 - 0.306 - 0.35 m.
+  EXPECT_NEAR(standing.contact_time, 1.4, 0.1 + 1e-9);
+  EXPECT_EQ(standing.clearance, 0.0);
+  person.velocity = {0.7, 0.0};
+  EXPECT_TRUE(std::isinf(
+      predictEncounter(0.0, 0.0, Pose2D{}, {person}, config, follower.config()).contact_time));
+}
+
 }  // namespace
 }  // namespace lidar_active_slam::exploration

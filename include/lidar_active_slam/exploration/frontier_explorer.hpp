@@ -29,6 +29,12 @@ struct FrontierExplorerConfig {
   double stuck_timeout = 5.0;           ///< s without moving stuck_distance: recover
   double stuck_distance = 0.25;         ///< m
   double blocked_timeout = 6.0;         ///< s blocked on the same goal: blacklist it
+  /// Times the blacklist is forgiven when every frontier left is on it (a goal given up while a
+  /// person stood in the way may be reachable now); 0: done at once.
+  int blacklist_retries = 2;
+  /// s with frontiers left but none reachable (a person in a door, a trail the map has not
+  /// cleared yet) before the explorer calls itself done; it recovers meanwhile.
+  double unreachable_patience = 15.0;
   double recovery_rotate_time = 3.0;    ///< s turning on the spot (pi/3 rad/s: about a half turn)
   double recovery_backoff_time = 1.5;   ///< s backing off after the turn
   double recovery_backoff_speed = 0.2;  ///< m/s
@@ -141,6 +147,8 @@ class FrontierExplorer {
   double recovery_start_ = 0.0;
   double recovery_turn_ = 1.0;
   int failed_plans_ = 0;
+  double unreachable_since_ = -1.0;  ///< first of the failed plans in a row
+  int blacklist_rounds_ = 0;         ///< times the blacklist was forgiven
   bool started_ = false;
 };
 

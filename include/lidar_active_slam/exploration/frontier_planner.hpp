@@ -96,6 +96,7 @@ struct PlannedPath {
   double path_cost = 0.0;    ///< m: the path's cost (a free step costs its length)
   int goal_cells = 0;        ///< cells of the goal's cluster
   int clusters = 0;          ///< clusters large enough and not blacklisted
+  int blacklisted = 0;       ///< clusters large enough, inside the bounds, but blacklisted
   std::size_t expanded = 0;  ///< cells the search settled
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -80,8 +81,17 @@ class MovingObstacleTracker {
   int next_id_ = 1;
 };
 
-/// The smallest distance (m) between the body outline, driven at (linear, angular) from `pose`,
-/// and any of the people walking on at their velocities, over the horizon (0 when they touch).
+/// The body outline driven at (linear, angular) from `pose` against the people walking on at
+/// their velocities, over the horizon.
+struct PredictedEncounter {
+  double clearance = 0.0;  ///< m, the smallest distance (0 when they touch)
+  double contact_time = std::numeric_limits<double>::infinity();  ///< s of the first touch
+};
+PredictedEncounter predictEncounter(double linear, double angular, const Pose2D& pose,
+                                    const std::vector<MovingObstacle>& people,
+                                    const PersonAvoidanceConfig& config,
+                                    const FollowerConfig& body);
+/// predictEncounter(...).clearance.
 double predictedClearance(double linear, double angular, const Pose2D& pose,
                           const std::vector<MovingObstacle>& people,
                           const PersonAvoidanceConfig& config, const FollowerConfig& body);
@@ -89,12 +99,16 @@ double predictedClearance(double linear, double angular, const Pose2D& pose,
 /// What to drive instead of (linear, angular) when a moving obstacle would come nearer than the
 /// clearance: of a fan of commands (forward, still, reverse, turning) that the follower's swept
 /// check passes against the static obstacles, the one that keeps the people farthest (ties go to
-/// the one nearest the wanted command). `dodged` says whether it differs from the wanted one.
+/// the one nearest the wanted command); when every one of them would touch a person within the
+/// horizon (a person walking head-on down a corridor), the one that touches latest, which backs
+/// away and buys the person time to turn or pass. `dodged` says whether it differs from the
+/// wanted one.
 struct DodgeCommand {
   double linear = 0.0;
   double angular = 0.0;
   bool dodged = false;
   double clearance = 0.0;  ///< predicted (m)
+  double contact_time = std::numeric_limits<double>::infinity();  ///< predicted (s)
 };
 DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
                          const std::vector<MovingObstacle>& people, const Obstacles& statics,
