@@ -42,7 +42,7 @@ rotate_in_place_angle: 0.9         # rad; larger heading errors turn on the spot
 heading_gain: 1.5
 goal_tolerance: 0.4
 slow_distance: 1.5                 # clearance ahead (in the band driving straight sweeps) below which the speed falls
-slow_distance_side: 1.5            # clearance beside or diagonally ahead below which the speed falls (0.5: env-3 corridors at 1.5 m/s)
+slow_distance_side: 0.5            # clearance beside or diagonally ahead below which the speed falls (1.5: env-3 corridors at 0.49 m/s)
 side_band: 0.15                    # m beyond the body's half width that still counts as ahead
 min_speed: 0.25
 body_length: 0.612

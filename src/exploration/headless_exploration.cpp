@@ -250,11 +250,10 @@ sim::Twist2 FrontierAgent::decide(const HeadlessExploration& env, const Explorat
     for (const MovingObstacle& t : explorer_.tracker().tracks()) {
       const bool is_moving = std::any_of(moving.begin(), moving.end(),
                                          [&](const MovingObstacle& m) { return m.id == t.id; });
-      std::fprintf(stderr,
-                   " #%d (%.2f, %.2f) v (%.2f, %.2f) hits %d ext %.2f unm %.2f fg %d seen %.2f%s",
-                   t.id, t.position.x, t.position.y, t.velocity.x, t.velocity.y, t.hits, t.extent,
-                   t.unmapped_fraction, t.foreground ? 1 : 0, t.last_seen,
-                   is_moving ? " MOVING" : "");
+      std::fprintf(
+          stderr, " #%d (%.2f, %.2f) v (%.2f, %.2f) hits %d ext %.2f unm %.2f fg %d seen %.2f%s",
+          t.id, t.position.x, t.position.y, t.velocity.x, t.velocity.y, t.hits, t.extent,
+          t.unmapped_fraction, t.foreground ? 1 : 0, t.last_seen, is_moving ? " MOVING" : "");
     }
     std::fprintf(stderr, " | moving %zu\n", explorer_.tracker().moving().size());
   }

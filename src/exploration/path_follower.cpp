@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -79,6 +80,7 @@ void PathFollower::setPath(const std::vector<Point2>& path) {
 void PathFollower::clear() {
   path_.clear();
   progress_ = 0;
+  straight_way_out_ = 0;
 }
 
 namespace {
@@ -287,8 +289,10 @@ FollowCommand PathFollower::follow(const Pose2D& pose, const Obstacles& obstacle
   // turning the other way. Straight on comes before straight back while the path lies ahead: a
   // robot grazing a wall it cannot turn away from (the rear corners swing out in any turn) drives
   // on along it to where it can turn, instead of backing along it into a dead end (env-1).
+  // The way out straight on or back, once taken, is kept while it stays safe: a path square to
+  // the body would otherwise flip it every scan (env-1: 2 cm either way at 10 Hz for 200 s).
   const double turn = w >= 0.0 ? 1.0 : -1.0;
-  const bool ahead = std::fabs(alpha) <= kHalfPi;
+  const bool ahead = straight_way_out_ != 0 ? straight_way_out_ > 0 : std::fabs(alpha) <= kHalfPi;
   const double on = ahead ? 0.2 : -0.2;
   const double candidates[][2] = {{v, w},
                                   {0.5 * v, 0.5 * w},
@@ -298,15 +302,18 @@ FollowCommand PathFollower::follow(const Pose2D& pose, const Obstacles& obstacle
                                   {on, 0.0},
                                   {-on, 0.0},
                                   {-0.15, -turn * 0.5}};
-  for (const auto& candidate : candidates) {
+  for (std::size_t k = 0; k < std::size(candidates); ++k) {
+    const auto& candidate = candidates[k];
     if (candidate[0] == 0.0 && candidate[1] == 0.0) continue;
     if (safe(candidate[0], candidate[1], obstacles)) {
       out.linear = candidate[0];
       out.angular = candidate[1];
       last_linear_ = out.linear;
+      straight_way_out_ = k == 5 || k == 6 ? (candidate[0] > 0.0 ? 1 : -1) : 0;
       return out;
     }
   }
+  straight_way_out_ = 0;
   // Wedged: creep out, keeping a hard floor of clearance.
   const double creep[][2] = {{-0.1, 0.0}, {0.1, 0.0},   {0.0, 0.3}, {0.0, -0.3},
                              {-0.1, 0.3}, {-0.1, -0.3}, {0.1, 0.3}, {0.1, -0.3}};

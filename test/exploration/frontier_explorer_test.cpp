@@ -102,6 +102,42 @@ TEST(FrontierExplorer, BlacklistsAGoalItCannotGetNearerToAndRecovers) {
   EXPECT_TRUE(recovered);
 }
 
+TEST(PathFollower, AWayOutStraightOnOrBackIsKeptNotFlippedEveryScan) {
+  // env-1 seed 3 (2026-12-18): beside a wall it could not turn away from, with its path square
+  // to its right, the robot chose straight on, then (the path now a hair behind the square)
+  // straight back, and so on at 10 Hz for 200 s, 2 cm either way. The way out chosen is kept
+  // while it stays safe: the robot drives past the wall's end and turns.
+  PathFollower f{FollowerConfig{}};
+  f.setPath({{0.0, 0.0}, {0.0, -2.0}, {0.0, -4.0}});
+  std::vector<Point2> wall;  // in the world: along the left side, ending 0.2 m ahead
+  for (int k = 0; k <= 64; ++k) wall.emplace_back(Point2{-3.0 + 0.05 * k, 0.29 + 0.042});
+  Pose2D pose{0.0, 0.0, 0.0};
+  int flips = 0;
+  double last_linear = 0.0;
+  bool turned = false;
+  for (int i = 0; i < 60 && !turned; ++i) {
+    Obstacles o;
+    o.scan.reserve(wall.size());
+    const double c = std::cos(pose.yaw);
+    const double s = std::sin(pose.yaw);
+    for (const Point2& p : wall) {
+      const double dx = p.x - pose.x;
+      const double dy = p.y - pose.y;
+      o.scan.emplace_back(Point2{c * dx + s * dy, -s * dx + c * dy});
+    }
+    const FollowCommand cmd = f.follow(pose, o);
+    ASSERT_EQ(cmd.status, FollowStatus::kFollowing) << cmd.reason;
+    if (cmd.linear * last_linear < 0.0) ++flips;
+    if (cmd.linear != 0.0) last_linear = cmd.linear;
+    pose.x += cmd.linear * 0.1 * std::cos(pose.yaw);
+    pose.y += cmd.linear * 0.1 * std::sin(pose.yaw);
+    pose.yaw += cmd.angular * 0.1;
+    turned = pose.yaw < -0.5;
+  }
+  EXPECT_LE(flips, 1);
+  EXPECT_TRUE(turned) << "still at (" << pose.x << ", " << pose.y << ", " << pose.yaw << ")";
+}
+
 TEST(FrontierExplorer, GivesEveryBlacklistedFrontierAnotherTry) {
   // A robot that never moves gives up the only frontier after progress_timeout; with two retries
   // it is tried twice more (a goal given up while people were in the way may be reachable now)

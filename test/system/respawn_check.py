@@ -7,7 +7,8 @@ goodbye) and checks that roslaunch's respawn brings the stack back (rostest, res
   `recovery_bound` s of wall time of the kill;
 - every other node kept its pid: nothing downstream died of it;
 - what a node must keep, it kept: frames_node its map -> odom, lio_node its odom frame (its pose
-  against the ground truth no worse than before by more than `lio_error_margin` m), occupancy_node
+  against the ground truth no worse than before by more than `lio_error_margin` m plus what the
+  robot moved while no lio_node ran), occupancy_node
   its map (the explored area at least what its last autosave held);
 - the explored area at the end is larger than before the first kill, and no collision.
 
@@ -76,6 +77,7 @@ class RespawnCheck(unittest.TestCase):
         self.areas = []  # (wall, explored m^2)
         self.truth = []  # (stamp, x, y)
         self.lio_errors = []  # (wall, m)
+        self.lio_truth = []  # (wall, x, y): the ground truth where each LIO pose was
         self.anchors = []  # (wall, x, y, yaw) of map -> odom on /tf_static
         self.collisions = []
         rospy.Subscriber("/cmd_vel", Twist, self.on_cmd)
@@ -131,6 +133,8 @@ class RespawnCheck(unittest.TestCase):
         y = ay + s * p.x + c * p.y
         with self.lock:
             self.lio_errors.append((time.time(), math.hypot(x - nearest[1], y - nearest[2])))
+            self.lio_truth.append((time.time(), nearest[1], nearest[2]))
+            del self.lio_truth[:-400]
 
     # ---- the graph
     def pid_of(self, node):
@@ -247,11 +251,19 @@ class RespawnCheck(unittest.TestCase):
                 with self.lock:
                     errors = [e for t, e in self.lio_errors if t >= respawned]
                 self.assertTrue(errors, "no LIO pose against the ground truth after the restart")
-                self.assertLess(errors[-1], lio_before + self.lio_margin,
-                                "LIO came back %.2f m off the ground truth (%.2f before)" %
-                                (errors[-1], lio_before))
-                detail = "LIO off the ground truth %.2f m before, %.2f m after" % (
-                    lio_before, errors[-1])
+                # The new lio_node resumes from the last pose the killed one published: what the
+                # robot moved in between (braking from its speed once the planner saw odometry go
+                # stale) no LIO saw, so it adds to the error; the margin is on top of that.
+                with self.lock:
+                    last = [q for q in self.lio_truth if q[0] < killed]
+                    first = [q for q in self.lio_truth if q[0] >= respawned]
+                blind = (math.hypot(first[0][1] - last[-1][1], first[0][2] - last[-1][2])
+                         if last and first else 0.0)
+                self.assertLess(errors[-1], lio_before + blind + self.lio_margin,
+                                "LIO came back %.2f m off the ground truth (%.2f before, the robot "
+                                "moved %.2f m with no LIO)" % (errors[-1], lio_before, blind))
+                detail = ("LIO off the ground truth %.2f m before, %.2f m after (%.2f m moved "
+                          "blind)" % (lio_before, errors[-1], blind))
             report.append("%s back in %.1f s %s" % (victim, recovered, detail))
             rospy.loginfo("respawn_check: %s", report[-1])
             time.sleep(2.0)

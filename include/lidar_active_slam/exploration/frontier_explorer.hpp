@@ -24,11 +24,11 @@ struct FrontierExplorerConfig {
   /// goal than ever before (per goal region, so two goals that take turns do not reset it) or
   /// progress_area more known map around the goal; a goal switch alone is none.
   double progress_timeout = 20.0;
-  double progress_distance = 0.5;       ///< m
-  double progress_area = 2.0;           ///< m^2 of newly known map
-  double stuck_timeout = 5.0;           ///< s without moving stuck_distance: recover
-  double stuck_distance = 0.25;         ///< m
-  double blocked_timeout = 6.0;         ///< s blocked on the same goal: blacklist it
+  double progress_distance = 0.5;  ///< m
+  double progress_area = 2.0;      ///< m^2 of newly known map
+  double stuck_timeout = 5.0;      ///< s without moving stuck_distance: recover
+  double stuck_distance = 0.25;    ///< m
+  double blocked_timeout = 6.0;    ///< s blocked on the same goal: blacklist it
   /// Times the blacklist is forgiven when every frontier left is on it (a goal given up while a
   /// person stood in the way may be reachable now); 0: done at once.
   int blacklist_retries = 2;

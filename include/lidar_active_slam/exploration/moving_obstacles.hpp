@@ -107,7 +107,7 @@ struct DodgeCommand {
   double linear = 0.0;
   double angular = 0.0;
   bool dodged = false;
-  double clearance = 0.0;  ///< predicted (m)
+  double clearance = 0.0;                                         ///< predicted (m)
   double contact_time = std::numeric_limits<double>::infinity();  ///< predicted (s)
 };
 DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,

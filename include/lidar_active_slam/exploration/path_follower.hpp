@@ -30,10 +30,9 @@ struct FollowerConfig {
   double slow_distance = 1.5;  ///< m of clearance ahead (in the band driving straight sweeps)
                                ///< below which the speed falls
   /// m of clearance elsewhere (beside, diagonally ahead, behind) below which the speed falls. A
-  /// 1.4 m corridor leaves 0.41 m either side of the body: 0.5 drives it at 1.5 m/s (Table III of
-  /// 2026-12-18 ran so), 1.5 (the default, as before) at 0.49 m/s; at 0.5 a person met head-on in a
-  /// corridor is dodged by 0.32 m instead of 0.5 m and a robot braking blind goes farther.
-  double slow_distance_side = 1.5;
+  /// 1.4 m corridor leaves 0.41 m either side of the body: 0.5 drives it at 1.5 m/s, 1.5 at
+  /// 0.49 m/s (env-3 then ends at rho 0.54 after 2000 s: 0 of 10 runs, 2026-12-18).
+  double slow_distance_side = 0.5;
   double side_band = 0.15;           ///< m beyond the body's half width that still counts as ahead
   double min_speed = 0.25;           ///< m/s floor of that slow-down
   double body_length = 0.612;        ///< m (Scout-mini)
@@ -111,6 +110,9 @@ class PathFollower {
   std::vector<Point2> path_;
   std::size_t progress_ = 0;  ///< segment the robot is on
   double last_linear_ = 0.0;  ///< m/s of the last command (the lookahead grows with speed)
+  /// +1 / -1 while the last command was the way out straight on / straight back, else 0: kept
+  /// while it stays safe, so that a path square to the body does not flip it every scan.
+  int straight_way_out_ = 0;
 };
 
 }  // namespace lidar_active_slam::exploration
