@@ -43,6 +43,7 @@ heading_gain: 1.5
 goal_tolerance: 0.4
 slow_distance: 1.5                 # clearance ahead (in the band driving straight sweeps) below which the speed falls
 slow_distance_side: 0.5            # clearance beside or diagonally ahead below which the speed falls (1.5: env-3 corridors at 0.49 m/s)
+slow_distance_side_people: 1.5     # the same within people_memory s of a person seen (they step out of doors)
 side_band: 0.15                    # m beyond the body's half width that still counts as ahead
 min_speed: 0.25
 body_length: 0.612
@@ -76,6 +77,9 @@ moving_speed: 0.25                 # m/s above which a tracked cluster is moving
 moving_distance: 1.5               # m a cluster the map explains (a person's old trail) must walk to be moving
 avoid_horizon: 3.0                 # s of constant-velocity prediction
 avoid_clearance: 0.5               # m wanted between the body and a person
+avoid_slow_speed: 0.5              # m/s at most while a person is within avoid_slow_radius (dodges excepted)
+avoid_slow_radius: 4.0             # m
+people_memory: 120.0               # s after the last person seen that the follower drives as among people
 
 # The safety filter (beyond the paper) on every command: on on the robot, off in evaluate unless
 # --safety-filter on. It reads the scan band above (obstacle_min_height .. obstacle_max_height);

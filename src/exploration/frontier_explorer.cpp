@@ -154,6 +154,8 @@ void FrontierExplorer::reset() {
   region_ = 0;
   tracker_.reset();
   dodging_ = false;
+  last_person_seen_ = -1e18;
+  follower_.setAmongPeople(false);
 }
 
 void FrontierExplorer::setBounds(double min_x, double min_y, double max_x, double max_y) {
@@ -367,6 +369,9 @@ void FrontierExplorer::replan(double now, const Pose2D& pose, const PlanningGrid
 
 ExplorerDecision FrontierExplorer::decide(double now, const Pose2D& pose, const PlanningGrid& grid,
                                           const std::vector<Point2>& scan_obstacles) {
+  follower_.setAmongPeople(config_.avoidance.enabled &&
+                           now - last_person_seen_ <= config_.avoidance.people_memory &&
+                           now >= last_person_seen_);
   ExplorerDecision out = explore(now, pose, grid, scan_obstacles);
   if (config_.avoidance.enabled) avoidPeople(now, pose, scan_obstacles, &out);
   if (config_.safety.enabled) {
@@ -390,7 +395,16 @@ void FrontierExplorer::avoidPeople(double now, const Pose2D& pose,
                                    ExplorerDecision* out) {
   tracker_.update(now, pose, scan_obstacles, unmapped_flags_, config_.obstacle_range);
   const std::vector<MovingObstacle> people = tracker_.moving();
+  if (!people.empty()) last_person_seen_ = now;
   bool dodged = false;
+  for (const MovingObstacle& person : people) {
+    if (std::hypot(person.position.x - pose.x, person.position.y - pose.y) <=
+        config_.avoidance.slow_radius) {
+      out->linear =
+          std::clamp(out->linear, -config_.avoidance.slow_speed, config_.avoidance.slow_speed);
+      break;
+    }
+  }
   if (!people.empty()) {
     // The static world for the swept check of the ways out: everything but the people.
     Obstacles statics;

@@ -64,6 +64,13 @@ std::string PersonAvoidanceConfig::validate() const {
   if (!positive(velocity_smoothing) || velocity_smoothing > 1.0) {
     return common::badValue("velocity_smoothing", velocity_smoothing, "must be in (0, 1]");
   }
+  if (!positive(slow_speed)) return common::badValue("slow_speed", slow_speed, "must be > 0 m/s");
+  if (!std::isfinite(slow_radius) || slow_radius < 0.0) {
+    return common::badValue("slow_radius", slow_radius, "must be >= 0 m");
+  }
+  if (!std::isfinite(people_memory) || people_memory < 0.0) {
+    return common::badValue("people_memory", people_memory, "must be >= 0 s");
+  }
   return "";
 }
 

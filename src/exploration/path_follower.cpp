@@ -38,6 +38,10 @@ std::string FollowerConfig::validate() const {
   if (!positive(slow_distance_side)) {
     return common::badValue("slow_distance_side", slow_distance_side, "must be > 0 m");
   }
+  if (!positive(slow_distance_side_people)) {
+    return common::badValue("slow_distance_side_people", slow_distance_side_people,
+                            "must be > 0 m");
+  }
   if (!std::isfinite(side_band) || side_band < 0.0) {
     return common::badValue("side_band", side_band, "must be >= 0 m");
   }
@@ -118,8 +122,11 @@ PathFollower::Clearances PathFollower::clearances(const Obstacles& obstacles) co
 
 double PathFollower::clearanceSpeed(const Obstacles& obstacles) const {
   const Clearances c = clearances(obstacles);
-  const double scale = std::min(std::clamp(c.ahead / config_.slow_distance, 0.0, 1.0),
-                                std::clamp(c.side / config_.slow_distance_side, 0.0, 1.0));
+  const double scale = std::min(
+      std::clamp(c.ahead / config_.slow_distance, 0.0, 1.0),
+      std::clamp(
+          c.side / (among_people_ ? config_.slow_distance_side_people : config_.slow_distance_side),
+          0.0, 1.0));
   return std::max(config_.min_speed, scale * config_.max_linear_speed);
 }
 

@@ -60,6 +60,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("goal_tolerance", &f.goal_tolerance);
   params.get("slow_distance", &f.slow_distance);
   params.get("slow_distance_side", &f.slow_distance_side);
+  params.get("slow_distance_side_people", &f.slow_distance_side_people);
   params.get("side_band", &f.side_band);
   params.get("min_speed", &f.min_speed);
   params.get("body_length", &f.body_length);
@@ -77,6 +78,9 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("moving_distance", &a.moving_distance);
   params.get("avoid_horizon", &a.horizon);
   params.get("avoid_clearance", &a.clearance);
+  params.get("avoid_slow_speed", &a.slow_speed);
+  params.get("avoid_slow_radius", &a.slow_radius);
+  params.get("people_memory", &a.people_memory);
   // On the robot the safety filter is on unless switched off (evaluate leaves it off).
   e.safety.enabled = true;
   loadSafetyFilterConfig(params, "safety_", &e.safety);

@@ -119,6 +119,7 @@ class FrontierExplorer {
   SafetyFilter safety_;
   std::vector<std::uint8_t> unmapped_flags_;  ///< per scan obstacle of the last decision
   bool dodging_ = false;
+  double last_person_seen_ = -1e18;  ///< time of the last decision with a moving obstacle
   SearchWorkspace workspace_;
   std::vector<int> goal_frontier_cells_;  ///< scratch of goalStillFrontier
   PlannedPath plan_;

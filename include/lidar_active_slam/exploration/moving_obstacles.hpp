@@ -26,6 +26,13 @@ struct PersonAvoidanceConfig {
   double horizon = 3.0;             ///< s of constant-velocity prediction
   double clearance = 0.5;           ///< m wanted between the body and a moving obstacle
   double velocity_smoothing = 0.4;  ///< weight of a new velocity measurement (0, 1]
+  /// m/s the robot drives at most while a moving obstacle is within slow_radius (the dodge may
+  /// still drive faster to get out of the way): people do not keep out of its way.
+  double slow_speed = 0.5;
+  double slow_radius = 4.0;  ///< m between the robot and a moving obstacle
+  /// s after the last moving obstacle seen during which the follower drives as among people
+  /// (FollowerConfig::slow_distance_side_people); 0: never.
+  double people_memory = 120.0;
   /// Empty when usable, else "field = value: rule".
   std::string validate() const;
 };

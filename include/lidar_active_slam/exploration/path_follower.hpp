@@ -33,6 +33,10 @@ struct FollowerConfig {
   /// 1.4 m corridor leaves 0.41 m either side of the body: 0.5 drives it at 1.5 m/s, 1.5 at
   /// 0.49 m/s (env-3 then ends at rho 0.54 after 2000 s: 0 of 10 runs, 2026-12-18).
   double slow_distance_side = 0.5;
+  /// The same while people are about (PathFollower::setAmongPeople): they step out of corners
+  /// and doors, and a robot driving a corridor at 1.5 m/s meets them faster than it can dodge
+  /// (env-4: 5 collisions with people in 30 runs at 0.5, none at 1.5, 2026-12-18).
+  double slow_distance_side_people = 1.5;
   double side_band = 0.15;           ///< m beyond the body's half width that still counts as ahead
   double min_speed = 0.25;           ///< m/s floor of that slow-down
   double body_length = 0.612;        ///< m (Scout-mini)
@@ -77,6 +81,10 @@ class PathFollower {
 
   void setPath(const std::vector<Point2>& path);
   void clear();
+  /// Whether people have been seen about lately: the side clearance then slows the robot from
+  /// slow_distance_side_people instead of slow_distance_side.
+  void setAmongPeople(bool among_people) { among_people_ = among_people; }
+  bool amongPeople() const { return among_people_; }
   bool hasPath() const { return !path_.empty(); }
   const std::vector<Point2>& path() const { return path_; }
 
@@ -113,6 +121,7 @@ class PathFollower {
   /// +1 / -1 while the last command was the way out straight on / straight back, else 0: kept
   /// while it stays safe, so that a path square to the body does not flip it every scan.
   int straight_way_out_ = 0;
+  bool among_people_ = false;
 };
 
 }  // namespace lidar_active_slam::exploration
