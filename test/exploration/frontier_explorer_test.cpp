@@ -200,6 +200,35 @@ double blacklistedWhilePeopleComeHeadOn(bool avoid_people) {
   return -1.0;
 }
 
+TEST(FrontierExplorer, DrivesSlowlyNearPeopleAndAsAmongPeopleForAWhileAfter) {
+  FrontierExplorerConfig config;
+  config.avoidance.people_memory = 2.0;
+  FrontierExplorer explorer(config);
+  const PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  EXPECT_FALSE(explorer.amongPeople());
+  double fastest_near = 0.0;
+  for (int i = 0; i <= 30; ++i) {  // a person 1.25 m to the left walking the same way for 3 s
+    std::vector<Point2> person;
+    for (int k = -4; k <= 4; ++k) {
+      const double a = 0.25 * k;
+      person.push_back({0.5 + 0.07 * i + 0.3 * std::sin(a), 1.25 - 0.3 * std::cos(a)});
+    }
+    const ExplorerDecision d = explorer.decide(0.1 * i, pose, g, person);
+    if (i >= 10 && !d.dodged) fastest_near = std::max(fastest_near, std::fabs(d.linear));
+  }
+  EXPECT_FALSE(explorer.tracker().moving().empty());
+  EXPECT_GT(fastest_near, 0.0);
+  EXPECT_LE(fastest_near, config.avoidance.slow_speed + 1e-9);
+  FrontierExplorer alone(config);  // the same without the person: faster
+  for (int i = 0; i < 10; ++i) alone.decide(0.1 * i, pose, g, {});
+  EXPECT_GT(alone.decide(1.0, pose, g, {}).linear, 2.0 * config.avoidance.slow_speed);
+  explorer.decide(3.1, pose, g, {});
+  EXPECT_TRUE(explorer.amongPeople());  // the person is gone from the scan, not from memory
+  for (int i = 32; i <= 60; ++i) explorer.decide(0.1 * i, pose, g, {});
+  EXPECT_FALSE(explorer.amongPeople());  // 2 s later
+}
+
 TEST(FrontierExplorer, TimeSpentSteppingOutOfPeoplesWayIsNoLackOfProgress) {
   // env-4: people kept a robot dodging at a junction for 20 s and its goal was blacklisted as
   // if unreachable; every frontier left then was, and it stopped at rho 0.85.

@@ -100,6 +100,8 @@ class FrontierExplorer {
   const Obstacles& obstacles() const { return obstacles_; }
   /// The people (moving obstacles) tracked in the scan.
   const MovingObstacleTracker& tracker() const { return tracker_; }
+  /// Whether the follower drives as among people (one seen within people_memory).
+  bool amongPeople() const { return follower_.amongPeople(); }
 
  private:
   ExplorerDecision explore(double now, const Pose2D& pose, const PlanningGrid& grid,
