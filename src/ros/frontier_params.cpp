@@ -31,6 +31,8 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("stuck_timeout", &e.stuck_timeout);
   params.get("stuck_distance", &e.stuck_distance);
   params.get("blocked_timeout", &e.blocked_timeout);
+  params.get("blacklist_retries", &e.blacklist_retries);
+  params.get("unreachable_patience", &e.unreachable_patience);
   params.get("recovery_rotate_time", &e.recovery_rotate_time);
   params.get("recovery_backoff_time", &e.recovery_backoff_time);
   params.get("recovery_backoff_speed", &e.recovery_backoff_speed);
@@ -58,6 +60,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("goal_tolerance", &f.goal_tolerance);
   params.get("slow_distance", &f.slow_distance);
   params.get("slow_distance_side", &f.slow_distance_side);
+  params.get("slow_distance_side_people", &f.slow_distance_side_people);
   params.get("side_band", &f.side_band);
   params.get("min_speed", &f.min_speed);
   params.get("body_length", &f.body_length);
@@ -75,6 +78,9 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("moving_distance", &a.moving_distance);
   params.get("avoid_horizon", &a.horizon);
   params.get("avoid_clearance", &a.clearance);
+  params.get("avoid_slow_speed", &a.slow_speed);
+  params.get("avoid_slow_radius", &a.slow_radius);
+  params.get("people_memory", &a.people_memory);
   // On the robot the safety filter is on unless switched off (evaluate leaves it off).
   e.safety.enabled = true;
   loadSafetyFilterConfig(params, "safety_", &e.safety);

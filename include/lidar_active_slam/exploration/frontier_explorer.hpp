@@ -24,11 +24,17 @@ struct FrontierExplorerConfig {
   /// goal than ever before (per goal region, so two goals that take turns do not reset it) or
   /// progress_area more known map around the goal; a goal switch alone is none.
   double progress_timeout = 20.0;
-  double progress_distance = 0.5;       ///< m
-  double progress_area = 2.0;           ///< m^2 of newly known map
-  double stuck_timeout = 5.0;           ///< s without moving stuck_distance: recover
-  double stuck_distance = 0.25;         ///< m
-  double blocked_timeout = 6.0;         ///< s blocked on the same goal: blacklist it
+  double progress_distance = 0.5;  ///< m
+  double progress_area = 2.0;      ///< m^2 of newly known map
+  double stuck_timeout = 5.0;      ///< s without moving stuck_distance: recover
+  double stuck_distance = 0.25;    ///< m
+  double blocked_timeout = 6.0;    ///< s blocked on the same goal: blacklist it
+  /// Times the blacklist is forgiven when every frontier left is on it (a goal given up while a
+  /// person stood in the way may be reachable now); 0: done at once.
+  int blacklist_retries = 2;
+  /// s with frontiers left but none reachable (a person in a door, a trail the map has not
+  /// cleared yet) before the explorer calls itself done; it recovers meanwhile.
+  double unreachable_patience = 15.0;
   double recovery_rotate_time = 3.0;    ///< s turning on the spot (pi/3 rad/s: about a half turn)
   double recovery_backoff_time = 1.5;   ///< s backing off after the turn
   double recovery_backoff_speed = 0.2;  ///< m/s
@@ -94,6 +100,8 @@ class FrontierExplorer {
   const Obstacles& obstacles() const { return obstacles_; }
   /// The people (moving obstacles) tracked in the scan.
   const MovingObstacleTracker& tracker() const { return tracker_; }
+  /// Whether the follower drives as among people (one seen within people_memory).
+  bool amongPeople() const { return follower_.amongPeople(); }
 
  private:
   ExplorerDecision explore(double now, const Pose2D& pose, const PlanningGrid& grid,
@@ -113,6 +121,7 @@ class FrontierExplorer {
   SafetyFilter safety_;
   std::vector<std::uint8_t> unmapped_flags_;  ///< per scan obstacle of the last decision
   bool dodging_ = false;
+  double last_person_seen_ = -1e18;  ///< time of the last decision with a moving obstacle
   SearchWorkspace workspace_;
   std::vector<int> goal_frontier_cells_;  ///< scratch of goalStillFrontier
   PlannedPath plan_;
@@ -141,6 +150,8 @@ class FrontierExplorer {
   double recovery_start_ = 0.0;
   double recovery_turn_ = 1.0;
   int failed_plans_ = 0;
+  double unreachable_since_ = -1.0;  ///< first of the failed plans in a row
+  int blacklist_rounds_ = 0;         ///< times the blacklist was forgiven
   bool started_ = false;
 };
 
