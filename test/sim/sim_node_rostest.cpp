@@ -1,6 +1,7 @@
 // Runs sim_node and checks its clock, scan and IMU rates, driving and the reset service.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -89,9 +90,16 @@ TEST_F(SimNodeTest, PublishesClockScansAt10HzAndImuAt200Hz) {
   for (std::size_t i = 1; i < clouds_.size(); ++i) {
     EXPECT_NEAR((clouds_[i].header.stamp - clouds_[i - 1].header.stamp).toSec(), 0.1, 1e-6);
   }
-  // 200 Hz IMU between the first and the last scan.
-  const double first = clouds_.front().header.stamp.toSec();
-  const double last = clouds_.back().header.stamp.toSec();
+  // 200 Hz IMU between the first and the last scan. A scan and the IMU messages of the same few
+  // milliseconds reach the test in either order (a cloud takes longer to publish and deliver:
+  // under the sanitizers 3 of 400 in the window were missing), so the window is also kept within
+  // the IMU messages received: from the period of the first to the last.
+  ASSERT_FALSE(imus_.empty());
+  const double first =
+      std::max(clouds_.front().header.stamp.toSec(), imus_.front().header.stamp.toSec() - 0.005);
+  const double last =
+      std::min(clouds_.back().header.stamp.toSec(), imus_.back().header.stamp.toSec());
+  ASSERT_GT(last - first, 1.0);
   std::size_t in_window = 0;
   for (const sensor_msgs::Imu& imu : imus_) {
     in_window += imu.header.stamp.toSec() > first && imu.header.stamp.toSec() <= last;
