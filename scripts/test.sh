@@ -25,6 +25,11 @@ if [ "${LAS_SANITIZE}" = 1 ]; then
   export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=${reports}/asan:suppressions=${suppressions}/asan.supp"
   export LSAN_OPTIONS="suppressions=${suppressions}/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=${reports}/ubsan:suppressions=${suppressions}/ubsan.supp"
+  # The rostests whose stack must come up before they check anything (respawn.test,
+  # respawn_policy.test) wait up to 3 times as long for it, and their time limits are 3 times
+  # theirs: sanitized, respawn.test's stack was not driving 120 s after its start while
+  # full_stack.test ran beside it (load 12-14, 2026-12-18). What they check is unchanged.
+  export LAS_TEST_TIME_SCALE=3
 fi
 cd "${LAS_WS}"
 # run_tests exits 0 when tests fail (their results say so) but not when a test fails to build.
@@ -35,7 +40,7 @@ else
 fi
 echo "tests: log in ${test_log#"${LAS_ROOT}/"}"
 if [ "${LAS_SANITIZE}" = 1 ]; then
-  unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
+  unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS LAS_TEST_TIME_SCALE
   checks="${results}/lidar_active_slam"
   report_log="${LAS_ROOT}/build/sanitizer-reports.log"
   : >"${report_log}"

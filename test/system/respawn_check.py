@@ -87,6 +87,9 @@ class RespawnCheck(unittest.TestCase):
         self.bound = rospy.get_param("~recovery_bound", 10.0)
         self.lio_margin = rospy.get_param("~lio_error_margin", 0.5)
         self.autosave = rospy.get_param("/occupancy_node/autosave_period", 10.0)
+        # How long the stack may take to come up and drive before the first kill: a precondition,
+        # not a check (the sanitized run, make test SANITIZE=1, gives it longer).
+        self.startup_timeout = rospy.get_param("~startup_timeout", 120.0)
         # With the learned policy the robot may stand (the safety filter stops it where the shipped
         # policy keeps pushing into an obstacle): then the decisions tell that the stack is back.
         self.require_motion = rospy.get_param("~require_motion", True)
@@ -183,7 +186,8 @@ class RespawnCheck(unittest.TestCase):
     def test_every_node_comes_back(self):
         # The stack is up: LIO tracking, the map growing, the frontier planner driving.
         self.wait_for("the stack driving", lambda: self.cmd_flowing(0.0) and
-                      len(self.lio_errors) > 20 and self.area_at(time.time()) > 0.0, 120.0)
+                      len(self.lio_errors) > 20 and self.area_at(time.time()) > 0.0,
+                      self.startup_timeout)
         time.sleep(3.0)
         first_area = self.area_at(time.time())
         victims = rospy.get_param("~victims")
