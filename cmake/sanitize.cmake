@@ -6,10 +6,13 @@ if(LAS_SANITIZE)
   # The test sources at -O0: half their compile time under the sanitizers (clang-14, a test 2.9 s
   # of CPU against 7.0 s at -O1), while the libraries and nodes they exercise stay at -O1. A
   # source with its own COMPILE_OPTIONS is also left out of unity batches.
-  # Except the tests whose own code is the heavy part (a naive twin run on random maps): at -O0
-  # PlanningGrid's took minutes sanitized (one case 164 s of wall time at load 14).
+  # Except the tests whose own code is the heavy part: PlanningGrid's naive twin run on random
+  # maps (at -O0 one case took 164 s of wall time at load 14), the chassis test's search of every
+  # ramp plateau for shapes, and the LIO estimator test's synthetic drive (its ground truth
+  # integrated at 0.1 ms, its sweeps cast ray by ray in test/lio/synthetic_drive.hpp).
   file(GLOB_RECURSE las_test_sources FOLLOW_SYMLINKS ${PROJECT_SOURCE_DIR}/test/*.cpp)
-  list(REMOVE_ITEM las_test_sources ${PROJECT_SOURCE_DIR}/test/exploration/planning_grid_test.cpp)
+  list(REMOVE_ITEM las_test_sources ${PROJECT_SOURCE_DIR}/test/exploration/planning_grid_test.cpp
+       ${PROJECT_SOURCE_DIR}/test/sim/chassis_test.cpp ${PROJECT_SOURCE_DIR}/test/lio/estimator_test.cpp)
   set_source_files_properties(${las_test_sources} PROPERTIES COMPILE_OPTIONS -O0)
 endif()
 
