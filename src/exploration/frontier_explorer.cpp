@@ -395,7 +395,9 @@ void FrontierExplorer::avoidPeople(double now, const Pose2D& pose,
                                    ExplorerDecision* out) {
   tracker_.update(now, pose, scan_obstacles, unmapped_flags_, config_.obstacle_range);
   const std::vector<MovingObstacle> people = tracker_.moving();
-  if (!people.empty()) last_person_seen_ = now;
+  for (const MovingObstacle& person : people) {
+    if (person.hits >= config_.avoidance.people_confirm_scans) last_person_seen_ = now;
+  }
   bool dodged = false;
   for (const MovingObstacle& person : people) {
     if (std::hypot(person.position.x - pose.x, person.position.y - pose.y) <=

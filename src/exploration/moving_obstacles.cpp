@@ -71,6 +71,9 @@ std::string PersonAvoidanceConfig::validate() const {
   if (!std::isfinite(people_memory) || people_memory < 0.0) {
     return common::badValue("people_memory", people_memory, "must be >= 0 s");
   }
+  if (people_confirm_scans < 1 || people_confirm_scans > 1000) {
+    return common::badValue("people_confirm_scans", people_confirm_scans, "must be in [1, 1000]");
+  }
   return "";
 }
 

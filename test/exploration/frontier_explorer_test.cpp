@@ -227,6 +227,19 @@ TEST(FrontierExplorer, DrivesSlowlyNearPeopleAndAsAmongPeopleForAWhileAfter) {
   EXPECT_TRUE(explorer.amongPeople());  // the person is gone from the scan, not from memory
   for (int i = 32; i <= 60; ++i) explorer.decide(0.1 * i, pose, g, {});
   EXPECT_FALSE(explorer.amongPeople());  // 2 s later
+  // Something taken for moving for a few scans only (seen 5 times) starts no memory.
+  FrontierExplorer brief(config);
+  for (int i = 0; i <= 5; ++i) {
+    std::vector<Point2> person;
+    for (int k = -4; k <= 4; ++k) {
+      const double a = 0.25 * k;
+      person.push_back({0.5 + 0.07 * i + 0.3 * std::sin(a), 1.25 - 0.3 * std::cos(a)});
+    }
+    brief.decide(0.1 * i, pose, g, person);
+  }
+  EXPECT_FALSE(brief.tracker().moving().empty());
+  brief.decide(0.6, pose, g, {});
+  EXPECT_FALSE(brief.amongPeople());
 }
 
 TEST(FrontierExplorer, TimeSpentSteppingOutOfPeoplesWayIsNoLackOfProgress) {

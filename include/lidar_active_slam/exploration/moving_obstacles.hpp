@@ -33,6 +33,10 @@ struct PersonAvoidanceConfig {
   /// s after the last moving obstacle seen during which the follower drives as among people
   /// (FollowerConfig::slow_distance_side_people); 0: never.
   double people_memory = 120.0;
+  /// Scans a moving track must have been seen before it starts people_memory: a static thing
+  /// taken for moving for a scan or two (env-3, no people: a track confirmed at its third hit and
+  /// dropped at its fourth) does not slow the robot for two minutes.
+  int people_confirm_scans = 8;
   /// Empty when usable, else "field = value: rule".
   std::string validate() const;
 };
