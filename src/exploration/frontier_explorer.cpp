@@ -395,18 +395,18 @@ void FrontierExplorer::avoidPeople(double now, const Pose2D& pose,
                                    ExplorerDecision* out) {
   tracker_.update(now, pose, scan_obstacles, unmapped_flags_, config_.obstacle_range);
   const std::vector<MovingObstacle> people = tracker_.moving();
+  // One pass: a well-seen person starts the among-people memory; anyone near caps the speed.
+  bool near = false;
   for (const MovingObstacle& person : people) {
     if (person.hits >= config_.avoidance.people_confirm_scans) last_person_seen_ = now;
+    near = near || std::hypot(person.position.x - pose.x, person.position.y - pose.y) <=
+                       config_.avoidance.slow_radius;
+  }
+  if (near) {
+    out->linear =
+        std::clamp(out->linear, -config_.avoidance.slow_speed, config_.avoidance.slow_speed);
   }
   bool dodged = false;
-  for (const MovingObstacle& person : people) {
-    if (std::hypot(person.position.x - pose.x, person.position.y - pose.y) <=
-        config_.avoidance.slow_radius) {
-      out->linear =
-          std::clamp(out->linear, -config_.avoidance.slow_speed, config_.avoidance.slow_speed);
-      break;
-    }
-  }
   if (!people.empty()) {
     // The static world for the swept check of the ways out: everything but the people.
     Obstacles statics;
