@@ -6,7 +6,7 @@ add_library(las_exploration src/exploration/run_record.cpp src/exploration/map_p
   src/exploration/safety_filter.cpp src/exploration/action_mask.cpp
   src/exploration/planning_grid.cpp src/exploration/frontier_planner.cpp
   src/exploration/path_follower.cpp src/exploration/moving_obstacles.cpp
-  src/exploration/frontier_explorer.cpp
+  src/exploration/frontier_explorer.cpp src/exploration/frontier_guide.cpp
   src/exploration/run_plot.cpp src/exploration/tum_trajectory.cpp
   src/exploration/tum_stream.cpp)
 las_module(las_exploration DEPENDS las_common las_mapping nlohmann_json::nlohmann_json ${OpenCV_LIBS})
@@ -23,7 +23,8 @@ las_add_gtest(exploration_tum_stream_test SOURCES test/exploration/tum_stream_te
               DEPENDS las_exploration)
 las_add_gtest(exploration_map_picture_test SOURCES test/exploration/map_picture_test.cpp
               DEPENDS las_exploration)
-foreach(name planning_grid frontier_planner path_follower moving_obstacles frontier_explorer)
+foreach(name planning_grid frontier_planner path_follower moving_obstacles frontier_explorer
+             frontier_guide)
   las_add_gtest(exploration_${name}_test SOURCES test/exploration/${name}_test.cpp
                 DEPENDS las_exploration)
 endforeach()

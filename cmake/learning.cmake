@@ -11,8 +11,6 @@ install(TARGETS las_learning
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
-las_add_gtest(learning_exploration_env_test SOURCES test/learning/exploration_env_test.cpp
-              DEPENDS las_learning)
 las_add_gtest(learning_env_batch_test SOURCES test/learning/env_batch_test.cpp
               DEPENDS las_learning)
 
@@ -31,6 +29,9 @@ add_library(las_trainer src/learning/trainer.cpp src/learning/frontier_teacher.c
 las_module(las_trainer DEPENDS las_learning las_learning_core las_nn las_policy las_sim
                         las_exploration)
 target_compile_definitions(las_trainer PRIVATE LAS_SOURCE_DIR="${LAS_REAL_SOURCE_DIR}")
+# (The environment's test checks the frontier teacher on the guided card too, hence las_trainer.)
+las_add_gtest(learning_exploration_env_test SOURCES test/learning/exploration_env_test.cpp
+              DEPENDS las_trainer)
 
 add_executable(train_policy src/tools/train_policy.cpp)
 target_link_libraries(train_policy las_trainer)

@@ -21,11 +21,15 @@ PolicyAgent::PolicyAgent(const std::string& model_card, std::optional<bool> acti
       masked_(action_mask.value_or(policy_.card().action_mask)),
       masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions) {
   masker_.relaxWhenTrapped(policy_.card().anti_stall);
+  if (policy_.card().map_input.guide == "frontier_path") {
+    guide_ = std::make_unique<FrontierGuide>(FrontierExplorerConfig{});
+  }
 }
 
 void PolicyAgent::reset(const HeadlessExploration& /*env*/) {
   policy_.reset();
   masker_.forgetReturns();
+  if (guide_) guide_->reset();
 }
 
 sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const ExplorationStep& step) {
@@ -39,6 +43,17 @@ sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const Exploratio
   robot.y = step.estimate.y;
   robot.yaw = step.estimate.yaw;
   env.mapper().localMap(robot, &local_map_);
+  if (guide_) {
+    const Pose2D at{step.estimate.x, step.estimate.y, step.estimate.yaw};
+    std::vector<Point2> obstacles;
+    if (step.scan != nullptr) {
+      const Eigen::Vector3d& mount = env.simConfig().lidar.mount_xyz;
+      obstacles = scanObstacles(step.scan->points, mount.x(), mount.y(), mount.z(),
+                                guide_->explorer().config());
+    }
+    guide_->update(step.time, at, env.mapper().grid(), &step.changed, obstacles);
+    guide_->draw(at, local_map_.size / policy_.card().map_input.height, &local_map_);
+  }
   frame_.height = local_map_.size;
   frame_.width = local_map_.size;
   frame_.values = local_map_.cells;

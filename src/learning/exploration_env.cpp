@@ -173,6 +173,9 @@ ExplorationEnv::ExplorationEnv(const ExplorationEnvConfig& config, const nn::Mod
       masker_(config.action_mask, card.linear_actions, card.angular_actions),
       remember_returns_(config.remember_returns.value_or(card.action_mask)) {
   masker_.relaxWhenTrapped(card.anti_stall);
+  if (card.map_input.guide == "frontier_path") {
+    guide_ = std::make_unique<exploration::FrontierGuide>(config.guide);
+  }
 }
 
 std::vector<std::uint8_t> ExplorationEnv::actionMask() {
@@ -286,6 +289,7 @@ void ExplorationEnv::startEpisode() {
   mapper_->grid().setExplorableRegion(region_);
   observations_.clear();
   masker_.forgetReturns();
+  if (guide_) guide_->reset();
   info_ = StepInfo{};
   end_ = EpisodeEnd::kRunning;
   // The robot looks around once, standing, before its first decision: the first observation.
@@ -410,6 +414,13 @@ void ExplorationEnv::observe(const common::LidarScan& scan) {
   }
 
   mapper_->localMap(robot, &local_map_);
+  if (guide_) {
+    const exploration::Pose2D at{end.x, end.y, end.yaw};
+    guide_->update(sim_.time(), at, mapper_->grid(), nullptr,
+                   exploration::scanObstacles(deskewed_sensor_.points, mount.x(), mount.y(),
+                                              mount.z(), config_.guide));
+    guide_->draw(at, local_map_.size / card_.map_input.height, &local_map_);
+  }
   map_frame_.height = local_map_.size;
   map_frame_.width = local_map_.size;
   {

@@ -27,6 +27,11 @@ void FrontierTeacher::reset(const ExplorationEnv& env) {
 }
 
 std::pair<int, int> FrontierTeacher::act(ExplorationEnv& env) {
+  if (const exploration::ExplorerDecision* guided = env.guideDecision()) {
+    // The card's guide already decided on this observation (the path in the map input is its
+    // plan): the same explorer, run once.
+    return adopt(env, *guided);
+  }
   if (!grid_) reset(env);
   grid_->refreshAll(env.mapper().grid());
   // The de-skewed scan is in the world frame; the explorer wants the sensor frame.
@@ -46,8 +51,13 @@ std::pair<int, int> FrontierTeacher::act(ExplorationEnv& env) {
   }
   const std::vector<exploration::Point2> obstacles =
       exploration::scanObstacles(sensor_points_, mount.x(), mount.y(), mount.z(), config_);
-  const exploration::ExplorerDecision d = explorer_.decide(
-      env.info().time, exploration::Pose2D{pose.x, pose.y, pose.yaw}, *grid_, obstacles);
+  return adopt(env, explorer_.decide(env.info().time,
+                                     exploration::Pose2D{pose.x, pose.y, pose.yaw}, *grid_,
+                                     obstacles));
+}
+
+std::pair<int, int> FrontierTeacher::adopt(const ExplorationEnv& env,
+                                           const exploration::ExplorerDecision& d) {
   linear_ = d.linear;
   angular_ = d.angular;
   advice_ = d.state == exploration::ExplorerState::kFollowing && d.linear > 0.0;

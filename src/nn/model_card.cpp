@@ -79,6 +79,12 @@ class CardReader {
         throw error(path + "pooling", "'" + spec.pooling + "' is not one of mean, any_occupied");
       }
     }
+    if (node["guide"]) {
+      spec.guide = scalar<std::string>(node["guide"], path + "guide", "text");
+      if (spec.guide != "frontier_path") {
+        throw error(path + "guide", "'" + spec.guide + "' is not frontier_path");
+      }
+    }
     return spec;
   }
 
@@ -204,6 +210,14 @@ std::string ModelCard::validate() const {
     }
     if (!(n.clamp_min < n.clamp_max)) {
       return std::string("inputs.") + label + ".normalisation: clamp_min must be < clamp_max";
+    }
+  }
+  if (!depth_input.guide.empty()) return "inputs.depth.guide: only the map input takes a guide";
+  if (!isFeatureNet() && !map_input.guide.empty()) {
+    const InputNormalisation& n = map_input.normalisation;
+    if (n.divide_by != 1.0 || n.clamp_min > kGuidePathValue) {
+      return "inputs.map.guide is " + map_input.guide +
+             ": the normalisation must keep the path's -1 (divide_by 1, clamp_min <= -1)";
     }
   }
   if (isFeatureNet()) return "";

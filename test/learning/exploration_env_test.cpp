@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "lidar_active_slam/learning/frontier_teacher.hpp"
 #include "lidar_active_slam/sim/procedural_world.hpp"
 
 namespace lidar_active_slam::learning {
@@ -126,6 +127,42 @@ TEST(ExplorationEnv, CompactCardObservationRewardAndInfo) {
   // The 0.6 m crate 3 m ahead, 2 m left is in the map.
   EXPECT_EQ(env.mapper().grid().state(env.mapper().grid().cellOf(-7.0 - 0.25, 2.0)),
             mapping::CellState::kOccupied);
+}
+
+TEST(ExplorationEnv, TheGuidedCardSeesTheExplorersPathAndTheTeacherAdoptsItsDecision) {
+  ExplorationEnv plain(ExplorationEnvConfig{}, card("compact_masked"));
+  plain.reset(halls(), sim::Pose2{-10.0, 0.0, 0.0}, 5);
+  EXPECT_EQ(plain.guideDecision(), nullptr);
+  const auto guideCells = [](const nn::Tensor& map) {
+    int n = 0;
+    for (std::size_t i = 0; i < map.size(); ++i) n += map.data()[i] == nn::kGuidePathValue;
+    return n;
+  };
+  EXPECT_EQ(guideCells(plain.mapObservation()), 0);
+
+  ExplorationEnv env(ExplorationEnvConfig{}, card("compact_guided"));
+  env.reset(halls(), sim::Pose2{-10.0, 0.0, 0.0}, 5);
+  ASSERT_NE(env.guideDecision(), nullptr);
+  // The west hall is seen from its middle; its frontiers (the door's far side, the corners the
+  // crate hides) are planned to at once, and the path is in the newest map channel.
+  ASSERT_TRUE(env.guideDecision()->replanned);
+  const nn::Tensor& map = env.mapObservation();
+  const std::size_t plane = 64 * 64;
+  int newest = 0;
+  for (std::size_t i = 0; i < plane; ++i) newest += map.data()[i] == nn::kGuidePathValue;
+  EXPECT_GT(newest, 0);
+  // The teacher reads the guide's decision, it does not plan again.
+  FrontierTeacher teacher;
+  teacher.reset(env);
+  const std::pair<int, int> act = teacher.act(env);
+  EXPECT_EQ(act.first, nearestAction(env.card().linear_actions, env.guideDecision()->linear));
+  EXPECT_EQ(act.second, nearestAction(env.card().angular_actions, env.guideDecision()->angular));
+  EXPECT_DOUBLE_EQ(teacher.lastLinear(), env.guideDecision()->linear);
+  // The episode's steps keep the path in the map; a new episode starts a new plan.
+  for (int i = 0; i < 10; ++i) env.step(act.first, act.second);
+  EXPECT_GT(guideCells(env.mapObservation()), 0);
+  env.reset(halls(), sim::Pose2{-10.0, 0.0, 0.0}, 6);
+  EXPECT_TRUE(env.guideDecision()->replanned);
 }
 
 TEST(ExplorationEnv, PaperCardGetsTheFullLocalMap) {

@@ -135,6 +135,39 @@ TEST(ModelCard, TheMaskedCardKeepsTheShapeWithAStopActionPoolingAndTheMask) {
       std::string::npos);
 }
 
+TEST(ModelCard, TheGuidedCardDrawsTheFrontierPathIntoItsMapAndNeedsItsRange) {
+  const ModelCard guided = ModelCard::fromFile(kModels + "compact_guided.yaml");
+  const ModelCard masked = ModelCard::fromFile(kModels + "compact_masked.yaml");
+  EXPECT_EQ(guided.map_input.guide, "frontier_path");
+  EXPECT_EQ(masked.map_input.guide, "");
+  EXPECT_EQ(guided.depth_input.guide, "");
+  EXPECT_DOUBLE_EQ(guided.map_input.normalisation.clamp_min, kGuidePathValue);
+  DualBranchQNetwork a(masked);
+  DualBranchQNetwork b(guided);
+  EXPECT_EQ(a.parameterCount(), b.parameterCount());
+  const std::string good = readAll(kModels + "compact_guided.yaml");
+  const auto error = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    return errorOf([&] { ModelCard::fromYaml(text, "card.yaml"); });
+  };
+  EXPECT_NE(error("guide: frontier_path", "guide: goal").find("'goal' is not frontier_path"),
+            std::string::npos);
+  // The path's -1 must survive the normalisation.
+  EXPECT_NE(error("clamp_min: -1.0, clamp_max: 1.0", "clamp_min: 0.0, clamp_max: 1.0")
+                .find("must keep the path's -1"),
+            std::string::npos);
+  EXPECT_NE(error("divide_by: 1.0, clamp_min: -1.0", "divide_by: 2.0, clamp_min: -1.0")
+                .find("must keep the path's -1"),
+            std::string::npos);
+  // Only the map takes a guide.
+  EXPECT_NE(error("non_finite: 1.0}", "non_finite: 1.0}\n    guide: frontier_path")
+                .find("only the map input takes a guide"),
+            std::string::npos);
+}
+
 TEST(ModelCard, BadCardsNameTheKey) {
   const std::string good = readAll(kModels + "compact.yaml");
   const auto error = [&](const std::string& from, const std::string& to) {

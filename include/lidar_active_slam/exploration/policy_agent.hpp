@@ -1,12 +1,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "lidar_active_slam/encoding/depth_image_encoder.hpp"
 #include "lidar_active_slam/exploration/action_mask.hpp"
+#include "lidar_active_slam/exploration/frontier_guide.hpp"
 #include "lidar_active_slam/exploration/headless_exploration.hpp"
 #include "lidar_active_slam/mapping/local_map.hpp"
 #include "lidar_active_slam/policy/policy.hpp"
@@ -37,6 +39,7 @@ class PolicyAgent : public ExplorationAgent {
   policy::Frame frame_;
   bool masked_ = false;
   ActionMasker masker_;
+  std::unique_ptr<FrontierGuide> guide_;  ///< for a card with `inputs.map.guide` only
   std::vector<float> mask_points_;
   long masked_decisions_ = 0;
   long all_masked_decisions_ = 0;

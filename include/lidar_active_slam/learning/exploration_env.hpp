@@ -10,6 +10,7 @@
 #include "lidar_active_slam/common/lidar_scan.hpp"
 #include "lidar_active_slam/encoding/depth_image_encoder.hpp"
 #include "lidar_active_slam/exploration/action_mask.hpp"
+#include "lidar_active_slam/exploration/frontier_guide.hpp"
 #include "lidar_active_slam/mapping/occupancy_mapper.hpp"
 #include "lidar_active_slam/nn/model_card.hpp"
 #include "lidar_active_slam/nn/tensor.hpp"
@@ -47,6 +48,8 @@ struct ExplorationEnvConfig {
   /// card asks for the mask (`action_mask: true`); set true where an agent masks a card that does
   /// not (compare_policies --action-mask on), false to save the work.
   std::optional<bool> remember_returns;
+  /// The explorer of the guide, for a card with `inputs.map.guide: frontier_path`.
+  exploration::FrontierExplorerConfig guide;
 
   /// Empty when valid, else a sentence naming the bad field and its value.
   std::string validate() const;
@@ -134,6 +137,11 @@ class ExplorationEnv {
   /// card's action_mask).
   bool remembersReturns() const { return remember_returns_; }
   const exploration::ActionMasker& actionMasker() const { return masker_; }
+  /// The guide's explorer decision on the current observation, for a card with a guide (its
+  /// path is in the map observation); nullptr for a card without.
+  const exploration::ExplorerDecision* guideDecision() const {
+    return guide_ ? &guide_->decision() : nullptr;
+  }
 
   const StepInfo& info() const { return info_; }
   bool done() const { return end_ != EpisodeEnd::kRunning; }
@@ -169,6 +177,7 @@ class ExplorationEnv {
   encoding::DepthImageEncoder encoder_;
   policy::ObservationStack observations_;
   exploration::ActionMasker masker_;
+  std::unique_ptr<exploration::FrontierGuide> guide_;  ///< with a card's guide only
   std::vector<float> mask_points_;
   bool remember_returns_ = false;
   std::shared_ptr<const sim::World> world_;

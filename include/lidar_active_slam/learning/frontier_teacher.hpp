@@ -33,6 +33,9 @@ class FrontierTeacher : public Teacher {
   double lastAngular() const { return angular_; }
 
  private:
+  /// The decision as the card's action indices; sets the advice flag.
+  std::pair<int, int> adopt(const ExplorationEnv& env, const exploration::ExplorerDecision& d);
+
   exploration::FrontierExplorerConfig config_;
   exploration::FrontierExplorer explorer_;
   std::unique_ptr<exploration::PlanningGrid> grid_;

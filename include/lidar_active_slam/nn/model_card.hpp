@@ -37,7 +37,15 @@ struct InputSpec {
   /// at least 0.75 (an occupied cell of the local map) reads its maximum, any other the mean, so
   /// that one occupied 0.4 m cell (a table leg) shows in the compact card's 1.6 m cell.
   std::string pooling = "mean";
+  /// What is drawn into every local map before it becomes an input (optional key `guide`, map
+  /// input only): "" (nothing, the paper) or "frontier_path": the nearest-frontier explorer's
+  /// path from the robot to its goal, at the value kGuidePathValue (-1) in every input cell it
+  /// crosses (exploration/frontier_guide.hpp), so clamp_min must reach -1.
+  std::string guide;
 };
+
+/// The value of a local-map cell on the guide path (below free 0; no map cell holds it).
+constexpr float kGuidePathValue = -1.0F;
 
 /// The YAML model card: architecture, input sizes and normalisation, action tables. The weights
 /// file must match it tensor for tensor. Two architectures: `dual_branch_d3qn` (the Q network:

@@ -1,0 +1,34 @@
+# The guided card (models/compact_guided.yaml): the nearest-frontier explorer's path to its goal
+# is drawn into every local map, and the frontier teacher advises on the agent's own steps
+# (DAgger, the DQfD margin loss on its action, next to the double-DQN TD loss of eq. 10). The
+# three DAgger runs on the plain card (dagger_seed1i-k) could not learn the advice: the teacher's
+# choices depend on a path the network could not see, so imitating them taught turning on the
+# spot. With the path in the input the advice is a function of the observation. Starts from
+# antistall_seed1g's weights (the same network shape); the first 4000 steps are the teacher's own
+# episodes, a quarter of the later ones too. Advice only while the teacher follows its path
+# driving forwards (FrontierTeacher::lastActIsAdvice). Episodes of 1000 steps (100 s).
+# Evaluations every 4000 iterations (not 2000) to save a quarter of the run's time.
+model_card: models/compact_guided.yaml
+initial_weights: runs/antistall_seed1g/online.safetensors
+iterations: 400000
+batch_size: 32
+episode_steps: 1000
+n_step: 3
+steps_per_update: 4
+phase_updates: 8
+learning_starts: 2000
+learning_rate: 2.0e-4
+target_sync_updates: 300
+replay_capacity: 60000
+per_beta_final: 1.0
+beta_consistency: true
+rnd: false
+environments: 4
+threads: 2
+demonstration_steps: 4000
+demonstration_episode_fraction: 0.25
+teacher_labels: true
+curriculum_world_sizes: [22.0]
+pedestrians: 2
+log_interval: 200
+evaluation_interval: 4000
