@@ -4,9 +4,9 @@
 # three DAgger runs on the plain card (dagger_seed1i-k) could not learn the advice: the teacher's
 # choices depend on a path the network could not see, so imitating them taught turning on the
 # spot. With the path in the input the advice is a function of the observation. Starts from
-# antistall_seed1g's weights (the same network shape); the first 4000 steps are the teacher's own
-# episodes, a quarter of the later ones too. Advice only while the teacher follows its path
-# driving forwards (FrontierTeacher::lastActIsAdvice). Episodes of 1000 steps (100 s).
+# antistall_seed1g's weights (the same network shape); the first 10000 steps are the teacher's
+# own episodes, 40 % of the later ones too. Advice while the teacher follows its path, turns on
+# the spot included (FrontierTeacher::lastActIsAdvice on a guided card). Episodes of 1000 steps.
 # Evaluations every 4000 iterations (not 2000) to save a quarter of the run's time.
 model_card: models/compact_guided.yaml
 initial_weights: runs/antistall_seed1g/online.safetensors
@@ -25,10 +25,13 @@ beta_consistency: true
 rnd: false
 environments: 4
 threads: 2
-demonstration_steps: 4000
-demonstration_episode_fraction: 0.25
+demonstration_steps: 10000
+demonstration_episode_fraction: 0.4
 teacher_labels: true
 curriculum_world_sizes: [22.0]
 pedestrians: 2
 log_interval: 200
 evaluation_interval: 4000
+# The margin loss four times its default weight: imitation of the advised action dominates the
+# TD loss (run guided_seed1 at weight 1 learned to circle at full turn in 136k iterations).
+margin_weight: 4.0

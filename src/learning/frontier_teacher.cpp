@@ -30,7 +30,7 @@ std::pair<int, int> FrontierTeacher::act(ExplorationEnv& env) {
   if (const exploration::ExplorerDecision* guided = env.guideDecision()) {
     // The card's guide already decided on this observation (the path in the map input is its
     // plan): the same explorer, run once.
-    return adopt(env, *guided);
+    return adopt(env, *guided, true);
   }
   if (!grid_) reset(env);
   grid_->refreshAll(env.mapper().grid());
@@ -53,14 +53,18 @@ std::pair<int, int> FrontierTeacher::act(ExplorationEnv& env) {
       exploration::scanObstacles(sensor_points_, mount.x(), mount.y(), mount.z(), config_);
   return adopt(env, explorer_.decide(env.info().time,
                                      exploration::Pose2D{pose.x, pose.y, pose.yaw}, *grid_,
-                                     obstacles));
+                                     obstacles),
+               false);
 }
 
 std::pair<int, int> FrontierTeacher::adopt(const ExplorationEnv& env,
-                                           const exploration::ExplorerDecision& d) {
+                                           const exploration::ExplorerDecision& d, bool guided) {
   linear_ = d.linear;
   angular_ = d.angular;
-  advice_ = d.state == exploration::ExplorerState::kFollowing && d.linear > 0.0;
+  // With the path in the input a turn on the spot towards it is a function of what the agent
+  // sees, so it is advice too; without it, it is not (see lastActIsAdvice()).
+  advice_ = d.state == exploration::ExplorerState::kFollowing &&
+            (d.linear > 0.0 || (guided && d.angular != 0.0));
   return {nearestAction(env.card().linear_actions, d.linear),
           nearestAction(env.card().angular_actions, d.angular)};
 }

@@ -26,7 +26,9 @@ const char* kUsage =
     "policy,random,reactive,frontier]\n"
     "                        [--start X,Y,YAW] [--output FILE.csv] [--action-mask "
     "card|on|off]\n"
-    "                        [--mask-memory N] [--trace FILE.csv] [--noisy SEED]\n"
+    "                        [--mask-memory N] [--trace FILE.csv] [--noisy SEED] [--beta B]\n"
+    "  --beta: the policy's beta-consistency threshold (eq. 7; default 0.05, policy_node's;\n"
+    "  0: plain argmax).\n"
     "  --noisy: the policy acts with fresh NoisyNet noise each decision (seeded per run from\n"
     "  SEED), as policy_node with noisy: true; default: the mean weights.\n"
     "  --trace: the policy's decisions, a CSV row each (pose, speed, action indices before and\n"
@@ -73,6 +75,7 @@ int main(int argc, char** argv) {
     std::optional<bool> action_mask;
     std::optional<std::uint64_t> noise_seed;
     int mask_memory = learning::ExplorationEnvConfig{}.action_mask.recent_scans;
+    double beta = 0.05;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       const auto next = [&]() -> std::string {
@@ -101,6 +104,10 @@ int main(int argc, char** argv) {
         noise_seed = std::stoull(next());
       else if (a == "--mask-memory")
         mask_memory = std::stoi(next());
+      else if (a == "--beta") {
+        beta = std::stod(next());
+        if (!(beta >= 0.0 && beta <= 1.0)) throw std::invalid_argument("--beta must be in [0, 1]");
+      }
       else if (a == "--action-mask") {
         const std::string v = next();
         if (v == "on")
@@ -162,7 +169,7 @@ int main(int argc, char** argv) {
         const std::uint64_t s = seed + static_cast<std::uint64_t>(r);
         std::unique_ptr<learning::Teacher> agent;
         if (name == "policy") {
-          auto policy = std::make_unique<learning::GreedyPolicyAgent>(model, 0.05, action_mask);
+          auto policy = std::make_unique<learning::GreedyPolicyAgent>(model, beta, action_mask);
           if (trace) policy->setTrace(&trace, r);
           if (noise_seed)
             policy->setNoise(*noise_seed * 1000003ULL + static_cast<std::uint64_t>(r));

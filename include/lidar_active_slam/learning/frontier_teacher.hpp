@@ -26,15 +26,18 @@ class FrontierTeacher : public Teacher {
   /// (blocked, idle, done), its recoveries (backing off, which the grid cannot express) and its
   /// turns on the spot are not. A turn on the spot in a state the agent brought about points
   /// along a path the agent is not on; imitated, it taught run dagger_seed1j to spin on the spot
-  /// (1072 of 1500 greedy decisions at 0 m/s and +60 deg/s on a held-out world).
+  /// (1072 of 1500 greedy decisions at 0 m/s and +60 deg/s on a held-out world). On a guided
+  /// card (the path is in the agent's map) its turns on the spot while following are advice too.
   bool lastActIsAdvice() const override { return advice_; }
   /// The velocities of the last decision before conversion.
   double lastLinear() const { return linear_; }
   double lastAngular() const { return angular_; }
 
  private:
-  /// The decision as the card's action indices; sets the advice flag.
-  std::pair<int, int> adopt(const ExplorationEnv& env, const exploration::ExplorerDecision& d);
+  /// The decision as the card's action indices; sets the advice flag (`guided`: the decision is
+  /// the card's guide's, whose path the agent sees).
+  std::pair<int, int> adopt(const ExplorationEnv& env, const exploration::ExplorerDecision& d,
+                            bool guided);
 
   exploration::FrontierExplorerConfig config_;
   exploration::FrontierExplorer explorer_;
