@@ -17,7 +17,11 @@ n_step: 3
 steps_per_update: 4
 phase_updates: 8
 learning_starts: 2000
-learning_rate: 2.0e-4
+learning_rate: 1.0e-4
+# Adam with Table I's epsilon (1e-8), not the trainer default's 1.5e-4: with small gradients
+# the large epsilon divides the step by up to 10 (run guided_seed2, epsilon 1.5e-4: the margin
+# loss fell from 1.05 to 0.67 of its 0.8 margin in 9500 updates).
+adam_epsilon: 1.0e-8
 target_sync_updates: 300
 replay_capacity: 60000
 per_beta_final: 1.0

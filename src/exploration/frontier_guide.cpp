@@ -74,6 +74,42 @@ void drawGuidePath(const std::vector<Point2>& path, const Pose2D& pose, int bloc
   }
 }
 
+void drawGuideBearing(const std::vector<Point2>& path, const Pose2D& sensor, float value,
+                      int width, float* row, double near, double far) {
+  if (path.empty() || width <= 0 || row == nullptr) return;
+  std::size_t first = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const double d = std::hypot(path[i].x - sensor.x, path[i].y - sensor.y);
+    if (d < nearest) {
+      nearest = d;
+      first = i;
+    }
+  }
+  const auto mark = [&](double wx, double wy) {
+    const double azimuth = std::atan2(wy - sensor.y, wx - sensor.x) - sensor.yaw;
+    const int column = static_cast<int>(std::floor(0.5 * (1.0 - azimuth / M_PI) * width));
+    for (int k = -1; k <= 1; ++k) row[(((column + k) % width) + width) % width] = value;
+  };
+  // Walk the path from its nearest point, sampling every 0.1 m between near and far.
+  double along = 0.0;
+  Point2 from{sensor.x, sensor.y};
+  constexpr double kStep = 0.1;
+  for (std::size_t i = first; i < path.size() && along <= far; ++i) {
+    const Point2& to = path[i];
+    const double length = std::hypot(to.x - from.x, to.y - from.y);
+    const int n = std::max(1, static_cast<int>(std::ceil(length / kStep)));
+    for (int k = 1; k <= n; ++k) {
+      const double s = along + length * k / n;
+      if (s < near || s > far) continue;
+      const double t = static_cast<double>(k) / n;
+      mark(from.x + t * (to.x - from.x), from.y + t * (to.y - from.y));
+    }
+    along += length;
+    from = to;
+  }
+}
+
 FrontierGuide::FrontierGuide(const FrontierExplorerConfig& config)
     : config_(config), explorer_(config) {}
 
@@ -104,6 +140,16 @@ void FrontierGuide::draw(const Pose2D& pose, int block, mapping::LocalMap* map) 
   const PlannedPath& plan = explorer_.plan();
   if (!plan.found || explorer_.done()) return;
   drawGuidePath(plan.points, pose, block, map);
+}
+
+}  // namespace lidar_active_slam::exploration
+
+namespace lidar_active_slam::exploration {
+
+void FrontierGuide::drawBearing(const Pose2D& sensor, float value, int width, float* row) const {
+  const PlannedPath& plan = explorer_.plan();
+  if (!plan.found || explorer_.done()) return;
+  drawGuideBearing(plan.points, sensor, value, width, row);
 }
 
 }  // namespace lidar_active_slam::exploration

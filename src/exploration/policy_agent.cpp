@@ -21,9 +21,7 @@ PolicyAgent::PolicyAgent(const std::string& model_card, std::optional<bool> acti
       masked_(action_mask.value_or(policy_.card().action_mask)),
       masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions) {
   masker_.relaxWhenTrapped(policy_.card().anti_stall);
-  if (policy_.card().map_input.guide == "frontier_path") {
-    guide_ = std::make_unique<FrontierGuide>(FrontierExplorerConfig{});
-  }
+  if (policy_.card().guided()) guide_ = std::make_unique<FrontierGuide>(FrontierExplorerConfig{});
 }
 
 void PolicyAgent::reset(const HeadlessExploration& /*env*/) {
@@ -33,7 +31,26 @@ void PolicyAgent::reset(const HeadlessExploration& /*env*/) {
 }
 
 sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const ExplorationStep& step) {
+  const Pose2D at{step.estimate.x, step.estimate.y, step.estimate.yaw};
+  if (guide_) {
+    std::vector<Point2> obstacles;
+    if (step.scan != nullptr) {
+      const Eigen::Vector3d& mount = env.simConfig().lidar.mount_xyz;
+      obstacles = scanObstacles(step.scan->points, mount.x(), mount.y(), mount.z(),
+                                guide_->explorer().config());
+    }
+    guide_->update(step.time, at, env.mapper().grid(), &step.changed, obstacles);
+  }
   encoder_.encode(*step.scan, &depth_);
+  if (guide_ && policy_.card().depth_input.guide == "frontier_bearing") {
+    const Eigen::Vector3d& mount = env.simConfig().lidar.mount_xyz;
+    const double c = std::cos(at.yaw);
+    const double s = std::sin(at.yaw);
+    guide_->drawBearing(
+        Pose2D{at.x + c * mount.x() - s * mount.y(), at.y + s * mount.x() + c * mount.y(), at.yaw},
+        static_cast<float>(-policy_.card().depth_input.normalisation.divide_by), depth_.width,
+        depth_.range.data());
+  }
   frame_.height = depth_.height;
   frame_.width = depth_.width;
   frame_.values = depth_.range;
@@ -43,15 +60,7 @@ sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const Exploratio
   robot.y = step.estimate.y;
   robot.yaw = step.estimate.yaw;
   env.mapper().localMap(robot, &local_map_);
-  if (guide_) {
-    const Pose2D at{step.estimate.x, step.estimate.y, step.estimate.yaw};
-    std::vector<Point2> obstacles;
-    if (step.scan != nullptr) {
-      const Eigen::Vector3d& mount = env.simConfig().lidar.mount_xyz;
-      obstacles = scanObstacles(step.scan->points, mount.x(), mount.y(), mount.z(),
-                                guide_->explorer().config());
-    }
-    guide_->update(step.time, at, env.mapper().grid(), &step.changed, obstacles);
+  if (guide_ && policy_.card().map_input.guide == "frontier_path") {
     guide_->draw(at, local_map_.size / policy_.card().map_input.height, &local_map_);
   }
   frame_.height = local_map_.size;

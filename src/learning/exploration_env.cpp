@@ -173,9 +173,7 @@ ExplorationEnv::ExplorationEnv(const ExplorationEnvConfig& config, const nn::Mod
       masker_(config.action_mask, card.linear_actions, card.angular_actions),
       remember_returns_(config.remember_returns.value_or(card.action_mask)) {
   masker_.relaxWhenTrapped(card.anti_stall);
-  if (card.map_input.guide == "frontier_path") {
-    guide_ = std::make_unique<exploration::FrontierGuide>(config.guide);
-  }
+  if (card.guided()) guide_ = std::make_unique<exploration::FrontierGuide>(config.guide);
 }
 
 std::vector<std::uint8_t> ExplorationEnv::actionMask() {
@@ -405,7 +403,19 @@ void ExplorationEnv::observe(const common::LidarScan& scan) {
   const mapping::RobotPose robot{end.x, end.y, 0.0, end.yaw};
   mapper_->insertScan(deskewed_world_, sensor_x, sensor_y, sensor_z, robot);
 
+  // The guide plans on the updated map before either input is made (a guided card only).
+  if (guide_) {
+    guide_->update(sim_.time(), exploration::Pose2D{end.x, end.y, end.yaw}, mapper_->grid(),
+                   nullptr,
+                   exploration::scanObstacles(deskewed_sensor_.points, mount.x(), mount.y(),
+                                              mount.z(), config_.guide));
+  }
   encoder_.encode(deskewed_sensor_, &depth_image_);
+  if (guide_ && card_.depth_input.guide == "frontier_bearing") {
+    guide_->drawBearing(exploration::Pose2D{sensor_x, sensor_y, end.yaw},
+                        static_cast<float>(-card_.depth_input.normalisation.divide_by),
+                        depth_image_.width, depth_image_.range.data());
+  }
   depth_frame_.height = depth_image_.height;
   depth_frame_.width = depth_image_.width;
   {
@@ -414,12 +424,9 @@ void ExplorationEnv::observe(const common::LidarScan& scan) {
   }
 
   mapper_->localMap(robot, &local_map_);
-  if (guide_) {
-    const exploration::Pose2D at{end.x, end.y, end.yaw};
-    guide_->update(sim_.time(), at, mapper_->grid(), nullptr,
-                   exploration::scanObstacles(deskewed_sensor_.points, mount.x(), mount.y(),
-                                              mount.z(), config_.guide));
-    guide_->draw(at, local_map_.size / card_.map_input.height, &local_map_);
+  if (guide_ && card_.map_input.guide == "frontier_path") {
+    guide_->draw(exploration::Pose2D{end.x, end.y, end.yaw},
+                 local_map_.size / card_.map_input.height, &local_map_);
   }
   map_frame_.height = local_map_.size;
   map_frame_.width = local_map_.size;

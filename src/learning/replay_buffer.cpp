@@ -26,6 +26,16 @@ std::uint8_t quantiseSqrt(float x, float lo, float hi) {
   return static_cast<std::uint8_t>(std::lround(std::sqrt(t) * 255.0F));
 }
 
+// With a negative depth_min (a card's bearing guide: its marks are the normalised -1 and no
+// range is below 0), code 0 is depth_min and codes 1-255 the square-root scale over [0, max].
+std::uint8_t quantiseDepth(float x, float lo, float hi) {
+  if (!(lo < 0.0F)) return quantiseSqrt(x, lo, hi);
+  if (!(x >= 0.0F)) return x < 0.5F * lo ? 0 : 1;  // NaN too: 1, as it is 0 on the plain scale
+  const float t = x / hi;
+  if (t >= 1.0F) return 255;
+  return static_cast<std::uint8_t>(1 + std::lround(std::sqrt(t) * 254.0F));
+}
+
 }  // namespace
 
 PrioritisedReplay::PrioritisedReplay(const FrameShape& shape, std::size_t capacity, double alpha,
@@ -52,6 +62,12 @@ PrioritisedReplay::PrioritisedReplay(const FrameShape& shape, std::size_t capaci
     throw std::invalid_argument("replay frame shape is empty or has an empty value range");
   }
   for (int c = 0; c < 256; ++c) {
+    if (shape.depth_min < 0.0F) {
+      const float t = static_cast<float>(c - 1) / 254.0F;
+      depth_values_[static_cast<std::size_t>(c)] =
+          c == 0 ? shape.depth_min : shape.depth_max * t * t;
+      continue;
+    }
     const float t = static_cast<float>(c) / 255.0F;
     depth_values_[static_cast<std::size_t>(c)] =
         shape.depth_min + (shape.depth_max - shape.depth_min) * t * t;
@@ -65,7 +81,7 @@ FrameId PrioritisedReplay::addFrames(const float* depth, const float* map) {
   const std::size_t slot = next_frame_ % frame_capacity_;
   std::uint8_t* d = depth_frames_.data() + slot * shape_.depthSize();
   for (std::size_t i = 0; i < shape_.depthSize(); ++i) {
-    d[i] = quantiseSqrt(depth[i], shape_.depth_min, shape_.depth_max);
+    d[i] = quantiseDepth(depth[i], shape_.depth_min, shape_.depth_max);
   }
   std::uint8_t* m = map_frames_.data() + slot * shape_.mapSize();
   for (std::size_t i = 0; i < shape_.mapSize(); ++i) {

@@ -81,8 +81,9 @@ class CardReader {
     }
     if (node["guide"]) {
       spec.guide = scalar<std::string>(node["guide"], path + "guide", "text");
-      if (spec.guide != "frontier_path") {
-        throw error(path + "guide", "'" + spec.guide + "' is not frontier_path");
+      if (spec.guide != "frontier_path" && spec.guide != "frontier_bearing") {
+        throw error(path + "guide",
+                    "'" + spec.guide + "' is not one of frontier_path, frontier_bearing");
       }
     }
     return spec;
@@ -212,9 +213,20 @@ std::string ModelCard::validate() const {
       return std::string("inputs.") + label + ".normalisation: clamp_min must be < clamp_max";
     }
   }
-  if (!depth_input.guide.empty()) return "inputs.depth.guide: only the map input takes a guide";
+  if (!depth_input.guide.empty()) {
+    if (isFeatureNet() || depth_input.guide != "frontier_bearing") {
+      return "inputs.depth.guide: the depth input of a Q network takes frontier_bearing only";
+    }
+    if (depth_input.normalisation.clamp_min > kGuidePathValue) {
+      return "inputs.depth.guide is frontier_bearing: the normalisation must keep the bearing's "
+             "-1 (clamp_min <= -1)";
+    }
+  }
   if (!isFeatureNet() && !map_input.guide.empty()) {
     const InputNormalisation& n = map_input.normalisation;
+    if (map_input.guide != "frontier_path") {
+      return "inputs.map.guide: the map input takes frontier_path only";
+    }
     if (n.divide_by != 1.0 || n.clamp_min > kGuidePathValue) {
       return "inputs.map.guide is " + map_input.guide +
              ": the normalisation must keep the path's -1 (divide_by 1, clamp_min <= -1)";

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -65,6 +66,39 @@ TEST(DrawGuidePath, NothingForAnEmptyPathOrABlockThatDoesNotDivideTheMap) {
   // Beyond the map: clipped, not wrapped.
   drawGuidePath({{0.0, 0.0}, {40.0, 0.0}}, Pose2D{}, 1, &map);
   EXPECT_EQ(countGuide(map), 9);  // rows 0..8 of column 8
+}
+
+TEST(DrawGuideBearing, MarksTheColumnsTowardsThePathBetweenNearAndFarAlongIt) {
+  // The sensor at (1, 1) looking along +y; the path runs 5 m along +x from it: 90 degrees to the
+  // right, azimuth -pi/2, column floor(0.5 (1 + 0.5) 256) = 192, and its neighbours.
+  std::vector<float> row(256, 80.0F);
+  drawGuideBearing({{1.0, 1.0}, {6.0, 1.0}}, Pose2D{1.0, 1.0, M_PI / 2}, -80.0F, 256, row.data());
+  for (int c = 0; c < 256; ++c) EXPECT_EQ(row[c] == -80.0F, c >= 191 && c <= 193) << c;
+  // A path that turns left after 1 m: its points 0.8-1 m along lie straight ahead (azimuth 0,
+  // column 128), the later ones up to 3 m ahead-left, the last at atan2(2, 1) = 63.4 deg
+  // (column floor(0.5 (1 - 1.107 / pi) 256) = 82); each with its two neighbours.
+  std::vector<float> turn(256, 80.0F);
+  drawGuideBearing({{1.0, 0.0}, {1.0, 4.0}}, Pose2D{0.0, 0.0, 0.0}, -80.0F, 256, turn.data());
+  int first = 256;
+  int last = -1;
+  for (int c = 0; c < 256; ++c) {
+    if (turn[c] != -80.0F) continue;
+    first = std::min(first, c);
+    last = std::max(last, c);
+  }
+  EXPECT_EQ(first, 81);
+  EXPECT_EQ(last, 129);
+  // Column wrap-around at the back, an empty path and a path shorter than `near` draw nothing
+  // outside the row.
+  std::vector<float> back(256, 80.0F);
+  drawGuideBearing({{0.0, 0.0}, {-3.0, 0.0}}, Pose2D{}, -80.0F, 256, back.data());
+  EXPECT_EQ(back[0], -80.0F);
+  EXPECT_EQ(back[1], -80.0F);
+  EXPECT_EQ(back[255], -80.0F);
+  std::vector<float> none(256, 80.0F);
+  drawGuideBearing({}, Pose2D{}, -80.0F, 256, none.data());
+  drawGuideBearing({{0.0, 0.0}, {0.5, 0.0}}, Pose2D{}, -80.0F, 256, none.data());
+  for (const float v : none) EXPECT_EQ(v, 80.0F);
 }
 
 /// A 0.2 m grid that knows a free 6 x 6 m room around the origin, walled but for its east side,

@@ -165,6 +165,24 @@ TEST(ExplorationEnv, TheGuidedCardSeesTheExplorersPathAndTheTeacherAdoptsItsDeci
   EXPECT_TRUE(env.guideDecision()->replanned);
 }
 
+TEST(ExplorationEnv, TheBearingCardMarksTheTopRowOfTheDepthImageTowardsThePath) {
+  ExplorationEnv env(ExplorationEnvConfig{}, card("compact_guided_bearing"));
+  env.reset(halls(), sim::Pose2{-10.0, 0.0, 0.0}, 5);
+  ASSERT_NE(env.guideDecision(), nullptr);
+  const nn::Tensor& depth = env.depthObservation();
+  int top = 0;
+  int below = 0;
+  for (int c = 0; c < 256; ++c) top += depth.data()[c] == -1.0F;
+  for (int i = 256; i < 16 * 256; ++i) below += depth.data()[i] < 0.0F;
+  EXPECT_GE(top, 3);
+  EXPECT_LT(top, 128);
+  EXPECT_EQ(below, 0);
+  // The map carries the path as well.
+  int path = 0;
+  for (int i = 0; i < 64 * 64; ++i) path += env.mapObservation().data()[i] == nn::kGuidePathValue;
+  EXPECT_GT(path, 0);
+}
+
 TEST(ExplorationEnv, PaperCardGetsTheFullLocalMap) {
   ExplorationEnv env(ExplorationEnvConfig{}, card("paper"));
   env.reset(halls(), sim::Pose2{0.0, 0.0, 1.0}, 1);

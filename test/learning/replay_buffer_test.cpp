@@ -91,6 +91,27 @@ TEST(PrioritisedReplay, KeepsNearDepthFinerThanALinearCode) {
   EXPECT_EQ(d[5], 1.0F);
 }
 
+TEST(PrioritisedReplay, ABearingGuidesMinusOneIsCodeZeroAndNearDepthStaysFine) {
+  // A card with a bearing guide clamps depth to [-1, 1]: -1 marks the guide, ranges are >= 0.
+  FrameShape s = tinyShape();
+  s.depth_min = -1.0F;
+  s.depth_max = 1.0F;
+  PrioritisedReplay replay(s, 4, 0.6, 1e-3);
+  std::vector<float> depth = {-1.0F, 0.5F / 80.0F, 0.6F / 80.0F, 0.0F, std::nanf(""), 1.0F};
+  std::vector<float> map(4, 0.5F);
+  const FrameId id = replay.addFrames(depth.data(), map.data());
+  std::vector<float> d(18), m(12);
+  replay.decode({id, id, id}, d.data(), m.data());
+  EXPECT_EQ(d[0], -1.0F);
+  // 254 square-root codes over [0, 1]: 0.5 m and 0.6 m of 80 stay apart, as without the guide.
+  EXPECT_NEAR(d[1] * 80.0F, 0.5F, 0.06F);
+  EXPECT_NEAR(d[2] * 80.0F, 0.6F, 0.06F);
+  EXPECT_GT(d[2] - d[1], 0.05F / 80.0F);
+  EXPECT_EQ(d[3], 0.0F);
+  EXPECT_EQ(d[4], 0.0F);  // NaN: the bottom of the range, not the guide
+  EXPECT_EQ(d[5], 1.0F);
+}
+
 TEST(PrioritisedReplay, SamplesByPriorityWithImportanceWeights) {
   PrioritisedReplay replay(tinyShape(), 4, 0.6, 1e-3);
   const FrameId f = addStepFrames(&replay, 0);

@@ -153,7 +153,7 @@ TEST(ModelCard, TheGuidedCardDrawsTheFrontierPathIntoItsMapAndNeedsItsRange) {
     text.replace(at, from.size(), to);
     return errorOf([&] { ModelCard::fromYaml(text, "card.yaml"); });
   };
-  EXPECT_NE(error("guide: frontier_path", "guide: goal").find("'goal' is not frontier_path"),
+  EXPECT_NE(error("guide: frontier_path", "guide: goal").find("'goal' is not one of frontier_path, frontier_bearing"),
             std::string::npos);
   // The path's -1 must survive the normalisation.
   EXPECT_NE(error("clamp_min: -1.0, clamp_max: 1.0", "clamp_min: 0.0, clamp_max: 1.0")
@@ -162,10 +162,21 @@ TEST(ModelCard, TheGuidedCardDrawsTheFrontierPathIntoItsMapAndNeedsItsRange) {
   EXPECT_NE(error("divide_by: 1.0, clamp_min: -1.0", "divide_by: 2.0, clamp_min: -1.0")
                 .find("must keep the path's -1"),
             std::string::npos);
-  // Only the map takes a guide.
+  // The depth input takes the bearing only, and keeps its -1.
   EXPECT_NE(error("non_finite: 1.0}", "non_finite: 1.0}\n    guide: frontier_path")
-                .find("only the map input takes a guide"),
+                .find("takes frontier_bearing only"),
             std::string::npos);
+  EXPECT_NE(error("non_finite: 1.0}", "non_finite: 1.0}\n    guide: frontier_bearing")
+                .find("must keep the bearing's -1"),
+            std::string::npos);
+  EXPECT_NE(error("guide: frontier_path", "guide: frontier_bearing").find("frontier_path only"),
+            std::string::npos);
+  const ModelCard bearing = ModelCard::fromFile(kModels + "compact_guided_bearing.yaml");
+  EXPECT_EQ(bearing.depth_input.guide, "frontier_bearing");
+  EXPECT_EQ(bearing.map_input.guide, "frontier_path");
+  EXPECT_TRUE(bearing.guided());
+  EXPECT_FALSE(masked.guided());
+  EXPECT_EQ(DualBranchQNetwork(bearing).parameterCount(), a.parameterCount());
 }
 
 TEST(ModelCard, BadCardsNameTheKey) {

@@ -18,6 +18,13 @@ namespace lidar_active_slam::exploration {
 void drawGuidePath(const std::vector<Point2>& path, const Pose2D& pose, int block,
                    mapping::LocalMap* map);
 
+/// The bearing guide of a depth image (`inputs.depth.guide: frontier_bearing`): in `row` (the
+/// depth image's top row, `width` columns of eq. 1: column floor(0.5 (1 - azimuth / pi) width),
+/// azimuth in the sensor frame), the columns towards the path's points from `near` to `far` m
+/// along it from its point nearest the sensor, and each one's two neighbours, are set to `value`.
+void drawGuideBearing(const std::vector<Point2>& path, const Pose2D& sensor, float value,
+                      int width, float* row, double near = 0.8, double far = 3.0);
+
 /// The guide of a model card with `inputs.map.guide: frontier_path`: a FrontierExplorer on the
 /// robot's own map that plans to the nearest frontier every scan; its path is drawn into the
 /// policy's local map, its decision is the teacher's advice in training. The policy, not the
@@ -37,6 +44,9 @@ class FrontierGuide {
                                  const std::vector<Point2>& scan_obstacles);
   /// The current plan drawn into `map` around `pose` (nothing while there is no plan).
   void draw(const Pose2D& pose, int block, mapping::LocalMap* map) const;
+  /// The current plan's bearing drawn into a depth image's top row (drawGuideBearing) as seen
+  /// from the sensor at `sensor` (nothing while there is no plan).
+  void drawBearing(const Pose2D& sensor, float value, int width, float* row) const;
 
   const ExplorerDecision& decision() const { return decision_; }
   const FrontierExplorer& explorer() const { return explorer_; }

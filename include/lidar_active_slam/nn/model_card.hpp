@@ -40,7 +40,9 @@ struct InputSpec {
   /// What is drawn into every local map before it becomes an input (optional key `guide`, map
   /// input only): "" (nothing, the paper) or "frontier_path": the nearest-frontier explorer's
   /// path from the robot to its goal, at the value kGuidePathValue (-1) in every input cell it
-  /// crosses (exploration/frontier_guide.hpp), so clamp_min must reach -1.
+  /// crosses (exploration/frontier_guide.hpp), so clamp_min must reach -1. On the depth input:
+  /// "" or "frontier_bearing": the top row of the depth image reads -divide_by (normalised -1)
+  /// in the columns towards the path's points 0.8-3 m ahead of the robot along it.
   std::string guide;
 };
 
@@ -55,6 +57,8 @@ struct ModelCard {
   std::string name;
   std::string architecture = "dual_branch_d3qn";
   bool isFeatureNet() const { return architecture == "rnd_feature_net"; }
+  /// Whether an actor must run the frontier explorer beside the policy (a `guide` on an input).
+  bool guided() const { return !map_input.guide.empty() || !depth_input.guide.empty(); }
   std::string weights;  ///< weights file name, relative to the card's folder
   double noisy_sigma0 = 0.5;
   InputSpec depth_input;
