@@ -74,8 +74,8 @@ void drawGuidePath(const std::vector<Point2>& path, const Pose2D& pose, int bloc
   }
 }
 
-void drawGuideBearing(const std::vector<Point2>& path, const Pose2D& sensor, float value,
-                      int width, float* row, double near, double far) {
+void drawGuideBearing(const std::vector<Point2>& path, const Pose2D& sensor, float value, int width,
+                      float* row, double near, double far) {
   if (path.empty() || width <= 0 || row == nullptr) return;
   std::size_t first = 0;
   double nearest = std::numeric_limits<double>::infinity();

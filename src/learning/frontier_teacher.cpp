@@ -51,9 +51,9 @@ std::pair<int, int> FrontierTeacher::act(ExplorationEnv& env) {
   }
   const std::vector<exploration::Point2> obstacles =
       exploration::scanObstacles(sensor_points_, mount.x(), mount.y(), mount.z(), config_);
-  return adopt(env, explorer_.decide(env.info().time,
-                                     exploration::Pose2D{pose.x, pose.y, pose.yaw}, *grid_,
-                                     obstacles),
+  return adopt(env,
+               explorer_.decide(env.info().time, exploration::Pose2D{pose.x, pose.y, pose.yaw},
+                                *grid_, obstacles),
                false);
 }
 

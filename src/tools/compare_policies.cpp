@@ -107,8 +107,7 @@ int main(int argc, char** argv) {
       else if (a == "--beta") {
         beta = std::stod(next());
         if (!(beta >= 0.0 && beta <= 1.0)) throw std::invalid_argument("--beta must be in [0, 1]");
-      }
-      else if (a == "--action-mask") {
+      } else if (a == "--action-mask") {
         const std::string v = next();
         if (v == "on")
           action_mask = true;

@@ -153,7 +153,8 @@ TEST(ModelCard, TheGuidedCardDrawsTheFrontierPathIntoItsMapAndNeedsItsRange) {
     text.replace(at, from.size(), to);
     return errorOf([&] { ModelCard::fromYaml(text, "card.yaml"); });
   };
-  EXPECT_NE(error("guide: frontier_path", "guide: goal").find("'goal' is not one of frontier_path, frontier_bearing"),
+  EXPECT_NE(error("guide: frontier_path", "guide: goal")
+                .find("'goal' is not one of frontier_path, frontier_bearing"),
             std::string::npos);
   // The path's -1 must survive the normalisation.
   EXPECT_NE(error("clamp_min: -1.0, clamp_max: 1.0", "clamp_min: 0.0, clamp_max: 1.0")

@@ -22,8 +22,8 @@ void drawGuidePath(const std::vector<Point2>& path, const Pose2D& pose, int bloc
 /// depth image's top row, `width` columns of eq. 1: column floor(0.5 (1 - azimuth / pi) width),
 /// azimuth in the sensor frame), the columns towards the path's points from `near` to `far` m
 /// along it from its point nearest the sensor, and each one's two neighbours, are set to `value`.
-void drawGuideBearing(const std::vector<Point2>& path, const Pose2D& sensor, float value,
-                      int width, float* row, double near = 0.8, double far = 3.0);
+void drawGuideBearing(const std::vector<Point2>& path, const Pose2D& sensor, float value, int width,
+                      float* row, double near = 0.8, double far = 3.0);
 
 /// The guide of a model card with `inputs.map.guide: frontier_path`: a FrontierExplorer on the
 /// robot's own map that plans to the nearest frontier every scan; its path is drawn into the
