@@ -42,7 +42,7 @@ const char* kUsage =
     "                [--action-mask card|on|off]\n"
     "  --start random: a seeded random collision-free start per run (seed + run), even when the\n"
     "  world has a start of its own.\n"
-    "  --model: the policy's model card (default: models/trained_compact.yaml, the trained one)\n"
+    "  --model: the policy's model card (default: models/trained_guided.yaml, the trained one)\n"
     "  FILE: an SDF/.world file (model:// searched in --model-path, $GAZEBO_MODEL_PATH and the\n"
     "  file's folder), a map_server YAML, a procedural spec YAML (size_x, size_y, seed, ...) or\n"
     "  procedural:SIZE_X,SIZE_Y,SEED or training:SIZE,SEED (a held-out training-kind world of\n"
@@ -166,7 +166,7 @@ Options parse(int argc, char** argv) {
     fail("--pose '" + o.pose + "': must be ground_truth or lio");
   // The shipped trained policy by default (README "Training the policy").
   if (o.planner == "policy" && o.model.empty()) {
-    o.model = std::string(LAS_SOURCE_DIR) + "/models/trained_compact.yaml";
+    o.model = std::string(LAS_SOURCE_DIR) + "/models/trained_guided.yaml";
   }
   if (o.planner == "policy" && o.safety_filter) {
     fail("--safety-filter on: only the frontier planner runs it in evaluate so far");
