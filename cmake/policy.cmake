@@ -4,7 +4,7 @@ add_library(las_policy src/policy/observation_stack.cpp src/policy/beta_consiste
                        src/policy/policy.cpp src/policy/policy_controller.cpp)
 las_module(las_policy DEPENDS las_nn)
 
-add_library(las_ros_policy src/ros/policy_params.cpp)
+add_library(las_ros_policy src/ros/policy_params.cpp src/ros/guide_conversion.cpp)
 las_module(las_ros_policy DEPENDS las_policy las_ros las_ros_exploration)
 add_dependencies(las_ros_policy ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -26,6 +26,8 @@ las_add_gtest(policy_frame_stack_allocation_test
               SOURCES test/policy/frame_stack_allocation_test.cpp DEPENDS las_policy)
 if(CATKIN_ENABLE_TESTING)
   las_add_gtest(ros_policy_config_test SOURCES test/ros/policy_config_test.cpp
+                DEPENDS las_ros_policy)
+  las_add_gtest(ros_guide_conversion_test SOURCES test/ros/guide_conversion_test.cpp
                 DEPENDS las_ros_policy)
   add_rostest_gtest(policy_node_rostest test/policy/policy_node.test
                     test/policy/policy_node_rostest.cpp)

@@ -4,7 +4,8 @@ map_topic: /map                    # nav_msgs/OccupancyGrid (occupancy_node)
 odometry_topic: /lio/odometry      # nav_msgs/Odometry of base_link, in the map's frame
 cloud_topic: /velodyne_points      # sensor_msgs/PointCloud2 in the LiDAR's frame
 cmd_vel_topic: /cmd_vel
-plan_topic: ~plan                  # nav_msgs/Path of the current plan
+plan_topic: ~plan                  # nav_msgs/Path of the current plan (latched)
+drive: true                        # false: guide only (policy_node's guided card): plan, publish the plan every decision, never /cmd_vel
 sensor_offset_x: 0.0               # LiDAR frame in base_link (axes aligned)
 sensor_offset_y: 0.0
 sensor_offset_z: 0.32

@@ -41,3 +41,9 @@ safety_path_step: 0.02               # m between checked poses along the path
 # action_mask says. Obstacles: the local map's occupied cells and the latest scan on cloud_topic.
 action_mask: card
 action_mask_map_resolution: 0.4      # m per local-map cell (occupancy_node's local map), > 0
+# The guide of a guided card (inputs.map.guide: frontier_path, models/compact_guided.yaml; other
+# cards subscribe to neither topic): frontier_node (drive: false) plans to the nearest frontier and
+# its plan is drawn into every local map around the latest pose (both in one frame, e.g. odom).
+guide_topic: /frontier_node/plan     # nav_msgs/Path (frontier_node's ~plan)
+odometry_topic: /lio/odometry        # nav_msgs/Odometry of base_link (frontier_node's)
+max_guide_age: 2.0                   # s; an older plan is not drawn (a pose: max_input_age), > 0

@@ -1,5 +1,7 @@
 // frontier_node: nearest-frontier exploration on ROS: /map, the robot's odometry and the latest
 // LiDAR scan in, /cmd_vel at control_rate out. All decisions are exploration::FrontierExplorer's.
+// With drive: false it only guides (policy_node's guided card): it plans and publishes its plan
+// at every decision, and /cmd_vel is not even advertised.
 #include <cmath>
 #include <exception>
 #include <map>
@@ -30,7 +32,7 @@ class FrontierNode {
     ros::NodeHandle& plan_nh = config_.plan_topic.rfind("~", 0) == 0 ? private_nh : nh;
     const std::string plan_topic =
         config_.plan_topic.rfind("~", 0) == 0 ? config_.plan_topic.substr(1) : config_.plan_topic;
-    cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
+    if (config_.drive) cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
     plan_ = plan_nh.advertise<nav_msgs::Path>(plan_topic, 1, true);
     map_sub_ = nh.subscribe(config_.map_topic, 1, &FrontierNode::onMap, this);
     odom_sub_ = nh.subscribe(config_.odometry_topic, 20, &FrontierNode::onOdometry, this);
@@ -42,6 +44,14 @@ class FrontierNode {
     ROS_INFO("frontier_node: safety filter %s, person avoidance %s",
              config_.explorer.safety.enabled ? "on" : "off",
              config_.explorer.avoidance.enabled ? "on" : "off");
+    if (config_.drive) {
+      ROS_INFO("frontier_node: driving (commands on %s)", config_.cmd_vel_topic.c_str());
+    } else {
+      ROS_INFO(
+          "frontier_node: guide only (drive: false): the plan on %s at every decision, "
+          "nothing on %s",
+          plan_.getTopic().c_str(), config_.cmd_vel_topic.c_str());
+    }
   }
 
  private:
@@ -128,8 +138,13 @@ class FrontierNode {
     const std::string why = stopReason(ros::Time::now().toSec());
     if (why.empty()) return;
     warn("zero velocity: " + why);
-    cmd_vel_.publish(geometry_msgs::Twist());
+    command(geometry_msgs::Twist());
     moving_ = false;
+  }
+
+  // The follower's command on cmd_vel_topic; dropped when the node only guides.
+  void command(const geometry_msgs::Twist& twist) {
+    if (config_.drive) cmd_vel_.publish(twist);
   }
 
   void onTimer(const ros::TimerEvent&) {
@@ -137,25 +152,33 @@ class FrontierNode {
     geometry_msgs::Twist twist;  // zero unless the explorer decides
     const std::string why = stopReason(now);
     if (!why.empty()) {
-      warn("zero velocity: " + why);
-      cmd_vel_.publish(twist);
+      warn((config_.drive ? "zero velocity: " : "no plan: ") + why);
+      command(twist);
       moving_ = false;
       return;
     }
     const exploration::ExplorerDecision d = explorer_.decide(now, pose_, *grid_, obstacles_);
     twist.linear.x = d.linear;
     twist.angular.z = d.angular;
-    cmd_vel_.publish(twist);
-    moving_ = twist.linear.x != 0.0 || twist.angular.z != 0.0;
+    command(twist);
+    moving_ = config_.drive && (twist.linear.x != 0.0 || twist.angular.z != 0.0);
     if (!d.note.empty()) ROS_INFO("frontier_node: %s", d.note.c_str());
-    if (d.replanned) publishPlan();
+    // A guide's plan is sent every decision, so that its stamp tells the policy the guide is
+    // alive (no replanning while recovering, up to recovery_rotate_time + recovery_backoff_time).
+    if (d.replanned || !config_.drive) publishPlan();
   }
 
+  // The plan as exploration::FrontierGuide draws it: empty without a plan and once done.
   void publishPlan() {
     nav_msgs::Path path;
     path.header.stamp = ros::Time::now();
     path.header.frame_id = map_frame_;
-    for (const exploration::Point2& p : explorer_.plan().points) {
+    const exploration::PlannedPath& plan = explorer_.plan();
+    if (!plan.found || explorer_.done()) {
+      plan_.publish(path);
+      return;
+    }
+    for (const exploration::Point2& p : plan.points) {
       geometry_msgs::PoseStamped pose;
       pose.header = path.header;
       pose.pose.position.x = p.x;

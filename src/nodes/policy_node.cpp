@@ -1,8 +1,11 @@
 // policy_node: depth images and local maps in, /cmd_vel and the D3QN decision out (paper Fig. 2).
+// A guided card (inputs.map.guide: frontier_path) also takes frontier_node's plan and the
+// odometry, and draws the plan into every local map before it goes to the policy.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <exception>
 #include <map>
 #include <memory>
@@ -10,6 +13,8 @@
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -19,6 +24,7 @@
 #include "lidar_active_slam/exploration/action_mask.hpp"
 #include "lidar_active_slam/exploration/safety_filter.hpp"
 #include "lidar_active_slam/policy/policy_controller.hpp"
+#include "lidar_active_slam/ros/guide_conversion.hpp"
 #include "lidar_active_slam/ros/policy_params.hpp"
 
 namespace lidar_active_slam {
@@ -35,6 +41,7 @@ class PolicyNode {
         masked_(config.action_mask == "card" ? policy_.card().action_mask
                                              : config.action_mask == "on"),
         masker_(config.mask, policy_.card().linear_actions, policy_.card().angular_actions),
+        guided_(policy_.card().map_input.guide == "frontier_path"),
         watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
     masker_.relaxWhenTrapped(policy_.card().anti_stall);
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
@@ -44,6 +51,10 @@ class PolicyNode {
     if (config_.safety.enabled || masked_) {
       cloud_sub_ = nh.subscribe(config_.cloud_topic, 2, &PolicyNode::onCloud, this);
     }
+    if (guided_) {
+      guide_sub_ = nh.subscribe(config_.guide_topic, 2, &PolicyNode::onGuide, this);
+      odom_sub_ = nh.subscribe(config_.odometry_topic, 20, &PolicyNode::onOdometry, this);
+    }
     const double start = ros::WallTime::now().toSec();
     watch_.watch(config_.depth_topic, "sensor_msgs/Image 32FC1 depth images (depth_image_node)",
                  start);
@@ -51,6 +62,11 @@ class PolicyNode {
     if (config_.safety.enabled) {
       watch_.watch(config_.cloud_topic, "sensor_msgs/PointCloud2 scans for the safety filter",
                    start);
+    }
+    if (guided_) {
+      watch_.watch(config_.guide_topic, "nav_msgs/Path plans (frontier_node with drive: false)",
+                   start);
+      watch_.watch(config_.odometry_topic, "nav_msgs/Odometry in the plan's frame", start);
     }
     watch_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
       for (const std::string& line : watch_.due(ros::WallTime::now().toSec())) {
@@ -67,6 +83,12 @@ class PolicyNode {
              config_.safety.enabled ? ("on, scans from " + config_.cloud_topic).c_str() : "off");
     ROS_INFO("policy_node: safety action mask %s (action_mask: %s)", masked_ ? "on" : "off",
              config_.action_mask.c_str());
+    if (guided_) {
+      ROS_INFO(
+          "policy_node: guided card: the plan on %s drawn around the pose on %s into every "
+          "local map",
+          config_.guide_topic.c_str(), config_.odometry_topic.c_str());
+    }
   }
 
  private:
@@ -75,6 +97,7 @@ class PolicyNode {
     std::string why;
     try {
       policy::Frame frame = ros_conversions::frameFromImageMsg(*msg);
+      if (guided_) drawGuide(&frame);
       why = controller_.onLocalMap(frame, now());
       if (why.empty() && masked_) last_map_ = std::move(frame);
     } catch (const std::invalid_argument& error) {
@@ -84,6 +107,88 @@ class PolicyNode {
       ++refused_maps_;
       warn("local map refused (" + std::to_string(refused_maps_) + " so far): " + why);
     }
+  }
+
+  void onGuide(const nav_msgs::Path::ConstPtr& msg) {
+    watch_.arrived(config_.guide_topic, ros::WallTime::now().toSec());
+    const double time = now();
+    forgetGuideIfTimeWentBack(time);
+    std::vector<exploration::Point2> points;
+    std::string why = ros_conversions::pointsFromPath(*msg, &points);
+    const double stamp = stampOf(msg->header.stamp);
+    if (why.empty() && path_ && stamp < path_stamp_ - 1e-6) {
+      why = "stamped " + std::to_string(path_stamp_ - stamp) + " s before the previous one";
+    }
+    if (!why.empty()) {
+      warn("path refused (" + std::to_string(++refused_paths_) + " so far) on " +
+           config_.guide_topic + ": " + why);
+      return;
+    }
+    path_ = msg;
+    path_time_ = time;
+    path_stamp_ = stamp;
+  }
+
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    watch_.arrived(config_.odometry_topic, ros::WallTime::now().toSec());
+    const double time = now();
+    forgetGuideIfTimeWentBack(time);
+    exploration::Pose2D pose;
+    std::string why = ros_conversions::poseFromOdometry(*msg, &pose);
+    const double stamp = stampOf(msg->header.stamp);
+    if (why.empty() && odometry_ && stamp < odometry_stamp_ - 1e-6) {
+      why = "stamped " + std::to_string(odometry_stamp_ - stamp) + " s before the previous one";
+    }
+    if (!why.empty()) {
+      warn("odometry refused (" + std::to_string(++refused_odometry_) + " so far) on " +
+           config_.odometry_topic + ": " + why);
+      return;
+    }
+    odometry_ = msg;
+    odometry_time_ = time;
+    odometry_stamp_ = stamp;
+  }
+
+  // The node's clock before the latest guide input's arrival (a simulator reset, a bag loop):
+  // the plan and the pose belong to another timeline.
+  void forgetGuideIfTimeWentBack(double time) {
+    if ((path_ && time < path_time_) || (odometry_ && time < odometry_time_)) {
+      warn("time went backwards: the guide's plan and pose were forgotten");
+      path_.reset();
+      odometry_.reset();
+    }
+  }
+
+  // The latest plan drawn around the latest pose; without a fresh plan and pose the map goes to
+  // the policy as it is, and the node says why.
+  void drawGuide(policy::Frame* frame) {
+    const double time = now();
+    forgetGuideIfTimeWentBack(time);
+    std::string missing;
+    if (!path_) {
+      missing = "no plan received yet on " + config_.guide_topic;
+    } else if (time - path_time_ > config_.max_guide_age) {
+      missing = "the plan on " + config_.guide_topic + " is " + seconds(time - path_time_) +
+                " old (max_guide_age " + seconds(config_.max_guide_age) + ")";
+    } else if (!odometry_) {
+      missing = "no odometry received yet on " + config_.odometry_topic;
+    } else if (time - odometry_time_ > config_.max_input_age) {
+      missing = "the odometry on " + config_.odometry_topic + " is " +
+                seconds(time - odometry_time_) + " old (max_input_age " +
+                seconds(config_.max_input_age) + ")";
+    }
+    if (!missing.empty()) {
+      warn("no guide drawn: " + missing);
+      return;
+    }
+    std::string why = ros_conversions::guideFromMessages(*path_, *odometry_, &guide_);
+    if (!why.empty()) {
+      warn("guide refused (" + std::to_string(++refused_guides_) + " so far): " + why);
+      return;
+    }
+    why = ros_conversions::drawGuide(guide_, config_.action_mask_map_resolution,
+                                     policy_.card().map_input.height, frame);
+    if (!why.empty()) warn("no guide drawn: " + why);
   }
 
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
@@ -206,6 +311,12 @@ class PolicyNode {
   }
 
   static double now() { return ros::Time::now().toSec(); }
+  static double stampOf(const ros::Time& stamp) { return stamp.isZero() ? now() : stamp.toSec(); }
+  static std::string seconds(double value) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.2f s", value);
+    return text;
+  }
 
   // Throttled per kind of reason (the text before its first number), so that a new reason is
   // always heard while a repeating one is said once per warn_period.
@@ -241,6 +352,19 @@ class PolicyNode {
   std::size_t refused_depth_ = 0;
   std::size_t refused_maps_ = 0;
   std::size_t refused_scans_ = 0;
+  bool guided_ = false;
+  ros::Subscriber guide_sub_;
+  ros::Subscriber odom_sub_;
+  nav_msgs::Path::ConstPtr path_;  // the latest accepted plan, its arrival (node clock) and stamp
+  double path_time_ = 0.0;
+  double path_stamp_ = 0.0;
+  nav_msgs::Odometry::ConstPtr odometry_;
+  double odometry_time_ = 0.0;
+  double odometry_stamp_ = 0.0;
+  ros_conversions::GuideInput guide_;
+  std::size_t refused_paths_ = 0;
+  std::size_t refused_odometry_ = 0;
+  std::size_t refused_guides_ = 0;
   std::map<std::string, ros::WallTime> last_warning_;
   common::InputWatch watch_;
   ros::WallTimer watch_timer_;

@@ -15,6 +15,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("cloud_topic", &config.cloud_topic);
   params.get("cmd_vel_topic", &config.cmd_vel_topic);
   params.get("plan_topic", &config.plan_topic);
+  params.get("drive", &config.drive);
   params.get("sensor_offset_x", &config.sensor_offset_x);
   params.get("sensor_offset_y", &config.sensor_offset_y);
   params.get("sensor_offset_z", &config.sensor_offset_z);

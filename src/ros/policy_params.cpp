@@ -33,6 +33,9 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   loadSafetyFilterConfig(params, "safety_", &config.safety);
   params.get("action_mask", &config.action_mask);
   params.get("action_mask_map_resolution", &config.action_mask_map_resolution);
+  params.get("guide_topic", &config.guide_topic);
+  params.get("odometry_topic", &config.odometry_topic);
+  params.get("max_guide_age", &config.max_guide_age);
   if (config.action_mask != "card" && config.action_mask != "on" && config.action_mask != "off") {
     throw std::invalid_argument("action_mask = '" + config.action_mask +
                                 "': must be card, on or off");
@@ -55,7 +58,9 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
         {"map_topic", &config.map_topic},
         {"cmd_vel_topic", &config.cmd_vel_topic},
         {"decision_topic", &config.decision_topic},
-        {"cloud_topic", &config.cloud_topic}}) {
+        {"cloud_topic", &config.cloud_topic},
+        {"guide_topic", &config.guide_topic},
+        {"odometry_topic", &config.odometry_topic}}) {
     if (topic->empty()) throw std::invalid_argument(std::string(name) + " is empty");
   }
   std::string why = p.validate();
@@ -76,6 +81,10 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   if (!std::isfinite(config.max_scan_age) || config.max_scan_age <= 0.0) {
     throw std::invalid_argument(
         common::badValue("max_scan_age", config.max_scan_age, "must be > 0 s"));
+  }
+  if (!std::isfinite(config.max_guide_age) || config.max_guide_age <= 0.0) {
+    throw std::invalid_argument(
+        common::badValue("max_guide_age", config.max_guide_age, "must be > 0 s"));
   }
   return config;
 }

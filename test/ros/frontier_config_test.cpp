@@ -17,6 +17,8 @@ TEST(FrontierConfig, ShippedFileLoadsWithExploreLiteNames) {
   EXPECT_DOUBLE_EQ(config.explorer.follower.max_linear_speed, 1.8);
   EXPECT_NEAR(config.explorer.follower.max_angular_speed, 3.14159265358979 / 3.0, 1e-9);
   EXPECT_DOUBLE_EQ(config.control_rate, 10.0);
+  EXPECT_TRUE(config.drive);  // drives unless it only guides a policy
+  EXPECT_FALSE(loadFrontierNodeConfig(YamlParamReader(YAML::Load("drive: false"))).drive);
   // On the robot the safety filter and the person avoidance are on.
   EXPECT_TRUE(config.explorer.safety.enabled);
   EXPECT_TRUE(config.explorer.avoidance.enabled);
@@ -48,6 +50,7 @@ TEST(FrontierConfig, BadValuesAreNamed) {
   EXPECT_EQ(message("min_frontier_size: wide"),
             "parameter min_frontier_size is a string, not a number");
   EXPECT_EQ(message("min_frontier_size: 1.0"), "no error");
+  EXPECT_NE(message("drive: 0.5").find("drive"), std::string::npos);
   EXPECT_NE(message("safety_stop_margin: -1").find("safety_stop_margin"), std::string::npos);
   EXPECT_NE(message("avoid_horizon: 0").find("avoid_horizon = 0"), std::string::npos);
   EXPECT_NE(message("avoid_people: 3.5").find("avoid_people"), std::string::npos);

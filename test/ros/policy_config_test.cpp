@@ -74,6 +74,20 @@ TEST(PolicyConfig, BadValuesAreNamed) {
   EXPECT_NE(message("action_mask: sometimes").find("action_mask = 'sometimes'"), std::string::npos);
   EXPECT_NE(message("action_mask_map_resolution: 0").find("action_mask_map_resolution"),
             std::string::npos);
+  EXPECT_NE(message("guide_topic: ''").find("guide_topic is empty"), std::string::npos);
+  EXPECT_NE(message("odometry_topic: ''").find("odometry_topic is empty"), std::string::npos);
+  EXPECT_NE(message("max_guide_age: 0").find("max_guide_age = 0"), std::string::npos);
+  EXPECT_NE(message("max_guide_age: .nan").find("max_guide_age"), std::string::npos);
+}
+
+TEST(PolicyConfig, TheGuideTopicsAreFrontierNodesPlanAndOdometry) {
+  YAML::Node root = YAML::LoadFile(kConfig);
+  root["model_card"] = "models/compact_guided.yaml";
+  const PolicyNodeConfig config = loadPolicyNodeConfig(YamlParamReader(root));
+  EXPECT_EQ(config.guide_topic, "/frontier_node/plan");
+  EXPECT_EQ(config.odometry_topic, "/lio/odometry");
+  EXPECT_DOUBLE_EQ(config.max_guide_age, 2.0);
+  EXPECT_EQ(message("max_guide_age: 0.5"), "no error");
 }
 
 TEST(PolicyConfig, TheActionMaskFollowsTheCardWithTheSafetySensorOffsets) {

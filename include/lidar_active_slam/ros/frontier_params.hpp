@@ -15,6 +15,9 @@ struct FrontierNodeConfig {
   std::string cloud_topic = "/velodyne_points";  ///< in the sensor frame
   std::string cmd_vel_topic = "/cmd_vel";
   std::string plan_topic = "~plan";
+  /// false: the node only guides (a guided policy card draws its plan into the local map): it
+  /// plans and publishes the plan at every decision, but never publishes on cmd_vel_topic.
+  bool drive = true;
   double sensor_offset_x = 0.0;  ///< m, the cloud's frame in base_link (axes aligned)
   double sensor_offset_y = 0.0;
   double sensor_offset_z = 0.32;

@@ -41,6 +41,13 @@ struct PolicyNodeConfig {
   double action_mask_map_resolution = 0.4;  ///< m per local-map cell (occupancy_node's)
   /// The mask's settings as used (built from the above by loadPolicyNodeConfig).
   exploration::ActionMaskConfig mask;
+  /// A card with `inputs.map.guide: frontier_path` only (otherwise neither topic is subscribed):
+  /// the explorer's plan (frontier_node with drive: false) and the robot's odometry, in one
+  /// frame; the plan is drawn around the latest pose into every local map. A plan older than
+  /// max_guide_age s, or a pose older than max_input_age, is not drawn (the map goes without).
+  std::string guide_topic = "/frontier_node/plan";
+  std::string odometry_topic = "/lio/odometry";  ///< frontier_node's default
+  double max_guide_age = 2.0;
 };
 
 /// Reads and validates the node's parameters; throws std::invalid_argument naming the bad one.

@@ -1,0 +1,78 @@
+#include "lidar_active_slam/ros/guide_conversion.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "lidar_active_slam/exploration/frontier_guide.hpp"
+#include "lidar_active_slam/mapping/local_map.hpp"
+#include "lidar_active_slam/ros/yaw_quaternion.hpp"
+
+namespace lidar_active_slam::ros_conversions {
+
+std::string poseFromOdometry(const nav_msgs::Odometry& msg, exploration::Pose2D* pose) {
+  const geometry_msgs::Point& p = msg.pose.pose.position;
+  const geometry_msgs::Quaternion& q = msg.pose.pose.orientation;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    return "a non-finite position";
+  }
+  if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(q.w)) {
+    return "a non-finite orientation";
+  }
+  // A zero quaternion (an unset orientation) has no heading; any other is normalised by yawOf.
+  if (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w < 1e-6) return "a zero orientation quaternion";
+  *pose = exploration::Pose2D{p.x, p.y, yawOf(q)};
+  return "";
+}
+
+std::string pointsFromPath(const nav_msgs::Path& msg, std::vector<exploration::Point2>* points) {
+  points->clear();
+  points->reserve(msg.poses.size());
+  for (std::size_t i = 0; i < msg.poses.size(); ++i) {
+    const geometry_msgs::Point& p = msg.poses[i].pose.position;
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      points->clear();
+      return "point " + std::to_string(i) + " of " + std::to_string(msg.poses.size()) +
+             " is not finite";
+    }
+    points->push_back(exploration::Point2{p.x, p.y});
+  }
+  return "";
+}
+
+std::string guideFromMessages(const nav_msgs::Path& path, const nav_msgs::Odometry& odometry,
+                              GuideInput* out) {
+  std::string why = poseFromOdometry(odometry, &out->pose);
+  if (!why.empty()) return "odometry: " + why;
+  why = pointsFromPath(path, &out->path);
+  if (!why.empty()) return "path: " + why;
+  if (!out->path.empty() && path.header.frame_id != odometry.header.frame_id) {
+    out->path.clear();
+    return "the path is in frame '" + path.header.frame_id + "', the odometry in '" +
+           odometry.header.frame_id + "'";
+  }
+  return "";
+}
+
+std::string drawGuide(const GuideInput& guide, double resolution, int input_height,
+                      policy::Frame* frame) {
+  if (frame->values.size() != static_cast<std::size_t>(frame->height) * frame->width) {
+    return "the local map holds " + std::to_string(frame->values.size()) + " values for " +
+           std::to_string(frame->height) + " x " + std::to_string(frame->width);
+  }
+  if (frame->height != frame->width || input_height <= 0 || frame->height < input_height ||
+      frame->height % input_height != 0) {
+    return "a " + std::to_string(frame->height) + " x " + std::to_string(frame->width) +
+           " local map is no square whole multiple of the card's " + std::to_string(input_height) +
+           " rows";
+  }
+  if (guide.path.empty()) return "";
+  mapping::LocalMap map;
+  map.size = frame->height;
+  map.resolution = resolution;
+  map.cells = std::move(frame->values);
+  exploration::drawGuidePath(guide.path, guide.pose, frame->height / input_height, &map);
+  frame->values = std::move(map.cells);
+  return "";
+}
+
+}  // namespace lidar_active_slam::ros_conversions
