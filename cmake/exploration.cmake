@@ -109,6 +109,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(frontier_node_faults_rostest las_ros ${GTEST_LIBRARIES})
   add_dependencies(frontier_node_faults_rostest frontier_node)
   las_strict_warnings(frontier_node_faults_rostest)
+  add_rostest_gtest(frontier_node_guide_rostest test/exploration/frontier_node_guide.test
+                    test/exploration/frontier_node_guide_rostest.cpp)
+  target_link_libraries(frontier_node_guide_rostest las_ros ${GTEST_LIBRARIES})
+  add_dependencies(frontier_node_guide_rostest frontier_node)
+  las_strict_warnings(frontier_node_guide_rostest)
   add_rostest_gtest(safety_filter_node_rostest test/exploration/safety_filter_node.test
                     test/exploration/safety_filter_node_rostest.cpp)
   target_link_libraries(safety_filter_node_rostest las_ros ${GTEST_LIBRARIES})

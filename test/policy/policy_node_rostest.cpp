@@ -3,6 +3,8 @@
 
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 
@@ -99,6 +101,17 @@ TEST_F(PolicyNodeTest, DrivesOnInputsAndStopsWhenTheyStop) {
   std::size_t moving = 0;
   for (const auto& c : commands_) moving += !isZero(c);
   EXPECT_EQ(moving, 0U) << "a decision came after the inputs stopped";
+}
+
+// compact.yaml has no guide: the plan and odometry topics (policy.yaml's defaults) stay unheard.
+TEST_F(PolicyNodeTest, ACardWithoutAGuideSubscribesToNeitherGuideTopic) {
+  ros::Publisher plan = nh_.advertise<nav_msgs::Path>("/frontier_node/plan", 1);
+  ros::Publisher odometry = nh_.advertise<nav_msgs::Odometry>("/lio/odometry", 1);
+  // Long enough for a subscription made with the depth image's to connect.
+  publishFor(2.0, true, true);
+  EXPECT_EQ(plan.getNumSubscribers(), 0U);
+  EXPECT_EQ(odometry.getNumSubscribers(), 0U);
+  EXPECT_GT(depth_pub_.getNumSubscribers(), 0U);
 }
 
 }  // namespace
