@@ -9,6 +9,7 @@
   <arg name="real_time_factor" default="1.0"/>
   <arg name="model" default="trained_compact"/>
   <arg name="planner" default="frontier"/>
+  <arg name="guide" default="false"/>  <!-- planner policy: frontier_node as a guided card's guide -->
   <include file="$(find lidar_active_slam)/launch/sim_explore.launch">
     <arg name="output_dir" value="$(arg output_dir)"/>
     <arg name="time_limit" value="$(arg duration)"/>
@@ -18,5 +19,6 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="planner" value="$(arg planner)"/>
+    <arg name="guide" value="$(arg guide)"/>
   </include>
 </launch>

@@ -21,6 +21,9 @@
   <arg name="planner" default="policy"/>   <!-- policy | frontier -->
   <arg name="model" default="trained_compact"/>
   <arg name="weights" default=""/>
+  <!-- planner policy only: frontier_node beside it as the guide of a guided card (model
+       compact_guided): it plans and publishes its plan (drive: false, never /cmd_vel). -->
+  <arg name="guide" default="false"/>
   <!-- lio: lio_node; tf: another odometry already publishes odom -> base_link and
        nav_msgs/Odometry on odometry_topic (e.g. the base's wheel odometry), mapping uses the raw scan -->
   <arg name="pose_source" default="lio"/>
@@ -105,6 +108,16 @@
       <param name="max_linear_speed" value="$(arg max_speed)"/>
       <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
       <param name="cloud_topic" value="$(arg cloud_topic)"/>
+      <param name="guide_topic" value="/frontier_node/plan"/>
+      <param name="odometry_topic" value="$(arg odometry_topic)"/>
+    </node>
+    <node pkg="lidar_active_slam" type="frontier_node" name="frontier_node" if="$(arg guide)"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="screen">
+      <rosparam command="load" file="$(find lidar_active_slam)/config/frontier.yaml"/>
+      <param name="odometry_topic" value="$(arg odometry_topic)"/>
+      <param name="cloud_topic" value="$(arg cloud_topic)"/>
+      <param name="max_linear_speed" value="$(arg max_speed)"/>
+      <param name="drive" value="false"/>
     </node>
   </group>
   <group if="$(eval planner == 'frontier')">

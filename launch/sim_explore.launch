@@ -27,6 +27,11 @@
   <arg name="model" default="trained_compact"/> <!-- a card in models/ -->
   <arg name="weights" default=""/>              <!-- "" = the card's weights -->
   <arg name="noisy" default="false"/>           <!-- act with NoisyNet noise -->
+  <!-- planner policy only: frontier_node beside it as the guide of a guided card (model
+       compact_guided, inputs.map.guide: frontier_path): it plans to the nearest frontier and
+       publishes its plan (drive: false, never /cmd_vel); policy_node draws the plan into every
+       local map. A card without a guide ignores it. -->
+  <arg name="guide" default="false"/>
   <arg name="pose_source" default="lio"/>  <!-- lio | ground_truth (a stand-in for a loaded machine) -->
   <arg name="time_limit" default="0.0"/>        <!-- s of sim time; 0 = until Ctrl-C -->
   <arg name="stop_at_success" default="false"/> <!-- end the run at rho >= 0.9 -->
@@ -118,6 +123,14 @@
       <param name="model_card" value="$(find lidar_active_slam)/models/$(arg model).yaml"/>
       <param name="weights" value="$(arg weights)"/>
       <param name="noisy" value="$(arg noisy)"/>
+      <param name="guide_topic" value="/frontier_node/plan"/>
+      <param name="odometry_topic" value="$(arg odometry_topic)"/>
+    </node>
+    <node pkg="lidar_active_slam" type="frontier_node" name="frontier_node" if="$(arg guide)"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="log">
+      <rosparam command="load" file="$(find lidar_active_slam)/config/frontier.yaml"/>
+      <param name="odometry_topic" value="$(arg odometry_topic)"/>
+      <param name="drive" value="false"/>
     </node>
   </group>
   <group if="$(eval planner == 'frontier')">
