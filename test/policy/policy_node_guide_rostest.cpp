@@ -154,6 +154,15 @@ class PolicyNodeGuide : public ::testing::Test {
     return n;
   }
 
+  // Warnings that the plan was refused or missing from index `first` on. Not the odometry's age:
+  // on a loaded machine a map now and then comes before the odometry sent beside it, and finds
+  // the previous one just over max_input_age old (that map goes without the path, as it should).
+  std::size_t planTroubleSince(std::size_t first) const {
+    return warnedSince(first, "refused") + warnedSince(first, "no guide drawn: no plan") +
+           warnedSince(first, "no guide drawn: the plan on") +
+           warnedSince(first, "no guide drawn: a ");
+  }
+
   // Decisions and commands over the last 2 s of the clock: 10 Hz, the depth images' rate.
   void expectInputRate(const char* what) {
     const double from = now_;
@@ -197,8 +206,7 @@ TEST_F(PolicyNodeGuide, AGoodPlanIsDrawnAndDecisionsComeAtTheInputRate) {
   run(1.0, current_);
   const std::size_t first = warnings_.size();
   expectInputRate("with a good plan");
-  EXPECT_EQ(warnedSince(first, "guide"), 0U) << "warned about a good guide";
-  EXPECT_EQ(warnedSince(first, "refused"), 0U);
+  EXPECT_EQ(planTroubleSince(first), 0U) << "warned about a good guide";
   const PolicyDecision guided = last_decision_;
   // An empty plan (the explorer is done) is valid: nothing is drawn, nothing is said.
   current_ = [](ros::Time stamp) {
@@ -207,8 +215,7 @@ TEST_F(PolicyNodeGuide, AGoodPlanIsDrawnAndDecisionsComeAtTheInputRate) {
     return empty;
   };
   expectInputRate("with an empty plan");
-  EXPECT_EQ(warnedSince(first, "guide"), 0U) << "warned about an empty plan";
-  EXPECT_EQ(warnedSince(first, "refused"), 0U);
+  EXPECT_EQ(planTroubleSince(first), 0U) << "warned about an empty plan";
   // The same inputs but the path: the network saw the path (the card acts on mean weights, so
   // equal inputs give equal Q values).
   EXPECT_GT(qDifference(guided, last_decision_), 1e-6F) << "the plan never reached the network";
@@ -284,7 +291,7 @@ TEST_F(PolicyNodeGuide, AMissingOrStalePlanIsNamedAndTheMapGoesWithout) {
   run(1.5, current_);
   first = warnings_.size();
   expectInputRate("with plans on the new timeline");
-  EXPECT_EQ(warnedSince(first, "guide"), 0U);
+  EXPECT_EQ(planTroubleSince(first), 0U);
 }
 
 }  // namespace
