@@ -41,9 +41,12 @@ safety_path_step: 0.02               # m between checked poses along the path
 # action_mask says. Obstacles: the local map's occupied cells and the latest scan on cloud_topic.
 action_mask: card
 action_mask_map_resolution: 0.4      # m per local-map cell (occupancy_node's local map), > 0
-# The guide of a guided card (inputs.map.guide: frontier_path, models/compact_guided.yaml; other
-# cards subscribe to neither topic): frontier_node (drive: false) plans to the nearest frontier and
-# its plan is drawn into every local map around the latest pose (both in one frame, e.g. odom).
+# The guide of a guided card (inputs.map.guide: frontier_path, models/compact_guided.yaml, and/or
+# inputs.depth.guide: frontier_bearing, models/compact_guided_bearing.yaml; other cards subscribe
+# to neither topic): frontier_node (drive: false) plans to the nearest frontier and its plan is
+# drawn into every local map around the latest pose (both in one frame, e.g. odom), and/or its
+# bearing from the LiDAR (the pose plus safety_sensor_offset_x/y) into every depth image's top row.
 guide_topic: /frontier_node/plan     # nav_msgs/Path (frontier_node's ~plan)
 odometry_topic: /lio/odometry        # nav_msgs/Odometry of base_link (frontier_node's)
-max_guide_age: 2.0                   # s; an older plan is not drawn (a pose: max_input_age), > 0
+max_guide_age: 2.0                   # s; an older plan is not drawn, > 0
+max_guide_pose_age: 0.5              # s; an older pose is not drawn (looser than max_input_age), > 0

@@ -1,6 +1,7 @@
 // policy_node: depth images and local maps in, /cmd_vel and the D3QN decision out (paper Fig. 2).
-// A guided card (inputs.map.guide: frontier_path) also takes frontier_node's plan and the
-// odometry, and draws the plan into every local map before it goes to the policy.
+// A guided card (inputs.map.guide: frontier_path and/or inputs.depth.guide: frontier_bearing)
+// also takes frontier_node's plan and the odometry, and draws the plan into every local map
+// and/or its bearing from the LiDAR into every depth image's top row before it goes to the policy.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -41,7 +42,9 @@ class PolicyNode {
         masked_(config.action_mask == "card" ? policy_.card().action_mask
                                              : config.action_mask == "on"),
         masker_(config.mask, policy_.card().linear_actions, policy_.card().angular_actions),
-        guided_(policy_.card().map_input.guide == "frontier_path"),
+        map_guided_(policy_.card().map_input.guide == "frontier_path"),
+        depth_guided_(policy_.card().depth_input.guide == "frontier_bearing"),
+        guided_(map_guided_ || depth_guided_),
         watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
     masker_.relaxWhenTrapped(policy_.card().anti_stall);
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
@@ -85,9 +88,10 @@ class PolicyNode {
              config_.action_mask.c_str());
     if (guided_) {
       ROS_INFO(
-          "policy_node: guided card: the plan on %s drawn around the pose on %s into every "
-          "local map",
-          config_.guide_topic.c_str(), config_.odometry_topic.c_str());
+          "policy_node: guided card: the plan on %s drawn around the pose on %s into every%s%s",
+          config_.guide_topic.c_str(), config_.odometry_topic.c_str(),
+          map_guided_ ? " local map" : "",
+          depth_guided_ ? " depth image's top row (its bearing from the LiDAR)" : "");
     }
   }
 
@@ -97,7 +101,7 @@ class PolicyNode {
     std::string why;
     try {
       policy::Frame frame = ros_conversions::frameFromImageMsg(*msg);
-      if (guided_) drawGuide(&frame);
+      if (map_guided_) drawGuide(&frame);
       why = controller_.onLocalMap(frame, now());
       if (why.empty() && masked_) last_map_ = std::move(frame);
     } catch (const std::invalid_argument& error) {
@@ -159,35 +163,47 @@ class PolicyNode {
     }
   }
 
-  // The latest plan drawn around the latest pose; without a fresh plan and pose the map goes to
-  // the policy as it is, and the node says why.
-  void drawGuide(policy::Frame* frame) {
+  // The latest plan and pose in guide_, when both are fresh and agree; otherwise the frame goes
+  // to the policy as it is, and the node says why.
+  bool currentGuide() {
     const double time = now();
     forgetGuideIfTimeWentBack(time);
-    std::string missing;
-    if (!path_) {
-      missing = "no plan received yet on " + config_.guide_topic;
-    } else if (time - path_time_ > config_.max_guide_age) {
-      missing = "the plan on " + config_.guide_topic + " is " + seconds(time - path_time_) +
-                " old (max_guide_age " + seconds(config_.max_guide_age) + ")";
-    } else if (!odometry_) {
-      missing = "no odometry received yet on " + config_.odometry_topic;
-    } else if (time - odometry_time_ > config_.max_input_age) {
-      missing = "the odometry on " + config_.odometry_topic + " is " +
-                seconds(time - odometry_time_) + " old (max_input_age " +
-                seconds(config_.max_input_age) + ")";
-    }
+    ros_conversions::GuideFreshness freshness;
+    freshness.plan_topic = config_.guide_topic;
+    freshness.pose_topic = config_.odometry_topic;
+    freshness.plan_age = path_ ? std::max(0.0, time - path_time_) : -1.0;
+    freshness.pose_age = odometry_ ? std::max(0.0, time - odometry_time_) : -1.0;
+    freshness.max_plan_age = config_.max_guide_age;
+    freshness.max_pose_age = config_.max_guide_pose_age;
+    const std::string missing = ros_conversions::staleGuide(freshness);
     if (!missing.empty()) {
       warn("no guide drawn: " + missing);
-      return;
+      return false;
     }
-    std::string why = ros_conversions::guideFromMessages(*path_, *odometry_, &guide_);
+    const std::string why = ros_conversions::guideFromMessages(*path_, *odometry_, &guide_);
     if (!why.empty()) {
       warn("guide refused (" + std::to_string(++refused_guides_) + " so far): " + why);
-      return;
+      return false;
     }
-    why = ros_conversions::drawGuide(guide_, config_.action_mask_map_resolution,
-                                     policy_.card().map_input.height, frame);
+    return true;
+  }
+
+  // The latest plan drawn around the latest pose into a local map.
+  void drawGuide(policy::Frame* frame) {
+    if (!currentGuide()) return;
+    const std::string why = ros_conversions::drawGuide(guide_, config_.action_mask_map_resolution,
+                                                       policy_.card().map_input.height, frame);
+    if (!why.empty()) warn("no guide drawn: " + why);
+  }
+
+  // The latest plan's bearing from the LiDAR (the pose plus the mount offset) into a depth
+  // image's top row, at -divide_by of the card's depth normalisation.
+  void drawBearing(policy::Frame* frame) {
+    if (!currentGuide()) return;
+    const exploration::SafetyFilterConfig& f = config_.mask.filter;
+    const std::string why = ros_conversions::drawGuideBearing(
+        guide_, f.sensor_offset_x, f.sensor_offset_y,
+        static_cast<float>(-policy_.card().depth_input.normalisation.divide_by), frame);
     if (!why.empty()) warn("no guide drawn: " + why);
   }
 
@@ -215,8 +231,9 @@ class PolicyNode {
     watch_.arrived(config_.depth_topic, received.toSec());
     policy::DriveCommand command;
     try {
-      command =
-          controller_.onDepthImage(ros_conversions::frameFromImageMsg(*msg), now(), actionMask());
+      policy::Frame frame = ros_conversions::frameFromImageMsg(*msg);
+      if (depth_guided_) drawBearing(&frame);
+      command = controller_.onDepthImage(frame, now(), actionMask());
     } catch (const std::invalid_argument& error) {
       ++refused_depth_;
       command.publish = true;
@@ -312,11 +329,6 @@ class PolicyNode {
 
   static double now() { return ros::Time::now().toSec(); }
   static double stampOf(const ros::Time& stamp) { return stamp.isZero() ? now() : stamp.toSec(); }
-  static std::string seconds(double value) {
-    char text[32];
-    std::snprintf(text, sizeof(text), "%.2f s", value);
-    return text;
-  }
 
   // Throttled per kind of reason (the text before its first number), so that a new reason is
   // always heard while a repeating one is said once per warn_period.
@@ -352,7 +364,9 @@ class PolicyNode {
   std::size_t refused_depth_ = 0;
   std::size_t refused_maps_ = 0;
   std::size_t refused_scans_ = 0;
-  bool guided_ = false;
+  bool map_guided_ = false;    // inputs.map.guide: frontier_path
+  bool depth_guided_ = false;  // inputs.depth.guide: frontier_bearing
+  bool guided_ = false;        // either: the plan and odometry are subscribed
   ros::Subscriber guide_sub_;
   ros::Subscriber odom_sub_;
   nav_msgs::Path::ConstPtr path_;  // the latest accepted plan, its arrival (node clock) and stamp

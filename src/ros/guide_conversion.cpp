@@ -1,6 +1,7 @@
 #include "lidar_active_slam/ros/guide_conversion.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "lidar_active_slam/exploration/frontier_guide.hpp"
@@ -8,6 +9,30 @@
 #include "lidar_active_slam/ros/yaw_quaternion.hpp"
 
 namespace lidar_active_slam::ros_conversions {
+
+namespace {
+
+std::string seconds(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.2f s", value);
+  return text;
+}
+
+}  // namespace
+
+std::string staleGuide(const GuideFreshness& f) {
+  if (f.plan_age < 0.0) return "no plan received yet on " + f.plan_topic;
+  if (!(f.plan_age <= f.max_plan_age)) {
+    return "the plan on " + f.plan_topic + " is " + seconds(f.plan_age) + " old (max_guide_age " +
+           seconds(f.max_plan_age) + ")";
+  }
+  if (f.pose_age < 0.0) return "no odometry received yet on " + f.pose_topic;
+  if (!(f.pose_age <= f.max_pose_age)) {
+    return "the odometry on " + f.pose_topic + " is " + seconds(f.pose_age) +
+           " old (max_guide_pose_age " + seconds(f.max_pose_age) + ")";
+  }
+  return "";
+}
 
 std::string poseFromOdometry(const nav_msgs::Odometry& msg, exploration::Pose2D* pose) {
   const geometry_msgs::Point& p = msg.pose.pose.position;
@@ -72,6 +97,23 @@ std::string drawGuide(const GuideInput& guide, double resolution, int input_heig
   map.cells = std::move(frame->values);
   exploration::drawGuidePath(guide.path, guide.pose, frame->height / input_height, &map);
   frame->values = std::move(map.cells);
+  return "";
+}
+
+std::string drawGuideBearing(const GuideInput& guide, double sensor_offset_x,
+                             double sensor_offset_y, float value, policy::Frame* frame) {
+  if (frame->height <= 0 || frame->width <= 0 ||
+      frame->values.size() != static_cast<std::size_t>(frame->height) * frame->width) {
+    return "the depth image holds " + std::to_string(frame->values.size()) + " values for " +
+           std::to_string(frame->height) + " x " + std::to_string(frame->width);
+  }
+  if (guide.path.empty()) return "";
+  const double c = std::cos(guide.pose.yaw);
+  const double s = std::sin(guide.pose.yaw);
+  const exploration::Pose2D sensor{guide.pose.x + c * sensor_offset_x - s * sensor_offset_y,
+                                   guide.pose.y + s * sensor_offset_x + c * sensor_offset_y,
+                                   guide.pose.yaw};
+  exploration::drawGuideBearing(guide.path, sensor, value, frame->width, frame->values.data());
   return "";
 }
 

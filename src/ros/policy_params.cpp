@@ -36,6 +36,7 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   params.get("guide_topic", &config.guide_topic);
   params.get("odometry_topic", &config.odometry_topic);
   params.get("max_guide_age", &config.max_guide_age);
+  params.get("max_guide_pose_age", &config.max_guide_pose_age);
   if (config.action_mask != "card" && config.action_mask != "on" && config.action_mask != "off") {
     throw std::invalid_argument("action_mask = '" + config.action_mask +
                                 "': must be card, on or off");
@@ -85,6 +86,10 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   if (!std::isfinite(config.max_guide_age) || config.max_guide_age <= 0.0) {
     throw std::invalid_argument(
         common::badValue("max_guide_age", config.max_guide_age, "must be > 0 s"));
+  }
+  if (!std::isfinite(config.max_guide_pose_age) || config.max_guide_pose_age <= 0.0) {
+    throw std::invalid_argument(
+        common::badValue("max_guide_pose_age", config.max_guide_pose_age, "must be > 0 s"));
   }
   return config;
 }

@@ -1,6 +1,9 @@
 // policy_node with a guided card on a clock this test drives (/clock, half speed): the plan of
 // frontier_node and the odometry beside the depth images and local maps. Decisions come at the
 // input rate whatever the guide does; bad plans are refused and a missing one is named.
+// Private parameter ~map_value (default 0.5, all unknown): the local maps' cells. 1 (all
+// occupied, policy_node_guide_bearing.test) leaves no cell for the map guide to draw into, so
+// that the plan reaches the network only through the depth image's bearing row.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -74,6 +77,7 @@ class PolicyNodeGuide : public ::testing::Test {
     decision_sub_ =
         nh_.subscribe("/active_slam/decision", 1000, &PolicyNodeGuide::onDecision, this);
     log_sub_ = nh_.subscribe("/rosout", 1000, &PolicyNodeGuide::onLog, this);
+    ros::NodeHandle("~").param("map_value", map_value_, 0.5);
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(30.0);
     while (ros::ok() && ros::WallTime::now() < deadline &&
            (depth_pub_.getNumSubscribers() == 0 || map_pub_.getNumSubscribers() == 0 ||
@@ -123,7 +127,7 @@ class PolicyNodeGuide : public ::testing::Test {
         const ros::Time stamp(now_);
         odom_pub_.publish(odometry(stamp));
         if (path) plan_pub_.publish(path(stamp));
-        map_pub_.publish(image(256, 256, 0.5F, stamp));
+        map_pub_.publish(image(256, 256, static_cast<float>(map_value_), stamp));
         depth_pub_.publish(image(16, 256, 12.0F, stamp));
       }
       tick();
@@ -182,6 +186,7 @@ class PolicyNodeGuide : public ::testing::Test {
   ros::Subscriber cmd_sub_, decision_sub_, log_sub_;
   double& now_ = simulatedTime();
   int phase_ = 0;
+  double map_value_ = 0.5;
   std::function<nav_msgs::Path(ros::Time)> current_;
   std::vector<double> commands_;
   std::vector<double> decisions_;

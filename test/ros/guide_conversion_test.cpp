@@ -1,9 +1,12 @@
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "lidar_active_slam/exploration/frontier_guide.hpp"
 #include "lidar_active_slam/nn/model_card.hpp"
 #include "lidar_active_slam/ros/guide_conversion.hpp"
 #include "lidar_active_slam/ros/yaw_quaternion.hpp"
@@ -143,6 +146,96 @@ TEST(GuideConversion, AMapThatCannotBeAnInputIsLeftAsItIs) {
   // Occupied cells keep their value.
   EXPECT_EQ(frame.values[static_cast<std::size_t>(120) * 256 + 129], 1.0F);
   EXPECT_EQ(frame.values[static_cast<std::size_t>(120) * 256 + 130], nn::kGuidePathValue);
+}
+
+policy::Frame depthImage(float value = 12.0F) {
+  policy::Frame frame;
+  frame.height = 16;
+  frame.width = 256;
+  frame.values.assign(static_cast<std::size_t>(16) * 256, value);
+  return frame;
+}
+
+std::vector<int> markedColumns(const policy::Frame& frame, float value) {
+  std::vector<int> columns;
+  for (int c = 0; c < frame.width; ++c) {
+    if (frame.values[static_cast<std::size_t>(c)] == value) columns.push_back(c);
+  }
+  return columns;
+}
+
+TEST(GuideConversion, TheBearingMarksTheTopRowTowardsThePathAhead) {
+  GuideInput guide;
+  ASSERT_EQ(guideFromMessages(straightPath(0.0, 5.0), odometry(0.0, 0.0, 0.0), &guide), "");
+  policy::Frame frame = depthImage();
+  ASSERT_EQ(drawGuideBearing(guide, 0.0, 0.0, -80.0F, &frame), "");
+  // Straight ahead: azimuth 0, eq. 1's column 128, and its two neighbours.
+  EXPECT_EQ(markedColumns(frame, -80.0F), (std::vector<int>{127, 128, 129}));
+  // The other rows stay as they were.
+  for (std::size_t i = 256; i < frame.values.size(); ++i) ASSERT_EQ(frame.values[i], 12.0F) << i;
+
+  // The path behind the robot: azimuth pi, columns 0 and its neighbours 1 and 255.
+  ASSERT_EQ(guideFromMessages(straightPath(-5.0, 0.0), odometry(0.0, 0.0, 0.0), &guide), "");
+  std::reverse(guide.path.begin(), guide.path.end());
+  frame = depthImage();
+  ASSERT_EQ(drawGuideBearing(guide, 0.0, 0.0, -80.0F, &frame), "");
+  EXPECT_EQ(markedColumns(frame, -80.0F), (std::vector<int>{0, 1, 255}));
+}
+
+TEST(GuideConversion, TheBearingIsSeenFromTheLidarMountRotatedByTheYaw) {
+  // The robot at (0, -1) heading +y (yaw pi/2); the LiDAR 1 m to its right in base_link
+  // (offset y -1) sits at (1, -1) in the map frame; the path runs along x from the origin.
+  GuideInput guide;
+  ASSERT_EQ(guideFromMessages(straightPath(0.0, 5.0), odometry(0.0, -1.0, M_PI / 2), &guide), "");
+  policy::Frame frame = depthImage();
+  ASSERT_EQ(drawGuideBearing(guide, 0.0, -1.0, -80.0F, &frame), "");
+  std::vector<float> expected(256, 12.0F);
+  exploration::drawGuideBearing(guide.path, exploration::Pose2D{1.0, -1.0, M_PI / 2}, -80.0F, 256,
+                                expected.data());
+  EXPECT_EQ(std::vector<float>(frame.values.begin(), frame.values.begin() + 256), expected);
+  // Not the robot's own position: that would see the path at another bearing.
+  std::vector<float> from_robot(256, 12.0F);
+  exploration::drawGuideBearing(guide.path, guide.pose, -80.0F, 256, from_robot.data());
+  EXPECT_NE(expected, from_robot);
+  EXPECT_FALSE(markedColumns(frame, -80.0F).empty());
+}
+
+TEST(GuideConversion, AnEmptyPathDrawsNoBearingAndABadImageIsLeftAsItIs) {
+  GuideInput guide;
+  ASSERT_EQ(guideFromMessages(straightPath(0.0, 5.0), odometry(0.0, 0.0, 0.0), &guide), "");
+  policy::Frame frame = depthImage();
+  frame.values.resize(100);
+  EXPECT_NE(drawGuideBearing(guide, 0.0, 0.0, -80.0F, &frame), "");
+  EXPECT_EQ(markedColumns(frame, -80.0F), std::vector<int>{});
+  frame = depthImage();
+  frame.height = 0;
+  frame.values.clear();
+  EXPECT_NE(drawGuideBearing(guide, 0.0, 0.0, -80.0F, &frame), "");
+  guide.path.clear();
+  frame = depthImage();
+  EXPECT_EQ(drawGuideBearing(guide, 0.0, 0.0, -80.0F, &frame), "");
+  EXPECT_EQ(frame.values, depthImage().values);
+}
+
+TEST(GuideConversion, AStaleOrMissingPlanOrPoseIsNamed) {
+  GuideFreshness f;
+  f.plan_topic = "/plan";
+  f.pose_topic = "/odom";
+  EXPECT_EQ(staleGuide(f), "no plan received yet on /plan");
+  f.plan_age = 2.5;
+  EXPECT_EQ(staleGuide(f), "the plan on /plan is 2.50 s old (max_guide_age 2.00 s)");
+  f.plan_age = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(staleGuide(f), "");
+  f.plan_age = 1.0;
+  EXPECT_EQ(staleGuide(f), "no odometry received yet on /odom");
+  f.pose_age = 0.6;
+  EXPECT_EQ(staleGuide(f), "the odometry on /odom is 0.60 s old (max_guide_pose_age 0.50 s)");
+  // max_input_age (0.15 s) would refuse this pose; max_guide_pose_age does not.
+  f.pose_age = 0.2;
+  EXPECT_EQ(staleGuide(f), "");
+  f.plan_age = 0.0;
+  f.pose_age = 0.0;
+  EXPECT_EQ(staleGuide(f), "");
 }
 
 }  // namespace

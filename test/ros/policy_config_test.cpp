@@ -78,6 +78,9 @@ TEST(PolicyConfig, BadValuesAreNamed) {
   EXPECT_NE(message("odometry_topic: ''").find("odometry_topic is empty"), std::string::npos);
   EXPECT_NE(message("max_guide_age: 0").find("max_guide_age = 0"), std::string::npos);
   EXPECT_NE(message("max_guide_age: .nan").find("max_guide_age"), std::string::npos);
+  EXPECT_NE(message("max_guide_pose_age: 0").find("max_guide_pose_age = 0"), std::string::npos);
+  EXPECT_NE(message("max_guide_pose_age: -1").find("max_guide_pose_age = -1"), std::string::npos);
+  EXPECT_NE(message("max_guide_pose_age: .inf").find("max_guide_pose_age"), std::string::npos);
 }
 
 TEST(PolicyConfig, TheGuideTopicsAreFrontierNodesPlanAndOdometry) {
@@ -87,7 +90,9 @@ TEST(PolicyConfig, TheGuideTopicsAreFrontierNodesPlanAndOdometry) {
   EXPECT_EQ(config.guide_topic, "/frontier_node/plan");
   EXPECT_EQ(config.odometry_topic, "/lio/odometry");
   EXPECT_DOUBLE_EQ(config.max_guide_age, 2.0);
+  EXPECT_DOUBLE_EQ(config.max_guide_pose_age, 0.5);
   EXPECT_EQ(message("max_guide_age: 0.5"), "no error");
+  EXPECT_EQ(message("max_guide_pose_age: 0.3"), "no error");
 }
 
 TEST(PolicyConfig, TheActionMaskFollowsTheCardWithTheSafetySensorOffsets) {

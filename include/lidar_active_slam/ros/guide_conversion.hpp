@@ -11,12 +11,28 @@
 
 namespace lidar_active_slam::ros_conversions {
 
-/// The guide of a card with `inputs.map.guide: frontier_path` as policy_node receives it: the
+/// The guide of a card with `inputs.map.guide: frontier_path` or `inputs.depth.guide:
+/// frontier_bearing` as policy_node receives it: the
 /// explorer's path (frontier_node's ~plan) and the robot's pose, in one frame.
 struct GuideInput {
   std::vector<exploration::Point2> path;  ///< empty: no plan (the explorer is done), nothing drawn
   exploration::Pose2D pose;
 };
+
+/// How old the guide's inputs are when a frame is to be drawn (the node's clock): the plan must
+/// be at most max_plan_age (max_guide_age) s old, the pose max_pose_age (max_guide_pose_age).
+struct GuideFreshness {
+  std::string plan_topic;
+  std::string pose_topic;
+  double plan_age = -1.0;  ///< s; < 0: no plan received yet
+  double pose_age = -1.0;  ///< s; < 0: no odometry received yet
+  double max_plan_age = 2.0;
+  double max_pose_age = 0.5;
+};
+
+/// "" when the plan and the pose are both there and fresh, or why no guide can be drawn (the
+/// frame goes to the policy without it).
+std::string staleGuide(const GuideFreshness& freshness);
 
 /// The planar pose (x, y, yaw) of an odometry message; "" or why it is refused (a non-finite
 /// position or orientation, an orientation that is no rotation).
@@ -37,5 +53,14 @@ std::string guideFromMessages(const nav_msgs::Path& path, const nav_msgs::Odomet
 /// "" or why nothing was drawn (a frame that is not square or not a whole multiple of the input).
 std::string drawGuide(const GuideInput& guide, double resolution, int input_height,
                       policy::Frame* frame);
+
+/// Draws the guide of a card with `inputs.depth.guide: frontier_bearing` into a depth frame's top
+/// row with exploration::drawGuideBearing, as seen from the sensor: the guide's (robot) pose plus
+/// the LiDAR's mount offset (`sensor_offset_x`, `sensor_offset_y` m in base_link, axes aligned)
+/// rotated by the yaw. `value` is the card's -normalisation.divide_by. An empty path draws
+/// nothing. "" or why nothing was drawn (a frame without rows, or whose size is not height x
+/// width).
+std::string drawGuideBearing(const GuideInput& guide, double sensor_offset_x,
+                             double sensor_offset_y, float value, policy::Frame* frame);
 
 }  // namespace lidar_active_slam::ros_conversions

@@ -41,13 +41,19 @@ struct PolicyNodeConfig {
   double action_mask_map_resolution = 0.4;  ///< m per local-map cell (occupancy_node's)
   /// The mask's settings as used (built from the above by loadPolicyNodeConfig).
   exploration::ActionMaskConfig mask;
-  /// A card with `inputs.map.guide: frontier_path` only (otherwise neither topic is subscribed):
-  /// the explorer's plan (frontier_node with drive: false) and the robot's odometry, in one
-  /// frame; the plan is drawn around the latest pose into every local map. A plan older than
-  /// max_guide_age s, or a pose older than max_input_age, is not drawn (the map goes without).
+  /// A card with `inputs.map.guide: frontier_path` or `inputs.depth.guide: frontier_bearing`
+  /// only (otherwise neither topic is subscribed): the explorer's plan (frontier_node with drive:
+  /// false) and the robot's odometry, in one frame; the plan is drawn around the latest pose into
+  /// every local map (frontier_path) and its bearing from the LiDAR (the pose plus the safety
+  /// filter's sensor_offset_x/y, the LiDAR's mount) into every depth image's top row
+  /// (frontier_bearing). A plan older than max_guide_age s, or a pose older than
+  /// max_guide_pose_age s, is not drawn (the frame goes without).
   std::string guide_topic = "/frontier_node/plan";
   std::string odometry_topic = "/lio/odometry";  ///< frontier_node's default
   double max_guide_age = 2.0;
+  /// Looser than max_input_age (0.15 s): on a loaded machine a frame now and then comes just
+  /// before the odometry sent beside it and finds the previous one over 0.15 s old.
+  double max_guide_pose_age = 0.5;
 };
 
 /// Reads and validates the node's parameters; throws std::invalid_argument naming the bad one.
