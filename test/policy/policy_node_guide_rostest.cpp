@@ -159,8 +159,8 @@ class PolicyNodeGuide : public ::testing::Test {
   }
 
   // Warnings that the plan was refused or missing from index `first` on. Not the odometry's age:
-  // on a loaded machine a map now and then comes before the odometry sent beside it, and finds
-  // the previous one just over max_input_age old (that map goes without the path, as it should).
+  // on a loaded machine a frame now and then comes before the odometry sent beside it, and finds
+  // the previous one old (max_guide_pose_age 0.5 s now; the frame goes without, as it should).
   std::size_t planTroubleSince(std::size_t first) const {
     return warnedSince(first, "refused") + warnedSince(first, "no guide drawn: no plan") +
            warnedSince(first, "no guide drawn: the plan on") +
