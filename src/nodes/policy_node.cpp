@@ -87,11 +87,12 @@ class PolicyNode {
     ROS_INFO("policy_node: safety action mask %s (action_mask: %s)", masked_ ? "on" : "off",
              config_.action_mask.c_str());
     if (guided_) {
-      ROS_INFO(
-          "policy_node: guided card: the plan on %s drawn around the pose on %s into every%s%s",
-          config_.guide_topic.c_str(), config_.odometry_topic.c_str(),
-          map_guided_ ? " local map" : "",
-          depth_guided_ ? " depth image's top row (its bearing from the LiDAR)" : "");
+      const std::string into =
+          std::string(map_guided_ ? "every local map" : "") +
+          (map_guided_ && depth_guided_ ? " and " : "") +
+          (depth_guided_ ? "every depth image's top row (its bearing from the LiDAR)" : "");
+      ROS_INFO("policy_node: guided card: the plan on %s drawn around the pose on %s into %s",
+               config_.guide_topic.c_str(), config_.odometry_topic.c_str(), into.c_str());
     }
   }
 
