@@ -21,8 +21,11 @@
   <arg name="depth_source" default="imu"/>
   <arg name="explorable_area" default="0.0"/>  <!-- m^2; 0 = unknown (rho stays 0) -->
   <arg name="explorable_map" default=""/>
-  <arg name="model" default="trained_compact"/>
+  <arg name="model" default="trained_guided"/>
   <arg name="weights" default=""/>
+  <!-- true: frontier_node beside policy_node as the guide of a guided card (the default model):
+       it plans on /map and publishes its plan (drive: false, never /cmd_vel). -->
+  <arg name="guide" default="true"/>
   <arg name="output_dir" default="$(env HOME)/.ros/active_slam_replay"/>
   <arg name="rviz" default="false"/>
 
@@ -76,6 +79,14 @@
     <param name="weights" value="$(arg weights)"/>
     <param name="cmd_vel_topic" value="/active_slam/cmd_vel_shadow"/>
     <param name="cloud_topic" value="$(arg cloud_topic)"/>
+    <param name="guide_topic" value="/frontier_node/plan"/>
+    <param name="odometry_topic" value="$(arg odometry_topic)"/>
+  </node>
+  <node pkg="lidar_active_slam" type="frontier_node" name="frontier_node" if="$(arg guide)">
+    <rosparam command="load" file="$(find lidar_active_slam)/config/frontier.yaml"/>
+    <param name="odometry_topic" value="$(arg odometry_topic)"/>
+    <param name="cloud_topic" value="$(arg cloud_topic)"/>
+    <param name="drive" value="false"/>
   </node>
 
   <node pkg="lidar_active_slam" type="monitor_node" name="monitor_node" output="screen">

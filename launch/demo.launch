@@ -7,9 +7,9 @@
   <arg name="world_size" default="30.0"/>
   <arg name="world_seed" default="3"/>
   <arg name="real_time_factor" default="1.0"/>
-  <arg name="model" default="trained_compact"/>
+  <arg name="model" default="trained_guided"/>
   <arg name="planner" default="frontier"/>
-  <arg name="guide" default="false"/>  <!-- planner policy: frontier_node as a guided card's guide -->
+  <arg name="guide" default="true"/>  <!-- planner policy: frontier_node as a guided card's guide -->
   <include file="$(find lidar_active_slam)/launch/sim_explore.launch">
     <arg name="output_dir" value="$(arg output_dir)"/>
     <arg name="time_limit" value="$(arg duration)"/>

@@ -1,13 +1,13 @@
 <launch>
   <!-- The D3QN policy: depth images + local maps in, /cmd_vel and decisions out. -->
-  <arg name="model" default="trained_compact"/>  <!-- a card in models/: trained_compact (the trained policy), compact (its untrained initialisation) or paper -->
+  <arg name="model" default="trained_guided"/>  <!-- a card in models/: trained_guided (the trained policy, guided: needs guide:=true), trained_compact (the one before, no guide), compact (untrained) or paper -->
   <arg name="model_card" default="$(find lidar_active_slam)/models/$(arg model).yaml"/>
   <!-- The paper weights are generated, not shipped: init_model writes them (README, "Model cards": rosrun lidar_active_slam init_model). -->
   <arg name="weights" default=""/>
   <arg name="config" default="$(find lidar_active_slam)/config/policy.yaml"/>
   <!-- true: frontier_node beside it as the guide of a guided card (model compact_guided): it
        plans on /map and publishes its plan (drive: false, never /cmd_vel). -->
-  <arg name="guide" default="false"/>
+  <arg name="guide" default="true"/>
   <arg name="odometry_topic" default="/lio/odometry"/>  <!-- the guide's pose, in /map's frame -->
   <node pkg="lidar_active_slam" type="policy_node" name="policy_node" output="screen"
         required="true">

@@ -19,11 +19,11 @@
   <arg name="max_speed" default="0.5"/>    <!-- m/s cap on the linear command -->
   <arg name="dry_run" default="false"/>
   <arg name="planner" default="policy"/>   <!-- policy | frontier -->
-  <arg name="model" default="trained_compact"/>
+  <arg name="model" default="trained_guided"/>
   <arg name="weights" default=""/>
   <!-- planner policy only: frontier_node beside it as the guide of a guided card (model
        compact_guided): it plans and publishes its plan (drive: false, never /cmd_vel). -->
-  <arg name="guide" default="false"/>
+  <arg name="guide" default="true"/>
   <!-- lio: lio_node; tf: another odometry already publishes odom -> base_link and
        nav_msgs/Odometry on odometry_topic (e.g. the base's wheel odometry), mapping uses the raw scan -->
   <arg name="pose_source" default="lio"/>

@@ -24,14 +24,14 @@
   <arg name="seed" default="1"/>                <!-- sensor noise seed -->
   <arg name="real_time_factor" default="1.0"/>
   <arg name="planner" default="policy"/>        <!-- policy | frontier -->
-  <arg name="model" default="trained_compact"/> <!-- a card in models/ -->
+  <arg name="model" default="trained_guided"/> <!-- a card in models/ -->
   <arg name="weights" default=""/>              <!-- "" = the card's weights -->
   <arg name="noisy" default="false"/>           <!-- act with NoisyNet noise -->
   <!-- planner policy only: frontier_node beside it as the guide of a guided card (model
        compact_guided, inputs.map.guide: frontier_path): it plans to the nearest frontier and
        publishes its plan (drive: false, never /cmd_vel); policy_node draws the plan into every
        local map. A card without a guide ignores it. -->
-  <arg name="guide" default="false"/>
+  <arg name="guide" default="true"/>
   <arg name="pose_source" default="lio"/>  <!-- lio | ground_truth (a stand-in for a loaded machine) -->
   <arg name="time_limit" default="0.0"/>        <!-- s of sim time; 0 = until Ctrl-C -->
   <arg name="stop_at_success" default="false"/> <!-- end the run at rho >= 0.9 -->
