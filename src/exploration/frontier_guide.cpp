@@ -13,6 +13,20 @@ namespace {
 /// Local-map cells at least this high are occupied (the pooling's occupied level).
 constexpr float kOccupied = 0.75F;
 
+/// The index of the path's point nearest to `at` (the first on ties); the path is not empty.
+std::size_t nearestPoint(const std::vector<Point2>& path, const Pose2D& at) {
+  std::size_t first = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const double d = std::hypot(path[i].x - at.x, path[i].y - at.y);
+    if (d < nearest) {
+      nearest = d;
+      first = i;
+    }
+  }
+  return first;
+}
+
 }  // namespace
 
 void drawGuidePath(const std::vector<Point2>& path, const Pose2D& pose, int block,
@@ -22,15 +36,7 @@ void drawGuidePath(const std::vector<Point2>& path, const Pose2D& pose, int bloc
     return;
   }
   // From the path's point nearest the robot on: the part behind the robot is history.
-  std::size_t first = 0;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const double d = std::hypot(path[i].x - pose.x, path[i].y - pose.y);
-    if (d < nearest) {
-      nearest = d;
-      first = i;
-    }
-  }
+  const std::size_t first = nearestPoint(path, pose);
   const double c = std::cos(pose.yaw);
   const double s = std::sin(pose.yaw);
   const double res = map->resolution;
@@ -77,15 +83,7 @@ void drawGuidePath(const std::vector<Point2>& path, const Pose2D& pose, int bloc
 void drawGuideBearing(const std::vector<Point2>& path, const Pose2D& sensor, float value, int width,
                       float* row, double near, double far) {
   if (path.empty() || width <= 0 || row == nullptr) return;
-  std::size_t first = 0;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const double d = std::hypot(path[i].x - sensor.x, path[i].y - sensor.y);
-    if (d < nearest) {
-      nearest = d;
-      first = i;
-    }
-  }
+  const std::size_t first = nearestPoint(path, sensor);
   const auto mark = [&](double wx, double wy) {
     const double azimuth = std::atan2(wy - sensor.y, wx - sensor.x) - sensor.yaw;
     const int column = static_cast<int>(std::floor(0.5 * (1.0 - azimuth / M_PI) * width));
