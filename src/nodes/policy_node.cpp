@@ -181,9 +181,14 @@ class PolicyNode {
       warn("no guide drawn: " + missing);
       return false;
     }
-    const std::string why = ros_conversions::guideFromMessages(*path_, *odometry_, &guide_);
-    if (!why.empty()) {
-      warn("guide refused (" + std::to_string(++refused_guides_) + " so far): " + why);
+    // The map and the depth image of one scan share a plan and a pose: converted once a pair.
+    if (path_ != converted_path_ || odometry_ != converted_odometry_) {
+      guide_error_ = ros_conversions::guideFromMessages(*path_, *odometry_, &guide_);
+      converted_path_ = path_;
+      converted_odometry_ = odometry_;
+    }
+    if (!guide_error_.empty()) {
+      warn("guide refused (" + std::to_string(++refused_guides_) + " so far): " + guide_error_);
       return false;
     }
     return true;
@@ -376,7 +381,10 @@ class PolicyNode {
   nav_msgs::Odometry::ConstPtr odometry_;
   double odometry_time_ = 0.0;
   double odometry_stamp_ = 0.0;
-  ros_conversions::GuideInput guide_;
+  ros_conversions::GuideInput guide_;  // converted from these two messages, or guide_error_
+  nav_msgs::Path::ConstPtr converted_path_;
+  nav_msgs::Odometry::ConstPtr converted_odometry_;
+  std::string guide_error_;
   std::size_t refused_paths_ = 0;
   std::size_t refused_odometry_ = 0;
   std::size_t refused_guides_ = 0;
