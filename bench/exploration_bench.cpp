@@ -10,11 +10,16 @@
 #include <limits>
 #include <memory>
 #include <queue>
+#include <random>
 
+#include "lidar_active_slam/exploration/action_mask.hpp"
 #include "lidar_active_slam/exploration/frontier_planner.hpp"
 #include "lidar_active_slam/exploration/headless_exploration.hpp"
+#include "lidar_active_slam/exploration/safety_filter.hpp"
 #include "lidar_active_slam/sim/ground_truth_map.hpp"
+#include "lidar_active_slam/sim/lidar_ray_caster.hpp"
 #include "lidar_active_slam/sim/procedural_world.hpp"
+#include "lidar_active_slam/sim/ray_scene.hpp"
 #include "lidar_active_slam/sim/world_source.hpp"
 
 namespace {
@@ -236,11 +241,78 @@ void BM_EvaluateEnv1(benchmark::State& state) {
 
 }  // namespace
 
+// policy_node's mask that follows the safety filter, every decision: the compact card's 81
+// actions checked against a full VLP-16 scan (28,800 rays) in the 22 m procedural world of seed
+// 3 (make demo's), from its start. Reference: limit() on each action, as the filter would;
+// ours: keepsAtLeast, the same verdict over the shorter path (test
+// KeepsAtLeastGivesLimitsVerdictOverAShorterPath).
+const ex::SafetyFilter& filterInDemoWorld() {
+  static const ex::SafetyFilter filter = [] {
+    sim::ProceduralWorldConfig config;
+    config.size_x = 22.0;
+    config.size_y = 22.0;
+    config.seed = 3;
+    const sim::World world = sim::generateProceduralWorld(config);
+    const sim::RayScene scene(world, 32);
+    sim::LidarRayCaster lidar{sim::LidarConfig{}};
+    const sim::Pose2 start = *world.start;
+    const Eigen::Isometry3f sensor(
+        Eigen::Translation3f(static_cast<float>(start.x), static_cast<float>(start.y), 0.32F) *
+        Eigen::AngleAxisf(static_cast<float>(start.yaw), Eigen::Vector3f::UnitZ()));
+    const std::vector<Eigen::Isometry3f, Eigen::aligned_allocator<Eigen::Isometry3f>> poses(1,
+                                                                                            sensor);
+    std::mt19937_64 rng(1);
+    lidar_active_slam::common::LidarScan scan = lidar.emptyScan(0.0);
+    for (int firing = 0; firing < lidar.firings(); ++firing) {
+      lidar.castFirings(scene, poses.data(), firing, 1, &rng, &scan);
+    }
+    ex::SafetyFilter f{ex::SafetyFilterConfig{}};
+    f.setScan(scan);
+    return f;
+  }();
+  return filter;
+}
+
+const std::vector<double> kMaskLinear = {0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.5, 1.8};
+const std::vector<double> kMaskAngular = {-1.047, -0.785, -0.524, -0.262, 0.0,
+                                          0.262,  0.524,  0.785,  1.047};
+
+void BM_SafetyMaskCompact81(benchmark::State& state) {
+  const ex::SafetyFilter& filter = filterInDemoWorld();
+  std::vector<std::uint8_t> allowed;
+  int masked = 0;
+  for (auto _ : state) {
+    allowed.assign(81, 1);
+    masked = ex::maskWhatTheFilterLimits(filter, kMaskLinear, kMaskAngular, 0.5, &allowed);
+    benchmark::DoNotOptimize(allowed.data());
+  }
+  state.counters["masked"] = masked;
+  state.counters["obstacle_points"] = static_cast<double>(filter.obstacleCount());
+}
+
+void BM_SafetyMaskCompact81_LimitReference(benchmark::State& state) {
+  const ex::SafetyFilter& filter = filterInDemoWorld();
+  int masked = 0;
+  for (auto _ : state) {
+    masked = 0;
+    for (double v : kMaskLinear) {
+      for (double w : kMaskAngular) {
+        const ex::SafeCommand safe = filter.limit(v, w);
+        masked += (safe.stopped || (safe.limited && safe.scale < 0.5)) ? 1 : 0;
+      }
+    }
+    benchmark::DoNotOptimize(masked);
+  }
+  state.counters["masked"] = masked;
+}
+
 BENCHMARK(BM_NearestFrontier200m_HalfKnown)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HeapDijkstraReference200m_HalfKnown)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NearestFrontier200m_FarCorner)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HeapDijkstraReference200m_FarCorner)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RefreshScanArea60m)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SafetyMaskCompact81)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SafetyMaskCompact81_LimitReference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EvaluateEnv1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 BENCHMARK_MAIN();

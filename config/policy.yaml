@@ -41,6 +41,11 @@ safety_path_step: 0.02               # m between checked poses along the path
 # action_mask says. Obstacles: the local map's occupied cells and the latest scan on cloud_topic.
 action_mask: card
 action_mask_map_resolution: 0.4      # m per local-map cell (occupancy_node's local map), > 0
+# With safety_enabled, the mask (any card's) also leaves out the actions the safety filter would
+# stop or slow below action_mask_safety_min_scale of themselves, so that the policy chooses among
+# commands that will be driven.
+action_mask_follows_safety: true
+action_mask_safety_min_scale: 0.5    # in [0, 1]
 # The guide of a guided card (inputs.map.guide: frontier_path, models/compact_guided.yaml, and/or
 # inputs.depth.guide: frontier_bearing, models/compact_guided_bearing.yaml; other cards subscribe
 # to neither topic): frontier_node (drive: false) plans to the nearest frontier and its plan is

@@ -22,7 +22,7 @@ out="${LAS_ROOT}/build/demo"
 rm -rf "${out}" && mkdir -p "${out}"
 echo "demo: planner ${planner}, ${time_limit} s of sim time (stops early at rho >= 0.9); log ${out}/roslaunch.log"
 stdbuf -oL -eL roslaunch lidar_active_slam sim_explore.launch output_dir:="${out}" planner:="${planner}" \
-  time_limit:="${time_limit}" stop_at_success:=true world_size:=30 world_seed:=3 \
+  time_limit:="${time_limit}" stop_at_success:=true world_size:="${LAS_DEMO_SIZE:-30}" world_seed:="${LAS_DEMO_SEED:-3}" \
   pose_source:="${POSE_SOURCE:-lio}" \
   ${LAS_DEMO_WORLD:+world:="${LAS_DEMO_WORLD}"} \
   >"${out}/roslaunch.log" 2>&1 &

@@ -245,6 +245,32 @@ std::vector<std::uint8_t> ActionMasker::allowed(double speed) const {
   return out;
 }
 
+int maskWhatTheFilterLimits(const SafetyFilter& filter, const std::vector<double>& linear,
+                            const std::vector<double>& angular, double min_scale,
+                            std::vector<std::uint8_t>* allowed) {
+  if (allowed->size() != linear.size() * angular.size()) {
+    throw std::invalid_argument("the action mask has " + std::to_string(allowed->size()) +
+                                " entries, not " + std::to_string(linear.size()) + " x " +
+                                std::to_string(angular.size()));
+  }
+  if (!(min_scale >= 0.0 && min_scale <= 1.0)) {
+    throw std::invalid_argument("min_scale = " + std::to_string(min_scale) + ": must be in [0, 1]");
+  }
+  if (!filter.config().enabled) return 0;
+  int masked = 0;
+  for (std::size_t i = 0; i < linear.size(); ++i) {
+    for (std::size_t j = 0; j < angular.size(); ++j) {
+      std::uint8_t& entry = (*allowed)[i * angular.size() + j];
+      if (entry == 0) continue;
+      if (!filter.keepsAtLeast(linear[i], angular[j], min_scale)) {
+        entry = 0;
+        ++masked;
+      }
+    }
+  }
+  return masked;
+}
+
 void appendObstaclePoints(const std::vector<common::LidarPoint>& points,
                           const SafetyFilterConfig& filter, double sensor_x, double sensor_y,
                           double sensor_z, std::vector<float>* out) {

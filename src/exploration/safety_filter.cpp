@@ -161,6 +161,17 @@ double SafetyFilter::freeTravel(double linear, double angular, double horizon) c
     const double px = xy_[i];
     const double py = xy_[i + 1];
     if (px * px + py * py > reach * reach) continue;
+    // Every pose of the path keeps base_link on the arc's circle (radius |1/curvature| about
+    // (0, 1/curvature); a straight path: the x axis), so the grown footprint, within `corner` of
+    // base_link, never leaves the band of that width around it: a point outside cannot block.
+    if (!turning_on_spot) {
+      if (std::abs(curvature) < 1e-9) {
+        if (std::abs(py) > corner + 1e-6) continue;
+      } else {
+        const double radius = 1.0 / curvature;
+        if (std::abs(std::hypot(px, py - radius) - std::abs(radius)) > corner + 1e-6) continue;
+      }
+    }
     // A point counts only where the motion takes the grown footprint deeper onto it than it is
     // now, so that something just behind does not hold the robot up when it drives away.
     const double depth_now = depthInside(px, py, margin);
@@ -179,6 +190,35 @@ double SafetyFilter::freeTravel(double linear, double angular, double horizon) c
   if (first_blocked > steps) return kInfinity;
   // The last pose checked free before the first blocked one.
   return (first_blocked - 1) * step;
+}
+
+bool SafetyFilter::keepsAtLeast(double linear, double angular, double min_scale) const {
+  if (!config_.enabled) return true;
+  const bool turning_on_spot = std::abs(linear) < kStill;
+  if (turning_on_spot && std::abs(angular) < kStill) return true;
+  if (!std::isfinite(linear) || !std::isfinite(angular)) return false;
+  const double speed = turning_on_spot ? std::abs(angular) : std::abs(linear);
+  const double deceleration =
+      turning_on_spot ? config_.angular_deceleration : config_.linear_deceleration;
+  const double closing = turning_on_spot ? 0.0 : config_.obstacle_speed;
+  const double reaction = config_.reaction_time;
+  const double full = reaction * speed + speed * speed / (2.0 * deceleration) +
+                      closing * (reaction + speed / deceleration);
+  if (!turning_on_spot && !(full + config_.path_step <= kMaxPathHorizon)) {
+    const SafeCommand safe = limit(linear, angular);
+    return !safe.stopped && !(safe.limited && safe.scale < min_scale);
+  }
+  // limit() keeps at least min_scale of the command exactly when the free travel fits the
+  // stopping distance of min_scale x speed (maxSpeed grows with the room): look that far only.
+  const double slow = std::max(min_scale * speed, kStill);
+  const double need = reaction * slow + slow * slow / (2.0 * deceleration) +
+                      closing * (reaction + slow / deceleration);
+  const double free = freeTravel(linear, angular, std::min(need, full) + config_.path_step);
+  if (!(free < kInfinity)) return true;
+  const double allowed = maxSpeed(free, deceleration, reaction, closing);
+  if (speed <= allowed) return true;
+  const double scale = allowed < kStill ? 0.0 : allowed / speed;
+  return scale > 0.0 && scale >= min_scale;
 }
 
 double SafetyFilter::maxSpeed(double free, double deceleration, double reaction, double closing) {

@@ -316,21 +316,31 @@ class PolicyNode {
 
   // The safety action mask for this decision (empty when off): the local map's occupied cells
   // and the latest scan's returns (a stale scan is left out); the speed is the last command's,
-  // as the node has no odometry.
+  // as the node has no odometry. With the safety filter on (action_mask_follows_safety), the
+  // actions it would stop or slow below action_mask_safety_min_scale are left out as well, so the
+  // policy chooses among commands that will be driven.
   std::vector<std::uint8_t> actionMask() {
-    if (!masked_ || last_map_.values.empty()) return {};
     const ros::Time time = ros::Time::now();
     const bool fresh = !last_scan_.isZero() && time >= last_scan_ &&
                        (time - last_scan_).toSec() <= config_.max_scan_age;
-    try {
-      masker_.setObstaclesFromLocalMap(last_map_.values, last_map_.height,
-                                       config_.action_mask_map_resolution,
-                                       fresh ? scan_xy_ : std::vector<float>{});
-    } catch (const std::invalid_argument& error) {
-      warn(std::string("no action mask: ") + error.what());
-      return {};
+    std::vector<std::uint8_t> allowed;
+    if (masked_ && !last_map_.values.empty()) {
+      try {
+        masker_.setObstaclesFromLocalMap(last_map_.values, last_map_.height,
+                                         config_.action_mask_map_resolution,
+                                         fresh ? scan_xy_ : std::vector<float>{});
+        allowed = masker_.allowed(std::abs(last_linear_));
+      } catch (const std::invalid_argument& error) {
+        warn(std::string("no action mask: ") + error.what());
+      }
     }
-    return masker_.allowed(std::abs(last_linear_));
+    if (!config_.safety.enabled || !config_.action_mask_follows_safety || !fresh) return allowed;
+    const auto& card = policy_.card();
+    if (allowed.empty())
+      allowed.assign(card.linear_actions.size() * card.angular_actions.size(), 1);
+    exploration::maskWhatTheFilterLimits(safety_, card.linear_actions, card.angular_actions,
+                                         config_.action_mask_safety_min_scale, &allowed);
+    return allowed;
   }
 
   static double now() { return ros::Time::now().toSec(); }

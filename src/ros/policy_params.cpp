@@ -33,6 +33,8 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   loadSafetyFilterConfig(params, "safety_", &config.safety);
   params.get("action_mask", &config.action_mask);
   params.get("action_mask_map_resolution", &config.action_mask_map_resolution);
+  params.get("action_mask_follows_safety", &config.action_mask_follows_safety);
+  params.get("action_mask_safety_min_scale", &config.action_mask_safety_min_scale);
   params.get("guide_topic", &config.guide_topic);
   params.get("odometry_topic", &config.odometry_topic);
   params.get("max_guide_age", &config.max_guide_age);
@@ -45,6 +47,10 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
       config.action_mask_map_resolution <= 0.0) {
     throw std::invalid_argument(common::badValue(
         "action_mask_map_resolution", config.action_mask_map_resolution, "must be > 0 m"));
+  }
+  if (!(config.action_mask_safety_min_scale >= 0.0 && config.action_mask_safety_min_scale <= 1.0)) {
+    throw std::invalid_argument(common::badValue(
+        "action_mask_safety_min_scale", config.action_mask_safety_min_scale, "must be in [0, 1]"));
   }
   exploration::SafetyFilterConfig& f = config.mask.filter;
   f.sensor_offset_x = config.safety.sensor_offset_x;

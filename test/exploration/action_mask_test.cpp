@@ -71,6 +71,51 @@ TEST(ActionMask, AWallAheadMasksTheForwardActionsThatCannotStop) {
   for (std::size_t j = 0; j < kAngular.size(); ++j) EXPECT_TRUE(allowedAt(mask, 0, int(j)));
 }
 
+TEST(ActionMask, AgreesWithTheSafetyFilterThatLimitsTheChosenCommand) {
+  // The mask of training (5 cm margin) allows driving at a wall 0.8 m ahead that policy_node's
+  // safety filter (15 cm margin, 1 m/s^2, people closing in at 0.7 m/s) stops or slows.
+  ActionMasker masker(ActionMaskConfig{}, kLinear, kAngular);
+  masker.setObstacles(wallAhead(0.8));
+  std::vector<std::uint8_t> mask = masker.allowed(0.0);
+  SafetyFilter filter{SafetyFilterConfig{}};
+  filter.setObstacles(wallAhead(0.8));
+  const std::vector<std::uint8_t> before = mask;
+  const double min_scale = 0.5;
+  const int masked = maskWhatTheFilterLimits(filter, kLinear, kAngular, min_scale, &mask);
+  int count = 0;
+  for (std::size_t i = 0; i < kLinear.size(); ++i) {
+    for (std::size_t j = 0; j < kAngular.size(); ++j) {
+      const bool was = allowedAt(before, int(i), int(j));
+      const bool is = allowedAt(mask, int(i), int(j));
+      const SafeCommand safe = filter.limit(kLinear[i], kAngular[j]);
+      const bool kept = !safe.stopped && !(safe.limited && safe.scale < min_scale);
+      // Nothing the mask left out comes back; what stays allowed the filter keeps (nearly) whole.
+      EXPECT_EQ(is, was && kept) << kLinear[i] << " " << kAngular[j];
+      if (was && !is) ++count;
+    }
+  }
+  EXPECT_EQ(masked, count);
+  EXPECT_GT(masked, 0) << "the wall must make the two disagree somewhere";
+  // Straight at the wall at 0.6 m/s the mask allows it and the filter slows it to about 0.26.
+  EXPECT_TRUE(allowedAt(before, 3, 4));
+  EXPECT_FALSE(allowedAt(mask, 3, 4));
+  // Turning on the spot stays allowed: the filter lets it through.
+  for (std::size_t j = 0; j < kAngular.size(); ++j) EXPECT_TRUE(allowedAt(mask, 0, int(j)));
+
+  // A disabled filter masks nothing; a wrong size or scale is refused.
+  SafetyFilterConfig off;
+  off.enabled = false;
+  std::vector<std::uint8_t> all(kLinear.size() * kAngular.size(), 1);
+  EXPECT_EQ(maskWhatTheFilterLimits(SafetyFilter{off}, kLinear, kAngular, 0.5, &all), 0);
+  std::vector<std::uint8_t> short_mask(3, 1);
+  EXPECT_THROW(maskWhatTheFilterLimits(filter, kLinear, kAngular, 0.5, &short_mask),
+               std::invalid_argument);
+  EXPECT_THROW(maskWhatTheFilterLimits(filter, kLinear, kAngular, 1.5, &all),
+               std::invalid_argument);
+  EXPECT_THROW(maskWhatTheFilterLimits(filter, kLinear, kAngular, std::nan(""), &all),
+               std::invalid_argument);
+}
+
 TEST(ActionMask, TheSpeedDrivenNowCountsEvenForASlowAction) {
   ActionMasker masker(ActionMaskConfig{}, kLinear, kAngular);
   masker.setObstacles(wallAhead(1.0));

@@ -247,6 +247,146 @@ TEST(SafetyFilter, TheBrakingPathOfWhatItAllowsIsFree) {
   EXPECT_GT(limited, 30) << "the random worlds should limit a fair share of the commands";
 }
 
+/// The naive twin of freeTravel: every point against every pose of the path, no pruning by
+/// reach or by the band around the arc.
+double naiveFreeTravel(const SafetyFilterConfig& c, const std::vector<float>& xy, double linear,
+                       double angular, double horizon) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool on_spot = std::abs(linear) < 1e-3;
+  if ((on_spot && std::abs(angular) < 1e-3) || !(horizon > 0.0)) return inf;
+  const double m = c.stop_margin;
+  auto depth = [&c, m](double x, double y) {
+    return std::min(std::min(c.footprint_front + m - x, x + c.footprint_rear + m),
+                    std::min(c.footprint_left + m - y, y + c.footprint_right + m));
+  };
+  const double corner = std::hypot(std::max(c.footprint_front, c.footprint_rear) + m,
+                                   std::max(c.footprint_left, c.footprint_right) + m);
+  const double step = on_spot ? c.path_step / corner : c.path_step;
+  horizon = std::min(horizon, on_spot ? 2.0 * M_PI + step : SafetyFilter::kMaxPathHorizon);
+  const int steps = static_cast<int>(std::ceil(horizon / step));
+  const double curvature = on_spot ? 0.0 : angular / linear;
+  int first = steps + 1;
+  for (std::size_t i = 0; i + 1 < xy.size(); i += 2) {
+    const double px = xy[i];
+    const double py = xy[i + 1];
+    const double now = depth(px, py);
+    for (int k = 1; k <= steps && k < first; ++k) {
+      const double s = std::min(k * step, horizon);
+      double x = 0.0, y = 0.0, heading = 0.0;
+      if (on_spot) {
+        heading = (angular < 0.0 ? -1.0 : 1.0) * s;
+      } else {
+        const double u = (linear < 0.0 ? -1.0 : 1.0) * s;
+        heading = curvature * u;
+        if (std::abs(curvature) < 1e-9) {
+          x = u;
+          y = 0.5 * curvature * u * u;
+        } else {
+          x = std::sin(heading) / curvature;
+          y = (1.0 - std::cos(heading)) / curvature;
+        }
+      }
+      const double dx = px - x;
+      const double dy = py - y;
+      const double ch = std::cos(heading);
+      const double sh = std::sin(heading);
+      const double d = depth(ch * dx + sh * dy, -sh * dx + ch * dy);
+      if (d > 0.0 && d > now + 1e-9) {
+        first = k;
+        break;
+      }
+    }
+  }
+  return first > steps ? inf : (first - 1) * step;
+}
+
+TEST(SafetyFilter, FreeTravelEqualsTheNaiveSweepOfEveryPointAndPose) {
+  // freeTravel skips points beyond the path's reach and outside the band around its arc; the
+  // naive sweep checks them all. Dense clutter, every action of the compact card, both ways.
+  const SafetyFilterConfig config;
+  SafetyFilter filter(config);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coordinate(-5.0, 5.0);
+  int blocked = 0;
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<float> xy;
+    for (int i = 0; i < 150; ++i) {
+      xy.push_back(static_cast<float>(coordinate(rng)));
+      xy.push_back(static_cast<float>(coordinate(rng)));
+    }
+    filter.setObstacles(xy);
+    // setObstacles drops the points inside the bare footprint; the twin gets the same ones.
+    std::vector<float> kept;
+    for (std::size_t i = 0; i < xy.size(); i += 2) {
+      const bool inside = xy[i] < config.footprint_front && xy[i] > -config.footprint_rear &&
+                          xy[i + 1] < config.footprint_left && xy[i + 1] > -config.footprint_right;
+      if (inside) continue;
+      kept.push_back(xy[i]);
+      kept.push_back(xy[i + 1]);
+    }
+    for (double v : {0.0, 0.2, 0.6, 1.0, 1.8, -0.4}) {
+      for (double w : {-1.047, -0.3, 0.0, 1e-10, 0.262, 0.785}) {
+        for (double horizon : {0.5, 2.0, 4.0}) {
+          const double ours = filter.freeTravel(v, w, horizon);
+          const double naive = naiveFreeTravel(config, kept, v, w, horizon);
+          ASSERT_EQ(ours, naive) << "trial " << trial << " v " << v << " w " << w << " horizon "
+                                 << horizon;
+          ++checked;
+          blocked += std::isfinite(ours) ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(blocked, checked / 5);
+  EXPECT_LT(blocked, checked);
+}
+
+TEST(SafetyFilter, KeepsAtLeastGivesLimitsVerdictOverAShorterPath) {
+  // The reference is limit() itself: random clutter, the compact card's action table, and every
+  // min_scale the mask uses; the short-path check must agree on every command.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coord(-4.0, 4.0);
+  const std::vector<double> linear = {0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.5, 1.8};
+  const std::vector<double> angular = {-1.047, -0.785, -0.524, -0.262, 0.0,
+                                       0.262,  0.524,  0.785,  1.047};
+  SafetyFilter filter{SafetyFilterConfig{}};
+  int checked = 0;
+  int masked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<float> xy;
+    const int points = 1 + trial % 40;
+    for (int p = 0; p < points; ++p) {
+      xy.push_back(static_cast<float>(coord(rng)));
+      xy.push_back(static_cast<float>(coord(rng)));
+    }
+    filter.setObstacles(xy);
+    for (double min_scale : {0.0, 0.25, 0.5, 1.0}) {
+      for (double v : linear) {
+        for (double w : angular) {
+          for (double sign : {1.0, -1.0}) {
+            const SafeCommand safe = filter.limit(sign * v, w);
+            const bool kept = !safe.stopped && !(safe.limited && safe.scale < min_scale);
+            ASSERT_EQ(filter.keepsAtLeast(sign * v, w, min_scale), kept)
+                << "trial " << trial << " v " << sign * v << " w " << w << " min_scale "
+                << min_scale << " scale " << safe.scale;
+            ++checked;
+            masked += kept ? 0 : 1;
+          }
+        }
+      }
+    }
+  }
+  // Both verdicts occur often enough for the comparison to mean something.
+  EXPECT_GT(masked, checked / 10);
+  EXPECT_LT(masked, checked * 9 / 10);
+  // Non-finite commands are not kept; a disabled filter keeps everything.
+  EXPECT_FALSE(filter.keepsAtLeast(std::nan(""), 0.0, 0.5));
+  SafetyFilterConfig off;
+  off.enabled = false;
+  EXPECT_TRUE(SafetyFilter{off}.keepsAtLeast(1.8, 0.0, 1.0));
+}
+
 TEST(SafetyFilter, NonFiniteCommandsStop) {
   SafetyFilter filter(staticWorld());
   const SafeCommand out = filter.limit(std::numeric_limits<double>::quiet_NaN(), 0.0);

@@ -74,6 +74,14 @@ TEST(PolicyConfig, BadValuesAreNamed) {
   EXPECT_NE(message("action_mask: sometimes").find("action_mask = 'sometimes'"), std::string::npos);
   EXPECT_NE(message("action_mask_map_resolution: 0").find("action_mask_map_resolution"),
             std::string::npos);
+  EXPECT_NE(message("action_mask_safety_min_scale: 1.5").find("action_mask_safety_min_scale = 1.5"),
+            std::string::npos);
+  EXPECT_NE(message("action_mask_safety_min_scale: -0.1").find("action_mask_safety_min_scale"),
+            std::string::npos);
+  EXPECT_NE(message("action_mask_safety_min_scale: .nan").find("action_mask_safety_min_scale"),
+            std::string::npos);
+  EXPECT_NE(message("action_mask_follows_safety: often").find("action_mask_follows_safety"),
+            std::string::npos);
   EXPECT_NE(message("guide_topic: ''").find("guide_topic is empty"), std::string::npos);
   EXPECT_NE(message("odometry_topic: ''").find("odometry_topic is empty"), std::string::npos);
   EXPECT_NE(message("max_guide_age: 0").find("max_guide_age = 0"), std::string::npos);
@@ -107,6 +115,9 @@ TEST(PolicyConfig, TheActionMaskFollowsTheCardWithTheSafetySensorOffsets) {
   EXPECT_DOUBLE_EQ(config.mask.filter.stop_margin,
                    exploration::ActionMaskConfig{}.filter.stop_margin);
   EXPECT_DOUBLE_EQ(config.mask.filter.linear_deceleration, 2.0);
+  // ... and the mask follows the safety filter where it is on.
+  EXPECT_TRUE(config.action_mask_follows_safety);
+  EXPECT_DOUBLE_EQ(config.action_mask_safety_min_scale, 0.5);
 }
 
 TEST(PolicyConfig, ImagesBecomeFrames) {

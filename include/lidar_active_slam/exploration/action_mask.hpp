@@ -121,6 +121,17 @@ class ActionMasker {
   std::vector<std::uint64_t> keys_;
 };
 
+/// Makes a mask agree with the safety filter that will limit the command it chooses (policy_node,
+/// where the filter is on): each allowed action of the tables (linear-major, as
+/// ActionMasker::allowed) that `filter` would stop, or slow to less than `min_scale` of itself, is
+/// masked too, so that the policy picks among the commands that will be driven instead of choosing
+/// one the filter stops again and again. A disabled filter masks nothing. Returns how many actions
+/// it masked. Throws std::invalid_argument when `allowed` does not have linear x angular entries
+/// or min_scale is outside [0, 1].
+int maskWhatTheFilterLimits(const SafetyFilter& filter, const std::vector<double>& linear,
+                            const std::vector<double>& angular, double min_scale,
+                            std::vector<std::uint8_t>* allowed);
+
 /// Scan points (sensor frame, the sensor at `sensor_x, sensor_y, sensor_z` in base_link) between
 /// the filter's obstacle heights, in base_link (x0 y0 x1 y1 ...), appended to `out`.
 void appendObstaclePoints(const std::vector<common::LidarPoint>& points,

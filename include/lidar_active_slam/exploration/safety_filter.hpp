@@ -70,6 +70,11 @@ class SafetyFilter {
   /// The command to send instead of (linear, angular). A disabled filter passes it unchanged.
   SafeCommand limit(double linear, double angular) const;
 
+  /// Whether limit(linear, angular) would keep the command (not stopped, and at least `min_scale`
+  /// of it, in [0, 1]): the same verdict, looking only as far along the path as that slower
+  /// command needs to stop, so that a whole action table is checked in a fraction of the time
+  /// (maskWhatTheFilterLimits, every decision of policy_node).
+  bool keepsAtLeast(double linear, double angular, double min_scale) const;
   /// The farthest the filter looks along a path, m of arc: a command whose stopping distance is
   /// longer (about 6.9 m/s at the default 1 m/s^2 with people walking) is slowed to the speed that
   /// stops within it, so that a huge finite command costs a bounded path, never an unbounded one.

@@ -39,6 +39,12 @@ struct PolicyNodeConfig {
   /// and obstacle heights the safety filter's.
   std::string action_mask = "card";
   double action_mask_map_resolution = 0.4;  ///< m per local-map cell (occupancy_node's)
+  /// With the safety filter on, the mask (even a card's without one) also leaves out the actions
+  /// the filter would stop or slow below action_mask_safety_min_scale of themselves
+  /// (exploration::maskWhatTheFilterLimits): otherwise a policy trained with the looser mask keeps
+  /// choosing a command the filter stops, and the robot stands at a wall (make demo, 2026-12-18).
+  bool action_mask_follows_safety = true;
+  double action_mask_safety_min_scale = 0.5;  ///< in [0, 1]
   /// The mask's settings as used (built from the above by loadPolicyNodeConfig).
   exploration::ActionMaskConfig mask;
   /// A card with `inputs.map.guide: frontier_path` or `inputs.depth.guide: frontier_bearing`
