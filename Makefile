@@ -17,7 +17,7 @@ fuzz:
 soak:
 	@bash scripts/soak.sh
 
-# make demo PLANNER=frontier|policy (frontier by default until a trained policy explores),
+# make demo PLANNER=policy|frontier (policy, the shipped trained model, by default),
 # POSE_SOURCE=lio|ground_truth (lio by default: lio_node gives the pose the stack maps and plans with).
 demo:
 	@PLANNER=$(PLANNER) POSE_SOURCE=$(POSE_SOURCE) bash scripts/demo.sh

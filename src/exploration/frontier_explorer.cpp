@@ -390,52 +390,79 @@ ExplorerDecision FrontierExplorer::decide(double now, const Pose2D& pose, const 
   return out;
 }
 
+Obstacles FrontierExplorer::staticObstacles() const {
+  // Everything of the last decision but the people.
+  Obstacles statics;
+  statics.cell_size = obstacles_.cell_size;
+  statics.map_cells = obstacles_.map_cells;
+  const std::vector<std::uint8_t>& moving = tracker_.pointIsMoving();
+  for (std::size_t i = 0; i < obstacles_.scan.size(); ++i) {
+    if (i < moving.size() && moving[i] != 0) continue;
+    statics.scan.push_back(obstacles_.scan[i]);
+    if (i < unmapped_flags_.size() && unmapped_flags_[i] != 0) {
+      statics.unmapped.push_back(obstacles_.scan[i]);
+    }
+  }
+  return statics;
+}
+
+DodgeCommand FrontierExplorer::guard(double linear, double angular, const Pose2D& pose,
+                                     const std::vector<MovingObstacle>& people) const {
+  DodgeCommand out;
+  out.linear = linear;
+  out.angular = angular;
+  if (people.empty()) return out;
+  // Anyone near caps the speed.
+  for (const MovingObstacle& person : people) {
+    if (std::hypot(person.position.x - pose.x, person.position.y - pose.y) <=
+        config_.avoidance.slow_radius) {
+      out.linear =
+          std::clamp(out.linear, -config_.avoidance.slow_speed, config_.avoidance.slow_speed);
+      break;
+    }
+  }
+  const DodgeCommand d = dodgePeople(out.linear, out.angular, pose, people, staticObstacles(),
+                                     follower_, config_.avoidance);
+  if (d.dodged) return d;
+  out.clearance = d.clearance;
+  out.contact_time = d.contact_time;
+  return out;
+}
+
+DodgeCommand FrontierExplorer::guardAgainstPeople(double linear, double angular,
+                                                  const Pose2D& pose) const {
+  if (!config_.avoidance.enabled) {
+    DodgeCommand out;
+    out.linear = linear;
+    out.angular = angular;
+    return out;
+  }
+  return guard(linear, angular, pose, tracker_.moving());
+}
+
 void FrontierExplorer::avoidPeople(double now, const Pose2D& pose,
                                    const std::vector<Point2>& scan_obstacles,
                                    ExplorerDecision* out) {
   tracker_.update(now, pose, scan_obstacles, unmapped_flags_, config_.obstacle_range);
   const std::vector<MovingObstacle> people = tracker_.moving();
-  // One pass: a well-seen person starts the among-people memory; anyone near caps the speed.
-  bool near = false;
+  // A well-seen person starts the among-people memory.
   for (const MovingObstacle& person : people) {
     if (person.hits >= config_.avoidance.people_confirm_scans) last_person_seen_ = now;
-    near = near || std::hypot(person.position.x - pose.x, person.position.y - pose.y) <=
-                       config_.avoidance.slow_radius;
   }
-  if (near) {
-    out->linear =
-        std::clamp(out->linear, -config_.avoidance.slow_speed, config_.avoidance.slow_speed);
-  }
-  bool dodged = false;
-  if (!people.empty()) {
-    // The static world for the swept check of the ways out: everything but the people.
-    Obstacles statics;
-    statics.cell_size = obstacles_.cell_size;
-    statics.map_cells = obstacles_.map_cells;
-    const std::vector<std::uint8_t>& moving = tracker_.pointIsMoving();
-    for (std::size_t i = 0; i < scan_obstacles.size(); ++i) {
-      if (i < moving.size() && moving[i] != 0) continue;
-      statics.scan.push_back(scan_obstacles[i]);
-      if (i < unmapped_flags_.size() && unmapped_flags_[i] != 0) {
-        statics.unmapped.push_back(scan_obstacles[i]);
-      }
-    }
-    const DodgeCommand d =
-        dodgePeople(out->linear, out->angular, pose, people, statics, follower_, config_.avoidance);
-    if (d.dodged) {
-      out->linear = d.linear;
-      out->angular = d.angular;
-      out->dodged = dodged = true;
-      if (!dodging_) {
-        char text[120];
-        std::snprintf(text, sizeof(text),
-                      "stepping out of a moving obstacle's way (v %.2f, w %.2f, %.2f m predicted)",
-                      d.linear, d.angular, d.clearance);
-        out->note += out->note.empty() ? text : std::string("; ") + text;
-      }
+  const DodgeCommand d = guard(out->linear, out->angular, pose, people);
+  out->linear = d.linear;
+  out->angular = d.angular;
+  if (d.dodged) {
+    out->dodged = true;
+    if (!dodging_) {
+      char text[120];
+      std::snprintf(text, sizeof(text),
+                    "stepping out of a moving obstacle's way (v %.2f, w %.2f, %.2f m predicted)",
+                    d.linear, d.angular, d.clearance);
+      out->note += out->note.empty() ? text : std::string("; ") + text;
     }
   }
-  dodging_ = dodged;
+  dodging_ = d.dodged;
 }
 
 ExplorerDecision FrontierExplorer::explore(double now, const Pose2D& pose, const PlanningGrid& grid,

@@ -15,13 +15,16 @@ policy::PolicyConfig policyConfig(const std::string& card) {
 }  // namespace
 
 PolicyAgent::PolicyAgent(const std::string& model_card, std::optional<bool> action_mask,
-                         const ActionMaskConfig& mask_config)
+                         const ActionMaskConfig& mask_config, bool people_guard)
     : policy_(policyConfig(model_card)),
       encoder_(encoding::DepthImageConfig{}),
       masked_(action_mask.value_or(policy_.card().action_mask)),
-      masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions) {
+      masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions),
+      people_guard_(people_guard) {
   masker_.relaxWhenTrapped(policy_.card().anti_stall);
-  if (policy_.card().guided()) guide_ = std::make_unique<FrontierGuide>(FrontierExplorerConfig{});
+  if (policy_.card().guided() || people_guard_) {
+    guide_ = std::make_unique<FrontierGuide>(FrontierExplorerConfig{});
+  }
 }
 
 void PolicyAgent::reset(const HeadlessExploration& /*env*/) {
@@ -92,7 +95,15 @@ sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const Exploratio
   masked_decisions_ += d.masked ? 1 : 0;
   all_masked_decisions_ += d.all_masked ? 1 : 0;
   if (!d.ok) return sim::Twist2{};  // never drive blind
-  return sim::Twist2{d.linear_velocity, d.angular_velocity};
+  if (!people_guard_) return sim::Twist2{d.linear_velocity, d.angular_velocity};
+  const DodgeCommand guarded =
+      guide_->explorer().guardAgainstPeople(d.linear_velocity, d.angular_velocity, at);
+  if (guarded.dodged) {
+    ++dodged_decisions_;
+  } else if (guarded.linear != d.linear_velocity) {
+    ++slowed_decisions_;
+  }
+  return sim::Twist2{guarded.linear, guarded.angular};
 }
 
 }  // namespace lidar_active_slam::exploration

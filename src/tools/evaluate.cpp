@@ -39,7 +39,7 @@ const char* kUsage =
     "                --pose ground_truth|lio --output DIR [--model FILE] [--pedestrians FILE]\n"
     "                [--start X,Y,YAW|random] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
     "                [--safety-filter on|off] [--frontier-config FILE.yaml]\n"
-    "                [--action-mask card|on|off]\n"
+    "                [--action-mask card|on|off] [--people-guard on|off]\n"
     "  --start random: a seeded random collision-free start per run (seed + run), even when the\n"
     "  world has a start of its own.\n"
     "  --model: the policy's model card (default: models/trained_guided.yaml, the trained one)\n"
@@ -51,7 +51,10 @@ const char* kUsage =
     "  default, as in the paper); --frontier-config: frontier_node's parameters "
     "(config/frontier.yaml\n"
     "  layout) instead of the built-in defaults. --action-mask: the policy with the safety action\n"
-    "  mask (on), without (off), or as its model card says (card, the default).\n";
+    "  mask (on), without (off), or as its model card says (card, the default). --people-guard:\n"
+    "  the policy's commands slowed near walking people and replaced by a step out of their way\n"
+    "  (the frontier planner's people layer, beyond the paper; on by default, as in "
+    "policy_node).\n";
 
 struct Options {
   std::string world;
@@ -71,6 +74,7 @@ struct Options {
   std::string frontier_config;
   bool safety_filter = false;
   std::optional<bool> action_mask;  ///< unset: as the model card says
+  bool people_guard = true;
 };
 
 [[noreturn]] void fail(const std::string& why, int code = 1) {
@@ -145,6 +149,10 @@ Options parse(int argc, char** argv) {
       if (value != "on" && value != "off")
         fail("--safety-filter '" + value + "': must be on or off");
       o.safety_filter = value == "on";
+    } else if (flag == "--people-guard") {
+      if (value != "on" && value != "off")
+        fail("--people-guard '" + value + "': must be on or off");
+      o.people_guard = value == "on";
     } else if (flag == "--action-mask") {
       if (value == "on" || value == "off") {
         o.action_mask = value == "on";
@@ -267,7 +275,8 @@ int main(int argc, char** argv) {
     if (o.planner == "frontier") {
       agent = std::make_unique<exploration::FrontierAgent>(frontier_config);
     } else {
-      agent = std::make_unique<exploration::PolicyAgent>(o.model, o.action_mask);
+      agent = std::make_unique<exploration::PolicyAgent>(
+          o.model, o.action_mask, exploration::ActionMaskConfig{}, o.people_guard);
     }
   } catch (const std::exception& error) {
     fail(error.what());
@@ -319,6 +328,9 @@ int main(int argc, char** argv) {
     if (log != nullptr) std::setvbuf(log, nullptr, _IOLBF, 0);  // readable while it runs
     auto* frontier = dynamic_cast<exploration::FrontierAgent*>(agent.get());
     if (frontier != nullptr) frontier->setLog(log);
+    const auto* policy_agent = dynamic_cast<const exploration::PolicyAgent*>(agent.get());
+    const long dodged_before = policy_agent != nullptr ? policy_agent->dodgedDecisions() : 0;
+    const long slowed_before = policy_agent != nullptr ? policy_agent->slowedDecisions() : 0;
     const std::clock_t cpu_start = std::clock();
     const exploration::EpisodeResult r =
         exploration::runEpisode(env.get(), agent.get(), options, &record);
@@ -354,6 +366,12 @@ int main(int argc, char** argv) {
     line["collisions"] = r.collisions;
     line["hit"] = r.hit;
     line["safety_filter"] = o.safety_filter;
+    if (policy_agent != nullptr) {
+      line["people_guard"] = o.people_guard;
+      // Decisions the people guard replaced by a step out of the way, or slowed.
+      line["people_dodged_decisions"] = policy_agent->dodgedDecisions() - dodged_before;
+      line["people_slowed_decisions"] = policy_agent->slowedDecisions() - slowed_before;
+    }
     line["pose"] = o.pose;
     if (r.lio) {
       // How far the estimate the run was driven by had drifted from the ground truth (m).
@@ -381,6 +399,7 @@ int main(int argc, char** argv) {
   summary["planner"] = o.planner;
   summary.update(exploration::tableSummary(outcomes));
   summary["safety_filter"] = o.safety_filter;
+  if (o.planner == "policy") summary["people_guard"] = o.people_guard;
   summary["pose"] = o.pose;
   summary["collisions"] = collisions;
   std::cout << summary.dump() << std::endl;

@@ -102,12 +102,24 @@ class FrontierExplorer {
   const MovingObstacleTracker& tracker() const { return tracker_; }
   /// Whether the follower drives as among people (one seen within people_memory).
   bool amongPeople() const { return follower_.amongPeople(); }
+  /// The people layer of the last decide() over another planner's command (beyond the paper: a
+  /// guided policy, which has not learnt to keep out of the way of people who do not keep out of
+  /// its): capped at avoidance.slow_speed while a moving obstacle is within slow_radius, and
+  /// replaced by dodgePeople's way out when a person would come nearer than the clearance
+  /// (`dodged`), exactly as the explorer treats its own commands. Call it after decide() on the
+  /// same scan; unchanged while avoidance is off or nobody moving is tracked.
+  DodgeCommand guardAgainstPeople(double linear, double angular, const Pose2D& pose) const;
 
  private:
   ExplorerDecision explore(double now, const Pose2D& pose, const PlanningGrid& grid,
                            const std::vector<Point2>& scan_obstacles);
   void avoidPeople(double now, const Pose2D& pose, const std::vector<Point2>& scan_obstacles,
                    ExplorerDecision* out);
+  /// The speed cap near people and the dodge, for any command (the explorer's or another's).
+  DodgeCommand guard(double linear, double angular, const Pose2D& pose,
+                     const std::vector<MovingObstacle>& people) const;
+  /// The last decision's obstacles without the people.
+  Obstacles staticObstacles() const;
   void replan(double now, const Pose2D& pose, const PlanningGrid& grid, ExplorerDecision* out);
   void blacklistGoal(const std::string& why, ExplorerDecision* out);
   void startRecovery(double now, ExplorerDecision* out);

@@ -22,12 +22,20 @@ class PolicyAgent : public ExplorationAgent {
   /// Throws std::invalid_argument for a model card (and weights beside it) that do not load.
   /// `action_mask`: act with the safety action mask (ActionMasker on the mapper's grid and the
   /// step's scan, as ExplorationEnv::actionMask); unset: as the card says.
+  /// `people_guard` (beyond the paper): the guide's people layer over every command
+  /// (FrontierExplorer::guardAgainstPeople: slow near walking people, step out of their way); a
+  /// card without a guide gets a FrontierGuide for it.
   explicit PolicyAgent(const std::string& model_card,
                        std::optional<bool> action_mask = std::nullopt,
-                       const ActionMaskConfig& mask_config = ActionMaskConfig{});
+                       const ActionMaskConfig& mask_config = ActionMaskConfig{},
+                       bool people_guard = false);
   /// Decisions the mask changed, and those where it allowed nothing.
   long maskedDecisions() const { return masked_decisions_; }
   long allMaskedDecisions() const { return all_masked_decisions_; }
+  /// Decisions the people guard replaced (a dodge) or slowed.
+  long dodgedDecisions() const { return dodged_decisions_; }
+  long slowedDecisions() const { return slowed_decisions_; }
+  bool peopleGuard() const { return people_guard_; }
   void reset(const HeadlessExploration& env) override;
   sim::Twist2 decide(const HeadlessExploration& env, const ExplorationStep& step) override;
 
@@ -39,10 +47,13 @@ class PolicyAgent : public ExplorationAgent {
   policy::Frame frame_;
   bool masked_ = false;
   ActionMasker masker_;
-  std::unique_ptr<FrontierGuide> guide_;  ///< for a card with `inputs.map.guide` only
+  std::unique_ptr<FrontierGuide> guide_;  ///< for a guided card or the people guard
   std::vector<float> mask_points_;
   long masked_decisions_ = 0;
   long all_masked_decisions_ = 0;
+  bool people_guard_ = false;
+  long dodged_decisions_ = 0;
+  long slowed_decisions_ = 0;
 };
 
 }  // namespace lidar_active_slam::exploration
