@@ -242,6 +242,53 @@ TEST(FrontierExplorer, DrivesSlowlyNearPeopleAndAsAmongPeopleForAWhileAfter) {
   EXPECT_FALSE(brief.amongPeople());
 }
 
+TEST(FrontierExplorer, GuardsAnotherPlannersCommandAgainstPeopleAsItsOwn) {
+  // A person walking head-on at the robot (from 2.6 m ahead at 0.7 m/s): another planner's
+  // command straight at them is slowed and then replaced by a step out of the way, exactly as the
+  // explorer treats its own; nobody about, or avoidance off, leaves the command as it is.
+  FrontierExplorerConfig config;
+  FrontierExplorer explorer(config);
+  const PlanningGrid g = room(true);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  explorer.decide(0.0, pose, g, {});
+  const DodgeCommand free = explorer.guardAgainstPeople(1.5, 0.2, pose);
+  EXPECT_FALSE(free.dodged);
+  EXPECT_DOUBLE_EQ(free.linear, 1.5);
+  EXPECT_DOUBLE_EQ(free.angular, 0.2);
+  bool dodged = false;
+  bool slowed = false;
+  for (int i = 1; i <= 12; ++i) {
+    const double t = 0.1 * i;
+    const ExplorerDecision own = explorer.decide(t, pose, g, personAhead(2.6 - 0.07 * i));
+    const DodgeCommand guarded = explorer.guardAgainstPeople(1.5, 0.0, pose);
+    if (explorer.tracker().moving().empty()) continue;
+    EXPECT_LE(std::abs(guarded.linear), std::max(config.avoidance.slow_speed, 1.5) + 1e-9);
+    if (!guarded.dodged) {
+      EXPECT_LE(guarded.linear, config.avoidance.slow_speed + 1e-9) << "t " << t;
+      slowed = true;
+    } else {
+      dodged = true;
+      // Its way out keeps more room than driving on at the person.
+      const std::vector<MovingObstacle> people = explorer.tracker().moving();
+      EXPECT_GT(predictedClearance(guarded.linear, guarded.angular, pose, people, config.avoidance,
+                                   config.follower),
+                predictedClearance(config.avoidance.slow_speed, 0.0, pose, people, config.avoidance,
+                                   config.follower))
+          << "t " << t;
+    }
+    (void)own;
+  }
+  EXPECT_TRUE(slowed || dodged) << "the person was never tracked as moving";
+  EXPECT_TRUE(dodged);
+  FrontierExplorerConfig off = config;
+  off.avoidance.enabled = false;
+  FrontierExplorer blind(off);
+  for (int i = 0; i <= 12; ++i) blind.decide(0.1 * i, pose, g, personAhead(2.6 - 0.07 * i));
+  const DodgeCommand unguarded = blind.guardAgainstPeople(1.5, 0.0, pose);
+  EXPECT_FALSE(unguarded.dodged);
+  EXPECT_DOUBLE_EQ(unguarded.linear, 1.5);
+}
+
 TEST(FrontierExplorer, TimeSpentSteppingOutOfPeoplesWayIsNoLackOfProgress) {
   // env-4: people kept a robot dodging at a junction for 20 s and its goal was blacklisted as
   // if unreachable; every frontier left then was, and it stopped at rho 0.85.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lidar_active_slam/exploration/policy_agent.hpp"
 #include "lidar_active_slam/sim/procedural_world.hpp"
 
 namespace lidar_active_slam::exploration {
@@ -34,6 +35,36 @@ TEST(HeadlessExploration, TheFrontierAgentExploresASmallWorldWithoutTouchingAnyt
   if (r.success) {
     EXPECT_GE(r.rho, 0.9);
   }
+}
+
+TEST(HeadlessExploration, ThePeopleGuardSlowsAndStepsThePolicyOutOfPeoplesWay) {
+  // evaluate --people-guard on: the shipped guided policy among people walking corridor loops;
+  // the guide's people layer changes some of its commands, and with the guard off none is.
+  sim::ProceduralWorldConfig procedural;
+  procedural.size_x = 20.0;
+  procedural.size_y = 20.0;
+  procedural.seed = 5;
+  procedural.pedestrians = 3;
+  auto world = std::make_shared<sim::World>(sim::generateProceduralWorld(procedural));
+  ASSERT_FALSE(world->pedestrians.empty());
+  mapping::OccupancyMapperConfig mapper;
+  mapper.octomap.enabled = false;
+  const std::string card = std::string(LAS_SOURCE_DIR) + "/models/trained_guided.yaml";
+  long changed[2] = {0, 0};
+  for (const bool guard : {false, true}) {
+    HeadlessExploration env(sim::SimConfig{}, mapper);
+    env.reset(world, *world->start, 1, 0.0);
+    PolicyAgent agent(card, std::nullopt, ActionMaskConfig{}, guard);
+    EXPECT_EQ(agent.peopleGuard(), guard);
+    RunRecord record;
+    EpisodeOptions options;
+    options.time_limit = 40.0;
+    const EpisodeResult r = runEpisode(&env, &agent, options, &record);
+    EXPECT_GT(r.trajectory_length, 2.0);
+    changed[guard ? 1 : 0] = agent.dodgedDecisions() + agent.slowedDecisions();
+  }
+  EXPECT_EQ(changed[0], 0);
+  EXPECT_GT(changed[1], 0) << "nobody came near in 40 s: the test world needs its people nearer";
 }
 
 TEST(HeadlessExploration, TheLioEstimateDrivesAShortRunAndItsDriftIsReported) {
