@@ -1,6 +1,9 @@
 #include "lidar_active_slam/exploration/policy_agent.hpp"
 
 #include <cmath>
+#include <stdexcept>
+
+#include "lidar_active_slam/common/config_error.hpp"
 
 namespace lidar_active_slam::exploration {
 
@@ -14,15 +17,31 @@ policy::PolicyConfig policyConfig(const std::string& card) {
 
 }  // namespace
 
+std::string StallFallbackConfig::validate() const {
+  if (!(window > 0.0) || !std::isfinite(window)) {
+    return common::badValue("window", window, "must be > 0 s");
+  }
+  if (!(distance > 0.0) || !std::isfinite(distance)) {
+    return common::badValue("distance", distance, "must be > 0 m");
+  }
+  if (!(takeover > 0.0) || !std::isfinite(takeover)) {
+    return common::badValue("takeover", takeover, "must be > 0 s");
+  }
+  return "";
+}
+
 PolicyAgent::PolicyAgent(const std::string& model_card, std::optional<bool> action_mask,
-                         const ActionMaskConfig& mask_config, bool people_guard)
+                         const ActionMaskConfig& mask_config, bool people_guard,
+                         const StallFallbackConfig& stall_fallback)
     : policy_(policyConfig(model_card)),
       encoder_(encoding::DepthImageConfig{}),
       masked_(action_mask.value_or(policy_.card().action_mask)),
       masker_(mask_config, policy_.card().linear_actions, policy_.card().angular_actions),
-      people_guard_(people_guard) {
+      people_guard_(people_guard),
+      stall_fallback_(stall_fallback.enabled),
+      stall_(stall_fallback) {
   masker_.relaxWhenTrapped(policy_.card().anti_stall);
-  if (policy_.card().guided() || people_guard_) {
+  if (policy_.card().guided() || people_guard_ || stall_fallback_) {
     guide_ = std::make_unique<FrontierGuide>(FrontierExplorerConfig{});
   }
 }
@@ -31,6 +50,35 @@ void PolicyAgent::reset(const HeadlessExploration& /*env*/) {
   policy_.reset();
   masker_.forgetReturns();
   if (guide_) guide_->reset();
+  stall_.reset();
+}
+
+StallWatch::StallWatch(const StallFallbackConfig& config) : config_(config) {
+  const std::string why = config_.validate();
+  if (!why.empty()) throw std::invalid_argument("stall fallback: " + why);
+}
+
+void StallWatch::reset() {
+  anchor_time_ = -1.0;
+  takeover_until_ = -1.0;
+}
+
+bool StallWatch::update(double now, double x, double y) {
+  if (!config_.enabled) return false;
+  if (now < takeover_until_) return true;
+  if (takeover_until_ >= 0.0 || anchor_time_ < 0.0 ||
+      std::hypot(x - anchor_x_, y - anchor_y_) > config_.distance) {
+    // A takeover just ended, a new episode, or progress: the stall clock starts again here.
+    takeover_until_ = -1.0;
+    anchor_x_ = x;
+    anchor_y_ = y;
+    anchor_time_ = now;
+    return false;
+  }
+  if (now - anchor_time_ < config_.window) return false;
+  takeover_until_ = now + config_.takeover;
+  ++takeovers_;
+  return true;
 }
 
 sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const ExplorationStep& step) {
@@ -95,6 +143,11 @@ sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const Exploratio
   masked_decisions_ += d.masked ? 1 : 0;
   all_masked_decisions_ += d.all_masked ? 1 : 0;
   if (!d.ok) return sim::Twist2{};  // never drive blind
+  if (stall_.update(step.time, step.estimate.x, step.estimate.y)) {
+    // The explorer's own command, its people layer already in it.
+    ++fallback_decisions_;
+    return sim::Twist2{guide_->decision().linear, guide_->decision().angular};
+  }
   if (!people_guard_) return sim::Twist2{d.linear_velocity, d.angular_velocity};
   const DodgeCommand guarded =
       guide_->explorer().guardAgainstPeople(d.linear_velocity, d.angular_velocity, at);

@@ -40,6 +40,7 @@ const char* kUsage =
     "                [--start X,Y,YAW|random] [--explorable-area M2] [--model-path DIR1:DIR2]\n"
     "                [--safety-filter on|off] [--frontier-config FILE.yaml]\n"
     "                [--action-mask card|on|off] [--people-guard on|off]\n"
+    "                [--stall-fallback on|off]\n"
     "  --start random: a seeded random collision-free start per run (seed + run), even when the\n"
     "  world has a start of its own.\n"
     "  --model: the policy's model card (default: models/trained_guided.yaml, the trained one)\n"
@@ -53,8 +54,15 @@ const char* kUsage =
     "  layout) instead of the built-in defaults. --action-mask: the policy with the safety action\n"
     "  mask (on), without (off), or as its model card says (card, the default). --people-guard:\n"
     "  the policy's commands slowed near walking people and replaced by a step out of their way\n"
-    "  (the frontier planner's people layer, beyond the paper; on by default, as in "
-    "policy_node).\n";
+    "  (the frontier planner's people layer, beyond the paper; off by default: policy_node has\n"
+    "  no such layer yet). --stall-fallback: the guide's explorer drives for 10 s whenever the\n"
+    "  robot has not moved 0.5 m in 15 s under the policy (beyond the paper; off by default).\n";
+
+exploration::StallFallbackConfig stallFallback(bool on) {
+  exploration::StallFallbackConfig c;
+  c.enabled = on;
+  return c;
+}
 
 struct Options {
   std::string world;
@@ -74,7 +82,8 @@ struct Options {
   std::string frontier_config;
   bool safety_filter = false;
   std::optional<bool> action_mask;  ///< unset: as the model card says
-  bool people_guard = true;
+  bool people_guard = false;
+  bool stall_fallback = false;
 };
 
 [[noreturn]] void fail(const std::string& why, int code = 1) {
@@ -153,6 +162,10 @@ Options parse(int argc, char** argv) {
       if (value != "on" && value != "off")
         fail("--people-guard '" + value + "': must be on or off");
       o.people_guard = value == "on";
+    } else if (flag == "--stall-fallback") {
+      if (value != "on" && value != "off")
+        fail("--stall-fallback '" + value + "': must be on or off");
+      o.stall_fallback = value == "on";
     } else if (flag == "--action-mask") {
       if (value == "on" || value == "off") {
         o.action_mask = value == "on";
@@ -276,7 +289,8 @@ int main(int argc, char** argv) {
       agent = std::make_unique<exploration::FrontierAgent>(frontier_config);
     } else {
       agent = std::make_unique<exploration::PolicyAgent>(
-          o.model, o.action_mask, exploration::ActionMaskConfig{}, o.people_guard);
+          o.model, o.action_mask, exploration::ActionMaskConfig{}, o.people_guard,
+          stallFallback(o.stall_fallback));
     }
   } catch (const std::exception& error) {
     fail(error.what());
@@ -331,6 +345,8 @@ int main(int argc, char** argv) {
     const auto* policy_agent = dynamic_cast<const exploration::PolicyAgent*>(agent.get());
     const long dodged_before = policy_agent != nullptr ? policy_agent->dodgedDecisions() : 0;
     const long slowed_before = policy_agent != nullptr ? policy_agent->slowedDecisions() : 0;
+    const long fallback_before = policy_agent != nullptr ? policy_agent->fallbackDecisions() : 0;
+    const long takeovers_before = policy_agent != nullptr ? policy_agent->fallbackTakeovers() : 0;
     const std::clock_t cpu_start = std::clock();
     const exploration::EpisodeResult r =
         exploration::runEpisode(env.get(), agent.get(), options, &record);
@@ -371,6 +387,10 @@ int main(int argc, char** argv) {
       // Decisions the people guard replaced by a step out of the way, or slowed.
       line["people_dodged_decisions"] = policy_agent->dodgedDecisions() - dodged_before;
       line["people_slowed_decisions"] = policy_agent->slowedDecisions() - slowed_before;
+      line["stall_fallback"] = o.stall_fallback;
+      // Decisions the explorer drove instead of the policy, and how often it took over.
+      line["fallback_decisions"] = policy_agent->fallbackDecisions() - fallback_before;
+      line["fallback_takeovers"] = policy_agent->fallbackTakeovers() - takeovers_before;
     }
     line["pose"] = o.pose;
     if (r.lio) {
@@ -399,7 +419,10 @@ int main(int argc, char** argv) {
   summary["planner"] = o.planner;
   summary.update(exploration::tableSummary(outcomes));
   summary["safety_filter"] = o.safety_filter;
-  if (o.planner == "policy") summary["people_guard"] = o.people_guard;
+  if (o.planner == "policy") {
+    summary["people_guard"] = o.people_guard;
+    summary["stall_fallback"] = o.stall_fallback;
+  }
   summary["pose"] = o.pose;
   summary["collisions"] = collisions;
   std::cout << summary.dump() << std::endl;

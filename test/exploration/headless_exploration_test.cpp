@@ -1,5 +1,8 @@
 #include "lidar_active_slam/exploration/headless_exploration.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 #include "lidar_active_slam/exploration/policy_agent.hpp"
@@ -65,6 +68,49 @@ TEST(HeadlessExploration, ThePeopleGuardSlowsAndStepsThePolicyOutOfPeoplesWay) {
   }
   EXPECT_EQ(changed[0], 0);
   EXPECT_GT(changed[1], 0) << "nobody came near in 40 s: the test world needs its people nearer";
+}
+
+TEST(StallWatch, TheExplorerTakesOverAfterTheWindowWithoutProgressForTheTakeover) {
+  StallFallbackConfig config;
+  config.enabled = true;
+  config.window = 15.0;
+  config.distance = 0.5;
+  config.takeover = 10.0;
+  StallWatch watch(config);
+  // Turning on the spot (no progress) from t = 0: the policy until 15 s, the explorer until 25 s.
+  double first = -1.0;
+  double last = -1.0;
+  for (int i = 0; i <= 300; ++i) {
+    const double t = 0.1 * i;
+    if (watch.update(t, 1.0, 2.0)) {
+      if (first < 0.0) first = t;
+      last = t;
+    }
+  }
+  EXPECT_NEAR(first, 15.0, 0.051);
+  EXPECT_NEAR(last, 24.9, 0.051);
+  EXPECT_EQ(watch.takeovers(), 1);
+  // Progress keeps the explorer out: 0.6 m every 10 s never stalls.
+  StallWatch moving(config);
+  for (int i = 0; i <= 1000; ++i) {
+    EXPECT_FALSE(moving.update(0.1 * i, 0.006 * i, 0.0)) << 0.1 * i;
+  }
+  // Off: never; a bad config is refused by name.
+  StallFallbackConfig off = config;
+  off.enabled = false;
+  StallWatch never(off);
+  for (int i = 0; i <= 400; ++i) EXPECT_FALSE(never.update(0.1 * i, 0.0, 0.0));
+  StallFallbackConfig bad = config;
+  bad.window = 0.0;
+  EXPECT_THROW(StallWatch{bad}, std::invalid_argument);
+  bad = config;
+  bad.takeover = std::nan("");
+  EXPECT_THROW(StallWatch{bad}, std::invalid_argument);
+  // A new episode starts the clock afresh.
+  watch.reset();
+  EXPECT_FALSE(watch.update(100.0, 5.0, 5.0));
+  EXPECT_FALSE(watch.update(114.0, 5.0, 5.0));
+  EXPECT_TRUE(watch.update(115.0, 5.0, 5.0));
 }
 
 TEST(HeadlessExploration, TheLioEstimateDrivesAShortRunAndItsDriftIsReported) {

@@ -15,6 +15,38 @@
 
 namespace lidar_active_slam::exploration {
 
+/// The explorer taking over from a policy that has stalled (beyond the paper): when the robot has
+/// not moved `distance` m from where it was for `window` s (turning on the spot, a trap, a
+/// standstill), the guide's own decision drives for `takeover` s, then the policy again.
+struct StallFallbackConfig {
+  bool enabled = false;
+  double window = 15.0;    ///< s
+  double distance = 0.5;   ///< m
+  double takeover = 10.0;  ///< s
+  /// Empty when usable, else "field = value: rule".
+  std::string validate() const;
+};
+
+/// The stall clock of StallFallbackConfig: update() once per decision with the robot's position
+/// says whether the explorer drives this decision.
+class StallWatch {
+ public:
+  /// Throws std::invalid_argument when config.validate() complains.
+  explicit StallWatch(const StallFallbackConfig& config);
+  bool update(double now, double x, double y);
+  /// A new episode: the clock starts at the next update.
+  void reset();
+  long takeovers() const { return takeovers_; }
+
+ private:
+  StallFallbackConfig config_;
+  double anchor_x_ = 0.0;
+  double anchor_y_ = 0.0;
+  double anchor_time_ = -1.0;     ///< s; < 0: set at the next update
+  double takeover_until_ = -1.0;  ///< s
+  long takeovers_ = 0;
+};
+
 /// The D3QN policy as an evaluation agent: the scan's depth image and the mapper's local map go
 /// into its stacks, one decision per step (what policy_node does on ROS).
 class PolicyAgent : public ExplorationAgent {
@@ -24,11 +56,13 @@ class PolicyAgent : public ExplorationAgent {
   /// step's scan, as ExplorationEnv::actionMask); unset: as the card says.
   /// `people_guard` (beyond the paper): the guide's people layer over every command
   /// (FrontierExplorer::guardAgainstPeople: slow near walking people, step out of their way); a
-  /// card without a guide gets a FrontierGuide for it.
+  /// card without a guide gets a FrontierGuide for it. `stall_fallback`: see StallFallbackConfig
+  /// (throws std::invalid_argument when it does not validate).
   explicit PolicyAgent(const std::string& model_card,
                        std::optional<bool> action_mask = std::nullopt,
                        const ActionMaskConfig& mask_config = ActionMaskConfig{},
-                       bool people_guard = false);
+                       bool people_guard = false,
+                       const StallFallbackConfig& stall_fallback = StallFallbackConfig{});
   /// Decisions the mask changed, and those where it allowed nothing.
   long maskedDecisions() const { return masked_decisions_; }
   long allMaskedDecisions() const { return all_masked_decisions_; }
@@ -36,6 +70,9 @@ class PolicyAgent : public ExplorationAgent {
   long dodgedDecisions() const { return dodged_decisions_; }
   long slowedDecisions() const { return slowed_decisions_; }
   bool peopleGuard() const { return people_guard_; }
+  /// Decisions the explorer drove (the stall fallback), and how often it took over.
+  long fallbackDecisions() const { return fallback_decisions_; }
+  long fallbackTakeovers() const { return stall_.takeovers(); }
   void reset(const HeadlessExploration& env) override;
   sim::Twist2 decide(const HeadlessExploration& env, const ExplorationStep& step) override;
 
@@ -54,6 +91,9 @@ class PolicyAgent : public ExplorationAgent {
   bool people_guard_ = false;
   long dodged_decisions_ = 0;
   long slowed_decisions_ = 0;
+  bool stall_fallback_ = false;
+  StallWatch stall_;
+  long fallback_decisions_ = 0;
 };
 
 }  // namespace lidar_active_slam::exploration
