@@ -55,3 +55,12 @@ guide_topic: /frontier_node/plan     # nav_msgs/Path (frontier_node's ~plan)
 odometry_topic: /lio/odometry        # nav_msgs/Odometry of base_link (frontier_node's)
 max_guide_age: 2.0                   # s; an older plan is not drawn, > 0
 max_guide_pose_age: 0.5              # s; an older pose is not drawn (looser than max_input_age), > 0
+# A guided card only (beyond the paper): when the odometry has not moved stall_distance m in
+# stall_window s under the policy, frontier_node's own command (its ~advice) drives for
+# stall_takeover s; advice older than max_advice_age is not driven.
+stall_fallback: true
+stall_window: 15.0                   # s, > 0
+stall_distance: 0.5                  # m, > 0
+stall_takeover: 10.0                 # s, > 0
+advice_topic: /frontier_node/advice  # geometry_msgs/TwistStamped (frontier_node's ~advice, drive: false)
+max_advice_age: 0.3                  # s, > 0

@@ -1,4 +1,4 @@
-# Trained by train_policy (weights of runs/guided_bearing_seed4): iteration 180544, 44632 updates, 434 episodes, config models/compact_guided_bearing.yaml card.
+# Trained by train_policy (weights of runs/guided_large_seed5): iteration 172000, 42496 updates, 147 episodes, config models/compact_guided_bearing.yaml card.
 # compact_guided.yaml with the guide in the depth image as well: the top row of every depth
 # image reads -80 m (normalised -1) in the columns towards the explorer's path 0.8-3 m ahead of
 # the robot (exploration::drawGuideBearing), a bearing to steer by at the image's 1.4 degree

@@ -1,9 +1,6 @@
 #include "lidar_active_slam/exploration/policy_agent.hpp"
 
 #include <cmath>
-#include <stdexcept>
-
-#include "lidar_active_slam/common/config_error.hpp"
 
 namespace lidar_active_slam::exploration {
 
@@ -16,19 +13,6 @@ policy::PolicyConfig policyConfig(const std::string& card) {
 }
 
 }  // namespace
-
-std::string StallFallbackConfig::validate() const {
-  if (!(window > 0.0) || !std::isfinite(window)) {
-    return common::badValue("window", window, "must be > 0 s");
-  }
-  if (!(distance > 0.0) || !std::isfinite(distance)) {
-    return common::badValue("distance", distance, "must be > 0 m");
-  }
-  if (!(takeover > 0.0) || !std::isfinite(takeover)) {
-    return common::badValue("takeover", takeover, "must be > 0 s");
-  }
-  return "";
-}
 
 PolicyAgent::PolicyAgent(const std::string& model_card, std::optional<bool> action_mask,
                          const ActionMaskConfig& mask_config, bool people_guard,
@@ -51,34 +35,6 @@ void PolicyAgent::reset(const HeadlessExploration& /*env*/) {
   masker_.forgetReturns();
   if (guide_) guide_->reset();
   stall_.reset();
-}
-
-StallWatch::StallWatch(const StallFallbackConfig& config) : config_(config) {
-  const std::string why = config_.validate();
-  if (!why.empty()) throw std::invalid_argument("stall fallback: " + why);
-}
-
-void StallWatch::reset() {
-  anchor_time_ = -1.0;
-  takeover_until_ = -1.0;
-}
-
-bool StallWatch::update(double now, double x, double y) {
-  if (!config_.enabled) return false;
-  if (now < takeover_until_) return true;
-  if (takeover_until_ >= 0.0 || anchor_time_ < 0.0 ||
-      std::hypot(x - anchor_x_, y - anchor_y_) > config_.distance) {
-    // A takeover just ended, a new episode, or progress: the stall clock starts again here.
-    takeover_until_ = -1.0;
-    anchor_x_ = x;
-    anchor_y_ = y;
-    anchor_time_ = now;
-    return false;
-  }
-  if (now - anchor_time_ < config_.window) return false;
-  takeover_until_ = now + config_.takeover;
-  ++takeovers_;
-  return true;
 }
 
 sim::Twist2 PolicyAgent::decide(const HeadlessExploration& env, const ExplorationStep& step) {

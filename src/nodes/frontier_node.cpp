@@ -1,7 +1,8 @@
 // frontier_node: nearest-frontier exploration on ROS: /map, the robot's odometry and the latest
 // LiDAR scan in, /cmd_vel at control_rate out. All decisions are exploration::FrontierExplorer's.
 // With drive: false it only guides (policy_node's guided card): it plans and publishes its plan
-// at every decision, and /cmd_vel is not even advertised.
+// and the command it would drive (~advice, geometry_msgs/TwistStamped, for policy_node's stall
+// fallback) at every decision, and /cmd_vel is not even advertised.
 #include <cmath>
 #include <exception>
 #include <map>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
@@ -34,6 +36,8 @@ class FrontierNode {
         config_.plan_topic.rfind("~", 0) == 0 ? config_.plan_topic.substr(1) : config_.plan_topic;
     if (config_.drive) cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
     plan_ = plan_nh.advertise<nav_msgs::Path>(plan_topic, 1, true);
+    // A guide's own command at every decision (policy_node's stall fallback drives it).
+    if (!config_.drive) advice_ = private_nh.advertise<geometry_msgs::TwistStamped>("advice", 5);
     map_sub_ = nh.subscribe(config_.map_topic, 1, &FrontierNode::onMap, this);
     odom_sub_ = nh.subscribe(config_.odometry_topic, 20, &FrontierNode::onOdometry, this);
     cloud_sub_ = nh.subscribe(config_.cloud_topic, 2, &FrontierNode::onCloud, this);
@@ -48,9 +52,9 @@ class FrontierNode {
       ROS_INFO("frontier_node: driving (commands on %s)", config_.cmd_vel_topic.c_str());
     } else {
       ROS_INFO(
-          "frontier_node: guide only (drive: false): the plan on %s at every decision, "
-          "nothing on %s",
-          plan_.getTopic().c_str(), config_.cmd_vel_topic.c_str());
+          "frontier_node: guide only (drive: false): the plan on %s and its own command on %s "
+          "at every decision, nothing on %s",
+          plan_.getTopic().c_str(), advice_.getTopic().c_str(), config_.cmd_vel_topic.c_str());
     }
   }
 
@@ -166,6 +170,13 @@ class FrontierNode {
     // A guide's plan is sent every decision, so that its stamp tells the policy the guide is
     // alive (no replanning while recovering, up to recovery_rotate_time + recovery_backoff_time).
     if (d.replanned || !config_.drive) publishPlan();
+    if (!config_.drive) {
+      geometry_msgs::TwistStamped advice;
+      advice.header.stamp = ros::Time(now);
+      advice.header.frame_id = "base_link";
+      advice.twist = twist;
+      advice_.publish(advice);
+    }
   }
 
   // The plan as exploration::FrontierGuide draws it: empty without a plan and once done.
@@ -223,6 +234,7 @@ class FrontierNode {
   std::size_t refused_clouds_ = 0;
   ros::Publisher cmd_vel_;
   ros::Publisher plan_;
+  ros::Publisher advice_;
   ros::Subscriber map_sub_;
   ros::Subscriber odom_sub_;
   ros::Subscriber cloud_sub_;

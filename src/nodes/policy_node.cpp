@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
@@ -24,6 +25,7 @@
 #include "lidar_active_slam/common/input_watch.hpp"
 #include "lidar_active_slam/exploration/action_mask.hpp"
 #include "lidar_active_slam/exploration/safety_filter.hpp"
+#include "lidar_active_slam/exploration/stall_watch.hpp"
 #include "lidar_active_slam/policy/policy_controller.hpp"
 #include "lidar_active_slam/ros/guide_conversion.hpp"
 #include "lidar_active_slam/ros/policy_params.hpp"
@@ -45,7 +47,9 @@ class PolicyNode {
         map_guided_(policy_.card().map_input.guide == "frontier_path"),
         depth_guided_(policy_.card().depth_input.guide == "frontier_bearing"),
         guided_(map_guided_ || depth_guided_),
-        watch_(config.input_silence_warning, 10.0 * config.input_silence_warning) {
+        watch_(config.input_silence_warning, 10.0 * config.input_silence_warning),
+        stall_fallback_(guided_ && config.stall_fallback),
+        stall_(stallConfig(config, stall_fallback_)) {
     masker_.relaxWhenTrapped(policy_.card().anti_stall);
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
     decision_ = nh.advertise<lidar_active_slam::PolicyDecision>(config_.decision_topic, 5);
@@ -57,6 +61,9 @@ class PolicyNode {
     if (guided_) {
       guide_sub_ = nh.subscribe(config_.guide_topic, 2, &PolicyNode::onGuide, this);
       odom_sub_ = nh.subscribe(config_.odometry_topic, 20, &PolicyNode::onOdometry, this);
+    }
+    if (stall_fallback_) {
+      advice_sub_ = nh.subscribe(config_.advice_topic, 5, &PolicyNode::onAdvice, this);
     }
     const double start = ros::WallTime::now().toSec();
     watch_.watch(config_.depth_topic, "sensor_msgs/Image 32FC1 depth images (depth_image_node)",
@@ -94,6 +101,13 @@ class PolicyNode {
       ROS_INFO("policy_node: guided card: the plan on %s drawn around the pose on %s into %s",
                config_.guide_topic.c_str(), config_.odometry_topic.c_str(), into.c_str());
     }
+    if (stall_fallback_) {
+      ROS_INFO(
+          "policy_node: stall fallback on: frontier_node's command on %s drives for %.1f s when "
+          "the pose has not moved %.2f m in %.1f s",
+          config_.advice_topic.c_str(), config_.stall_takeover, config_.stall_distance,
+          config_.stall_window);
+    }
   }
 
  private:
@@ -112,6 +126,52 @@ class PolicyNode {
       ++refused_maps_;
       warn("local map refused (" + std::to_string(refused_maps_) + " so far): " + why);
     }
+  }
+
+  static exploration::StallFallbackConfig stallConfig(const ros_conversions::PolicyNodeConfig& c,
+                                                      bool enabled) {
+    exploration::StallFallbackConfig stall;
+    stall.enabled = enabled;
+    stall.window = c.stall_window;
+    stall.distance = c.stall_distance;
+    stall.takeover = c.stall_takeover;
+    return stall;
+  }
+
+  void onAdvice(const geometry_msgs::TwistStamped::ConstPtr& msg) {
+    if (!std::isfinite(msg->twist.linear.x) || !std::isfinite(msg->twist.angular.z)) {
+      warn("advice refused (" + std::to_string(++refused_advice_) + " so far) on " +
+           config_.advice_topic + ": not a number");
+      return;
+    }
+    advice_ = msg;
+    advice_time_ = now();
+  }
+
+  // The stall fallback on a decision the policy would drive: while the odometry shows no progress
+  // for stall_window s, frontier_node's latest command drives for stall_takeover s instead.
+  void fallBackWhenStalled(policy::DriveCommand* command) {
+    if (!stall_fallback_ || command->stop || !odometry_) return;
+    const double time = now();
+    if (time < odometry_time_ || time - odometry_time_ > config_.max_guide_pose_age) return;
+    exploration::Pose2D pose;
+    if (!ros_conversions::poseFromOdometry(*odometry_, &pose).empty()) return;
+    const bool stalled = stall_.update(time, pose.x, pose.y);
+    if (!stalled) {
+      took_over_ = false;
+      return;
+    }
+    if (!advice_ || time < advice_time_ || time - advice_time_ > config_.max_advice_age) {
+      warn("stalled, but no fresh advice on " + config_.advice_topic + ": the policy drives on");
+      return;
+    }
+    if (!took_over_) {
+      ROS_INFO("policy_node: stalled (%.2f m in %.1f s): frontier_node's command drives for %.1f s",
+               config_.stall_distance, config_.stall_window, config_.stall_takeover);
+    }
+    took_over_ = true;
+    command->linear = advice_->twist.linear.x;
+    command->angular = advice_->twist.angular.z;
   }
 
   void onGuide(const nav_msgs::Path::ConstPtr& msg) {
@@ -240,6 +300,7 @@ class PolicyNode {
       policy::Frame frame = ros_conversions::frameFromImageMsg(*msg);
       if (depth_guided_) drawBearing(&frame);
       command = controller_.onDepthImage(frame, now(), actionMask());
+      fallBackWhenStalled(&command);
     } catch (const std::invalid_argument& error) {
       ++refused_depth_;
       command.publish = true;
@@ -400,6 +461,13 @@ class PolicyNode {
   std::size_t refused_guides_ = 0;
   std::map<std::string, ros::WallTime> last_warning_;
   common::InputWatch watch_;
+  bool stall_fallback_ = false;
+  exploration::StallWatch stall_;
+  geometry_msgs::TwistStamped::ConstPtr advice_;
+  double advice_time_ = -1.0;
+  std::size_t refused_advice_ = 0;
+  bool took_over_ = false;
+  ros::Subscriber advice_sub_;
   ros::WallTimer watch_timer_;
 };
 

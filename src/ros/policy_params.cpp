@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "lidar_active_slam/common/config_error.hpp"
+#include "lidar_active_slam/exploration/stall_watch.hpp"
 #include "lidar_active_slam/policy/policy_controller.hpp"
 #include "lidar_active_slam/ros/image_conversion.hpp"
 #include "lidar_active_slam/ros/safety_params.hpp"
@@ -39,6 +40,12 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   params.get("odometry_topic", &config.odometry_topic);
   params.get("max_guide_age", &config.max_guide_age);
   params.get("max_guide_pose_age", &config.max_guide_pose_age);
+  params.get("stall_fallback", &config.stall_fallback);
+  params.get("stall_window", &config.stall_window);
+  params.get("stall_distance", &config.stall_distance);
+  params.get("stall_takeover", &config.stall_takeover);
+  params.get("advice_topic", &config.advice_topic);
+  params.get("max_advice_age", &config.max_advice_age);
   if (config.action_mask != "card" && config.action_mask != "on" && config.action_mask != "off") {
     throw std::invalid_argument("action_mask = '" + config.action_mask +
                                 "': must be card, on or off");
@@ -67,7 +74,8 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
         {"decision_topic", &config.decision_topic},
         {"cloud_topic", &config.cloud_topic},
         {"guide_topic", &config.guide_topic},
-        {"odometry_topic", &config.odometry_topic}}) {
+        {"odometry_topic", &config.odometry_topic},
+        {"advice_topic", &config.advice_topic}}) {
     if (topic->empty()) throw std::invalid_argument(std::string(name) + " is empty");
   }
   std::string why = p.validate();
@@ -96,6 +104,18 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   if (!std::isfinite(config.max_guide_pose_age) || config.max_guide_pose_age <= 0.0) {
     throw std::invalid_argument(
         common::badValue("max_guide_pose_age", config.max_guide_pose_age, "must be > 0 s"));
+  }
+  {
+    exploration::StallFallbackConfig stall;
+    stall.window = config.stall_window;
+    stall.distance = config.stall_distance;
+    stall.takeover = config.stall_takeover;
+    const std::string bad = stall.validate();
+    if (!bad.empty()) throw std::invalid_argument("stall_" + bad);
+  }
+  if (!std::isfinite(config.max_advice_age) || config.max_advice_age <= 0.0) {
+    throw std::invalid_argument(
+        common::badValue("max_advice_age", config.max_advice_age, "must be > 0 s"));
   }
   return config;
 }

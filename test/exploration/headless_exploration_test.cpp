@@ -106,6 +106,13 @@ TEST(StallWatch, TheExplorerTakesOverAfterTheWindowWithoutProgressForTheTakeover
   bad = config;
   bad.takeover = std::nan("");
   EXPECT_THROW(StallWatch{bad}, std::invalid_argument);
+  // Time going back in the middle of a takeover (a simulator reset) ends it and starts afresh.
+  StallWatch reset_by_time(config);
+  for (int i = 0; i <= 160; ++i) reset_by_time.update(0.1 * i, 0.0, 0.0);
+  ASSERT_TRUE(reset_by_time.update(16.1, 0.0, 0.0));  // taking over since 15 s
+  EXPECT_FALSE(reset_by_time.update(1.0, 0.0, 0.0));
+  EXPECT_FALSE(reset_by_time.update(15.9, 0.0, 0.0));
+  EXPECT_TRUE(reset_by_time.update(16.0, 0.0, 0.0));
   // A new episode starts the clock afresh.
   watch.reset();
   EXPECT_FALSE(watch.update(100.0, 5.0, 5.0));

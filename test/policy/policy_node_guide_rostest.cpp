@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
@@ -73,6 +74,7 @@ class PolicyNodeGuide : public ::testing::Test {
     map_pub_ = nh_.advertise<sensor_msgs::Image>("/test/local_map", 200);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/test/odom", 200);
     plan_pub_ = nh_.advertise<nav_msgs::Path>("/test/plan", 200);
+    advice_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("/test/advice", 200);
     cmd_sub_ = nh_.subscribe("/cmd_vel", 1000, &PolicyNodeGuide::onCmd, this);
     decision_sub_ =
         nh_.subscribe("/active_slam/decision", 1000, &PolicyNodeGuide::onDecision, this);
@@ -82,8 +84,8 @@ class PolicyNodeGuide : public ::testing::Test {
     while (ros::ok() && ros::WallTime::now() < deadline &&
            (depth_pub_.getNumSubscribers() == 0 || map_pub_.getNumSubscribers() == 0 ||
             odom_pub_.getNumSubscribers() == 0 || plan_pub_.getNumSubscribers() == 0 ||
-            cmd_sub_.getNumPublishers() == 0 || decision_sub_.getNumPublishers() == 0 ||
-            clock_pub_.getNumSubscribers() == 0)) {
+            advice_pub_.getNumSubscribers() == 0 || cmd_sub_.getNumPublishers() == 0 ||
+            decision_sub_.getNumPublishers() == 0 || clock_pub_.getNumSubscribers() == 0)) {
       tick();
     }
     ASSERT_GT(plan_pub_.getNumSubscribers(), 0U) << "policy_node never subscribed to the plan";
@@ -91,7 +93,10 @@ class PolicyNodeGuide : public ::testing::Test {
     ASSERT_GT(depth_pub_.getNumSubscribers(), 0U) << "policy_node never subscribed";
   }
 
-  void onCmd(const geometry_msgs::Twist::ConstPtr& /*msg*/) { commands_.push_back(now_); }
+  void onCmd(const geometry_msgs::Twist::ConstPtr& msg) {
+    commands_.push_back(now_);
+    twists_.push_back(*msg);
+  }
   void onDecision(const PolicyDecision::ConstPtr& msg) {
     decisions_.push_back(now_);
     last_decision_ = *msg;
@@ -128,6 +133,14 @@ class PolicyNodeGuide : public ::testing::Test {
         odom_pub_.publish(odometry(stamp));
         if (path) plan_pub_.publish(path(stamp));
         map_pub_.publish(image(256, 256, static_cast<float>(map_value_), stamp));
+        if (advise_) {
+          // frontier_node's own command (~advice), as in drive: false.
+          geometry_msgs::TwistStamped advice;
+          advice.header.stamp = stamp;
+          advice.twist.linear.x = kAdviceLinear;
+          advice.twist.angular.z = kAdviceAngular;
+          advice_pub_.publish(advice);
+        }
         depth_pub_.publish(image(16, 256, 12.0F, stamp));
       }
       tick();
@@ -182,7 +195,11 @@ class PolicyNodeGuide : public ::testing::Test {
   }
 
   ros::NodeHandle nh_;
-  ros::Publisher clock_pub_, depth_pub_, map_pub_, odom_pub_, plan_pub_;
+  static constexpr double kAdviceLinear = 0.33;
+  static constexpr double kAdviceAngular = -0.11;
+  ros::Publisher clock_pub_, depth_pub_, map_pub_, odom_pub_, plan_pub_, advice_pub_;
+  bool advise_ = false;
+  std::vector<geometry_msgs::Twist> twists_;
   ros::Subscriber cmd_sub_, decision_sub_, log_sub_;
   double& now_ = simulatedTime();
   int phase_ = 0;
@@ -297,6 +314,41 @@ TEST_F(PolicyNodeGuide, AMissingOrStalePlanIsNamedAndTheMapGoesWithout) {
   first = warnings_.size();
   expectInputRate("with plans on the new timeline");
   EXPECT_EQ(planTroubleSince(first), 0U);
+}
+
+TEST_F(PolicyNodeGuide, AStalledRobotIsDrivenByFrontierNodesAdviceForTheTakeover) {
+  // The odometry never moves: after stall_window (2 s in this launch file) frontier_node's
+  // command drives for stall_takeover (1 s), then the policy again; stale advice is not driven.
+  current_ = [](ros::Time stamp) { return plan(stamp); };
+  advise_ = true;
+  run(1.0, current_);
+  const std::size_t first = twists_.size();
+  const std::size_t first_warning = warnings_.size();
+  run(8.0, current_);
+  std::size_t advised = 0;
+  std::size_t policy = 0;
+  for (std::size_t i = first; i < twists_.size(); ++i) {
+    const bool is_advice = std::abs(twists_[i].linear.x - kAdviceLinear) < 1e-9 &&
+                           std::abs(twists_[i].angular.z - kAdviceAngular) < 1e-9;
+    advised += is_advice ? 1 : 0;
+    policy += is_advice ? 0 : 1;
+  }
+  // Two or three takeovers of 1 s (10 decisions each) in 8 s, the policy between them.
+  EXPECT_GE(advised, 15U);
+  EXPECT_LE(advised, 35U);
+  EXPECT_GE(policy, 30U) << advised << " advised of " << twists_.size() - first;
+  // Without advice the policy drives on, and the node says why.
+  advise_ = false;
+  run(1.0, current_);
+  const std::size_t later = twists_.size();
+  run(6.0, current_);
+  for (std::size_t i = later; i < twists_.size(); ++i) {
+    EXPECT_FALSE(std::abs(twists_[i].linear.x - kAdviceLinear) < 1e-9 &&
+                 std::abs(twists_[i].angular.z - kAdviceAngular) < 1e-9)
+        << "stale advice driven";
+  }
+  EXPECT_GT(warnedSince(first_warning, "no fresh advice"), 0U);
+  advise_ = false;
 }
 
 }  // namespace

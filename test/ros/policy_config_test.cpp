@@ -82,6 +82,12 @@ TEST(PolicyConfig, BadValuesAreNamed) {
             std::string::npos);
   EXPECT_NE(message("action_mask_follows_safety: often").find("action_mask_follows_safety"),
             std::string::npos);
+  EXPECT_NE(message("stall_window: 0").find("stall_window = 0"), std::string::npos);
+  EXPECT_NE(message("stall_distance: -1").find("stall_distance = -1"), std::string::npos);
+  EXPECT_NE(message("stall_takeover: .nan").find("stall_takeover"), std::string::npos);
+  EXPECT_NE(message("stall_fallback: perhaps").find("stall_fallback"), std::string::npos);
+  EXPECT_NE(message("max_advice_age: 0").find("max_advice_age = 0"), std::string::npos);
+  EXPECT_NE(message("advice_topic: ''").find("advice_topic is empty"), std::string::npos);
   EXPECT_NE(message("guide_topic: ''").find("guide_topic is empty"), std::string::npos);
   EXPECT_NE(message("odometry_topic: ''").find("odometry_topic is empty"), std::string::npos);
   EXPECT_NE(message("max_guide_age: 0").find("max_guide_age = 0"), std::string::npos);
@@ -99,6 +105,10 @@ TEST(PolicyConfig, TheGuideTopicsAreFrontierNodesPlanAndOdometry) {
   EXPECT_EQ(config.odometry_topic, "/lio/odometry");
   EXPECT_DOUBLE_EQ(config.max_guide_age, 2.0);
   EXPECT_DOUBLE_EQ(config.max_guide_pose_age, 0.5);
+  EXPECT_TRUE(config.stall_fallback);
+  EXPECT_DOUBLE_EQ(config.stall_window, 15.0);
+  EXPECT_DOUBLE_EQ(config.stall_takeover, 10.0);
+  EXPECT_EQ(config.advice_topic, "/frontier_node/advice");
   EXPECT_EQ(message("max_guide_age: 0.5"), "no error");
   EXPECT_EQ(message("max_guide_pose_age: 0.3"), "no error");
 }

@@ -60,6 +60,16 @@ struct PolicyNodeConfig {
   /// Looser than max_input_age (0.15 s): on a loaded machine a frame now and then comes just
   /// before the odometry sent beside it and finds the previous one over 0.15 s old.
   double max_guide_pose_age = 0.5;
+  /// A guided card only (beyond the paper): when the odometry has not moved stall_distance m for
+  /// stall_window s under the policy, frontier_node's own command (advice_topic, its ~advice)
+  /// drives for stall_takeover s (exploration::StallWatch, as `evaluate --stall-fallback on`).
+  /// Advice older than max_advice_age s is not driven (the policy goes on, and the node says so).
+  bool stall_fallback = true;
+  double stall_window = 15.0;
+  double stall_distance = 0.5;
+  double stall_takeover = 10.0;
+  std::string advice_topic = "/frontier_node/advice";
+  double max_advice_age = 0.3;
 };
 
 /// Reads and validates the node's parameters; throws std::invalid_argument naming the bad one.
