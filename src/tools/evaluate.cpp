@@ -56,7 +56,8 @@ const char* kUsage =
     "  the policy's commands slowed near walking people and replaced by a step out of their way\n"
     "  (the frontier planner's people layer, beyond the paper; off by default: policy_node has\n"
     "  no such layer yet). --stall-fallback: the guide's explorer drives for 10 s whenever the\n"
-    "  robot has not moved 0.5 m in 15 s under the policy (beyond the paper; off by default).\n";
+    "  robot has not moved 0.5 m in 15 s under the policy (beyond the paper; on by default, as in\n"
+    "  policy_node).\n";
 
 exploration::StallFallbackConfig stallFallback(bool on) {
   exploration::StallFallbackConfig c;
@@ -83,7 +84,7 @@ struct Options {
   bool safety_filter = false;
   std::optional<bool> action_mask;  ///< unset: as the model card says
   bool people_guard = false;
-  bool stall_fallback = false;
+  bool stall_fallback = true;  ///< as policy_node (stall_fallback: true)
 };
 
 [[noreturn]] void fail(const std::string& why, int code = 1) {
