@@ -8,12 +8,15 @@ add_library(las_exploration src/exploration/run_record.cpp src/exploration/map_p
   src/exploration/path_follower.cpp src/exploration/moving_obstacles.cpp
   src/exploration/frontier_explorer.cpp src/exploration/frontier_guide.cpp
   src/exploration/run_plot.cpp src/exploration/tum_trajectory.cpp
-  src/exploration/tum_stream.cpp src/exploration/stall_watch.cpp)
+  src/exploration/tum_stream.cpp src/exploration/stall_watch.cpp
+  src/exploration/people_guard.cpp)
 las_module(las_exploration DEPENDS las_common las_mapping nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 
 las_add_gtest(exploration_run_record_test SOURCES test/exploration/run_record_test.cpp
               DEPENDS las_exploration)
 las_add_gtest(exploration_safety_filter_test SOURCES test/exploration/safety_filter_test.cpp
+              DEPENDS las_exploration)
+las_add_gtest(exploration_people_guard_test SOURCES test/exploration/people_guard_test.cpp
               DEPENDS las_exploration)
 las_add_gtest(exploration_action_mask_test SOURCES test/exploration/action_mask_test.cpp
               DEPENDS las_exploration)

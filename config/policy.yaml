@@ -55,6 +55,10 @@ guide_topic: /frontier_node/plan     # nav_msgs/Path (frontier_node's ~plan)
 odometry_topic: /lio/odometry        # nav_msgs/Odometry of base_link (frontier_node's)
 max_guide_age: 2.0                   # s; an older plan is not drawn, > 0
 max_guide_pose_age: 0.5              # s; an older pose is not drawn (looser than max_input_age), > 0
+# A guided card only (beyond the paper): people walking in the scan (cloud_topic) are tracked
+# with the odometry and the local map; every command is slowed near them and replaced by a step
+# out of their way when one would come too near.
+people_guard: true
 # A guided card only (beyond the paper): when the odometry has not moved stall_distance m in
 # stall_window s under the policy, frontier_node's own command (its ~advice) drives for
 # stall_takeover s; advice older than max_advice_age is not driven.

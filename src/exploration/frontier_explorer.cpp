@@ -8,6 +8,7 @@
 
 #include "lidar_active_slam/common/config_error.hpp"
 #include "lidar_active_slam/common/fast_math.hpp"
+#include "lidar_active_slam/exploration/people_guard.hpp"
 
 namespace lidar_active_slam::exploration {
 
@@ -392,41 +393,14 @@ ExplorerDecision FrontierExplorer::decide(double now, const Pose2D& pose, const 
 
 Obstacles FrontierExplorer::staticObstacles() const {
   // Everything of the last decision but the people.
-  Obstacles statics;
-  statics.cell_size = obstacles_.cell_size;
-  statics.map_cells = obstacles_.map_cells;
-  const std::vector<std::uint8_t>& moving = tracker_.pointIsMoving();
-  for (std::size_t i = 0; i < obstacles_.scan.size(); ++i) {
-    if (i < moving.size() && moving[i] != 0) continue;
-    statics.scan.push_back(obstacles_.scan[i]);
-    if (i < unmapped_flags_.size() && unmapped_flags_[i] != 0) {
-      statics.unmapped.push_back(obstacles_.scan[i]);
-    }
-  }
-  return statics;
+  return exploration::staticObstacles(obstacles_.scan, tracker_.pointIsMoving(), unmapped_flags_,
+                                      obstacles_.map_cells, obstacles_.cell_size);
 }
 
 DodgeCommand FrontierExplorer::guard(double linear, double angular, const Pose2D& pose,
                                      const std::vector<MovingObstacle>& people) const {
-  DodgeCommand out;
-  out.linear = linear;
-  out.angular = angular;
-  if (people.empty()) return out;
-  // Anyone near caps the speed.
-  for (const MovingObstacle& person : people) {
-    if (std::hypot(person.position.x - pose.x, person.position.y - pose.y) <=
-        config_.avoidance.slow_radius) {
-      out.linear =
-          std::clamp(out.linear, -config_.avoidance.slow_speed, config_.avoidance.slow_speed);
-      break;
-    }
-  }
-  const DodgeCommand d = dodgePeople(out.linear, out.angular, pose, people, staticObstacles(),
-                                     follower_, config_.avoidance);
-  if (d.dodged) return d;
-  out.clearance = d.clearance;
-  out.contact_time = d.contact_time;
-  return out;
+  return guardAgainst(linear, angular, pose, people, staticObstacles(), follower_,
+                      config_.avoidance);
 }
 
 DodgeCommand FrontierExplorer::guardAgainstPeople(double linear, double angular,

@@ -24,6 +24,7 @@
 #include "lidar_active_slam/PolicyDecision.h"
 #include "lidar_active_slam/common/input_watch.hpp"
 #include "lidar_active_slam/exploration/action_mask.hpp"
+#include "lidar_active_slam/exploration/people_guard.hpp"
 #include "lidar_active_slam/exploration/safety_filter.hpp"
 #include "lidar_active_slam/exploration/stall_watch.hpp"
 #include "lidar_active_slam/policy/policy_controller.hpp"
@@ -49,13 +50,15 @@ class PolicyNode {
         guided_(map_guided_ || depth_guided_),
         watch_(config.input_silence_warning, 10.0 * config.input_silence_warning),
         stall_fallback_(guided_ && config.stall_fallback),
-        stall_(stallConfig(config, stall_fallback_)) {
+        stall_(stallConfig(config, stall_fallback_)),
+        people_guard_(guided_ && config.people_guard),
+        people_(exploration::FrontierExplorerConfig{}) {
     masker_.relaxWhenTrapped(policy_.card().anti_stall);
     cmd_vel_ = nh.advertise<geometry_msgs::Twist>(config_.cmd_vel_topic, 5);
     decision_ = nh.advertise<lidar_active_slam::PolicyDecision>(config_.decision_topic, 5);
     map_sub_ = nh.subscribe(config_.map_topic, 2, &PolicyNode::onMap, this);
     depth_sub_ = nh.subscribe(config_.depth_topic, 2, &PolicyNode::onDepth, this);
-    if (config_.safety.enabled || masked_) {
+    if (config_.safety.enabled || masked_ || people_guard_) {
       cloud_sub_ = nh.subscribe(config_.cloud_topic, 2, &PolicyNode::onCloud, this);
     }
     if (guided_) {
@@ -101,6 +104,12 @@ class PolicyNode {
       ROS_INFO("policy_node: guided card: the plan on %s drawn around the pose on %s into %s",
                config_.guide_topic.c_str(), config_.odometry_topic.c_str(), into.c_str());
     }
+    if (people_guard_) {
+      ROS_INFO(
+          "policy_node: people guard on: slower near walking people tracked in %s, and a step out "
+          "of their way",
+          config_.cloud_topic.c_str());
+    }
     if (stall_fallback_) {
       ROS_INFO(
           "policy_node: stall fallback on: frontier_node's command on %s drives for %.1f s when "
@@ -118,7 +127,7 @@ class PolicyNode {
       policy::Frame frame = ros_conversions::frameFromImageMsg(*msg);
       if (map_guided_) drawGuide(&frame);
       why = controller_.onLocalMap(frame, now());
-      if (why.empty() && masked_) last_map_ = std::move(frame);
+      if (why.empty() && (masked_ || people_guard_)) last_map_ = std::move(frame);
     } catch (const std::invalid_argument& error) {
       why = error.what();
     }
@@ -174,6 +183,56 @@ class PolicyNode {
     command->angular = advice_->twist.angular.z;
   }
 
+  // The latest odometry pose when fresh (max_guide_pose_age), for the stall fallback and the
+  // people guard.
+  bool freshPose(exploration::Pose2D* pose) {
+    if (!odometry_) return false;
+    const double time = now();
+    if (time < odometry_time_ || time - odometry_time_ > config_.max_guide_pose_age) return false;
+    return ros_conversions::poseFromOdometry(*odometry_, pose).empty();
+  }
+
+  // The people guard's tracker on every scan, with the latest local map's occupied cells.
+  void trackPeople() {
+    exploration::Pose2D pose;
+    if (!people_guard_ || !freshPose(&pose)) return;
+    const exploration::SafetyFilterConfig& f = config_.mask.filter;
+    const std::vector<exploration::Point2> obstacles =
+        exploration::scanObstacles(scan_.points, f.sensor_offset_x, f.sensor_offset_y,
+                                   f.sensor_offset_z, exploration::FrontierExplorerConfig{});
+    std::vector<exploration::Point2> cells;
+    if (!last_map_.values.empty()) {
+      try {
+        cells = exploration::localMapObstacles(last_map_.values, last_map_.height,
+                                               config_.action_mask_map_resolution, 4.0);
+      } catch (const std::invalid_argument& error) {
+        warn(std::string("people guard without the map: ") + error.what());
+      }
+    }
+    people_.update(now(), pose, obstacles, cells, config_.action_mask_map_resolution);
+  }
+
+  // The people guard on a decision the robot would drive: slower near walking people, a step out
+  // of their way when one would come too near.
+  void guardAgainstPeople(policy::DriveCommand* command) {
+    exploration::Pose2D pose;
+    if (!people_guard_ || command->stop || !freshPose(&pose)) return;
+    const ros::Time time = ros::Time::now();
+    if (last_scan_.isZero() || time < last_scan_ ||
+        (time - last_scan_).toSec() > config_.max_scan_age) {
+      // No recent scan, no people known: the tracks of the last one are forgotten, not kept.
+      people_.reset();
+      return;
+    }
+    const exploration::DodgeCommand d = people_.guard(command->linear, command->angular, pose);
+    if (d.dodged) {
+      warn("people guard: stepping out of a walking person's way (" + std::to_string(++dodges_) +
+           " decisions so far)");
+    }
+    command->linear = d.linear;
+    command->angular = d.angular;
+  }
+
   void onGuide(const nav_msgs::Path::ConstPtr& msg) {
     watch_.arrived(config_.guide_topic, ros::WallTime::now().toSec());
     const double time = now();
@@ -221,6 +280,7 @@ class PolicyNode {
       warn("time went backwards: the guide's plan and pose were forgotten");
       path_.reset();
       odometry_.reset();
+      people_.reset();
     }
   }
 
@@ -284,6 +344,7 @@ class PolicyNode {
     }
     safety_.setScan(scan_);
     last_scan_ = ros::Time::now();
+    trackPeople();
     if (masked_) {
       scan_xy_.clear();
       const exploration::SafetyFilterConfig& f = config_.mask.filter;
@@ -301,6 +362,7 @@ class PolicyNode {
       if (depth_guided_) drawBearing(&frame);
       command = controller_.onDepthImage(frame, now(), actionMask());
       fallBackWhenStalled(&command);
+      guardAgainstPeople(&command);
     } catch (const std::invalid_argument& error) {
       ++refused_depth_;
       command.publish = true;
@@ -468,6 +530,9 @@ class PolicyNode {
   std::size_t refused_advice_ = 0;
   bool took_over_ = false;
   ros::Subscriber advice_sub_;
+  bool people_guard_ = false;
+  exploration::PeopleGuard people_;
+  std::size_t dodges_ = 0;
   ros::WallTimer watch_timer_;
 };
 

@@ -40,6 +40,7 @@ PolicyNodeConfig loadPolicyNodeConfig(const ParamReader& params) {
   params.get("odometry_topic", &config.odometry_topic);
   params.get("max_guide_age", &config.max_guide_age);
   params.get("max_guide_pose_age", &config.max_guide_pose_age);
+  params.get("people_guard", &config.people_guard);
   params.get("stall_fallback", &config.stall_fallback);
   params.get("stall_window", &config.stall_window);
   params.get("stall_distance", &config.stall_distance);

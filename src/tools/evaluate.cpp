@@ -54,8 +54,8 @@ const char* kUsage =
     "  layout) instead of the built-in defaults. --action-mask: the policy with the safety action\n"
     "  mask (on), without (off), or as its model card says (card, the default). --people-guard:\n"
     "  the policy's commands slowed near walking people and replaced by a step out of their way\n"
-    "  (the frontier planner's people layer, beyond the paper; off by default: policy_node has\n"
-    "  no such layer yet). --stall-fallback: the guide's explorer drives for 10 s whenever the\n"
+    "  (the frontier planner's people layer, beyond the paper; on by default, as in policy_node).\n"
+    "  --stall-fallback: the guide's explorer drives for 10 s whenever the\n"
     "  robot has not moved 0.5 m in 15 s under the policy (beyond the paper; on by default, as in\n"
     "  policy_node).\n";
 
@@ -83,8 +83,8 @@ struct Options {
   std::string frontier_config;
   bool safety_filter = false;
   std::optional<bool> action_mask;  ///< unset: as the model card says
-  bool people_guard = false;
-  bool stall_fallback = true;  ///< as policy_node (stall_fallback: true)
+  bool people_guard = true;         ///< as policy_node (people_guard: true)
+  bool stall_fallback = true;       ///< as policy_node (stall_fallback: true)
 };
 
 [[noreturn]] void fail(const std::string& why, int code = 1) {

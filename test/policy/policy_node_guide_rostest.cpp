@@ -23,6 +23,7 @@
 #include <sensor_msgs/Image.h>
 
 #include "lidar_active_slam/PolicyDecision.h"
+#include "lidar_active_slam/ros/point_cloud_conversion.hpp"
 
 namespace lidar_active_slam {
 namespace {
@@ -75,6 +76,7 @@ class PolicyNodeGuide : public ::testing::Test {
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/test/odom", 200);
     plan_pub_ = nh_.advertise<nav_msgs::Path>("/test/plan", 200);
     advice_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("/test/advice", 200);
+    cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/test/points", 200);
     cmd_sub_ = nh_.subscribe("/cmd_vel", 1000, &PolicyNodeGuide::onCmd, this);
     decision_sub_ =
         nh_.subscribe("/active_slam/decision", 1000, &PolicyNodeGuide::onDecision, this);
@@ -84,8 +86,9 @@ class PolicyNodeGuide : public ::testing::Test {
     while (ros::ok() && ros::WallTime::now() < deadline &&
            (depth_pub_.getNumSubscribers() == 0 || map_pub_.getNumSubscribers() == 0 ||
             odom_pub_.getNumSubscribers() == 0 || plan_pub_.getNumSubscribers() == 0 ||
-            advice_pub_.getNumSubscribers() == 0 || cmd_sub_.getNumPublishers() == 0 ||
-            decision_sub_.getNumPublishers() == 0 || clock_pub_.getNumSubscribers() == 0)) {
+            advice_pub_.getNumSubscribers() == 0 || cloud_pub_.getNumSubscribers() == 0 ||
+            cmd_sub_.getNumPublishers() == 0 || decision_sub_.getNumPublishers() == 0 ||
+            clock_pub_.getNumSubscribers() == 0)) {
       tick();
     }
     ASSERT_GT(plan_pub_.getNumSubscribers(), 0U) << "policy_node never subscribed to the plan";
@@ -140,6 +143,21 @@ class PolicyNodeGuide : public ::testing::Test {
           advice.twist.linear.x = kAdviceLinear;
           advice.twist.angular.z = kAdviceAngular;
           advice_pub_.publish(advice);
+        }
+        if (person_at_ > 0.0) {
+          // A person's near side (a 0.3 m circle) person_at_ m ahead of the LiDAR, walking at it
+          // at person_speed_ m/s (0: standing).
+          common::LidarScan scan;
+          scan.frame_id = "velodyne";
+          scan.stamp = stamp.toSec();
+          for (int k = -4; k <= 4; ++k) {
+            common::LidarPoint p;
+            p.x = static_cast<float>(person_at_ - 0.3 * std::cos(0.25 * k));
+            p.y = static_cast<float>(0.3 * std::sin(0.25 * k));
+            scan.points.push_back(p);
+          }
+          cloud_pub_.publish(ros_conversions::toPointCloud2(scan));
+          person_at_ = std::max(0.8, person_at_ - 0.1 * person_speed_);
         }
         depth_pub_.publish(image(16, 256, 12.0F, stamp));
       }
@@ -199,6 +217,9 @@ class PolicyNodeGuide : public ::testing::Test {
   static constexpr double kAdviceAngular = -0.11;
   ros::Publisher clock_pub_, depth_pub_, map_pub_, odom_pub_, plan_pub_, advice_pub_;
   bool advise_ = false;
+  ros::Publisher cloud_pub_;
+  double person_at_ = 0.0;  ///< m ahead; 0: no cloud
+  double person_speed_ = 0.0;
   std::vector<geometry_msgs::Twist> twists_;
   ros::Subscriber cmd_sub_, decision_sub_, log_sub_;
   double& now_ = simulatedTime();
@@ -314,6 +335,43 @@ TEST_F(PolicyNodeGuide, AMissingOrStalePlanIsNamedAndTheMapGoesWithout) {
   first = warnings_.size();
   expectInputRate("with plans on the new timeline");
   EXPECT_EQ(planTroubleSince(first), 0U);
+}
+
+TEST_F(PolicyNodeGuide, APersonWalkingAtTheRobotChangesItsCommandsAndAStandingOneDoesNot) {
+  // The people guard (people_guard: true): the policy's command with nobody about, then with
+  // someone standing 3 m ahead (no person: the same commands), then walking at the robot at
+  // 0.7 m/s (slowed to 0.5 m/s or a step out of the way).
+  current_ = [](ros::Time stamp) { return plan(stamp); };
+  run(1.0, current_);
+  ASSERT_FALSE(twists_.empty());
+  const geometry_msgs::Twist alone = twists_.back();
+  person_at_ = 3.0;
+  person_speed_ = 0.0;
+  run(1.0, current_);
+  std::size_t first = twists_.size();
+  run(2.0, current_);
+  std::size_t changed = 0;
+  for (std::size_t i = first; i < twists_.size(); ++i) {
+    changed += std::abs(twists_[i].linear.x - alone.linear.x) > 1e-9 ||
+               std::abs(twists_[i].angular.z - alone.angular.z) > 1e-9;
+  }
+  EXPECT_EQ(changed, 0U) << "a standing person changed " << changed << " commands";
+  person_at_ = 3.5;
+  person_speed_ = 0.7;
+  run(0.6, current_);  // tracked after a few scans
+  first = twists_.size();
+  run(2.0, current_);
+  changed = 0;
+  for (std::size_t i = first; i < twists_.size(); ++i) {
+    changed += std::abs(twists_[i].linear.x - alone.linear.x) > 1e-9 ||
+               std::abs(twists_[i].angular.z - alone.angular.z) > 1e-9;
+  }
+  const std::size_t commands = twists_.size() - first;
+  EXPECT_GE(commands, 15U);
+  EXPECT_GE(changed, commands / 2)
+      << "of " << commands << " commands; alone " << alone.linear.x << " m/s";
+  person_at_ = 0.0;
+  run(1.0, current_);
 }
 
 TEST_F(PolicyNodeGuide, AStalledRobotIsDrivenByFrontierNodesAdviceForTheTakeover) {

@@ -64,6 +64,11 @@ struct PolicyNodeConfig {
   /// stall_window s under the policy, frontier_node's own command (advice_topic, its ~advice)
   /// drives for stall_takeover s (exploration::StallWatch, as `evaluate --stall-fallback on`).
   /// Advice older than max_advice_age s is not driven (the policy goes on, and the node says so).
+  /// A guided card only (beyond the paper): people walking in the scan are tracked (the frontier
+  /// explorer's tracker, with the odometry and the local map), and every command is slowed near
+  /// them and replaced by a step out of their way when one would come too near
+  /// (exploration::PeopleGuard, as `evaluate --people-guard on`).
+  bool people_guard = true;
   bool stall_fallback = true;
   double stall_window = 15.0;
   double stall_distance = 0.5;
