@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <unordered_set>
 
 namespace lidar_active_slam::exploration {
 
@@ -80,14 +81,29 @@ void PeopleGuard::reset() {
 void PeopleGuard::update(double now, const Pose2D& pose, const std::vector<Point2>& scan,
                          const std::vector<Point2>& map_cells, double cell_size) {
   if (!config_.avoidance.enabled) return;
-  // A point with an occupied cell within a cell of it is what the map already explains.
+  // A point with an occupied cell in its own or a neighbouring cell is what the map already
+  // explains: the cells keyed by their index on a grid of cell_size, one lookup per neighbour.
   std::vector<std::uint8_t> unmapped(scan.size(), 1);
-  const double near = 1.5 * cell_size;
-  for (std::size_t i = 0; i < scan.size(); ++i) {
+  if (!map_cells.empty() && cell_size > 0.0) {
+    auto key = [](std::int64_t cx, std::int64_t cy) {
+      return (static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+    };
+    std::unordered_set<std::uint64_t> occupied;
+    occupied.reserve(map_cells.size() * 2);
     for (const Point2& cell : map_cells) {
-      if (std::abs(cell.x - scan[i].x) <= near && std::abs(cell.y - scan[i].y) <= near) {
-        unmapped[i] = 0;
-        break;
+      occupied.insert(key(std::llround(cell.x / cell_size), std::llround(cell.y / cell_size)));
+    }
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (!std::isfinite(scan[i].x) || !std::isfinite(scan[i].y)) continue;
+      const std::int64_t cx = std::llround(scan[i].x / cell_size);
+      const std::int64_t cy = std::llround(scan[i].y / cell_size);
+      for (std::int64_t dy = -1; dy <= 1 && unmapped[i] != 0; ++dy) {
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          if (occupied.count(key(cx + dx, cy + dy)) != 0) {
+            unmapped[i] = 0;
+            break;
+          }
+        }
       }
     }
   }
