@@ -16,6 +16,29 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Below this a speed is no motion (m/s or rad/s).
 constexpr double kStill = 1e-3;
+
+/// What stopping a command takes: its speed (m/s, or rad/s on the spot), the drive's braking,
+/// the reaction time and how fast an obstacle may close in meanwhile (none for a turn on the spot).
+struct Braking {
+  double speed = 0.0;
+  double deceleration = 1.0;
+  double closing = 0.0;
+  double reaction = 0.0;
+  /// reaction v + v^2 / (2 a) + closing (reaction + v / a).
+  double stopping(double v) const {
+    return reaction * v + v * v / (2.0 * deceleration) + closing * (reaction + v / deceleration);
+  }
+};
+
+Braking brakingOf(const SafetyFilterConfig& c, bool turning_on_spot, double linear,
+                  double angular) {
+  Braking b;
+  b.speed = turning_on_spot ? std::abs(angular) : std::abs(linear);
+  b.deceleration = turning_on_spot ? c.angular_deceleration : c.linear_deceleration;
+  b.closing = turning_on_spot ? 0.0 : c.obstacle_speed;
+  b.reaction = c.reaction_time;
+  return b;
+}
 constexpr double kPi = 3.14159265358979323846;
 
 bool positive(double value) { return std::isfinite(value) && value > 0.0; }
@@ -197,13 +220,12 @@ bool SafetyFilter::keepsAtLeast(double linear, double angular, double min_scale)
   const bool turning_on_spot = std::abs(linear) < kStill;
   if (turning_on_spot && std::abs(angular) < kStill) return true;
   if (!std::isfinite(linear) || !std::isfinite(angular)) return false;
-  const double speed = turning_on_spot ? std::abs(angular) : std::abs(linear);
-  const double deceleration =
-      turning_on_spot ? config_.angular_deceleration : config_.linear_deceleration;
-  const double closing = turning_on_spot ? 0.0 : config_.obstacle_speed;
-  const double reaction = config_.reaction_time;
-  const double full = reaction * speed + speed * speed / (2.0 * deceleration) +
-                      closing * (reaction + speed / deceleration);
+  const Braking braking = brakingOf(config_, turning_on_spot, linear, angular);
+  const double speed = braking.speed;
+  const double deceleration = braking.deceleration;
+  const double closing = braking.closing;
+  const double reaction = braking.reaction;
+  const double full = braking.stopping(speed);
   if (!turning_on_spot && !(full + config_.path_step <= kMaxPathHorizon)) {
     const SafeCommand safe = limit(linear, angular);
     return !safe.stopped && !(safe.limited && safe.scale < min_scale);
@@ -211,8 +233,7 @@ bool SafetyFilter::keepsAtLeast(double linear, double angular, double min_scale)
   // limit() keeps at least min_scale of the command exactly when the free travel fits the
   // stopping distance of min_scale x speed (maxSpeed grows with the room): look that far only.
   const double slow = std::max(min_scale * speed, kStill);
-  const double need = reaction * slow + slow * slow / (2.0 * deceleration) +
-                      closing * (reaction + slow / deceleration);
+  const double need = braking.stopping(slow);
   const double free = freeTravel(linear, angular, std::min(need, full) + config_.path_step);
   if (!(free < kInfinity)) return true;
   const double allowed = maxSpeed(free, deceleration, reaction, closing);
@@ -246,13 +267,12 @@ SafeCommand SafetyFilter::limit(double linear, double angular) const {
   const bool turning_on_spot = std::abs(linear) < kStill;
   if (turning_on_spot && std::abs(angular) < kStill) return out;
 
-  const double speed = turning_on_spot ? std::abs(angular) : std::abs(linear);
-  const double deceleration =
-      turning_on_spot ? config_.angular_deceleration : config_.linear_deceleration;
-  const double closing = turning_on_spot ? 0.0 : config_.obstacle_speed;
-  const double reaction = config_.reaction_time;
-  const double stopping = reaction * speed + speed * speed / (2.0 * deceleration) +
-                          closing * (reaction + speed / deceleration);
+  const Braking braking = brakingOf(config_, turning_on_spot, linear, angular);
+  const double speed = braking.speed;
+  const double deceleration = braking.deceleration;
+  const double closing = braking.closing;
+  const double reaction = braking.reaction;
+  const double stopping = braking.stopping(speed);
   // Along a path the filter looks no farther than kMaxPathHorizon: free that far is room for
   // that far only, and a faster command is slowed to what stops within it.
   const bool beyond_horizon =
