@@ -110,6 +110,10 @@
       <param name="cloud_topic" value="$(arg cloud_topic)"/>
       <param name="guide_topic" value="/frontier_node/plan"/>
       <param name="odometry_topic" value="$(arg odometry_topic)"/>
+      <!-- The LiDAR's mount: the safety filter, the mask, the bearing guide and the people guard. -->
+      <param name="safety_sensor_offset_x" value="$(arg lidar_x)"/>
+      <param name="safety_sensor_offset_y" value="$(arg lidar_y)"/>
+      <param name="safety_sensor_offset_z" value="$(arg lidar_z)"/>
     </node>
     <node pkg="lidar_active_slam" type="frontier_node" name="frontier_node" if="$(arg guide)"
           respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="screen">
@@ -118,6 +122,9 @@
       <param name="cloud_topic" value="$(arg cloud_topic)"/>
       <param name="max_linear_speed" value="$(arg max_speed)"/>
       <param name="drive" value="false"/>
+      <param name="sensor_offset_x" value="$(arg lidar_x)"/>
+      <param name="sensor_offset_y" value="$(arg lidar_y)"/>
+      <param name="sensor_offset_z" value="$(arg lidar_z)"/>
     </node>
   </group>
   <group if="$(eval planner == 'frontier')">
@@ -128,6 +135,9 @@
       <param name="cloud_topic" value="$(arg cloud_topic)"/>
       <param name="max_linear_speed" value="$(arg max_speed)"/>
       <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+      <param name="sensor_offset_x" value="$(arg lidar_x)"/>
+      <param name="sensor_offset_y" value="$(arg lidar_y)"/>
+      <param name="sensor_offset_z" value="$(arg lidar_z)"/>
     </node>
   </group>
 
