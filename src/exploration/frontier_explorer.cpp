@@ -405,12 +405,7 @@ DodgeCommand FrontierExplorer::guard(double linear, double angular, const Pose2D
 
 DodgeCommand FrontierExplorer::guardAgainstPeople(double linear, double angular,
                                                   const Pose2D& pose) const {
-  if (!config_.avoidance.enabled) {
-    DodgeCommand out;
-    out.linear = linear;
-    out.angular = angular;
-    return out;
-  }
+  // With avoidance off the tracker is never updated (decide): nobody moving, the command as it is.
   return guard(linear, angular, pose, tracker_.moving());
 }
 

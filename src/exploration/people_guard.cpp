@@ -112,12 +112,7 @@ void PeopleGuard::update(double now, const Pose2D& pose, const std::vector<Point
 }
 
 DodgeCommand PeopleGuard::guard(double linear, double angular, const Pose2D& pose) const {
-  if (!config_.avoidance.enabled) {
-    DodgeCommand out;
-    out.linear = linear;
-    out.angular = angular;
-    return out;
-  }
+  // With avoidance off the tracker is never updated: nobody moving, the command as it is.
   return guardAgainst(linear, angular, pose, tracker_.moving(), statics_, follower_,
                       config_.avoidance);
 }

@@ -28,6 +28,10 @@ struct Braking {
   double stopping(double v) const {
     return reaction * v + v * v / (2.0 * deceleration) + closing * (reaction + v / deceleration);
   }
+  /// The fastest speed that stops within `free` (SafetyFilter::maxSpeed).
+  double fastest(double free) const {
+    return SafetyFilter::maxSpeed(free, deceleration, reaction, closing);
+  }
 };
 
 Braking brakingOf(const SafetyFilterConfig& c, bool turning_on_spot, double linear,
@@ -222,9 +226,6 @@ bool SafetyFilter::keepsAtLeast(double linear, double angular, double min_scale)
   if (!std::isfinite(linear) || !std::isfinite(angular)) return false;
   const Braking braking = brakingOf(config_, turning_on_spot, linear, angular);
   const double speed = braking.speed;
-  const double deceleration = braking.deceleration;
-  const double closing = braking.closing;
-  const double reaction = braking.reaction;
   const double full = braking.stopping(speed);
   if (!turning_on_spot && !(full + config_.path_step <= kMaxPathHorizon)) {
     const SafeCommand safe = limit(linear, angular);
@@ -236,7 +237,7 @@ bool SafetyFilter::keepsAtLeast(double linear, double angular, double min_scale)
   const double need = braking.stopping(slow);
   const double free = freeTravel(linear, angular, std::min(need, full) + config_.path_step);
   if (!(free < kInfinity)) return true;
-  const double allowed = maxSpeed(free, deceleration, reaction, closing);
+  const double allowed = braking.fastest(free);
   if (speed <= allowed) return true;
   const double scale = allowed < kStill ? 0.0 : allowed / speed;
   return scale > 0.0 && scale >= min_scale;
@@ -269,9 +270,6 @@ SafeCommand SafetyFilter::limit(double linear, double angular) const {
 
   const Braking braking = brakingOf(config_, turning_on_spot, linear, angular);
   const double speed = braking.speed;
-  const double deceleration = braking.deceleration;
-  const double closing = braking.closing;
-  const double reaction = braking.reaction;
   const double stopping = braking.stopping(speed);
   // Along a path the filter looks no farther than kMaxPathHorizon: free that far is room for
   // that far only, and a faster command is slowed to what stops within it.
@@ -280,7 +278,7 @@ SafeCommand SafetyFilter::limit(double linear, double angular) const {
   out.free_travel = freeTravel(linear, angular, stopping + config_.path_step);
   const bool free_to_horizon = beyond_horizon && !(out.free_travel < kInfinity);
   if (free_to_horizon) out.free_travel = kMaxPathHorizon;
-  const double allowed = maxSpeed(out.free_travel, deceleration, reaction, closing);
+  const double allowed = braking.fastest(out.free_travel);
   if (speed <= allowed) return out;
 
   const char* unit = turning_on_spot ? "rad" : "m";

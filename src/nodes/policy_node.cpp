@@ -157,16 +157,13 @@ class PolicyNode {
     advice_time_ = now();
   }
 
-  // The stall fallback on a decision the policy would drive: while the odometry shows no progress
-  // for stall_window s, frontier_node's latest command drives for stall_takeover s instead.
-  void fallBackWhenStalled(policy::DriveCommand* command) {
-    if (!stall_fallback_ || command->stop || !odometry_) return;
+  // The stall fallback on a decision the policy would drive from `pose`: while the odometry
+  // shows no progress for stall_window s, frontier_node's latest command drives for
+  // stall_takeover s instead.
+  void fallBackWhenStalled(const exploration::Pose2D& pose, policy::DriveCommand* command) {
+    if (!stall_fallback_ || command->stop) return;
     const double time = now();
-    if (time < odometry_time_ || time - odometry_time_ > config_.max_guide_pose_age) return;
-    exploration::Pose2D pose;
-    if (!ros_conversions::poseFromOdometry(*odometry_, &pose).empty()) return;
-    const bool stalled = stall_.update(time, pose.x, pose.y);
-    if (!stalled) {
+    if (!stall_.update(time, pose.x, pose.y)) {
       took_over_ = false;
       return;
     }
@@ -192,19 +189,27 @@ class PolicyNode {
     return ros_conversions::poseFromOdometry(*odometry_, pose).empty();
   }
 
+  // Whether the latest scan is at most max_scan_age old (and not from before a time jump).
+  bool scanFresh() const {
+    const ros::Time time = ros::Time::now();
+    return !last_scan_.isZero() && time >= last_scan_ &&
+           (time - last_scan_).toSec() <= config_.max_scan_age;
+  }
+
   // The people guard's tracker on every scan, with the latest local map's occupied cells.
   void trackPeople() {
     exploration::Pose2D pose;
     if (!people_guard_ || !freshPose(&pose)) return;
     const exploration::SafetyFilterConfig& f = config_.mask.filter;
-    const std::vector<exploration::Point2> obstacles =
-        exploration::scanObstacles(scan_.points, f.sensor_offset_x, f.sensor_offset_y,
-                                   f.sensor_offset_z, exploration::FrontierExplorerConfig{});
+    const exploration::FrontierExplorerConfig& explorer = people_.config();
+    const std::vector<exploration::Point2> obstacles = exploration::scanObstacles(
+        scan_.points, f.sensor_offset_x, f.sensor_offset_y, f.sensor_offset_z, explorer);
     std::vector<exploration::Point2> cells;
     if (!last_map_.values.empty()) {
       try {
         cells = exploration::localMapObstacles(last_map_.values, last_map_.height,
-                                               config_.action_mask_map_resolution, 4.0);
+                                               config_.action_mask_map_resolution,
+                                               explorer.obstacle_range);
       } catch (const std::invalid_argument& error) {
         warn(std::string("people guard without the map: ") + error.what());
       }
@@ -212,14 +217,11 @@ class PolicyNode {
     people_.update(now(), pose, obstacles, cells, config_.action_mask_map_resolution);
   }
 
-  // The people guard on a decision the robot would drive: slower near walking people, a step out
-  // of their way when one would come too near.
-  void guardAgainstPeople(policy::DriveCommand* command) {
-    exploration::Pose2D pose;
-    if (!people_guard_ || command->stop || !freshPose(&pose)) return;
-    const ros::Time time = ros::Time::now();
-    if (last_scan_.isZero() || time < last_scan_ ||
-        (time - last_scan_).toSec() > config_.max_scan_age) {
+  // The people guard on a decision the robot would drive from `pose`: slower near walking
+  // people, a step out of their way when one would come too near.
+  void guardAgainstPeople(const exploration::Pose2D& pose, policy::DriveCommand* command) {
+    if (!people_guard_ || command->stop) return;
+    if (!scanFresh()) {
       // No recent scan, no people known: the tracks of the last one are forgotten, not kept.
       people_.reset();
       return;
@@ -361,8 +363,12 @@ class PolicyNode {
       policy::Frame frame = ros_conversions::frameFromImageMsg(*msg);
       if (depth_guided_) drawBearing(&frame);
       command = controller_.onDepthImage(frame, now(), actionMask());
-      fallBackWhenStalled(&command);
-      guardAgainstPeople(&command);
+      // The layers beyond the paper act from a fresh pose only (one conversion a decision).
+      exploration::Pose2D pose;
+      if ((stall_fallback_ || people_guard_) && freshPose(&pose)) {
+        fallBackWhenStalled(pose, &command);
+        guardAgainstPeople(pose, &command);
+      }
     } catch (const std::invalid_argument& error) {
       ++refused_depth_;
       command.publish = true;
@@ -443,9 +449,7 @@ class PolicyNode {
   // actions it would stop or slow below action_mask_safety_min_scale are left out as well, so the
   // policy chooses among commands that will be driven.
   std::vector<std::uint8_t> actionMask() {
-    const ros::Time time = ros::Time::now();
-    const bool fresh = !last_scan_.isZero() && time >= last_scan_ &&
-                       (time - last_scan_).toSec() <= config_.max_scan_age;
+    const bool fresh = scanFresh();
     std::vector<std::uint8_t> allowed;
     if (masked_ && !last_map_.values.empty()) {
       try {

@@ -47,6 +47,7 @@ class PeopleGuard {
   DodgeCommand guard(double linear, double angular, const Pose2D& pose) const;
   void reset();
   const MovingObstacleTracker& tracker() const { return tracker_; }
+  const FrontierExplorerConfig& config() const { return config_; }
 
  private:
   FrontierExplorerConfig config_;
