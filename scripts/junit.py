@@ -3,7 +3,7 @@
 
   junit.py check OUT.xml NAME OK LOG   write a one-case result (OK is 1 or 0, LOG the evidence)
   junit.py count DIR [DIR...]           count the test cases of every result file under each DIR,
-                                        name the failures, print "N passed, N failed"; exit 1 on
+                                        name the failures with the first lines of their reasons, print "N passed, N failed"; exit 1 on
                                         any failure or when nothing ran
 """
 import os
@@ -24,6 +24,16 @@ def write_check(out, name, ok, log):
                      % (0 if ok else 1, name, failure))
 
 
+def why(problem):
+    """The first lines of a failure's message and text, indented: CI shows only the end of the
+    output, so the reason must be printed beside the name, not left in a result file."""
+    text = "\n".join(part for part in (problem.get("message", ""), problem.text or "") if part)
+    lines = [line.rstrip() for line in text.splitlines() if line.strip()]
+    if len(lines) > 8:  # a traceback ends with the assertion: its head and its tail
+        lines = lines[:3] + ["..."] + lines[-4:]
+    return "".join("\n    " + line[:300] for line in lines)
+
+
 def count(directories):
     passed, failed, skipped, failures = 0, 0, 0, []
     walks = [entry for directory in directories for entry in os.walk(directory)]
@@ -40,9 +50,12 @@ def count(directories):
                 continue
             for case in tree.iter("testcase"):
                 name = "%s.%s" % (case.get("classname", "?"), case.get("name", "?"))
-                if case.find("failure") is not None or case.find("error") is not None:
+                problem = case.find("failure")
+                if problem is None:
+                    problem = case.find("error")
+                if problem is not None:
                     failed += 1
-                    failures.append("%s (%s)" % (name, file_name))
+                    failures.append("%s (%s)%s" % (name, file_name, why(problem)))
                 elif case.find("skipped") is not None or case.get("status") == "notrun":
                     skipped += 1
                 else:

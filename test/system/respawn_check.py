@@ -188,6 +188,28 @@ class RespawnCheck(unittest.TestCase):
 
     # ---- the test
     def test_every_node_comes_back(self):
+        # rostest's retry (respawn.test) tears the stack down and launches it again after a
+        # failure, in the same rostest process (our parent): the earlier attempts' reasons are kept
+        # in a file named after it, and printed; a collision is never retried away, it fails every
+        # later attempt too.
+        attempts = "/tmp/lidar_active_slam_respawn_check.%d.attempts" % os.getppid()
+        earlier = []
+        if os.path.exists(attempts):
+            with open(attempts) as handle:
+                earlier = [line.strip() for line in handle if line.strip()]
+        for reason in earlier:
+            print("respawn_check: an earlier attempt failed: %s" % reason)
+            rospy.logwarn("respawn_check: an earlier attempt failed: %s", reason)
+        self.assertFalse([r for r in earlier if "collisions:" in r],
+                         "an earlier attempt saw a collision: %s" % earlier)
+        try:
+            self.check_every_node_comes_back()
+        except AssertionError as error:
+            with open(attempts, "a") as handle:
+                handle.write(" ".join(str(error).split())[:400] + "\n")
+            raise
+
+    def check_every_node_comes_back(self):
         # The stack is up: LIO tracking, the map growing, the frontier planner driving.
         self.wait_for("the stack driving", lambda: self.cmd_flowing(0.0) and
                       len(self.lio_errors) > 20 and self.area_at(time.time()) > 0.0,
