@@ -7,11 +7,20 @@ source "$(dirname "$0")/env.sh"
 purposes=(build test)
 if [ "${LAS_SANITIZE}" = 1 ]; then purposes+=(sanitize); fi
 bash "${LAS_ROOT}/scripts/install-deps.sh" "${purposes[@]}" || exit 1
-bash "${LAS_ROOT}/scripts/build.sh" || { echo "0 passed, 1 failed"; exit 1; }
-set +u; source "${LAS_WS}/devel/setup.bash"; set -u
-
+# The results of an earlier run go first, so that a failed build cannot leave them to be counted
+# (.ci/run counts both workspaces' results at its end).
 results="${LAS_WS}/build/test_results"
 rm -rf "${results}"
+if ! bash "${LAS_ROOT}/scripts/build.sh"; then
+  mkdir -p "${results}/lidar_active_slam"
+  build_log="${LAS_ROOT}/build/build.log"
+  if [ "${LAS_SANITIZE}" = 1 ]; then build_log="${LAS_ROOT}/build/build-asan.log"; fi
+  /usr/bin/python3 "${LAS_ROOT}/scripts/junit.py" check "${results}/lidar_active_slam/check-build.xml" \
+    build 0 "${build_log}"
+  /usr/bin/python3 "${LAS_ROOT}/scripts/junit.py" count "${results}"
+  exit 1
+fi
+set +u; source "${LAS_WS}/devel/setup.bash"; set -u
 mkdir -p "${results}/lidar_active_slam"
 test_log="${LAS_ROOT}/build/test.log"
 if [ "${LAS_SANITIZE}" = 1 ]; then
@@ -32,12 +41,18 @@ if [ "${LAS_SANITIZE}" = 1 ]; then
   export LAS_TEST_TIME_SCALE=3
 fi
 cd "${LAS_WS}"
-# run_tests exits 0 when tests fail (their results say so) but not when a test fails to build.
-if catkin_make -k run_tests -j"${LAS_JOBS}" >"${test_log}" 2>&1; then
-  run_ok=1
-else
-  run_ok=0
-fi
+# What catkin_make run_tests does, in three steps: build every test, run the gtests (LAS_JOBS at a
+# time: they compute), then the rostests (scripts/run_rostests.py: LAS_ROSTEST_JOBS at a time,
+# 3 by default, since they mostly wait on their clocks; the ones that launch the whole simulated
+# stack one at a time). A run of both suites took 7.4 + 11.5 min of testing with catkin_make's
+# two at a time, most of it rostests waiting (2026-12-18). The steps exit 0 when tests fail (their
+# results say so) but not when a test fails to build.
+run_ok=1
+catkin_make -k tests -j"${LAS_JOBS}" >"${test_log}" 2>&1 || run_ok=0
+make -C "${LAS_WS}/build" -k -j"${LAS_JOBS}" run_tests_lidar_active_slam_gtest \
+  run_tests_lidar_active_slam_roslaunch-check >>"${test_log}" 2>&1 || run_ok=0
+/usr/bin/python3 "${LAS_ROOT}/scripts/run_rostests.py" "${LAS_WS}/build" \
+  "${LAS_ROSTEST_JOBS:-3}" "${test_log}" || run_ok=0
 echo "tests: log in ${test_log#"${LAS_ROOT}/"}"
 if [ "${LAS_SANITIZE}" = 1 ]; then
   unset ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS LAS_TEST_TIME_SCALE
