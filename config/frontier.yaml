@@ -82,6 +82,7 @@ avoid_slow_speed: 0.5              # m/s at most while a person is within avoid_
 avoid_slow_radius: 4.0             # m
 people_memory: 120.0               # s after the last person seen that the follower drives as among people
 people_confirm_scans: 8            # scans a moving track must have been seen to count for people_memory
+avoid_dodge_min_safety_scale: 0.5  # with the safety filter on: no way out it would slow below this fraction
 
 # The safety filter (beyond the paper) on every command: on on the robot, off in evaluate unless
 # --safety-filter on. It reads the scan band above (obstacle_min_height .. obstacle_max_height);

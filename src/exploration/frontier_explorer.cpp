@@ -374,8 +374,8 @@ ExplorerDecision FrontierExplorer::decide(double now, const Pose2D& pose, const 
                            now - last_person_seen_ <= config_.avoidance.people_memory &&
                            now >= last_person_seen_);
   ExplorerDecision out = explore(now, pose, grid, scan_obstacles);
-  if (config_.avoidance.enabled) avoidPeople(now, pose, scan_obstacles, &out);
   if (config_.safety.enabled) {
+    // Before the people: a way out is chosen among the commands the filter keeps.
     std::vector<float> xy;
     xy.reserve(2 * scan_obstacles.size());
     for (const Point2& p : scan_obstacles) {
@@ -383,6 +383,9 @@ ExplorerDecision FrontierExplorer::decide(double now, const Pose2D& pose, const 
       xy.push_back(static_cast<float>(p.y));
     }
     safety_.setObstacles(std::move(xy));
+  }
+  if (config_.avoidance.enabled) avoidPeople(now, pose, scan_obstacles, &out);
+  if (config_.safety.enabled) {
     const SafeCommand safe = safety_.limit(out.linear, out.angular);
     out.linear = safe.linear;
     out.angular = safe.angular;
@@ -398,9 +401,10 @@ Obstacles FrontierExplorer::staticObstacles() const {
 }
 
 DodgeCommand FrontierExplorer::guard(double linear, double angular, const Pose2D& pose,
-                                     const std::vector<MovingObstacle>& people) const {
+                                     const std::vector<MovingObstacle>& people,
+                                     const CommandCheck& allowed) const {
   return guardAgainst(linear, angular, pose, people, staticObstacles(), follower_,
-                      config_.avoidance);
+                      config_.avoidance, allowed);
 }
 
 DodgeCommand FrontierExplorer::guardAgainstPeople(double linear, double angular,
@@ -418,7 +422,13 @@ void FrontierExplorer::avoidPeople(double now, const Pose2D& pose,
   for (const MovingObstacle& person : people) {
     if (person.hits >= config_.avoidance.people_confirm_scans) last_person_seen_ = now;
   }
-  const DodgeCommand d = guard(out->linear, out->angular, pose, people);
+  CommandCheck kept;
+  if (config_.safety.enabled) {
+    kept = [this](double linear, double angular) {
+      return safety_.keepsAtLeast(linear, angular, config_.avoidance.dodge_min_safety_scale);
+    };
+  }
+  const DodgeCommand d = guard(out->linear, out->angular, pose, people, kept);
   out->linear = d.linear;
   out->angular = d.angular;
   if (d.dodged) {

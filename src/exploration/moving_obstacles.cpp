@@ -74,6 +74,9 @@ std::string PersonAvoidanceConfig::validate() const {
   if (people_confirm_scans < 1 || people_confirm_scans > 1000) {
     return common::badValue("people_confirm_scans", people_confirm_scans, "must be in [1, 1000]");
   }
+  if (!(dodge_min_safety_scale >= 0.0 && dodge_min_safety_scale <= 1.0)) {
+    return common::badValue("dodge_min_safety_scale", dodge_min_safety_scale, "must be in [0, 1]");
+  }
   return "";
 }
 
@@ -301,7 +304,8 @@ double predictedClearance(double linear, double angular, const Pose2D& pose,
 
 DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
                          const std::vector<MovingObstacle>& people, const Obstacles& statics,
-                         const PathFollower& follower, const PersonAvoidanceConfig& config) {
+                         const PathFollower& follower, const PersonAvoidanceConfig& config,
+                         const CommandCheck& allowed) {
   DodgeCommand out;
   out.linear = linear;
   out.angular = angular;
@@ -321,7 +325,7 @@ DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
   double best_score = -std::numeric_limits<double>::infinity();
   bool found = false;
   const auto consider = [&](double v, double w) {
-    if (!follower.safe(v, w, statics)) return;
+    if (!follower.safe(v, w, statics) || (allowed && !allowed(v, w))) return;
     const PredictedEncounter e = predictEncounter(v, w, pose, people, config, body);
     const double deviation = std::fabs(v - linear) / vmax + 0.5 * std::fabs(w - angular) / wmax;
     // Any command that touches no one beats every one that does; of those that do, the later

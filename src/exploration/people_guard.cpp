@@ -10,7 +10,8 @@ namespace lidar_active_slam::exploration {
 
 DodgeCommand guardAgainst(double linear, double angular, const Pose2D& pose,
                           const std::vector<MovingObstacle>& people, const Obstacles& statics,
-                          const PathFollower& follower, const PersonAvoidanceConfig& avoidance) {
+                          const PathFollower& follower, const PersonAvoidanceConfig& avoidance,
+                          const CommandCheck& allowed) {
   DodgeCommand out;
   out.linear = linear;
   out.angular = angular;
@@ -23,7 +24,7 @@ DodgeCommand guardAgainst(double linear, double angular, const Pose2D& pose,
     }
   }
   const DodgeCommand d =
-      dodgePeople(out.linear, out.angular, pose, people, statics, follower, avoidance);
+      dodgePeople(out.linear, out.angular, pose, people, statics, follower, avoidance, allowed);
   if (d.dodged) return d;
   out.clearance = d.clearance;
   out.contact_time = d.contact_time;
@@ -111,10 +112,11 @@ void PeopleGuard::update(double now, const Pose2D& pose, const std::vector<Point
   statics_ = staticObstacles(scan, tracker_.pointIsMoving(), unmapped, map_cells, cell_size);
 }
 
-DodgeCommand PeopleGuard::guard(double linear, double angular, const Pose2D& pose) const {
+DodgeCommand PeopleGuard::guard(double linear, double angular, const Pose2D& pose,
+                                const CommandCheck& allowed) const {
   // With avoidance off the tracker is never updated: nobody moving, the command as it is.
   return guardAgainst(linear, angular, pose, tracker_.moving(), statics_, follower_,
-                      config_.avoidance);
+                      config_.avoidance, allowed);
 }
 
 }  // namespace lidar_active_slam::exploration

@@ -226,7 +226,18 @@ class PolicyNode {
       people_.reset();
       return;
     }
-    const exploration::DodgeCommand d = people_.guard(command->linear, command->angular, pose);
+    // With the safety filter on, the way out is one it keeps (at least
+    // action_mask_safety_min_scale of it, as for the mask): before, the filter stopped a dodge
+    // towards a wall 0.23 m off and the person walked into the standing robot (env-4, the full
+    // stack, 2 runs of 3 on 2026-12-18).
+    exploration::CommandCheck kept;
+    if (config_.safety.enabled) {
+      kept = [this](double linear, double angular) {
+        return safety_.keepsAtLeast(linear, angular, config_.action_mask_safety_min_scale);
+      };
+    }
+    const exploration::DodgeCommand d =
+        people_.guard(command->linear, command->angular, pose, kept);
     if (d.dodged) {
       warn("people guard: stepping out of a walking person's way (" + std::to_string(++dodges_) +
            " decisions so far)");

@@ -83,6 +83,7 @@ FrontierNodeConfig loadFrontierNodeConfig(const ParamReader& params) {
   params.get("avoid_slow_radius", &a.slow_radius);
   params.get("people_memory", &a.people_memory);
   params.get("people_confirm_scans", &a.people_confirm_scans);
+  params.get("avoid_dodge_min_safety_scale", &a.dodge_min_safety_scale);
   // On the robot the safety filter is on unless switched off (evaluate leaves it off).
   e.safety.enabled = true;
   loadSafetyFilterConfig(params, "safety_", &e.safety);

@@ -488,11 +488,11 @@ TEST(FrontierExplorer, StepsOutOfTheWayOfAPersonWalkingAtIt) {
 
 // A known corridor 2.8 m wide and 20 m long (walls along it), open to the unknown at its east
 // end, as env-4's west corridor.
-PlanningGrid corridor() {
+PlanningGrid corridor(int rows = 14) {
   PlanningGrid g(0.2, CostmapConfig{});
   for (int x = -1; x <= 100; ++x) {
-    for (int y = -1; y <= 14; ++y) {
-      const bool wall = x == -1 || y == -1 || y == 14;
+    for (int y = -1; y <= rows; ++y) {
+      const bool wall = x == -1 || y == -1 || y == rows;
       g.setState(x, y,
                  x == 100 ? PlanningGrid::kUnknown
                           : (wall ? PlanningGrid::kOccupied : PlanningGrid::kFree));
@@ -506,6 +506,25 @@ PlanningGrid corridor() {
 // which drives the other way to the frontier, and the map gets every pass of his as obstacle
 // cells (the mapper's trail), so his returns are all "explained" by the map. Returns the
 // smallest gap between the body and the person over 8 s, and whether the robot left his line.
+// The walls of a corridor `width` m wide as the scan sees them from `robot` (robot frame, within
+// 6 m), with the person's returns, in the order of their bearings.
+std::vector<Point2> corridorSeenFrom(const Pose2D& robot, double px, double py, double width) {
+  std::vector<Point2> out = personSeenFrom(robot, px, py);
+  const double c = std::cos(robot.yaw);
+  const double s = std::sin(robot.yaw);
+  for (const double wy : {0.0, width}) {
+    for (double wx = 0.0; wx <= 20.0; wx += 0.1) {
+      const double bx = c * (wx - robot.x) + s * (wy - robot.y);
+      const double by = -s * (wx - robot.x) + c * (wy - robot.y);
+      if (std::hypot(bx, by) <= 6.0) out.push_back({bx, by});
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Point2& a, const Point2& b) {
+    return std::atan2(a.y, a.x) < std::atan2(b.y, b.x);
+  });
+  return out;
+}
+
 double corridorEncounter(bool avoid, double* offset) {
   FrontierExplorerConfig config;
   config.avoidance.enabled = avoid;
@@ -552,6 +571,53 @@ TEST(FrontierExplorer, YieldsToAPersonWalkingHeadOnDownACorridorOnHisMappedTrail
   // With it, the robot steps aside out of his line (the corridor leaves room beside him).
   EXPECT_GT(corridorEncounter(true, &offset), 0.05);
   EXPECT_GT(offset, 0.5);
+}
+
+TEST(FrontierExplorer, WithTheSafetyFilterOnTheWayOutIsOneTheFilterKeeps) {
+  // A person walks at the robot down the centre of corridors 1.6-2.8 m wide whose walls the scan
+  // shows; the safety filter is on. Before, the guard could choose a way out the filter then
+  // stopped dead (towards a wall), and the robot stood in his way: 16, 7 and 8 such decisions in
+  // the 1.6, 1.8 and 2.0 m corridors, and he reached the robot in the 2.0 and 2.2 m ones, where it
+  // now steps aside (checked 2026-12-18 with the check taken out; env-4 on the full stack). Now no
+  // way out is one the filter stops. (In the other widths he still reaches it, with the check or
+  // without: what is left is the guard's, not the filter's.)
+  for (int rows = 8; rows <= 14; ++rows) {
+    const double width = 0.2 * rows;
+    FrontierExplorerConfig config;
+    config.safety.enabled = true;
+    FrontierExplorer explorer(config);
+    const PlanningGrid g = corridor(rows);
+    const double centre = 0.5 * width;
+    Pose2D pose{6.0, centre, 0.0};
+    double gap = 1e9;
+    int dodges = 0;
+    for (int i = 0; i < 140; ++i) {
+      const double t = 0.1 * i;
+      const double px = 13.0 - 0.7 * t;
+      const ExplorerDecision d =
+          explorer.decide(t, pose, g, corridorSeenFrom(pose, px, centre, width));
+      if (d.dodged) {
+        ++dodges;
+        // (Standing still may be the guard's own choice; then the filter has nothing to stop.)
+        EXPECT_FALSE(d.safety_limited && d.linear == 0.0 && d.angular == 0.0)
+            << "a way out the filter stopped, " << width << " m corridor, t " << t;
+      }
+      pose.x += d.linear * 0.1 * std::cos(pose.yaw);
+      pose.y += d.linear * 0.1 * std::sin(pose.yaw);
+      pose.yaw += d.angular * 0.1;
+      const double c = std::cos(pose.yaw);
+      const double s = std::sin(pose.yaw);
+      const double bx = c * (px - pose.x) + s * (centre - pose.y);
+      const double by = -s * (px - pose.x) + c * (centre - pose.y);
+      gap = std::min(gap, std::hypot(std::max(std::fabs(bx) - 0.306, 0.0),
+                                     std::max(std::fabs(by) - 0.29, 0.0)) -
+                              0.3);
+    }
+    EXPECT_GT(dodges, 0) << width << " m corridor";
+    if (rows == 10 || rows == 11) {
+      EXPECT_GT(gap, 0.05) << width << " m corridor";
+    }
+  }
 }
 
 TEST(FrontierExplorer, TheSafetyFilterLimitsItsCommandsWhenOn) {
@@ -611,6 +677,11 @@ TEST(FrontierExplorerConfig, BadValuesAreNamed) {
   c = FrontierExplorerConfig{};
   c.obstacle_max_height = 0.0;
   EXPECT_NE(c.validate().find("obstacle_max_height"), std::string::npos);
+  for (const double bad : {-0.1, 1.5, std::nan("")}) {
+    c = FrontierExplorerConfig{};
+    c.avoidance.dodge_min_safety_scale = bad;
+    EXPECT_NE(c.validate().find("dodge_min_safety_scale"), std::string::npos) << bad;
+  }
   EXPECT_EQ(FrontierExplorerConfig{}.validate(), "");
 }
 

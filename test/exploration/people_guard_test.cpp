@@ -66,6 +66,39 @@ TEST(PeopleGuard, SlowsAndStepsACommandOutOfTheWayOfAPersonWalkingHeadOn) {
   EXPECT_DOUBLE_EQ(blind.guard(1.5, 0.0, pose).linear, 1.5);
 }
 
+TEST(PeopleGuard, AWayOutIsChosenAmongTheCommandsTheCheckAllows) {
+  // policy_node passes its safety filter's verdict: a dodge the filter would stop leaves the robot
+  // standing in the person's way, so the guard takes the best of the commands the filter keeps.
+  const FrontierExplorerConfig config;
+  PeopleGuard guard(config);
+  const Pose2D pose{1.0, 1.5, 0.0};
+  DodgeCommand first;
+  for (int i = 1; i <= 20 && !first.dodged; ++i) {
+    guard.update(0.1 * i, pose, personAhead(3.0 - 0.07 * i), {}, 0.4);
+    first = guard.guard(1.5, 0.0, pose);
+  }
+  ASSERT_TRUE(first.dodged) << "the person never made the guard step aside";
+  // Refuse that way out (and everything turning the same way): another one, which passes.
+  int asked = 0;
+  const CommandCheck not_that_way = [&](double linear, double angular) {
+    ++asked;
+    return !(angular * first.angular > 0.0 || (angular == first.angular && linear == first.linear));
+  };
+  const DodgeCommand other = guard.guard(1.5, 0.0, pose, not_that_way);
+  EXPECT_GT(asked, 1);
+  EXPECT_TRUE(other.dodged);
+  EXPECT_TRUE(not_that_way(other.linear, other.angular))
+      << other.linear << " m/s, " << other.angular << " rad/s";
+  // Nothing allowed: the wanted command (slowed near the person), no dodge: the filter stops it.
+  const DodgeCommand none = guard.guard(1.5, 0.0, pose, [](double, double) { return false; });
+  EXPECT_FALSE(none.dodged);
+  EXPECT_LE(none.linear, config.avoidance.slow_speed + 1e-9);
+  // An empty check is no check: the same dodge as without one.
+  const DodgeCommand same = guard.guard(1.5, 0.0, pose, CommandCheck{});
+  EXPECT_DOUBLE_EQ(same.linear, first.linear);
+  EXPECT_DOUBLE_EQ(same.angular, first.angular);
+}
+
 TEST(PeopleGuard, TheLocalMapsOccupiedCellsComeInTheRobotFrame) {
   // 10 x 10 cells of 0.4 m, row 0 ahead, column 0 to the left: the robot between rows and
   // columns 4 and 5.

@@ -115,9 +115,11 @@ class FrontierExplorer {
                            const std::vector<Point2>& scan_obstacles);
   void avoidPeople(double now, const Pose2D& pose, const std::vector<Point2>& scan_obstacles,
                    ExplorerDecision* out);
-  /// The speed cap near people and the dodge, for any command (the explorer's or another's).
+  /// The speed cap near people and the dodge, for any command (the explorer's or another's);
+  /// `allowed`: a way out must pass it too (decide: the safety filter keeps it).
   DodgeCommand guard(double linear, double angular, const Pose2D& pose,
-                     const std::vector<MovingObstacle>& people) const;
+                     const std::vector<MovingObstacle>& people,
+                     const CommandCheck& allowed = {}) const;
   /// The last decision's obstacles without the people.
   Obstacles staticObstacles() const;
   void replan(double now, const Pose2D& pose, const PlanningGrid& grid, ExplorerDecision* out);

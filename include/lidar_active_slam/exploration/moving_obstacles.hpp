@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -37,6 +38,9 @@ struct PersonAvoidanceConfig {
   /// taken for moving for a scan or two (env-3, no people: a track confirmed at its third hit and
   /// dropped at its fourth) does not slow the robot for two minutes.
   int people_confirm_scans = 8;
+  /// With the safety filter on (FrontierExplorer), a way out it would stop or slow below this
+  /// fraction of itself is not taken (policy_node: its action_mask_safety_min_scale).
+  double dodge_min_safety_scale = 0.5;
   /// Empty when usable, else "field = value: rule".
   std::string validate() const;
 };
@@ -113,7 +117,9 @@ double predictedClearance(double linear, double angular, const Pose2D& pose,
 /// the one nearest the wanted command); when every one of them would touch a person within the
 /// horizon (a person walking head-on down a corridor), the one that touches latest, which backs
 /// away and buys the person time to turn or pass. `dodged` says whether it differs from the
-/// wanted one.
+/// wanted one. `allowed`, when given, must pass a command too: the verdict of whatever stands
+/// between the planner and the base (policy_node's safety filter, which would otherwise stop a
+/// way out the follower's check passed and leave the robot standing in the person's way).
 struct DodgeCommand {
   double linear = 0.0;
   double angular = 0.0;
@@ -121,8 +127,10 @@ struct DodgeCommand {
   double clearance = 0.0;                                         ///< predicted (m)
   double contact_time = std::numeric_limits<double>::infinity();  ///< predicted (s)
 };
+using CommandCheck = std::function<bool(double linear, double angular)>;
 DodgeCommand dodgePeople(double linear, double angular, const Pose2D& pose,
                          const std::vector<MovingObstacle>& people, const Obstacles& statics,
-                         const PathFollower& follower, const PersonAvoidanceConfig& config);
+                         const PathFollower& follower, const PersonAvoidanceConfig& config,
+                         const CommandCheck& allowed = {});
 
 }  // namespace lidar_active_slam::exploration

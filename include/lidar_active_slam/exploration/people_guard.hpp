@@ -13,9 +13,11 @@ namespace lidar_active_slam::exploration {
 /// avoidance.slow_speed while a moving obstacle is within slow_radius, replaced by dodgePeople's
 /// way out when a person would come nearer than the clearance (`dodged`). The one rule the
 /// frontier explorer applies to its own commands and the people guards apply to a policy's.
+/// `allowed`: dodgePeople's (the dodge is chosen among the commands it passes).
 DodgeCommand guardAgainst(double linear, double angular, const Pose2D& pose,
                           const std::vector<MovingObstacle>& people, const Obstacles& statics,
-                          const PathFollower& follower, const PersonAvoidanceConfig& avoidance);
+                          const PathFollower& follower, const PersonAvoidanceConfig& avoidance,
+                          const CommandCheck& allowed = {});
 
 /// The scan's obstacles without the points of moving tracks; `unmapped` flags (may be empty:
 /// none) pick the ones that also go to Obstacles::unmapped.
@@ -43,8 +45,10 @@ class PeopleGuard {
   void update(double now, const Pose2D& pose, const std::vector<Point2>& scan,
               const std::vector<Point2>& map_cells, double cell_size);
   /// The command to drive instead of (linear, angular) from `pose` (guardAgainst on the last
-  /// update); unchanged while avoidance is off or nobody moving is tracked.
-  DodgeCommand guard(double linear, double angular, const Pose2D& pose) const;
+  /// update); unchanged while avoidance is off or nobody moving is tracked. `allowed`: a way out
+  /// must pass it as well (policy_node: the safety filter keeps it).
+  DodgeCommand guard(double linear, double angular, const Pose2D& pose,
+                     const CommandCheck& allowed = {}) const;
   void reset();
   const MovingObstacleTracker& tracker() const { return tracker_; }
   const FrontierExplorerConfig& config() const { return config_; }
