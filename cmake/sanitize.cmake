@@ -1,4 +1,5 @@
-# The sanitized workspace (make test SANITIZE=1, scripts/build.sh): what makes its build fit in CI.
+# What makes the builds fit in CI: the sanitized workspace (make test SANITIZE=1, scripts/build.sh)
+# and, in the Release one, the test sources.
 option(LAS_SANITIZE "the ASan + UBSan workspace (scripts/build.sh sets it)" OFF)
 option(LAS_UNITY_BUILD "compile each library module a batch of sources to one object" OFF)
 
@@ -14,6 +15,14 @@ if(LAS_SANITIZE)
   list(REMOVE_ITEM las_test_sources ${PROJECT_SOURCE_DIR}/test/exploration/planning_grid_test.cpp
        ${PROJECT_SOURCE_DIR}/test/sim/chassis_test.cpp ${PROJECT_SOURCE_DIR}/test/lio/estimator_test.cpp)
   set_source_files_properties(${las_test_sources} PROPERTIES COMPILE_OPTIONS -O0)
+elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
+  # The Release workspace's test sources at -O1 (after -O3, so it wins); the libraries, nodes and
+  # tools they test stay at -O3. A test object compiles in 20-40 % less CPU time (GCC 12,
+  # 2026-12-18: layers_test 5.27 -> 3.12 s, frontier_explorer_test 4.22 -> 3.09 s,
+  # policy_config_test 4.25 -> 3.38 s), which is what the cold `.ci/run` needed to fit its 30
+  # minutes; the tests' own loops (naive twins, synthetic drives) stay compiled with optimisation.
+  file(GLOB_RECURSE las_test_sources FOLLOW_SYMLINKS ${PROJECT_SOURCE_DIR}/test/*.cpp)
+  set_source_files_properties(${las_test_sources} PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 
 if(LAS_UNITY_BUILD)
