@@ -11,7 +11,8 @@ beside respawn.test, 2026-12-18). The other lanes take the rest, longest first b
 recorded wall time (BUILD_DIR/rostest_times.json, written after every run; a first run goes by
 name); the whole-stack lane takes the rest too once its own are done. Each test is run
 by its catkin target (`make <target>/fast`: everything is built before), which writes its JUnit
-result as `catkin_make run_tests` does (a missing result is a failure there). Each test's output
+result as `catkin_make run_tests` does (a missing result is a failure there, and here a target
+that did not even get that far). Each test's output
 is appended to LOG whole, with its wall time. The exit status is 0: the results say what failed.
 """
 import json
@@ -21,6 +22,7 @@ import subprocess
 import sys
 import threading
 import time
+from xml.sax.saxutils import escape
 
 PACKAGE = "lidar_active_slam"
 
@@ -81,6 +83,16 @@ def main(argv):
                                target[0] + "/fast"], stdout=subprocess.PIPE,
                               stderr=subprocess.STDOUT, text=True)
         seconds = time.time() - start
+        if not os.path.exists(target[2]):
+            # Not even catkin's runner ran (it writes a failure result for a test that wrote
+            # none): the test is counted as failed, never left out.
+            os.makedirs(os.path.dirname(target[2]), exist_ok=True)
+            with open(target[2], "w") as handle:
+                handle.write('<?xml version="1.0"?>\n<testsuite name="%s" tests="1" failures="1">'
+                             '<testcase classname="rostest" name="%s"><failure message="no result'
+                             ' (exit %d)">%s</failure></testcase></testsuite>\n' % (
+                                 target[0], target[0], done.returncode,
+                                 escape(done.stdout[-4000:])))
         with lock, open(log, "a") as handle:
             times[target[0]] = seconds
             handle.write("==== %s (%s): %.0f s, exit %d\n%s\n" % (
