@@ -7,9 +7,15 @@
                                         any failure or when nothing ran
 """
 import os
+import re
 import sys
 import xml.etree.ElementTree as ET
 from xml.sax.saxutils import escape
+
+
+def xml_text(text):
+    """`text` escaped for XML 1.0, without the characters it cannot hold (a log's colour codes)."""
+    return escape(re.sub("[\x00-\x08\x0b\x0c\x0e-\x1f]", "", text))
 
 
 def write_check(out, name, ok, log):
@@ -17,7 +23,7 @@ def write_check(out, name, ok, log):
     if os.path.exists(log):
         with open(log, errors="replace") as handle:
             text = handle.read()[-20000:]
-    failure = "" if ok else '<failure message="%s failed">%s</failure>' % (name, escape(text))
+    failure = "" if ok else '<failure message="%s failed">%s</failure>' % (name, xml_text(text))
     with open(out, "w") as handle:
         handle.write('<?xml version="1.0"?>\n<testsuite name="checks" tests="1" failures="%d">'
                      '<testcase classname="checks" name="%s">%s</testcase></testsuite>\n'

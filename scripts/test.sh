@@ -48,8 +48,12 @@ cd "${LAS_WS}"
 # two at a time, most of it rostests waiting (2026-12-18). The steps exit 0 when tests fail (their
 # results say so) but not when a test fails to build.
 run_ok=1
-# make, not catkin_make: catkin_make without build.sh's arguments configures the workspace again.
-make -C "${LAS_WS}/build" -k -j"${LAS_JOBS}" tests >"${test_log}" 2>&1 || run_ok=0
+# catkin_make, not make: it configures the workspace again, and that is needed in a fresh one. The
+# first configure (build.sh's) wrote catkin_generated/setup_cached.sh, the environment every test
+# runs in, before devel/lib/python3/dist-packages existed, so without its Python path: with plain
+# make every Python rostest failed "No module named 'lidar_active_slam'" (a fresh clone,
+# 2026-12-18 20:00).
+catkin_make -k tests -j"${LAS_JOBS}" >"${test_log}" 2>&1 || run_ok=0
 make -C "${LAS_WS}/build" -k -j"${LAS_JOBS}" run_tests_lidar_active_slam_gtest \
   run_tests_lidar_active_slam_roslaunch-check >>"${test_log}" 2>&1 || run_ok=0
 /usr/bin/python3 "${LAS_ROOT}/scripts/run_rostests.py" "${LAS_WS}/build" \
