@@ -21,7 +21,12 @@ elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
   # 2026-12-18: layers_test 5.27 -> 3.12 s, frontier_explorer_test 4.22 -> 3.09 s,
   # policy_config_test 4.25 -> 3.38 s), which is what the cold `.ci/run` needed to fit its 30
   # minutes; the tests' own loops (naive twins, synthetic drives) stay compiled with optimisation.
+  # Not the two that replace operator new to count allocations: at -O1 GCC 12 takes their
+  # malloc-backed operator new and free-backed delete for a mismatch (-Wmismatched-new-delete, an
+  # error here; a fresh clone, 2026-12-18 20:20); at -O3 it does not.
   file(GLOB_RECURSE las_test_sources FOLLOW_SYMLINKS ${PROJECT_SOURCE_DIR}/test/*.cpp)
+  list(REMOVE_ITEM las_test_sources ${PROJECT_SOURCE_DIR}/test/nn/allocation_test.cpp
+       ${PROJECT_SOURCE_DIR}/test/policy/frame_stack_allocation_test.cpp)
   set_source_files_properties(${las_test_sources} PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 
