@@ -22,7 +22,8 @@ import subprocess
 import sys
 import threading
 import time
-from xml.sax.saxutils import escape
+
+from junit import xml_text  # scripts/junit.py, beside this file
 
 PACKAGE = "lidar_active_slam"
 
@@ -92,8 +93,7 @@ def main(argv):
                              '<testcase classname="rostest" name="%s"><failure message="no result'
                              ' (exit %d)">%s</failure></testcase></testsuite>\n' % (
                                  target[0], target[0], done.returncode,
-                                 escape(re.sub("[\x00-\x08\x0b\x0c\x0e-\x1f]", "",
-                                               done.stdout[-4000:]))))
+                                 xml_text(done.stdout[-4000:])))
         with lock, open(log, "a") as handle:
             times[target[0]] = seconds
             handle.write("==== %s (%s): %.0f s, exit %d\n%s\n" % (

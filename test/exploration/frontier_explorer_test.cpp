@@ -411,6 +411,24 @@ TEST(FrontierExplorer, NewlyKnownMapNearTheGoalCountsAsProgress) {
 
 // The returns a scan gets of a person (a 0.3 m disc at (px, py) in the map frame): the half that
 // faces the robot, in the robot frame, in angular order as scanObstacles() gives them.
+// One 0.1 s step of a decision's command from `pose`.
+void drive(const ExplorerDecision& d, Pose2D* pose) {
+  pose->x += d.linear * 0.1 * std::cos(pose->yaw);
+  pose->y += d.linear * 0.1 * std::sin(pose->yaw);
+  pose->yaw += d.angular * 0.1;
+}
+
+// The gap between the robot's body at `pose` and a person (a 0.3 m circle) at (px, py).
+double bodyGap(const Pose2D& pose, double px, double py) {
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  const double bx = c * (px - pose.x) + s * (py - pose.y);
+  const double by = -s * (px - pose.x) + c * (py - pose.y);
+  const double dx = std::max(std::fabs(bx) - 0.306, 0.0);
+  const double dy = std::max(std::fabs(by) - 0.29, 0.0);
+  return std::hypot(dx, dy) - 0.3;
+}
+
 std::vector<Point2> personSeenFrom(const Pose2D& robot, double px, double py) {
   const double c = std::cos(robot.yaw);
   const double s = std::sin(robot.yaw);
@@ -460,16 +478,8 @@ double personEncounter(bool avoid) {
     const ExplorerDecision d = explorer.decide(t, pose, g, personSeenFrom(pose, px, py));
     EXPECT_LE(d.linear, 1.8);
     EXPECT_LE(std::fabs(d.angular), 1.0471975512 + 1e-9);
-    pose.x += d.linear * 0.1 * std::cos(pose.yaw);
-    pose.y += d.linear * 0.1 * std::sin(pose.yaw);
-    pose.yaw += d.angular * 0.1;
-    const double c = std::cos(pose.yaw);
-    const double s = std::sin(pose.yaw);
-    const double bx = c * (px - pose.x) + s * (py - pose.y);
-    const double by = -s * (px - pose.x) + c * (py - pose.y);
-    const double dx = std::max(std::fabs(bx) - 0.306, 0.0);
-    const double dy = std::max(std::fabs(by) - 0.29, 0.0);
-    gap = std::min(gap, std::hypot(dx, dy) - 0.3);
+    drive(d, &pose);
+    gap = std::min(gap, bodyGap(pose, px, py));
     // The robot stays inside the hall.
     EXPECT_GT(pose.x, 0.31);
     EXPECT_GT(pose.y, 0.31);
@@ -546,16 +556,8 @@ double corridorEncounter(bool avoid, double* offset) {
     }
     g.settle();
     const ExplorerDecision d = explorer.decide(t, pose, g, personSeenFrom(pose, px, py));
-    pose.x += d.linear * 0.1 * std::cos(pose.yaw);
-    pose.y += d.linear * 0.1 * std::sin(pose.yaw);
-    pose.yaw += d.angular * 0.1;
-    const double c = std::cos(pose.yaw);
-    const double s = std::sin(pose.yaw);
-    const double bx = c * (px - pose.x) + s * (py - pose.y);
-    const double by = -s * (px - pose.x) + c * (py - pose.y);
-    const double dx = std::max(std::fabs(bx) - 0.306, 0.0);
-    const double dy = std::max(std::fabs(by) - 0.29, 0.0);
-    gap = std::min(gap, std::hypot(dx, dy) - 0.3);
+    drive(d, &pose);
+    gap = std::min(gap, bodyGap(pose, px, py));
     *offset = std::max(*offset, std::fabs(pose.y - py));
     // Inside the corridor, never through a wall.
     EXPECT_GT(pose.y, 0.25);
@@ -602,16 +604,8 @@ TEST(FrontierExplorer, WithTheSafetyFilterOnTheWayOutIsOneTheFilterKeeps) {
         EXPECT_FALSE(d.safety_limited && d.linear == 0.0 && d.angular == 0.0)
             << "a way out the filter stopped, " << width << " m corridor, t " << t;
       }
-      pose.x += d.linear * 0.1 * std::cos(pose.yaw);
-      pose.y += d.linear * 0.1 * std::sin(pose.yaw);
-      pose.yaw += d.angular * 0.1;
-      const double c = std::cos(pose.yaw);
-      const double s = std::sin(pose.yaw);
-      const double bx = c * (px - pose.x) + s * (centre - pose.y);
-      const double by = -s * (px - pose.x) + c * (centre - pose.y);
-      gap = std::min(gap, std::hypot(std::max(std::fabs(bx) - 0.306, 0.0),
-                                     std::max(std::fabs(by) - 0.29, 0.0)) -
-                              0.3);
+      drive(d, &pose);
+      gap = std::min(gap, bodyGap(pose, px, centre));
     }
     EXPECT_GT(dodges, 0) << width << " m corridor";
     if (rows == 10 || rows == 11) {
